@@ -1,0 +1,50 @@
+# Shared build settings for every bpmcal target.
+add_library(bpmcal_options INTERFACE)
+target_compile_options(bpmcal_options INTERFACE -Wall -Wextra -Wpedantic)
+if(BPMCAL_WERROR)
+  target_compile_options(bpmcal_options INTERFACE -Werror)
+endif()
+if(BPMCAL_NATIVE)
+  target_compile_options(bpmcal_options INTERFACE -march=native)
+endif()
+if(BPMCAL_SANITIZE)
+  target_compile_options(bpmcal_options INTERFACE -fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  target_link_options(bpmcal_options INTERFACE -fsanitize=address,undefined)
+endif()
+
+# bpmcal_layer(NAME DIR LIBS...): one library per folder, its sources globbed so that adding a
+# file never means editing a CMakeLists shared with other work. A folder without sources yet
+# becomes an INTERFACE target so that dependants still configure.
+function(bpmcal_layer name)
+  cmake_parse_arguments(L "" "" "DEPS;EXCLUDE" ${ARGN})
+  file(GLOB_RECURSE srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
+  foreach(ex IN LISTS L_EXCLUDE)
+    list(FILTER srcs EXCLUDE REGEX "${ex}")
+  endforeach()
+  if(srcs)
+    add_library(${name} STATIC ${srcs})
+    target_include_directories(${name} PUBLIC ${PROJECT_SOURCE_DIR})
+    target_link_libraries(${name} PUBLIC ${L_DEPS} PRIVATE bpmcal_options)
+    target_compile_definitions(${name} PUBLIC BPMCAL_VERSION="${PROJECT_VERSION}")
+  else()
+    add_library(${name} INTERFACE)
+    target_include_directories(${name} INTERFACE ${PROJECT_SOURCE_DIR})
+    target_link_libraries(${name} INTERFACE ${L_DEPS})
+  endif()
+endfunction()
+
+# bpmcal_test_suite(NAME DIR LIBS...): every *_test.cpp under tests/DIR becomes part of one
+# Catch2 executable; each TEST_CASE is registered with ctest by catch_discover_tests.
+function(bpmcal_test_suite name dir)
+  file(GLOB_RECURSE srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/*_test.cpp)
+  if(NOT srcs)
+    return()
+  endif()
+  add_executable(${name} ${srcs})
+  target_link_libraries(${name} PRIVATE bpmcal_catch_main ${ARGN} bpmcal_options)
+  target_compile_definitions(${name} PRIVATE
+    BPMCAL_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+    BPMCAL_BINARY="$<TARGET_FILE:bpmcal>")
+  add_dependencies(${name} bpmcal)
+  catch_discover_tests(${name} WORKING_DIRECTORY ${PROJECT_BINARY_DIR} PROPERTIES TIMEOUT 600)
+endfunction()

@@ -1,0 +1,1 @@
+bpmcal_layer(bpm_reports DEPS bpm_calibration)

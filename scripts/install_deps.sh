@@ -1,0 +1,26 @@
+#!/usr/bin/env bash
+# Installs the Debian 12 packages bpmcal builds against, only those missing. Idempotent.
+set -euo pipefail
+packages=(
+  build-essential cmake pkg-config
+  libeigen3-dev        # dense linear algebra (doe/ least squares, engine vectors)
+  libnlopt-cxx-dev     # derivative-free global/local optimisers (calibration)
+  libceres-dev         # nonlinear least squares + covariance (calibration refinement)
+  libhdf5-dev          # snapshots, data set bundles, cluster files
+  libcli11-dev         # command line
+  libtomlplusplus-dev  # scene / spec / data set description files
+  catch2               # unit tests (v2, single header)
+  libomp-dev           # OpenMP runtime headers for clang users; g++ brings libgomp
+  libsqlite3-dev       # crash-safe campaign ledger
+)
+missing=()
+for p in "${packages[@]}"; do
+  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+done
+if ((${#missing[@]})); then
+  echo "install_deps: installing ${missing[*]}"
+  SUDO=""
+  if [ "$(id -u)" -ne 0 ]; then SUDO="sudo"; fi
+  $SUDO apt-get update -qq
+  DEBIAN_FRONTEND=noninteractive $SUDO apt-get install -y -qq --no-install-recommends "${missing[@]}"
+fi

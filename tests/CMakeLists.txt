@@ -1,0 +1,8 @@
+include(Catch)
+add_library(bpmcal_catch_main STATIC catch_main.cpp)
+target_link_libraries(bpmcal_catch_main PUBLIC Catch2::Catch2)
+
+bpmcal_test_suite(bpm_engine_tests engine bpm_engine)
+bpmcal_test_suite(bpm_doe_tests doe bpm_doe)
+bpmcal_test_suite(bpm_calibration_tests calibration bpm_calibration)
+bpmcal_test_suite(bpm_reports_tests reports bpm_reports)
