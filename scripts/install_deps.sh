@@ -12,6 +12,8 @@ packages=(
   catch2               # unit tests (v2, single header)
   libomp-dev           # OpenMP runtime headers for clang users; g++ brings libgomp
   libsqlite3-dev       # crash-safe campaign ledger
+  chromium             # headless browser: the report test renders the HTML report
+  fonts-dejavu-core    # a font for the rendered report
 )
 missing=()
 for p in "${packages[@]}"; do
