@@ -10,7 +10,6 @@ packages=(
   libcli11-dev         # command line
   libtomlplusplus-dev  # scene / spec / data set description files
   catch2               # unit tests (v2, single header)
-  libomp-dev           # OpenMP runtime headers for clang users; g++ brings libgomp
   libsqlite3-dev       # crash-safe campaign ledger
   chromium             # headless browser: the report test renders the HTML report
   fonts-dejavu-core    # a font for the rendered report
