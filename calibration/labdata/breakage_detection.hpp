@@ -1,0 +1,85 @@
+#pragma once
+// Contact and main-breakage detection on one SPB force record (lab or virtual alike).
+//
+// The rule (documented in data/README.md, "Critical force"):
+//  1. Contact: the first sample with force >= the contact threshold (thesis 5.1: 50 N). The
+//     height is the plate gap there (gap0 - displacement) when the record knows gap0.
+//  2. The force after contact is reduced to its turning points by a hysteresis ("zig-zag")
+//     filter: a peak is confirmed once the force has fallen by more than
+//     h = hysteresis_N + hysteresis_rel * F_peak below it, a trough once it has risen by h.
+//     h sits above the noise, so noise makes no turns; the pump's staircase (small relaxations
+//     between strokes), local crumbling (small drops), chips and the main fracture do.
+//  3. Every peak -> following trough pair is a drop with relative size (Fp - Ft) / Fp. A drop
+//     during which the plate moves back by more than the displacement noise is unloading by the
+//     operator, not fracture, and is ignored; so is a drop from a peak below the floor
+//     max(2 * threshold, 10 % of the highest force): contact noise, not breakage.
+//  4. The main breakage is the peak before the largest relative drop, provided that drop is at
+//     least min_break_drop; otherwise the rock is unbroken within the record (right-censored
+//     at its highest force).
+//  5. Critical force: the force at the last sample before the fall (the fall: the first sample
+//     below the peak by half the main drop; the last sample before it within h of the peak).
+//     Taking the last sample before the fall rather than the highest noisy sample avoids the
+//     upward bias of a maximum of noisy values; a local line fit was tried and dropped because
+//     the pump's stroke starts put kinks into any window of more than two or three samples.
+//  6. Confidence = 1 - d2/d1 (d1 the main relative drop, d2 the largest other one): 1 for a
+//     lone clean fracture, near 0 when two drops compete. Ambiguous when below
+//     ambiguous_below, or when the main drop is less than clear_break_drop.
+//  7. Mode: "sequential" when an earlier drop of at least chip_drop happened at a force of at
+//     least chip_force_fraction * Fc (a chip, then reloading: thesis 5.1); else "single".
+#include <string>
+#include <vector>
+
+#include "calibration/labdata/spb_record.hpp"
+
+namespace bpmcal::calib {
+
+struct DetectionOptions {
+  double contact_threshold_N = 50.0;   // thesis 5.1
+  double compression_limit = 0.10;     // thesis 5.1 (ratio of the height)
+  double hysteresis_N = 30.0;          // (N) about 3 sigma of a 10 N load-cell noise
+  double hysteresis_rel = 0.015;       // (-) plus 1.5 % of the force
+  double min_break_drop = 0.35;        // (-) relative drop that counts as breakage
+  double clear_break_drop = 0.60;      // (-) a smaller main drop is flagged ambiguous
+  double floor_threshold_multiple = 2; // (-) drops from peaks below this many thresholds ...
+  double floor_rel = 0.10;             // (-) ... or this fraction of the record's highest force are ignored
+  double chip_drop = 0.07;             // (-) earlier drop that makes the mode sequential ...
+  double chip_force_fraction = 0.40;   // (-) ... when its peak is at least this fraction of Fc
+  double ambiguous_below = 0.30;       // (-) confidence below this: ambiguous
+  double displacement_noise_m = 2e-5;  // (m) plate moving back more than this is unloading
+};
+
+struct ForceDrop {
+  std::size_t peak = 0, trough = 0;  // sample indices
+  double relative = 0.0;             // (Fp - Ft) / Fp
+  bool unloading = false;            // plate moved back during the drop
+};
+
+struct BreakageResult {
+  bool contact = false;
+  std::size_t contact_index = 0;
+  double contact_displacement_m = kNaN;
+  double height_detected_m = kNaN;       // gap0 - displacement at contact; NaN without gap0
+  bool broken = false;
+  std::size_t peak_index = 0;            // main breakage (or the highest force if unbroken)
+  double critical_force_N = kNaN;        // broken: the main breakage; unbroken: the highest force
+  double peak_sample_force_N = kNaN;     // raw sample at peak_index
+  double main_drop = 0.0;                // relative drop at the main breakage
+  double confidence = 0.0;
+  bool ambiguous = false;
+  std::string mode;                      // "single", "sequential", "unbroken"; "" without contact
+  int precursor_drops = 0;               // drops before the main one (crumbling, chips, staircase)
+  double max_compression = kNaN;         // (-) largest (d - d_contact) / height in the record
+  double compression_at_break = kNaN;    // (-) (d_peak - d_contact) / height
+  double secant_stiffness_N_per_m = kNaN;// (F_c - F_contact) / (d_peak - d_contact)
+  double work_to_break_J = kNaN;         // integral of F dd from the first sample to the peak
+  std::vector<ForceDrop> drops;
+};
+
+// height_m: the height to use for ratios (stated or detected; NaN: ratios left NaN).
+BreakageResult detect_breakage(const SpbRecord& r, const DetectionOptions& opt, double height_m);
+
+// Turning points of the hysteresis filter on force[first..]: alternating peak/trough pairs.
+std::vector<ForceDrop> force_drops(const std::vector<double>& force, const std::vector<double>& displacement,
+                                   std::size_t first, const DetectionOptions& opt);
+
+}  // namespace bpmcal::calib
