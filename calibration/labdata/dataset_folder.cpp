@@ -237,14 +237,9 @@ std::string index_csv_text(const Dataset& ds) {
   return o;
 }
 
-Dataset read_dataset_folder(const fs::path& dir) {
-  if (!fs::is_directory(dir)) throw InputError(dir.string(), 0, "", "not a data set folder (expected dataset.toml, index.csv, records/)");
-  Dataset ds;
-  const fs::path toml_path = dir / "dataset.toml";
-  if (!fs::exists(toml_path)) throw InputError(toml_path.string(), 0, "", "missing (every data set folder has one)");
-  ds.info = parse_dataset_toml(read_text_file(toml_path.string()), toml_path.string());
-  const fs::path index_path = dir / "index.csv";
-  const CsvTable idx = read_csv_file(index_path.string());
+IndexTable read_index_csv(const std::string& path) {
+  IndexTable out;
+  const CsvTable idx = read_csv_file(path);
   const int c_id = idx.column("id");
   if (c_id < 0) throw InputError(idx.file, idx.header_line, "header", "no column 'id'");
   const UnitColumn c_mass = find_unit_column(idx, "mass", "mass");
@@ -253,12 +248,11 @@ Dataset read_dataset_folder(const fs::path& dir) {
   const UnitColumn c_fc = find_unit_column(idx, "critical_force", "force");
   const int c_broken = idx.column("broken"), c_mode = idx.column("mode"), c_notes = idx.column("notes");
   for (std::size_t c = 0; c < idx.header.size(); ++c) {
-    const auto& h = idx.header[c];
-    const bool known = static_cast<int>(c) == c_id || static_cast<int>(c) == c_mass.index || static_cast<int>(c) == c_height.index ||
-                       static_cast<int>(c) == c_gap0.index || static_cast<int>(c) == c_fc.index || static_cast<int>(c) == c_broken ||
-                       static_cast<int>(c) == c_mode || static_cast<int>(c) == c_notes;
+    const int ci = static_cast<int>(c);
+    const bool known = ci == c_id || ci == c_mass.index || ci == c_height.index || ci == c_gap0.index || ci == c_fc.index ||
+                       ci == c_broken || ci == c_mode || ci == c_notes;
     if (!known)
-      throw InputError(idx.file, idx.header_line, "column " + std::to_string(c + 1) + " (" + h + ")",
+      throw InputError(idx.file, idx.header_line, "column " + std::to_string(c + 1) + " (" + idx.header[c] + ")",
                        "unknown column or unit (id, mass_g, height_mm, gap0_mm, critical_force_N, broken, mode, notes)");
   }
   for (const auto& row : idx.rows) {
@@ -277,13 +271,29 @@ Dataset read_dataset_folder(const fs::path& dir) {
     if (c_broken >= 0) r.broken = parse_bool_cell(idx, row, c_broken, true);
     if (c_mode >= 0) r.mode = row.cells[static_cast<std::size_t>(c_mode)];
     if (c_notes >= 0) r.notes = row.cells[static_cast<std::size_t>(c_notes)];
+    out.records.push_back(std::move(r));
+    out.sources.push_back(std::move(src));
+  }
+  return out;
+}
+
+Dataset read_dataset_folder(const fs::path& dir) {
+  if (!fs::is_directory(dir)) throw InputError(dir.string(), 0, "", "not a data set folder (expected dataset.toml, index.csv, records/)");
+  Dataset ds;
+  const fs::path toml_path = dir / "dataset.toml";
+  if (!fs::exists(toml_path)) throw InputError(toml_path.string(), 0, "", "missing (every data set folder has one)");
+  ds.info = parse_dataset_toml(read_text_file(toml_path.string()), toml_path.string());
+  IndexTable idx = read_index_csv((dir / "index.csv").string());
+  for (std::size_t k = 0; k < idx.records.size(); ++k) {
+    SpbRecord& r = idx.records[k];
+    RecordSource& src = idx.sources[k];
     const fs::path curve = dir / "records" / (r.id + ".csv");
     if (!fs::exists(curve))
-      throw InputError(idx.file, row.line, "id", "no record file " + curve.string() + " for '" + r.id + "'");
+      throw InputError(src.index_file, src.index_line, "id", "no record file " + curve.string() + " for '" + r.id + "'");
     read_record_curve(read_csv_file(curve.string()), r, src);
-    ds.records.push_back(std::move(r));
-    ds.sources.push_back(std::move(src));
   }
+  ds.records = std::move(idx.records);
+  ds.sources = std::move(idx.sources);
   return ds;
 }
 

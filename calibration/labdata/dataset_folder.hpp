@@ -30,6 +30,13 @@ void read_record_curve(const CsvTable& t, SpbRecord& r, RecordSource& src, bool 
 
 std::string index_csv_text(const Dataset& ds);
 
+// index.csv alone: records without curves, with their rows' places.
+struct IndexTable {
+  std::vector<SpbRecord> records;
+  std::vector<RecordSource> sources;
+};
+IndexTable read_index_csv(const std::string& path);
+
 // A cell as a number with the message "file:line: column C (name): expected a number".
 double cell_number(const CsvTable& t, const CsvRow& row, int col, bool allow_empty, bool decimal_comma = false);
 bool parse_bool_cell(const CsvTable& t, const CsvRow& row, int col, bool empty_value);

@@ -100,7 +100,7 @@ SpbRecord synth_record(const SynthOptions& o, int index, double strength_factor,
   char idbuf[16];
   std::snprintf(idbuf, sizeof idbuf, "spb%03d", index + 1);
   r.id = idbuf;
-  r.mass_kg = quantise_div(o.density_kg_m3 * rd.shape * D * D * D * 1e3 * 1e3, 100.0) * 1e-3;  // 0.01 g
+  r.mass_kg = quantise_div(o.density_kg_m3 * rd.shape * D * D * D * 1e3, 100.0) * 1e-3;  // 0.01 g
   r.height_m = D;
   r.gap0_m = quantise_div((D + x50 + pre) * 1e3, 1000.0) * 1e-3;
 

@@ -1,0 +1,263 @@
+#include "calibration/labdata/hdf5_bundle.hpp"
+
+#include <hdf5.h>
+
+#include <algorithm>
+#include <cstdio>
+#include <string>
+#include <unistd.h>
+#include <vector>
+
+#include "calibration/input_error.hpp"
+
+namespace bpmcal::calib {
+namespace fs = std::filesystem;
+
+namespace {
+
+constexpr const char* kFormat = "bpmcal-spb-bundle";
+constexpr int kVersion = 1;
+
+// RAII for hid_t handles.
+struct Handle {
+  hid_t id = -1;
+  herr_t (*close)(hid_t) = nullptr;
+  Handle(hid_t i, herr_t (*c)(hid_t)) : id(i), close(c) {}
+  Handle(const Handle&) = delete;
+  Handle& operator=(const Handle&) = delete;
+  ~Handle() {
+    if (id >= 0 && close) close(id);
+  }
+  operator hid_t() const { return id; }
+};
+
+struct Ctx {
+  std::string file;
+  [[noreturn]] void fail(const std::string& where, const std::string& what) const { throw InputError(file, 0, where, what); }
+  hid_t check(hid_t id, const std::string& where) const {
+    if (id < 0) fail(where, "HDF5 call failed");
+    return id;
+  }
+  void check(herr_t e, const std::string& where, int) const {
+    if (e < 0) fail(where, "HDF5 call failed");
+  }
+};
+
+// Silences HDF5's own error printing for the lifetime of the object (we report ourselves).
+struct QuietHdf5 {
+  H5E_auto2_t func = nullptr;
+  void* data = nullptr;
+  QuietHdf5() {
+    H5Eget_auto2(H5E_DEFAULT, &func, &data);
+    H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
+  }
+  ~QuietHdf5() { H5Eset_auto2(H5E_DEFAULT, func, data); }
+};
+
+hid_t vlen_string_type() {
+  const hid_t t = H5Tcopy(H5T_C_S1);
+  H5Tset_size(t, H5T_VARIABLE);
+  H5Tset_cset(t, H5T_CSET_UTF8);
+  return t;
+}
+
+void put_string(const Ctx& c, hid_t obj, const std::string& name, const std::string& v) {
+  Handle type(vlen_string_type(), H5Tclose);
+  Handle space(c.check(H5Screate(H5S_SCALAR), name), H5Sclose);
+  Handle a(c.check(H5Acreate2(obj, name.c_str(), type, space, H5P_DEFAULT, H5P_DEFAULT), name), H5Aclose);
+  const char* p = v.c_str();
+  c.check(H5Awrite(a, type, &p), name, 0);
+}
+
+void put_double(const Ctx& c, hid_t obj, const std::string& name, double v) {
+  Handle space(c.check(H5Screate(H5S_SCALAR), name), H5Sclose);
+  Handle a(c.check(H5Acreate2(obj, name.c_str(), H5T_IEEE_F64LE, space, H5P_DEFAULT, H5P_DEFAULT), name), H5Aclose);
+  c.check(H5Awrite(a, H5T_NATIVE_DOUBLE, &v), name, 0);
+}
+
+void put_int(const Ctx& c, hid_t obj, const std::string& name, int v) {
+  Handle space(c.check(H5Screate(H5S_SCALAR), name), H5Sclose);
+  Handle a(c.check(H5Acreate2(obj, name.c_str(), H5T_STD_I32LE, space, H5P_DEFAULT, H5P_DEFAULT), name), H5Aclose);
+  c.check(H5Awrite(a, H5T_NATIVE_INT, &v), name, 0);
+}
+
+void put_vector(const Ctx& c, hid_t group, const std::string& name, const std::vector<double>& v) {
+  const hsize_t dims[1] = {v.size()};
+  Handle space(c.check(H5Screate_simple(1, dims, nullptr), name), H5Sclose);
+  Handle d(c.check(H5Dcreate2(group, name.c_str(), H5T_IEEE_F64LE, space, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), name), H5Dclose);
+  if (!v.empty()) c.check(H5Dwrite(d, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, v.data()), name, 0);
+}
+
+std::string get_string(const Ctx& c, hid_t obj, const std::string& name) {
+  if (H5Aexists(obj, name.c_str()) <= 0) c.fail(name, "missing attribute");
+  Handle a(c.check(H5Aopen(obj, name.c_str(), H5P_DEFAULT), name), H5Aclose);
+  Handle ftype(c.check(H5Aget_type(a), name), H5Tclose);
+  if (H5Tget_class(ftype) != H5T_STRING) c.fail(name, "expected a string attribute");
+  Handle type(vlen_string_type(), H5Tclose);
+  char* p = nullptr;
+  c.check(H5Aread(a, type, &p), name, 0);
+  std::string s = p ? p : "";
+  if (p) H5free_memory(p);
+  return s;
+}
+
+double get_double(const Ctx& c, hid_t obj, const std::string& name) {
+  if (H5Aexists(obj, name.c_str()) <= 0) c.fail(name, "missing attribute");
+  Handle a(c.check(H5Aopen(obj, name.c_str(), H5P_DEFAULT), name), H5Aclose);
+  double v = 0;
+  c.check(H5Aread(a, H5T_NATIVE_DOUBLE, &v), name, 0);
+  return v;
+}
+
+int get_int(const Ctx& c, hid_t obj, const std::string& name) {
+  if (H5Aexists(obj, name.c_str()) <= 0) c.fail(name, "missing attribute");
+  Handle a(c.check(H5Aopen(obj, name.c_str(), H5P_DEFAULT), name), H5Aclose);
+  int v = 0;
+  c.check(H5Aread(a, H5T_NATIVE_INT, &v), name, 0);
+  return v;
+}
+
+std::vector<double> get_vector(const Ctx& c, hid_t group, const std::string& name) {
+  Handle d(c.check(H5Dopen2(group, name.c_str(), H5P_DEFAULT), name), H5Dclose);
+  Handle space(c.check(H5Dget_space(d), name), H5Sclose);
+  if (H5Sget_simple_extent_ndims(space) != 1) c.fail(name, "expected a 1-D dataset");
+  hsize_t dims[1] = {0};
+  H5Sget_simple_extent_dims(space, dims, nullptr);
+  std::vector<double> v(dims[0]);
+  if (!v.empty()) c.check(H5Dread(d, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, v.data()), name, 0);
+  return v;
+}
+
+std::string record_group_name(std::size_t i) {
+  char b[24];
+  std::snprintf(b, sizeof b, "%06zu", i);
+  return b;
+}
+
+herr_t collect_attr(hid_t, const char* name, const H5A_info_t*, void* op) {
+  static_cast<std::vector<std::string>*>(op)->push_back(name);
+  return 0;
+}
+
+}  // namespace
+
+void write_hdf5_bundle(const Dataset& ds, const fs::path& path) {
+  QuietHdf5 quiet;
+  if (path.has_parent_path()) fs::create_directories(path.parent_path());
+  const fs::path tmp = path.string() + ".tmp." + std::to_string(::getpid());
+  Ctx c{path.string()};
+  {
+    Handle f(H5Fcreate(tmp.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT), H5Fclose);
+    if (f.id < 0) c.fail("", "cannot create the bundle");
+    try {
+      put_string(c, f, "format", kFormat);
+      put_int(c, f, "format_version", kVersion);
+      const DatasetInfo& in = ds.info;
+      Handle info(c.check(H5Gcreate2(f, "info", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), "info"), H5Gclose);
+      put_string(c, info, "name", in.name);
+      put_string(c, info, "description", in.description);
+      put_string(c, info, "rock", in.rock);
+      put_string(c, info, "provenance", in.provenance);
+      put_string(c, info, "rig", in.rig);
+      put_string(c, info, "notes", in.notes);
+      put_int(c, info, "synthetic", in.synthetic ? 1 : 0);
+      put_double(c, info, "density_kg_m3", in.density_kg_m3);
+      put_double(c, info, "contact_threshold_N", in.contact_threshold_N);
+      put_double(c, info, "compression_limit", in.compression_limit);
+      put_double(c, info, "sample_rate_Hz", in.sample_rate_Hz);
+      Handle gen(c.check(H5Gcreate2(info, "generator", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), "generator"), H5Gclose);
+      for (const auto& [k, v] : in.generator) put_string(c, gen, k, v);
+      Handle recs(c.check(H5Gcreate2(f, "records", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), "records"), H5Gclose);
+      put_int(c, recs, "count", static_cast<int>(ds.records.size()));
+      for (std::size_t i = 0; i < ds.records.size(); ++i) {
+        const SpbRecord& r = ds.records[i];
+        Handle g(c.check(H5Gcreate2(recs, record_group_name(i).c_str(), H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), r.id), H5Gclose);
+        put_string(c, g, "id", r.id);
+        put_double(c, g, "mass_kg", r.mass_kg);
+        put_double(c, g, "height_m", r.height_m);
+        put_double(c, g, "gap0_m", r.gap0_m);
+        put_double(c, g, "critical_force_N", r.critical_force_N);
+        put_int(c, g, "broken", r.broken ? 1 : 0);
+        put_string(c, g, "mode", r.mode);
+        put_string(c, g, "notes", r.notes);
+        put_vector(c, g, "time_s", r.time_s);
+        put_vector(c, g, "displacement_m", r.displacement_m);
+        put_vector(c, g, "force_N", r.force_N);
+      }
+      if (H5Fflush(f, H5F_SCOPE_GLOBAL) < 0) c.fail("", "flush failed");
+    } catch (...) {
+      H5Fclose(f.id);
+      f.id = -1;
+      std::remove(tmp.c_str());
+      throw;
+    }
+  }
+  if (std::rename(tmp.c_str(), path.c_str()) != 0) {
+    std::remove(tmp.c_str());
+    c.fail("", "rename into place failed");
+  }
+}
+
+bool is_hdf5_bundle(const fs::path& path) {
+  QuietHdf5 quiet;
+  return H5Fis_hdf5(path.c_str()) > 0;
+}
+
+Dataset read_hdf5_bundle(const fs::path& path) {
+  QuietHdf5 quiet;
+  Ctx c{path.string()};
+  if (H5Fis_hdf5(path.c_str()) <= 0) c.fail("", "not an HDF5 file");
+  Handle f(H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT), H5Fclose);
+  if (f.id < 0) c.fail("", "cannot open the bundle");
+  if (get_string(c, f, "format") != kFormat) c.fail("format", std::string("expected \"") + kFormat + "\"");
+  if (get_int(c, f, "format_version") != kVersion) c.fail("format_version", "expected version 1");
+  Dataset ds;
+  DatasetInfo& in = ds.info;
+  Handle info(c.check(H5Gopen2(f, "info", H5P_DEFAULT), "info"), H5Gclose);
+  in.name = get_string(c, info, "name");
+  in.description = get_string(c, info, "description");
+  in.rock = get_string(c, info, "rock");
+  in.provenance = get_string(c, info, "provenance");
+  in.rig = get_string(c, info, "rig");
+  in.notes = get_string(c, info, "notes");
+  in.synthetic = get_int(c, info, "synthetic") != 0;
+  in.density_kg_m3 = get_double(c, info, "density_kg_m3");
+  in.contact_threshold_N = get_double(c, info, "contact_threshold_N");
+  in.compression_limit = get_double(c, info, "compression_limit");
+  in.sample_rate_Hz = get_double(c, info, "sample_rate_Hz");
+  {
+    Handle gen(c.check(H5Gopen2(info, "generator", H5P_DEFAULT), "info/generator"), H5Gclose);
+    std::vector<std::string> names;
+    hsize_t idx = 0;
+    H5Aiterate2(gen, H5_INDEX_NAME, H5_ITER_INC, &idx, collect_attr, &names);
+    for (const auto& n : names) in.generator.emplace_back(n, get_string(c, gen, n));
+    std::sort(in.generator.begin(), in.generator.end());
+  }
+  Handle recs(c.check(H5Gopen2(f, "records", H5P_DEFAULT), "records"), H5Gclose);
+  const int count = get_int(c, recs, "count");
+  for (int i = 0; i < count; ++i) {
+    const std::string gname = record_group_name(static_cast<std::size_t>(i));
+    Handle g(c.check(H5Gopen2(recs, gname.c_str(), H5P_DEFAULT), "records/" + gname), H5Gclose);
+    SpbRecord r;
+    r.id = get_string(c, g, "id");
+    r.mass_kg = get_double(c, g, "mass_kg");
+    r.height_m = get_double(c, g, "height_m");
+    r.gap0_m = get_double(c, g, "gap0_m");
+    r.critical_force_N = get_double(c, g, "critical_force_N");
+    r.broken = get_int(c, g, "broken") != 0;
+    r.mode = get_string(c, g, "mode");
+    r.notes = get_string(c, g, "notes");
+    r.time_s = get_vector(c, g, "time_s");
+    r.displacement_m = get_vector(c, g, "displacement_m");
+    r.force_N = get_vector(c, g, "force_N");
+    if (r.time_s.size() != r.force_N.size() || r.displacement_m.size() != r.force_N.size())
+      c.fail("records/" + gname, "time_s, displacement_m and force_N differ in length");
+    ds.records.push_back(std::move(r));
+    RecordSource src;
+    src.index_file = path.string() + ":/records/" + gname;
+    ds.sources.push_back(std::move(src));
+  }
+  return ds;
+}
+
+}  // namespace bpmcal::calib
