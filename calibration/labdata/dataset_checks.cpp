@@ -87,16 +87,17 @@ DatasetAnalysis analyse_dataset(const Dataset& ds, const AnalysisOptions& opt) {
       ok = false;
     }
     // Stated scalars.
-    auto scalar = [&](double v, const char* key, const char* what) {
+    auto scalar = [&](double v, const char* key, const char* what, const char* unit) {
       if (std::isnan(v)) return;
       if (!std::isfinite(v) || v <= 0) {
-        rep.add(Severity::error, rep.index_where(), key, std::string("expected a positive ") + what + ", found " + format_number(v));
+        rep.add(Severity::error, rep.index_where(), key,
+                std::string("expected a positive ") + what + ", found " + format_number(v * 1e3) + " " + unit);
         ok = false;
       }
     };
-    scalar(r.mass_kg, "mass_g", "mass");
-    scalar(r.height_m, "height_mm", "height");
-    scalar(r.gap0_m, "gap0_mm", "gap");
+    scalar(r.mass_kg, "mass_g", "mass", "g");      // kg -> g
+    scalar(r.height_m, "height_mm", "height", "mm");  // m -> mm
+    scalar(r.gap0_m, "gap0_mm", "gap", "mm");
     if (!std::isnan(r.critical_force_N) && (!std::isfinite(r.critical_force_N) || r.critical_force_N < 0)) {
       rep.add(Severity::error, rep.index_where(), "critical_force_N", "expected a non-negative force, found " + format_number(r.critical_force_N));
       ok = false;

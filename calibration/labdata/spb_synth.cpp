@@ -28,7 +28,8 @@ std::uint64_t stream_seed(std::uint64_t seed, int rock, int stream) {
 
 double quantise(double v, double step) { return std::round(v / step) * step; }
 // Nearest double to k/den, as a reader parsing the printed decimal gets it.
-double quantise_div(double v, double den) { return std::round(v * den) / den; }
+// "+ 0.0" turns -0 into +0, which is what a reader gets back from the printed "0".
+double quantise_div(double v, double den) { return std::round(v * den) / den + 0.0; }
 
 struct Event {
   double force_fraction;  // of Fc
