@@ -25,6 +25,7 @@ void setup_data(CLI::App& app) {
   s->add_option("DATASET", stats->dataset, "data set folder or HDF5 bundle")->required();
   s->add_flag("--json", stats->json, "print the JSON document (format bpmcal-spb-stats) instead of the text report");
   s->add_option("--out", stats->out, "also write the JSON document to this file");
+  s->add_option("--weibull-csv", stats->weibull_csv, "write the Weibull-plot table (CSV) to this file");
   s->add_option("--confidence", stats->confidence, "confidence level of the Weibull intervals")->capture_default_str();
   s->callback([stats] { command_exit_status() = run_data_stats(*stats, std::cout); });
 

@@ -50,6 +50,7 @@ int run_data_stats(const DataStatsOptions& o, std::ostream& out) {
   const DatasetStatistics st = dataset_statistics(an, o.confidence);
   const std::string json = statistics_json(ds, o.dataset, an, st);
   if (!o.out.empty()) io::write_file_atomic(o.out, json);
+  if (!o.weibull_csv.empty()) io::write_file_atomic(o.weibull_csv, weibull_plot_csv(st));
   out << (o.json ? json : statistics_text(ds, st));
   return 0;
 }

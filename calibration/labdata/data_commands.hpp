@@ -22,6 +22,7 @@ struct DataStatsOptions {
   std::string dataset;
   bool json = false;       // JSON on stdout instead of the text report
   std::string out;         // also write the JSON here (atomically); "" none
+  std::string weibull_csv; // write the Weibull-plot table here (atomically); "" none
   double confidence = 0.95;
 };
 int run_data_stats(const DataStatsOptions& o, std::ostream& out);

@@ -109,6 +109,17 @@ std::string statistics_text(const Dataset& ds, const DatasetStatistics& st) {
   return o.str();
 }
 
+std::string weibull_plot_csv(const DatasetStatistics& st) {
+  std::string o = "order,strength_MPa,adjusted_rank,median_rank,ln_strength_MPa,weibull_y,fitted_F,fitted_y\n";
+  int i = 0;
+  for (const auto& p : st.weibull_plot) {
+    o += std::to_string(++i) + ',' + format_number(p.value * 1e-6) + ',' + format_number(p.adjusted_rank) + ',' +
+         format_number(p.median_rank) + ',' + format_number(std::log(p.value * 1e-6)) + ',' + format_number(p.y) + ',' +
+         format_number(p.fitted_F) + ',' + format_number(p.fitted_y) + '\n';
+  }
+  return o;
+}
+
 std::string statistics_json(const Dataset& ds, const std::string& source, const DatasetAnalysis& an, const DatasetStatistics& st) {
   JsonWriter j;
   j.begin_object();
@@ -142,7 +153,7 @@ std::string statistics_json(const Dataset& ds, const std::string& source, const 
   const auto& w = st.weibull;
   j.key("weibull").begin_object();
   j.member("ok", w.ok).member("message", w.message).member("failures", w.failures).member("censored", w.censored);
-  j.member("shape", w.shape).member("scale_MPa", w.scale * 1e-6).member("log_likelihood_Pa", w.log_likelihood);
+  j.member("shape", w.shape).member("scale_MPa", w.scale * 1e-6).member("log_likelihood", w.log_likelihood);
   j.member("confidence", w.confidence).member("shape_se", w.shape_se).member("scale_se_MPa", w.scale_se * 1e-6);
   pair_json(j, "shape_ci_wald", w.shape_wald_lo, w.shape_wald_hi);
   pair_json(j, "shape_ci_lr", w.shape_lr_lo, w.shape_lr_hi);

@@ -1,6 +1,7 @@
 // The shipped reference data set data/spb/kallered-synthetic: regenerated bit for bit, and it
 // honours what the thesis states (section 5.1, 5.2.1).
 #include <catch2/catch.hpp>
+#include <algorithm>
 #include <cmath>
 
 #include "calibration/labdata/dataset_checks.hpp"
@@ -90,6 +91,13 @@ TEST_CASE("bpmcal data stats prints the mean strength 13.29 MPa of the shipped s
   CHECK(j.status == 0);
   CHECK(j.output.find("\"format\": \"bpmcal-spb-stats\"") != std::string::npos);
   CHECK(j.output.find("\"weibull\": {") != std::string::npos);
+  TempDir tmp("stats_out");
+  const auto w = run_cli("data stats " + kShipped.string() + " --out " + tmp.str("s.json") + " --weibull-csv " + tmp.str("w.csv"));
+  CHECK(w.status == 0);
+  const std::string table = read_text(tmp.path / "w.csv");
+  CHECK(table.rfind("order,strength_MPa,adjusted_rank,median_rank,", 0) == 0);
+  CHECK(std::count(table.begin(), table.end(), '\n') == 1 + 112);  // header + one row per broken rock
+  CHECK(read_text(tmp.path / "s.json") == j.output);
   const auto c = run_cli("data check " + kShipped.string());
   CHECK(c.status == 0);
   CHECK(c.output.find("0 errors, 0 warnings") != std::string::npos);
