@@ -4,6 +4,7 @@
 #include <functional>
 
 #include "calibration/labdata/dataset_folder.hpp"
+#include "calibration/labdata/hdf5_bundle.hpp"
 #include "calibration/labdata/spb_synth.hpp"
 #include "labdata_test_util.hpp"
 
@@ -153,6 +154,24 @@ TEST_CASE("Command-line errors: message and exit status 2", "[labdata]") {
   CHECK(r.status == 2);
   CHECK(r.output.find("long.csv:3: column 2 (mass_g): record 'a' has '1' on its first row (line 2), here '2'") != std::string::npos);
   CHECK_FALSE(fs::exists(tmp.path / "o"));
+  // A file that is no HDF5 bundle, and an HDF5 file of another format.
+  write_text(tmp.path / "junk.h5", "not hdf5 at all\n");
+  r = run_cli("data stats " + tmp.str("junk.h5"));
+  CHECK(r.status == 2);
+  CHECK(r.output.find("junk.h5: not a data set folder or an HDF5 bundle") != std::string::npos);
+  {
+    Dataset empty;
+    write_hdf5_bundle(empty, tmp.path / "ok.h5");
+    std::string bytes = read_text(tmp.path / "ok.h5");
+    const std::string tag = "bpmcal-spb-bundle";
+    const auto at = bytes.find(tag);
+    REQUIRE(at != std::string::npos);
+    bytes.replace(at, tag.size(), "other-format-xyz!");
+    write_text(tmp.path / "other.h5", bytes);
+  }
+  r = run_cli("data check " + tmp.str("other.h5"));
+  CHECK(r.status == 2);
+  CHECK(r.output.find("other.h5: format: expected \"bpmcal-spb-bundle\"") != std::string::npos);
   r = run_cli("data synth --count 0 --out " + tmp.str("o"));
   CHECK(r.status == 2);
   CHECK_FALSE(fs::exists(tmp.path / "o"));
