@@ -46,9 +46,10 @@ int run_data_check(const DataCheckOptions& o, std::ostream& out) {
 int run_data_stats(const DataStatsOptions& o, std::ostream& out) {
   if (!(o.confidence > 0 && o.confidence < 1)) throw InputError("", 0, "--confidence", "expected a level in (0, 1), e.g. 0.95");
   const Dataset ds = load_dataset(o.dataset);
-  const DatasetAnalysis an = analyse_dataset(ds, analysis_options_for(ds.info));
+  const AnalysisOptions aopt = analysis_options_for(ds.info);
+  const DatasetAnalysis an = analyse_dataset(ds, aopt);
   const DatasetStatistics st = dataset_statistics(an, o.confidence);
-  const std::string json = statistics_json(ds, o.dataset, an, st);
+  const std::string json = statistics_json(ds, o.dataset, aopt, an, st);
   if (!o.out.empty()) io::write_file_atomic(o.out, json);
   if (!o.weibull_csv.empty()) io::write_file_atomic(o.weibull_csv, weibull_plot_csv(st));
   out << (o.json ? json : statistics_text(ds, st));

@@ -120,7 +120,8 @@ std::string weibull_plot_csv(const DatasetStatistics& st) {
   return o;
 }
 
-std::string statistics_json(const Dataset& ds, const std::string& source, const DatasetAnalysis& an, const DatasetStatistics& st) {
+std::string statistics_json(const Dataset& ds, const std::string& source, const AnalysisOptions& options,
+                            const DatasetAnalysis& an, const DatasetStatistics& st) {
   JsonWriter j;
   j.begin_object();
   j.member("format", "bpmcal-spb-stats").member("format_version", 1);
@@ -128,6 +129,19 @@ std::string statistics_json(const Dataset& ds, const std::string& source, const 
   j.member("name", ds.info.name).member("source", source).member("synthetic", ds.info.synthetic);
   j.member("density_kg_m3", ds.info.density_kg_m3).member("contact_threshold_N", ds.info.contact_threshold_N);
   j.member("compression_limit", ds.info.compression_limit);
+  j.end_object();
+  const DetectionOptions& d = options.detection;
+  j.key("options").begin_object();
+  j.member("contact_threshold_N", d.contact_threshold_N).member("compression_limit", d.compression_limit);
+  j.member("hysteresis_N", d.hysteresis_N).member("hysteresis_rel", d.hysteresis_rel);
+  j.member("min_break_drop", d.min_break_drop).member("clear_break_drop", d.clear_break_drop);
+  j.member("floor_threshold_multiple", d.floor_threshold_multiple).member("floor_rel", d.floor_rel);
+  j.member("chip_drop", d.chip_drop).member("chip_force_fraction", d.chip_force_fraction);
+  j.member("ambiguous_below", d.ambiguous_below).member("displacement_noise_mm", d.displacement_noise_m * 1e3);
+  j.member("height_tolerance_mm", options.height_tolerance_m * 1e3).member("height_tolerance_rel", options.height_tolerance_rel);
+  j.member("force_tolerance_rel", options.force_tolerance_rel);
+  j.member("shape_factor_min", options.shape_factor_min).member("shape_factor_max", options.shape_factor_max);
+  j.member("weibull_confidence", st.weibull.confidence);
   j.end_object();
   j.key("counts").begin_object();
   j.member("records", st.records).member("usable", st.usable).member("broken", st.broken).member("censored", st.censored);

@@ -13,7 +13,8 @@ std::string check_report_text(const Dataset& ds, const DatasetAnalysis& an);
 std::string statistics_text(const Dataset& ds, const DatasetStatistics& st);
 // The Weibull-plot table as CSV (units in the header), one row per broken rock, for reports.
 std::string weibull_plot_csv(const DatasetStatistics& st);
-std::string statistics_json(const Dataset& ds, const std::string& source, const DatasetAnalysis& an,
-                            const DatasetStatistics& st);
+// `options` (the detection and check settings used) is echoed into the document.
+std::string statistics_json(const Dataset& ds, const std::string& source, const AnalysisOptions& options,
+                            const DatasetAnalysis& an, const DatasetStatistics& st);
 
 }  // namespace bpmcal::calib
