@@ -225,8 +225,13 @@ Dataset read_raw_logs(const std::vector<std::string>& files, const RawLogOptions
 Dataset load_dataset(const fs::path& path) {
   if (fs::is_directory(path)) return read_dataset_folder(path);
   if (fs::is_regular_file(path) && is_hdf5_bundle(path)) return read_hdf5_bundle(path);
-  if (!fs::exists(path)) throw InputError(path.string(), 0, "", "no such data set (a folder with dataset.toml, or an HDF5 bundle)");
-  throw InputError(path.string(), 0, "", "not a data set folder or an HDF5 bundle");
+  if (fs::is_regular_file(path) && path.extension() == ".csv") {
+    DatasetInfo info;  // a long CSV carries no metadata: defaults (50 N, 10 %), no mass check
+    info.name = path.stem().string();
+    return read_long_csv(path.string(), info);
+  }
+  if (!fs::exists(path)) throw InputError(path.string(), 0, "", "no such data set (a folder with dataset.toml, an HDF5 bundle, or a long CSV)");
+  throw InputError(path.string(), 0, "", "not a data set folder, an HDF5 bundle or a long CSV");
 }
 
 }  // namespace bpmcal::calib

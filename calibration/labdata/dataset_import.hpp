@@ -35,7 +35,7 @@ RawLogOptions raw_log_options_with_mapping(RawLogOptions base, const std::string
 Dataset read_raw_logs(const std::vector<std::string>& files, const RawLogOptions& opt, const DatasetInfo& info,
                       const std::string& index_csv);
 
-// Folder or HDF5 bundle, by what `path` is.
+// Folder, HDF5 bundle or long CSV (.csv, default metadata), by what `path` is.
 Dataset load_dataset(const std::filesystem::path& path);
 
 }  // namespace bpmcal::calib

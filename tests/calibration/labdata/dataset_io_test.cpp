@@ -102,6 +102,10 @@ TEST_CASE("Long CSV and raw tab-separated logs with a decimal comma", "[labdata]
   CHECK(l.records[0].force_N[2] == 200.0);
   CHECK(l.records[1].displacement_m[1] == Approx(0.05e-3));
   CHECK(l.sources[0].sample_lines[2] == 5);
+  // `data check` reads a long CSV directly; r2 (first row on line 4) has too few samples.
+  const auto chk = run_cli("data check " + tmp.str("long.csv"));
+  CHECK(chk.status == 1);
+  CHECK(chk.output.find("long.csv:4: error: record r2: samples: expected a force curve, found 2 samples") != std::string::npos);
 
   // A LabVIEW-like log: preamble, Swedish headers, decimal comma, force in kN.
   write_text(tmp.path / "logs" / "sten07.txt",
