@@ -372,8 +372,10 @@ std::string format_analysis(const AnalysisResult& a, const std::vector<Factor>& 
   TextTable an({"source", "SS", "df", "MS", "F", "p"});
   for (const auto& r : a.table.rows) an.add_row({r.source, fmt(r.ss), std::to_string(r.df), fmt(r.ms), fmt(r.f, 4), fmt_p(r.p)});
   os << an.str();
-  os << "\nS = " << fmt(std::sqrt(f.mse)) << "   R-sq = " << fmt(100 * f.r2, 4) << "%   R-sq(adj) = " << fmt(100 * f.r2_adj, 4)
-     << "%   R-sq(pred) = " << fmt(100 * f.r2_pred, 4) << "%   PRESS = " << fmt(f.press) << "\n";
+  auto pct = [](double v) { return std::isnan(v) ? std::string("n/a") : fmt(100 * v, 4) + "%"; };
+  auto val = [](double v) { return std::isnan(v) ? std::string("n/a") : fmt(v); };
+  os << "\nS = " << val(std::sqrt(f.mse)) << "   R-sq = " << pct(f.r2) << "   R-sq(adj) = " << pct(f.r2_adj)
+     << "   R-sq(pred) = " << pct(f.r2_pred) << "   PRESS = " << val(f.press) << "\n";
   if (a.lenth) {
     os << "\nLenth (1989): PSE = " << fmt(a.lenth->pse) << ", ME = " << fmt(a.lenth->me) << ", SME = " << fmt(a.lenth->sme)
        << " (alpha = " << a.lenth->alpha << ", d = " << fmt(a.lenth->d, 4) << ", " << a.lenth->m << " effects)\n";

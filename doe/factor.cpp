@@ -12,7 +12,11 @@ double to_coded(const Factor& f, double v) {
 }
 
 double to_natural(const Factor& f, double x) {
+  // The ends are returned exactly, so a design file shows the values the user typed.
+  if (x == -1.0) return f.low;
+  if (x == 1.0) return f.high;
   if (f.scale == Scale::log) {
+    if (x == 0.0) return std::sqrt(f.low * f.high);
     const double lo = std::log(f.low), hi = std::log(f.high);
     return std::exp(0.5 * (hi + lo) + 0.5 * x * (hi - lo));
   }

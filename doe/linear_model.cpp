@@ -72,15 +72,18 @@ LinearFit fit_linear_model(const FitRequest& r) {
       }
     }
   }
-  for (const auto& t : r.terms) {
-    cand.push_back({ColumnKind::term, term_label(t), t});
-    cols.push_back(term_column(t, r.coded));
-  }
+  // The centre-point indicator enters before the terms: product terms vanish at the centre and
+  // are orthogonal to it, so their estimates do not change, while a defining word (constant on
+  // the factorial runs) is then recognised as aliased with constant and curvature.
   if (r.curvature) {
     Eigen::VectorXd c(n);
     for (int i = 0; i < n; ++i) c(i) = r.center[static_cast<std::size_t>(i)] ? 1.0 : 0.0;
     cand.push_back({ColumnKind::curvature, "curvature", {}});
     cols.push_back(c);
+  }
+  for (const auto& t : r.terms) {
+    cand.push_back({ColumnKind::term, term_label(t), t});
+    cols.push_back(term_column(t, r.coded));
   }
 
   // Greedy rank check by modified Gram-Schmidt (twice, for orthogonality to round-off).
@@ -122,6 +125,11 @@ LinearFit fit_linear_model(const FitRequest& r) {
   const Eigen::MatrixXd xtx = f.X.transpose() * f.X;
   f.xtx_inv = xtx.ldlt().solve(Eigen::MatrixXd::Identity(p, p));
   f.beta = f.xtx_inv * (f.X.transpose() * f.y);
+  // Coefficients that are round-off of an exact zero (orthogonal designs) are set to zero so
+  // that tables and JSON show 0 rather than 1e-16.
+  const double yscale = f.y.cwiseAbs().maxCoeff();
+  for (int j = 0; j < p; ++j)
+    if (std::fabs(f.beta(j)) < 1e-13 * yscale) f.beta(j) = 0.0;
   f.fitted = f.X * f.beta;
   f.residuals = f.y - f.fitted;
   f.sse = f.residuals.squaredNorm();

@@ -1,8 +1,8 @@
 #pragma once
 // Least-squares fit of a polynomial model in coded units with a rank check.
 //
-// Columns enter in order (intercept, block contrasts, candidate terms lowest order first,
-// optional curvature indicator); a column is kept only when it is not a linear combination of
+// Columns enter in order (intercept, block contrasts, optional centre-point indicator for the
+// curvature test, candidate terms lowest order first); a column is kept only when it is not a linear combination of
 // those already kept (Gram-Schmidt residual below 1e-9 of its norm). A rejected term is
 // reported with the kept columns it is aliased with and the coefficients of that combination
 // ("BC = +1 AE" in a regular fraction, "B^2 = +1 A^2" in a two-level design with centre
