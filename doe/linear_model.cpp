@@ -144,8 +144,9 @@ LinearFit fit_linear_model(const FitRequest& r) {
   f.p.resize(p);
   for (int j = 0; j < p; ++j) {
     f.se(j) = f.df_error > 0 ? std::sqrt(f.mse * f.xtx_inv(j, j)) : nan;
-    f.t(j) = f.df_error > 0 ? f.beta(j) / f.se(j) : nan;
-    f.p(j) = f.df_error > 0 ? t_two_sided_p(f.t(j), f.df_error) : nan;
+    // An exact fit (se = 0) has no t statistic to report.
+    f.t(j) = (f.df_error > 0 && f.se(j) > 0) ? f.beta(j) / f.se(j) : nan;
+    f.p(j) = std::isnan(f.t(j)) ? nan : t_two_sided_p(f.t(j), f.df_error);
   }
   f.r2 = f.sst > 0 ? 1.0 - f.sse / f.sst : nan;
   f.r2_adj = (f.sst > 0 && f.df_error > 0) ? 1.0 - (f.sse / f.df_error) / (f.sst / (n - 1)) : nan;
