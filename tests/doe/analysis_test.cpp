@@ -4,6 +4,7 @@
 #include <map>
 
 #include "doe/analysis.hpp"
+#include "doe/blocking.hpp"
 #include "doe/central_composite.hpp"
 #include "doe/desirability.hpp"
 #include "doe/fractional_factorial.hpp"
@@ -266,4 +267,52 @@ TEST_CASE("Derringer-Suich desirability", "[desirability]") {
   CHECK(opt.x(0) == Approx(0.3).margin(1e-5));
   CHECK(opt.x(1) == Approx(-0.2).margin(1e-5));
   CHECK(opt.D == Approx(1.0).margin(1e-9));
+}
+
+TEST_CASE("blocked 2^4: block effect separated, confounded ABCD reported", "[analysis][blocking]") {
+  // Montgomery Example 7.2: the filtration experiment in two blocks with ABCD confounded;
+  // the block containing (1) ran 20 units low. SS_blocks = 1387.5625, every other effect as in
+  // Example 6.2.
+  Design d = full_factorial(4);
+  block_two_level(d, 2);
+  Eigen::VectorXd y = filtration();
+  for (int i = 0; i < 16; ++i)
+    if (d.coded.row(i).prod() > 0) y(i) -= 20;
+  const AnalysisResult a = analyze(d, y, "rate", {});
+  CHECK(row(a.table, "Blocks").ss == Approx(1387.5625));
+  CHECK(row(a.table, "Blocks").df == 1);
+  const auto e = effects_of(a);
+  CHECK(e.count("ABCD") == 0);
+  CHECK(e.at("A") == Approx(21.625));
+  CHECK(e.at("AC") == Approx(-18.125));
+  CHECK(e.at("BCD") == Approx(-2.625));
+  bool reported = false;
+  for (const auto& al : a.fit.aliased)
+    if (al.term == "ABCD") reported = !al.aliases.empty() && al.aliases.back().first.rfind("block", 0) == 0;
+  CHECK(reported);
+}
+
+TEST_CASE("general full factorial with mixed levels", "[design]") {
+  const Design d = general_full_factorial({3, 2, 4});
+  CHECK(d.runs() == 24);
+  CHECK(d.kind == "general");
+  // Levels equally spaced on [-1, 1], each appearing equally often.
+  for (int j = 0; j < 3; ++j) {
+    std::map<double, int> c;
+    for (int i = 0; i < 24; ++i) ++c[d.coded(i, j)];
+    const int levels[] = {3, 2, 4};
+    CHECK(static_cast<int>(c.size()) == levels[j]);
+    for (const auto& [v, n] : c) CHECK(n == 24 / levels[j]);
+  }
+  CHECK(d.coded(1, 0) == Approx(0.0));
+  CHECK(d.coded(3, 1) == 1.0);
+  // A 3-level factor gets a quadratic term in the automatic model.
+  Eigen::VectorXd y(24);
+  for (int i = 0; i < 24; ++i) y(i) = 1 + 2 * d.coded(i, 0) * d.coded(i, 0) + d.coded(i, 2) + 0.5 * d.coded(i, 1);
+  const AnalysisResult a = analyze(d, y, "y", {});
+  std::map<std::string, double> b;
+  for (std::size_t j = 0; j < a.fit.columns.size(); ++j) b[a.fit.columns[j].label] = a.fit.beta(static_cast<Eigen::Index>(j));
+  CHECK(b.at("A^2") == Approx(2.0));
+  CHECK(b.at("C") == Approx(1.0));
+  CHECK(b.count("B^2") == 0);
 }
