@@ -5,9 +5,10 @@
 
 namespace bpmcal::doe {
 
-std::string defining_relation_label(const DefiningRelation& r) {
+std::string defining_relation_label(const DefiningRelation& r, std::size_t max_words) {
   std::string s = "I";
-  for (const auto& w : r.words) s += " = " + signed_word_label(w);
+  for (std::size_t i = 0; i < r.words.size() && i < max_words; ++i) s += " = " + signed_word_label(r.words[i]);
+  if (r.words.size() > max_words) s += " = ... (" + std::to_string(r.words.size()) + " words in all, shortest shown)";
   return s;
 }
 

@@ -16,7 +16,7 @@ std::string format_design_summary(const Design& d, const std::vector<Factor>& fa
 // Stable keys: see doe/README.md ("bpmcal-doe-design-1").
 void write_design_json(const Design& d, const std::vector<Factor>& factors, JsonWriter& w);
 
-// "I = ABCE = ADEF = BCDF"
-std::string defining_relation_label(const DefiningRelation& r);
+// "I = ABCE = ADEF = BCDF"; at most max_words words (the shortest), then a count.
+std::string defining_relation_label(const DefiningRelation& r, std::size_t max_words = 63);
 
 }  // namespace bpmcal::doe

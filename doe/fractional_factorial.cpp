@@ -240,6 +240,9 @@ struct Searcher {
   std::vector<int> best_choice;
   std::vector<int> choice;
   long long nodes = 0;
+  long long work = 0;    // words formed: the cost of a node grows with the group it extends
+  long long budget = 0;
+  bool stopped = false;
 
   // -1: a < b, 0: equal, 1: a > b (lexicographic from length 3 up)
   static int compare(const std::vector<int>& a, const std::vector<int>& b) {
@@ -266,7 +269,9 @@ struct Searcher {
         if (candidates[c] != (Word{1} << w) - 1) continue;
       }
       if (candidates.size() - c < static_cast<std::size_t>(p - depth)) break;
+      if (work >= budget) { stopped = true; return; }
       ++nodes;
+      work += static_cast<long long>(group.size());
       const Word g = candidates[c] | (Word{1} << (n + depth));
       std::vector<Word> next = group;
       std::vector<int> w2 = wlp;
@@ -289,7 +294,7 @@ struct Searcher {
 
 }  // namespace
 
-SearchResult minimum_aberration_search(int k, int runs, int min_resolution) {
+SearchResult minimum_aberration_search(int k, int runs, int min_resolution, long long work_budget) {
   const int n = log2_exact(runs);
   if (n < 0) throw DesignError("a regular two-level fraction needs a power-of-two number of runs, not " + std::to_string(runs));
   if (n > k) throw DesignError(std::to_string(runs) + " runs exceed the 2^" + std::to_string(k) + " full factorial");
@@ -298,7 +303,7 @@ SearchResult minimum_aberration_search(int k, int runs, int min_resolution) {
   if (k > (1 << n) - 1)
     throw DesignError(std::to_string(k) + " factors do not fit a two-level fraction in " + std::to_string(runs) +
                       " runs (at most " + std::to_string(runs - 1) + " factors)");
-  Searcher s{k, n, p, std::max(min_resolution, 0), {}, {}, {}, {}, 0};
+  Searcher s{k, n, p, std::max(min_resolution, 0), {}, {}, {}, {}, 0, 0, work_budget, false};
   for (Word m = 1; m < (Word{1} << n); ++m)
     if (word_length(m) >= 2) s.candidates.push_back(m);
   std::stable_sort(s.candidates.begin(), s.candidates.end(),
@@ -312,6 +317,7 @@ SearchResult minimum_aberration_search(int k, int runs, int min_resolution) {
   }
   s.recurse(0, {0}, wlp);
   out.nodes = s.nodes;
+  out.complete = !s.stopped;
   if (s.best_wlp.empty()) return out;
   out.found = true;
   out.wlp = s.best_wlp;
@@ -338,7 +344,7 @@ FractionalChoice choose_fractional(int k, int runs, int min_resolution) {
     } else {
       SearchResult s = minimum_aberration_search(k, r, 0);
       c.generators = s.generators;
-      c.source = "search";
+      c.source = s.complete ? "search" : "search (stopped at its node budget: best found, minimum aberration not proven)";
     }
     c.resolution = resolution(relation_of(k, c.generators));
     return c;

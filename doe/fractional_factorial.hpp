@@ -15,7 +15,8 @@
 //  * permuting basic factors maps a design to an isomorphic one with the same pattern, so the
 //    first chosen column (candidates ordered heaviest first) can be the canonical column of its
 //    weight (the lowest letters).
-// It is exhaustive for every k <= 11 in 8..128 runs in well under a second.
+// It is exhaustive for every k <= 11 in 8..128 runs in well under a second; beyond that a node
+// budget stops it with the best design found so far (reported as such).
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -61,12 +62,16 @@ struct SearchResult {
   std::vector<Generator> generators;
   std::vector<int> wlp;   // word length pattern A_0..A_k
   long long nodes = 0;    // search tree nodes visited
-  bool found = false;     // false: no design meets min_resolution
+  bool found = false;     // false: no design meets min_resolution (within the budget)
+  bool complete = true;   // false: the node budget ran out; the best design found is returned
 };
 
 // Minimum-aberration generators for k factors in runs = 2^(k-p) runs among designs with
 // resolution >= min_resolution (0: any).
-SearchResult minimum_aberration_search(int k, int runs, int min_resolution = 0);
+// The work budget (defining words formed; about 1e8 per second) bounds the time for k > 11,
+// where the search is no longer exhaustive in a second; every k <= 11 in 8..128 runs
+// completes within a few million.
+SearchResult minimum_aberration_search(int k, int runs, int min_resolution = 0, long long work_budget = 100000000);
 
 struct FractionalChoice {
   std::vector<Generator> generators;

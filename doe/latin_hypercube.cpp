@@ -38,48 +38,55 @@ Design latin_hypercube(int k, const LhsOptions& o) {
   for (int i = 0; i < n; ++i)
     for (int j = 0; j < k; ++j) x(i, j) = value(i, j);
 
-  constexpr double p = 15.0;
-  // Work in scaled distances to keep d^-p in range: divide by the stratum width.
-  const double scale = n / 2.0;
-  Eigen::MatrixXd e(n, n);  // e(i, j) = d_ij^-p
-  auto term = [&](int a, int b) {
-    const double d = (x.row(a) - x.row(b)).norm() * scale;
-    return std::pow(std::max(d, 1e-12), -p);
+  // phi_15 terms d^-15 from squared distances in units of the stratum width: (d^2)^-7.5.
+  const double scale2 = (n / 2.0) * (n / 2.0);
+  auto term_of = [](double d2) {
+    d2 = std::max(d2, 1e-12);
+    const double d4 = d2 * d2, d8 = d4 * d4;
+    return 1.0 / (d8 * d4 * d2 * std::sqrt(d2));  // d2^(4+2+1) * d2^0.5
   };
-  double phi = 0.0;
+  Eigen::MatrixXd dist2(n, n), e(n, n);
   for (int i = 0; i < n; ++i)
-    for (int j = i + 1; j < n; ++j) {
-      e(i, j) = e(j, i) = term(i, j);
-      phi += e(i, j);
+    for (int j2 = i + 1; j2 < n; ++j2) {
+      dist2(i, j2) = dist2(j2, i) = (x.row(i) - x.row(j2)).squaredNorm() * scale2;
+      e(i, j2) = e(j2, i) = term_of(dist2(i, j2));
     }
   const int iters = o.iterations >= 0 ? o.iterations : std::min(200000, 200 * n * k);
+  std::vector<double> da(static_cast<std::size_t>(n)), db(static_cast<std::size_t>(n));
   std::vector<double> ea(static_cast<std::size_t>(n)), eb(static_cast<std::size_t>(n));
   for (int it = 0; it < iters; ++it) {
     const int j = static_cast<int>(rng.below(static_cast<std::uint64_t>(k)));
     const int a = static_cast<int>(rng.below(static_cast<std::uint64_t>(n)));
     int b = static_cast<int>(rng.below(static_cast<std::uint64_t>(n - 1)));
     if (b >= a) ++b;
+    const double xa_old = x(a, j), xb_old = x(b, j);
     std::swap(strata(a, j), strata(b, j));
-    x(a, j) = value(a, j);
-    x(b, j) = value(b, j);
+    const double xa_new = value(a, j), xb_new = value(b, j);
     double delta = 0.0;
     for (int i = 0; i < n; ++i) {
       if (i == a || i == b) continue;
-      ea[static_cast<std::size_t>(i)] = term(a, i);
-      eb[static_cast<std::size_t>(i)] = term(b, i);
-      delta += ea[static_cast<std::size_t>(i)] - e(a, i) + eb[static_cast<std::size_t>(i)] - e(b, i);
+      const auto si = static_cast<std::size_t>(i);
+      const double xi = x(i, j);
+      // Only coordinate j of runs a and b changed: update the squared distances in place.
+      da[si] = dist2(a, i) + ((xa_new - xi) * (xa_new - xi) - (xa_old - xi) * (xa_old - xi)) * scale2;
+      db[si] = dist2(b, i) + ((xb_new - xi) * (xb_new - xi) - (xb_old - xi) * (xb_old - xi)) * scale2;
+      ea[si] = term_of(da[si]);
+      eb[si] = term_of(db[si]);
+      delta += ea[si] - e(a, i) + eb[si] - e(b, i);
     }
     if (delta < 0.0) {
+      x(a, j) = xa_new;
+      x(b, j) = xb_new;
       for (int i = 0; i < n; ++i) {
         if (i == a || i == b) continue;
-        e(a, i) = e(i, a) = ea[static_cast<std::size_t>(i)];
-        e(b, i) = e(i, b) = eb[static_cast<std::size_t>(i)];
+        const auto si = static_cast<std::size_t>(i);
+        dist2(a, i) = dist2(i, a) = da[si];
+        dist2(b, i) = dist2(i, b) = db[si];
+        e(a, i) = e(i, a) = ea[si];
+        e(b, i) = e(i, b) = eb[si];
       }
-      phi += delta;
     } else {
       std::swap(strata(a, j), strata(b, j));
-      x(a, j) = value(a, j);
-      x(b, j) = value(b, j);
     }
   }
   Design d = make_design("lhs", std::move(x), PointType::lhs);
