@@ -1,5 +1,5 @@
 #pragma once
-// Analysis of variance of a fitted model (Montgomery 2017, chs. 6 and 10).
+// Analysis of variance of a fitted model (Montgomery 2013, chs. 6 and 10).
 //   term rows:    adjusted (partial) SS_j = beta_j^2 / [(X'X)^-1]_jj, 1 df; for an orthogonal
 //                 design this is the classical contrast SS = N beta_j^2
 //   blocks:       extra sum of squares of the block contrasts as a group

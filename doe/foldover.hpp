@@ -1,6 +1,6 @@
 #pragma once
 // Fold-over of a regular two-level design (Box, Hunter & Hunter 2005, section 6.8; Montgomery
-// 2017, section 8.6): the factorial runs are repeated with the signs of a set F of factors
+// 2013, section 8.6): the factorial runs are repeated with the signs of a set F of factors
 // reversed. A defining word w keeps its sign in the new runs exactly when |w & F| is even, so
 // the combined design's defining relation is the subgroup of such words:
 //   full fold-over (F = all factors): only even-length words survive, so a resolution III

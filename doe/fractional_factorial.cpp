@@ -190,7 +190,7 @@ Design general_full_factorial(const std::vector<int>& levels) {
   return d;
 }
 
-// Box, Hunter & Hunter (2005), Table 6.22, and Montgomery (2017), Table 8.14: the
+// Box, Hunter & Hunter (2005), Table 6.22, and Montgomery (2013), Table 8.14: the
 // minimum-aberration fractions as printed there (Franklin 1984 lists the same designs).
 const std::vector<CatalogueEntry>& fractional_catalogue() {
   static const std::vector<CatalogueEntry> table = {

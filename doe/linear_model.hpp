@@ -10,7 +10,7 @@
 //   beta = (X'X)^-1 X'y,  se_j = sqrt(MSE [(X'X)^-1]_jj),  t_j = beta_j / se_j
 //   leverage h_ii = x_i' (X'X)^-1 x_i,  PRESS = sum (e_i / (1 - h_ii))^2
 //   R^2 = 1 - SSE/SST, adj R^2 = 1 - (SSE/df_E)/(SST/(n-1)), pred R^2 = 1 - PRESS/SST
-// (Montgomery 2017, ch. 10; Myers, Montgomery & Anderson-Cook 2016, section 2.7).
+// (Montgomery 2013, ch. 10; Myers, Montgomery & Anderson-Cook 2016, section 2.7).
 #include <Eigen/Dense>
 #include <string>
 #include <utility>

@@ -6,7 +6,7 @@
 // multiplies their words, i.e. XORs the masks (A*A = I for +-1 columns). A regular fraction
 // 2^(k-p) is fixed by its defining relation, the group of 2^p - 1 words w with sign s for which
 // the product of w's columns equals s in every run. Two effects are aliased when their words
-// differ by a word of the relation (Box, Hunter & Hunter 2005, ch. 6; Montgomery 2017, ch. 8).
+// differ by a word of the relation (Box, Hunter & Hunter 2005, ch. 6; Montgomery 2013, ch. 8).
 //   resolution             = length of the shortest word
 //   word length pattern    = (A_3, A_4, ..., A_k), A_l = number of words of length l
 //   minimum aberration     = lexicographically smallest word length pattern
