@@ -191,6 +191,34 @@ TEST_CASE("doe design ccd + analyze: stationary point in natural units", "[cli][
   CHECK(nat[0] == Approx(160 + 50.0 / 7).epsilon(1e-6));
   CHECK(nat[1] == Approx(35 - 20.0 / 7).epsilon(1e-6));
   CHECK(r.out.find("\"nature\": \"maximum\"") != std::string::npos);
+  // Desirability "maximise, 75 -> 0, 82 -> 1": the optimum is the stationary point, where
+  // y = 80 + 77/49, so D = (77/49 + 5) / 7.
+  const Result dr = run("doe analyze " + (dir / "r.csv").string() + " --response yield_pct --desirability yield_pct:max:75:82 --json");
+  INFO(dr.out);
+  REQUIRE(dr.rc == 0);
+  const auto coded = json_numbers(dr.out, "\"desirability\": {", "coded");
+  REQUIRE(coded.size() == 2);
+  CHECK(coded[0] == Approx(5.0 / 7).margin(1e-4));
+  CHECK(coded[1] == Approx(-4.0 / 7).margin(1e-4));
+  CHECK(json_numbers(dr.out, "\"desirability\": {", "D")[0] == Approx((77.0 / 49 + 5) / 7).epsilon(1e-8));
+  const Result bad = run("doe analyze " + (dir / "r.csv").string() + " --response yield_pct --desirability yield_pct:max:82:75");
+  CHECK(bad.rc == 2);
+  CHECK(bad.out.find("--desirability yield_pct:max:82:75: needs L < T") != std::string::npos);
+  fs::remove_all(dir);
+}
+
+TEST_CASE("doe design --json: resolution, word length pattern and alias chains", "[cli]") {
+  const fs::path dir = temp_dir("json");
+  const Result r = run("doe design --factors " + examples() + "bpm_factors.toml --type fractional --generators \"E=ABC F=BCD\" -o " +
+                       (dir / "d.csv").string() + " --json " + (dir / "d.json").string());
+  INFO(r.out);
+  REQUIRE(r.rc == 0);
+  const std::string j = slurp(dir / "d.json");
+  CHECK(j.find("\"format\": \"bpmcal-doe-design-1\"") != std::string::npos);
+  CHECK(j.find("\"defining_relation\": [\"ABCE\", \"ADEF\", \"BCDF\"]") != std::string::npos);
+  CHECK(j.find("\"resolution\": 4") != std::string::npos);
+  CHECK(j.find("\"word_length_pattern\": [0, 3, 0, 0]") != std::string::npos);
+  CHECK(j.find("[\"AB\", \"CE\", \"ACDF\", \"BDEF\"]") != std::string::npos);  // Montgomery Table 8.11
   fs::remove_all(dir);
 }
 
