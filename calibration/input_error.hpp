@@ -20,7 +20,7 @@ private:
     std::string s;
     if (!file.empty()) {
       s += file;
-      if (line > 0) s += ":" + std::to_string(line);
+      if (line > 0) s.append(":").append(std::to_string(line));  // append: GCC 12 -Wrestrict false positive on ":" + string&&
       s += ": ";
     }
     if (!key.empty()) s += key + ": ";

@@ -3,6 +3,7 @@
 // only the fields it touches. SI units throughout. Indices are stable for the life of a World;
 // `id` is the user-facing identity written to output files.
 #include <Eigen/Core>
+#include <Eigen/Geometry>  // cross products on Vec3
 #include <cstdint>
 #include <vector>
 

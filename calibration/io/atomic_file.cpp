@@ -46,7 +46,10 @@ StagingDir::StagingDir(fs::path final_path, bool overwrite)
     throw InputError(final_.string(), 0, "", "exists already (pass --force to replace it)");
   const fs::path parent = final_.has_parent_path() ? final_.parent_path() : fs::path(".");
   fs::create_directories(parent);
-  temp_ = parent / ("." + final_.filename().string() + ".partial." + std::to_string(::getpid()));
+  // Built by appending: GCC 12 at -O3 warns falsely (-Wrestrict) on "." + std::string&&.
+  std::string name = ".";
+  name.append(final_.filename().string()).append(".partial.").append(std::to_string(::getpid()));
+  temp_ = parent / name;
   fs::remove_all(temp_);
   fs::create_directories(temp_);
 }

@@ -1,0 +1,103 @@
+#pragma once
+// Hertz–Mindlin (no slip) contact law, exactly as thesis section 2.2.3, Eq. 2-11 (the
+// formulation EDEM documents), for one contact given its geometry and relative motion:
+//
+//   normal    F_n  = 4/3 E* sqrt(R*) dn^(3/2)                       Eq. 2
+//             F_nd = -2 sqrt(5/6) beta sqrt(S_n m*) v_n             Eq. 3, S_n = 2 E* sqrt(R* dn)  Eq. 8
+//   tangential F_t = -S_t delta_t                                   Eq. 9, S_t = 8 G* sqrt(R* dn)  Eq. 11
+//             F_td = -2 sqrt(5/6) beta sqrt(S_t m*) v_t             Eq. 10
+//   Coulomb   |F_t + F_td| <= mu_s F_n
+//   rolling   tau_i = -mu_r F_n l_i w_i/|w_i|  (EDEM's constant directional torque)
+//
+// delta_t is the tangential spring, the time integral of the tangential relative velocity at
+// the contact point since the contact began. Each step it is first rotated into the current
+// tangent plane (its normal component removed and its length kept), so that a contact that
+// rolls over a sphere does not store a spurious normal stretch. When the Coulomb cap is reached
+// the spring is shortened to hold exactly the capped force (the slip); damping then does not
+// act tangentially. 4/3 E* sqrt(R*) dn^(3/2) is evaluated as 2/3 S_n dn (no pow).
+//
+// Energies: stored elastic energy 8/15 E* sqrt(R*) dn^(5/2) = 2/5 F_n dn plus 1/2 S_t |delta_t|^2;
+// damping dissipation (F_nd.v_n + F_td.v_t) dt and friction dissipation mu F_n |slip|, both
+// with the mid-step velocities this step sees.
+#include <Eigen/Core>
+#include <Eigen/Geometry>  // cross products on Vec3
+#include <cmath>
+
+#include "engine/material.hpp"
+
+namespace bpmcal::engine {
+
+struct HertzMindlinResult {
+  Eigen::Vector3d force;       // on body i (N); body j gets -force
+  Eigen::Vector3d torque_i;    // on body i (N m)
+  Eigen::Vector3d torque_j;    // on body j (N m)
+  double normal_force;         // elastic + damping normal force, >0 repulsive (N)
+  double elastic_energy;       // stored in the contact after this step (J)
+  double damping_loss;         // dissipated by damping this step (J)
+  double friction_loss;        // dissipated by Coulomb slip this step (J)
+};
+
+// n: unit normal from j to i. dn > 0: overlap (m). li, lj: distances from the centres to the
+// contact point (m; lj unused for a wall). r_star, m_star: equivalent radius (m) and mass (kg).
+// v_rel: velocity of i relative to j at the contact point (m/s). wi, wj: angular velocities
+// (rad/s) for rolling friction (wj ignored when has_j is false). shear: the tangential spring
+// (m), updated in place.
+inline HertzMindlinResult hertz_mindlin(const PairConstants& pc, const Eigen::Vector3d& n,
+                                        double dn, double li, double lj, double r_star,
+                                        double m_star, const Eigen::Vector3d& v_rel,
+                                        const Eigen::Vector3d& wi, const Eigen::Vector3d& wj,
+                                        bool has_j, double dt, Eigen::Vector3d& shear) {
+  HertzMindlinResult out;
+  const double sq = std::sqrt(r_star * dn);
+  const double sn = 2.0 * pc.e_star * sq;  // Eq. 8
+  const double st = 8.0 * pc.g_star * sq;  // Eq. 11
+  const double vn = v_rel.dot(n);
+  const Eigen::Vector3d vt = v_rel - vn * n;
+  const double fn_el = (2.0 / 3.0) * sn * dn;          // Eq. 2
+  const double cn = pc.damping * std::sqrt(sn * m_star);
+  const double fn = fn_el - cn * vn;                    // Eq. 3
+  double loss_damp = cn * vn * vn * dt;
+
+  // Rotate the spring into the current tangent plane, keeping its length.
+  const double s2 = shear.squaredNorm();
+  if (s2 > 0.0) {
+    shear -= shear.dot(n) * n;
+    const double r2 = shear.squaredNorm();
+    if (r2 > 0.0) shear *= std::sqrt(s2 / r2);
+  }
+  shear += vt * dt;
+  const double ct = pc.damping * std::sqrt(st * m_star);
+  Eigen::Vector3d ft = -st * shear - ct * vt;  // Eq. 9, 10
+  const double cap = pc.friction * (fn > 0.0 ? fn : 0.0);
+  const double ft2 = ft.squaredNorm();
+  double loss_fric = 0.0;
+  if (ft2 > cap * cap) {
+    const double ftn = std::sqrt(ft2);
+    ft *= cap / ftn;
+    const Eigen::Vector3d trial = shear;
+    shear = (st > 0.0) ? Eigen::Vector3d(-ft / st) : Eigen::Vector3d::Zero();
+    loss_fric = cap * (trial - shear).norm();
+  } else {
+    loss_damp += ct * vt.squaredNorm() * dt;
+  }
+
+  out.force = fn * n + ft;
+  const Eigen::Vector3d nxft = n.cross(ft);
+  out.torque_i = -li * nxft;
+  out.torque_j = -lj * nxft;
+  if (pc.rolling > 0.0 && fn > 0.0) {
+    const double wi2 = wi.squaredNorm();
+    if (wi2 > 0.0) out.torque_i -= (pc.rolling * fn * li / std::sqrt(wi2)) * wi;
+    if (has_j) {
+      const double wj2 = wj.squaredNorm();
+      if (wj2 > 0.0) out.torque_j -= (pc.rolling * fn * lj / std::sqrt(wj2)) * wj;
+    }
+  }
+  out.normal_force = fn;
+  out.elastic_energy = 0.4 * fn_el * dn + 0.5 * st * shear.squaredNorm();
+  out.damping_loss = loss_damp;
+  out.friction_loss = loss_fric;
+  return out;
+}
+
+}  // namespace bpmcal::engine

@@ -1,0 +1,120 @@
+#include "engine/pair_search.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+namespace bpmcal::engine {
+
+namespace {
+
+struct CellGrid {
+  Vec3 lo;
+  double inv_cell = 1.0;
+  long nx = 1, ny = 1, nz = 1;
+  std::vector<std::uint32_t> start;  // per cell, into `items`; size cells + 1
+  std::vector<std::uint32_t> items;  // sphere indices, ascending within a cell
+
+  long cell_of(const Vec3& p, long& cx, long& cy, long& cz) const {
+    cx = std::clamp(static_cast<long>((p.x() - lo.x()) * inv_cell), 0L, nx - 1);
+    cy = std::clamp(static_cast<long>((p.y() - lo.y()) * inv_cell), 0L, ny - 1);
+    cz = std::clamp(static_cast<long>((p.z() - lo.z()) * inv_cell), 0L, nz - 1);
+    return (cz * ny + cy) * nx + cx;
+  }
+
+  void build(const std::vector<Vec3>& x, double cell) {
+    const std::size_t n = x.size();
+    Vec3 hi = Vec3::Constant(-std::numeric_limits<double>::infinity());
+    lo = Vec3::Constant(std::numeric_limits<double>::infinity());
+    for (const Vec3& p : x) {
+      lo = lo.cwiseMin(p);
+      hi = hi.cwiseMax(p);
+    }
+    if (n == 0) lo = hi = Vec3::Zero();
+    // Keep the grid at most a few cells per sphere: a sparse scene gets bigger cells.
+    const Vec3 ext = (hi - lo).cwiseMax(Vec3::Constant(cell));
+    const double max_cells = 8.0 * static_cast<double>(n) + 64.0;
+    for (;;) {
+      nx = static_cast<long>(ext.x() / cell) + 1;
+      ny = static_cast<long>(ext.y() / cell) + 1;
+      nz = static_cast<long>(ext.z() / cell) + 1;
+      if (static_cast<double>(nx) * ny * nz <= max_cells) break;
+      cell *= 1.26;
+    }
+    inv_cell = 1.0 / cell;
+    const std::size_t cells = static_cast<std::size_t>(nx * ny * nz);
+    start.assign(cells + 1, 0);
+    std::vector<std::uint32_t> cell_id(n);
+    long cx, cy, cz;
+    for (std::size_t k = 0; k < n; ++k) {
+      cell_id[k] = static_cast<std::uint32_t>(cell_of(x[k], cx, cy, cz));
+      ++start[cell_id[k] + 1];
+    }
+    for (std::size_t c = 0; c < cells; ++c) start[c + 1] += start[c];
+    items.resize(n);
+    std::vector<std::uint32_t> fill(start.begin(), start.end() - 1);
+    for (std::size_t k = 0; k < n; ++k) items[fill[cell_id[k]]++] = static_cast<std::uint32_t>(k);
+  }
+};
+
+}  // namespace
+
+void find_pairs(const std::vector<Vec3>& x, const std::vector<double>& radius, double factor,
+                double margin, int threads, PairIndexList& out) {
+  const std::size_t n = x.size();
+  out.i.clear();
+  out.j.clear();
+  if (n < 2) return;
+  const double rmax = *std::max_element(radius.begin(), radius.end());
+  CellGrid grid;
+  grid.build(x, 2.0 * rmax * factor + margin);
+
+  // Visits each j > i within reach of i, in cell order.
+  auto visit = [&](std::size_t i, auto&& emit) {
+    long cx, cy, cz;
+    grid.cell_of(x[i], cx, cy, cz);
+    const Vec3 xi = x[i];
+    const double ri = radius[i] * factor + margin;
+    for (long z = std::max(0L, cz - 1); z <= std::min(grid.nz - 1, cz + 1); ++z)
+      for (long y = std::max(0L, cy - 1); y <= std::min(grid.ny - 1, cy + 1); ++y)
+        for (long xx = std::max(0L, cx - 1); xx <= std::min(grid.nx - 1, cx + 1); ++xx) {
+          const std::size_t c = static_cast<std::size_t>((z * grid.ny + y) * grid.nx + xx);
+          for (std::uint32_t k = grid.start[c]; k < grid.start[c + 1]; ++k) {
+            const std::uint32_t j = grid.items[k];
+            if (j <= i) continue;
+            const double reach = ri + radius[j] * factor;
+            if ((x[j] - xi).squaredNorm() < reach * reach) emit(j);
+          }
+        }
+  };
+
+  std::vector<std::uint32_t> count(n + 1, 0);
+  const long nn = static_cast<long>(n);
+#pragma omp parallel for schedule(dynamic, 256) num_threads(threads) if (threads > 1 && n > 4000)
+  for (long i = 0; i < nn; ++i) {
+    std::uint32_t c = 0;
+    visit(static_cast<std::size_t>(i), [&](std::uint32_t) { ++c; });
+    count[static_cast<std::size_t>(i) + 1] = c;
+  }
+  for (std::size_t k = 0; k < n; ++k) count[k + 1] += count[k];
+  out.i.resize(count[n]);
+  out.j.resize(count[n]);
+#pragma omp parallel for schedule(dynamic, 256) num_threads(threads) if (threads > 1 && n > 4000)
+  for (long i = 0; i < nn; ++i) {
+    const std::size_t b = count[static_cast<std::size_t>(i)];
+    std::size_t e = b;
+    visit(static_cast<std::size_t>(i), [&](std::uint32_t j) {
+      out.i[e] = static_cast<std::uint32_t>(i);
+      out.j[e++] = j;
+    });
+    std::sort(out.j.begin() + static_cast<long>(b), out.j.begin() + static_cast<long>(e));
+  }
+}
+
+PairIndexList pairs_within(const Spheres& s, double factor, double margin, int threads) {
+  PairIndexList out;
+  find_pairs(s.x, s.radius, factor, margin, threads, out);
+  return out;
+}
+
+}  // namespace bpmcal::engine

@@ -1,0 +1,29 @@
+#pragma once
+// O(N) pair search on a uniform cell grid: every pair (i < j) of spheres whose centres are
+// closer than factor * (r_i + r_j) + margin, sorted by (i, j). Used for the Verlet neighbour
+// list (factor 1, margin = skin) and by bond formation (factor slightly above 1, margin 0).
+//
+// Deterministic and independent of the thread count: a first parallel pass counts each i's
+// partners, a prefix sum places them, a second pass writes each i's partners into its own slot
+// range, sorted by j.
+#include <cstdint>
+#include <vector>
+
+#include "engine/spheres.hpp"
+
+namespace bpmcal::engine {
+
+struct PairIndexList {
+  std::vector<std::uint32_t> i;  // first index, i < j
+  std::vector<std::uint32_t> j;
+  std::size_t size() const { return i.size(); }
+};
+
+// Only spheres with index in [0, n) take part (n = x.size() when all do).
+void find_pairs(const std::vector<Vec3>& x, const std::vector<double>& radius, double factor,
+                double margin, int threads, PairIndexList& out);
+
+// All touching-or-near pairs of a sphere store: shortcut for bond formation.
+PairIndexList pairs_within(const Spheres& s, double factor, double margin = 0.0, int threads = 1);
+
+}  // namespace bpmcal::engine

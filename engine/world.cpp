@@ -1,0 +1,553 @@
+#include "engine/world.hpp"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <cstdio>
+#include <limits>
+
+#include "engine/hertz_mindlin.hpp"
+#include "engine/time_step.hpp"
+
+namespace bpmcal::engine {
+
+namespace {
+
+constexpr std::size_t kChunk = 2048;  // reduction chunk: fixed, so sums do not depend on threads
+
+// Sums K quantities over items [0, n) in fixed chunks: each chunk's partial sum is computed in
+// one thread in item order, then partials are added in chunk order.
+template <int K, class F>
+std::array<double, K> chunked_sum(std::size_t n, int threads, std::vector<double>& scratch, F f) {
+  const std::size_t chunks = (n + kChunk - 1) / kChunk;
+  if (scratch.size() < chunks * K) scratch.resize(chunks * K);
+  const long nc = static_cast<long>(chunks);
+#pragma omp parallel for schedule(static) num_threads(threads) if (threads > 1 && chunks > 1)
+  for (long c = 0; c < nc; ++c) {
+    std::array<double, K> acc{};
+    const std::size_t b = static_cast<std::size_t>(c) * kChunk;
+    const std::size_t e = std::min(n, b + kChunk);
+    for (std::size_t k = b; k < e; ++k) f(k, acc);
+    for (int q = 0; q < K; ++q) scratch[static_cast<std::size_t>(c) * K + q] = acc[q];
+  }
+  std::array<double, K> total{};
+  for (std::size_t c = 0; c < chunks; ++c)
+    for (int q = 0; q < K; ++q) total[q] += scratch[c * K + q];
+  return total;
+}
+
+bool par(const World& w, std::size_t n) { return w.params.threads > 1 && n > 2000; }
+
+}  // namespace
+
+// ------------------------------------------------------------------------------------------
+long PairContacts::find(std::uint32_t a, std::uint32_t b) const {
+  if (a > b) std::swap(a, b);
+  std::size_t lo = 0, hi = i.size();
+  while (lo < hi) {
+    const std::size_t mid = (lo + hi) / 2;
+    if (i[mid] < a || (i[mid] == a && j[mid] < b)) lo = mid + 1;
+    else hi = mid;
+  }
+  if (lo < i.size() && i[lo] == a && j[lo] == b) return static_cast<long>(lo);
+  return -1;
+}
+
+World::World() {
+  stages = {
+      {"predict", stage_predict, 0.0, false},
+      {"neighbours", stage_neighbours, 0.0, false},
+      {"contacts", stage_contacts, 0.0, true},
+      {"walls", stage_walls, 0.0, true},
+      {"integrate", stage_integrate, 0.0, false},
+      {"record", stage_record, 0.0, false},
+  };
+}
+
+void World::add_stage(const std::string& after, Stage stage) {
+  auto it = std::find_if(stages.begin(), stages.end(),
+                         [&](const Stage& s) { return s.name == after; });
+  if (it == stages.end()) stages.push_back(std::move(stage));
+  else stages.insert(it + 1, std::move(stage));
+}
+
+Stage* World::find_stage(const std::string& name) {
+  for (Stage& s : stages)
+    if (s.name == name) return &s;
+  return nullptr;
+}
+
+void World::reset_stage_timers() {
+  for (Stage& s : stages) s.seconds = 0.0;
+}
+
+void World::exclude_pair(std::uint32_t a, std::uint32_t b) {
+  excluded_.insert(pair_key(a, b));
+  const long k = pairs.find(a, b);
+  if (k >= 0) {
+    pairs.flags[k] = PairContacts::excluded;
+    pairs.shear[k].setZero();
+  }
+}
+
+void World::include_pair(std::uint32_t a, std::uint32_t b) {
+  excluded_.erase(pair_key(a, b));
+  const long k = pairs.find(a, b);
+  if (k >= 0) {
+    pairs.flags[k] = 0;
+    pairs.shear[k].setZero();
+  }
+}
+
+bool World::is_excluded(std::uint32_t a, std::uint32_t b) const {
+  return excluded_.count(pair_key(a, b)) != 0;
+}
+
+double World::rayleigh_time_step() const { return rayleigh_critical_step(spheres, materials); }
+
+double World::critical_time_step() const {
+  double dt_c = rayleigh_time_step();
+  for (const TimeStepLimit& lim : time_step_limits) dt_c = std::min(dt_c, lim(*this));
+  return dt_c;
+}
+
+StepStatus World::initialise() {
+  status = {};
+  if (params.threads < 1) params.threads = 1;
+  double rmin = std::numeric_limits<double>::infinity();
+  for (double r : spheres.radius) rmin = std::min(rmin, r);
+  if (spheres.size() == 0) rmin = 1.0;
+  skin = params.skin > 0.0 ? params.skin : 0.1 * rmin;
+
+  const double dt_c = critical_time_step();
+  if (params.dt > 0.0) {
+    if (params.dt > dt_c) {
+      char buf[256];
+      std::snprintf(buf, sizeof buf,
+                    "time step %.4g s is above the critical step %.4g s (Rayleigh step of the "
+                    "smallest sphere and softest material, and any bond limit); use at most "
+                    "%.4g s (0.2 x critical is usual)",
+                    params.dt, dt_c, dt_c);
+      status = {false, step_count, -1, buf};
+      return status;
+    }
+    dt = params.dt;
+  } else {
+    dt = params.dt_fraction * dt_c;
+  }
+
+  // The speed scale of the scene: initial speeds, wall speeds and the free-fall speed over the
+  // scene's height. Far above it nothing physical is happening.
+  double vscale = 1.0;
+  Vec3 lo = Vec3::Constant(std::numeric_limits<double>::infinity()), hi = -lo;
+  for (std::size_t k = 0; k < spheres.size(); ++k) {
+    vscale = std::max(vscale, spheres.v[k].norm());
+    lo = lo.cwiseMin(spheres.x[k]);
+    hi = hi.cwiseMax(spheres.x[k]);
+  }
+  for (const Wall& wl : walls) {
+    vscale = std::max(vscale, wl.motion.velocity.norm());
+    const std::vector<double>& ts = wl.motion.times;
+    for (std::size_t k = 0; k < ts.size(); ++k) {
+      vscale = std::max(vscale, wl.motion.velocity_at(ts[k]).norm());
+      if (k + 1 < ts.size())
+        vscale = std::max(vscale, wl.motion.velocity_at(0.5 * (ts[k] + ts[k + 1])).norm());
+    }
+  }
+  if (spheres.size() > 0)
+    vscale = std::max(vscale, std::sqrt(2.0 * params.gravity.norm() * (hi - lo).norm()));
+  blowup_speed = params.blowup_speed > 0.0 ? params.blowup_speed : 100.0 * vscale;
+
+  for (Wall& wl : walls) {
+    wl.displacement = wl.motion.displacement(time);
+    wl.velocity = wl.motion.velocity_at(time);
+  }
+  rebuild_requested = true;
+  build_neighbours(*this);
+  compute_forces(*this);
+  stage_record(*this);
+  energy.damping_loss = energy.friction_loss = 0.0;
+  return status;
+}
+
+StepStatus World::step() {
+  for (Stage& s : stages) {
+    const auto t0 = std::chrono::steady_clock::now();
+    s.run(*this);
+    s.seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  }
+  return status;
+}
+
+StepStatus World::advance(std::uint64_t steps) {
+  for (std::uint64_t k = 0; k < steps; ++k) {
+    const StepStatus s = step();
+    if (!s.ok) return s;
+  }
+  return status;
+}
+
+void compute_forces(World& w) {
+  for (Stage& s : w.stages)
+    if (s.in_initial_forces) s.run(w);
+}
+
+double gravity_potential(const World& w) {
+  double e = 0.0;
+  for (std::size_t k = 0; k < w.spheres.size(); ++k)
+    if (w.spheres.inv_mass[k] > 0.0) e -= w.spheres.mass[k] * w.params.gravity.dot(w.spheres.x[k]);
+  return e;
+}
+
+// ------------------------------------------------------------------------------------------
+void stage_predict(World& w) {
+  Spheres& s = w.spheres;
+  const double dt = w.dt, h = 0.5 * w.dt;
+  const Vec3 g = w.params.gravity;
+  const long n = static_cast<long>(s.size());
+  double m2 = 0.0;
+#pragma omp parallel for schedule(static) num_threads(w.params.threads) if (par(w, s.size())) reduction(max : m2)
+  for (long k = 0; k < n; ++k) {
+    if (s.inv_mass[k] > 0.0) {
+      s.v[k] += h * (s.f[k] * s.inv_mass[k] + g);
+      s.x[k] += dt * s.v[k];
+    }
+    s.w[k] += h * s.inv_inertia[k] * s.t[k];
+    m2 = std::max(m2, (s.x[k] - w.x_at_build[k]).squaredNorm());
+  }
+  double wall_move = 0.0;
+  for (std::size_t q = 0; q < w.walls.size(); ++q) {
+    Wall& wl = w.walls[q];
+    const Vec3 d1 = wl.motion.displacement(w.time + dt);
+    wl.velocity = (d1 - wl.displacement) / dt;  // exact mean velocity over the step
+    wl.displacement = d1;
+    wall_move = std::max(wall_move, (d1 - w.wall_disp_at_build[q]).norm());
+  }
+  w.max_move = std::sqrt(m2) + wall_move;
+}
+
+void stage_neighbours(World& w) {
+  if (w.rebuild_requested || w.max_move > 0.5 * w.skin) build_neighbours(w);
+}
+
+void build_neighbours(World& w) {
+  const Spheres& s = w.spheres;
+  PairContacts& p = w.pairs;
+  PairIndexList fresh;
+  find_pairs(s.x, s.radius, w.params.search_radius_factor, w.skin, w.params.threads, fresh);
+
+  // Carry history over: both lists are sorted by (i, j).
+  const std::size_t np = fresh.size();
+  std::vector<Vec3> shear(np, Vec3::Zero());
+  std::vector<std::uint8_t> flags(np, 0);
+  {
+    std::size_t a = 0;
+    for (std::size_t k = 0; k < np; ++k) {
+      const std::uint32_t fi = fresh.i[k], fj = fresh.j[k];
+      while (a < p.size() && (p.i[a] < fi || (p.i[a] == fi && p.j[a] < fj))) ++a;
+      if (a < p.size() && p.i[a] == fi && p.j[a] == fj) {
+        shear[k] = p.shear[a];
+        flags[k] = p.flags[a];
+      }
+    }
+  }
+  if (!w.excluded_pairs().empty())
+    for (std::size_t k = 0; k < np; ++k)
+      flags[k] = (w.is_excluded(fresh.i[k], fresh.j[k]) ? PairContacts::excluded : 0) |
+                 (flags[k] & PairContacts::touching);
+  else
+    for (std::size_t k = 0; k < np; ++k) flags[k] &= PairContacts::touching;
+  p.i = std::move(fresh.i);
+  p.j = std::move(fresh.j);
+  p.shear = std::move(shear);
+  p.flags = std::move(flags);
+  p.force.assign(np, Vec3::Zero());
+  p.torque_i.assign(np, Vec3::Zero());
+  p.torque_j.assign(np, Vec3::Zero());
+  p.normal_force.assign(np, 0.0);
+  p.energy.assign(np, Eigen::Vector3d::Zero());
+
+  // Per-sphere references, in pair order.
+  const std::size_t n = s.size();
+  p.offset.assign(n + 1, 0);
+  for (std::size_t k = 0; k < np; ++k) {
+    ++p.offset[p.i[k] + 1];
+    ++p.offset[p.j[k] + 1];
+  }
+  for (std::size_t k = 0; k < n; ++k) p.offset[k + 1] += p.offset[k];
+  p.ref.resize(2 * np);
+  {
+    std::vector<std::uint32_t> fill(p.offset.begin(), p.offset.end() - 1);
+    for (std::size_t k = 0; k < np; ++k) {
+      p.ref[fill[p.i[k]]++] = static_cast<std::uint32_t>(2 * k);
+      p.ref[fill[p.j[k]]++] = static_cast<std::uint32_t>(2 * k + 1);
+    }
+  }
+
+  // Wall lists: spheres within the skin of a wall patch, ascending, history carried over.
+  w.wall_contacts.resize(w.walls.size());
+  w.wall_disp_at_build.resize(w.walls.size());
+  for (std::size_t q = 0; q < w.walls.size(); ++q) {
+    const Wall& wl = w.walls[q];
+    WallContacts& old = w.wall_contacts[q];
+    WallContacts nw;
+    const int patches = wall_patch_count(wl);
+    std::size_t a = 0;
+    for (std::size_t k = 0; k < n; ++k) {
+      for (int pt = 0; pt < patches; ++pt) {
+        const WallProximity pr = wall_proximity(wl, pt, s.x[k]);
+        if (!(pr.gap - s.radius[k] < w.skin)) continue;
+        nw.sphere.push_back(static_cast<std::uint32_t>(k));
+        nw.patch.push_back(static_cast<std::uint8_t>(pt));
+        while (a < old.sphere.size() &&
+               (old.sphere[a] < k || (old.sphere[a] == k && old.patch[a] < pt)))
+          ++a;
+        const bool same = a < old.sphere.size() && old.sphere[a] == k && old.patch[a] == pt;
+        nw.shear.push_back(same ? old.shear[a] : Vec3::Zero());
+        nw.touching.push_back(same ? old.touching[a] : 0);
+      }
+    }
+    const std::size_t m = nw.sphere.size();
+    nw.force.assign(m, Vec3::Zero());
+    nw.torque.assign(m, Vec3::Zero());
+    nw.energy.assign(m, Eigen::Vector3d::Zero());
+    nw.contact_point.assign(m, Vec3::Zero());
+    old = std::move(nw);
+    w.wall_disp_at_build[q] = wl.displacement;
+  }
+  w.x_at_build = s.x;
+  w.max_move = 0.0;
+  w.rebuild_requested = false;
+  ++w.neighbour_builds;
+}
+
+void stage_contacts(World& w) {
+  Spheres& s = w.spheres;
+  PairContacts& p = w.pairs;
+  const std::vector<PairConstants>& table = w.materials.pair_table();
+  const std::size_t nm = w.materials.size();
+  const double dt = w.dt;
+  const long np = static_cast<long>(p.size());
+
+#pragma omp parallel for schedule(static) num_threads(w.params.threads) if (par(w, p.size()))
+  for (long k = 0; k < np; ++k) {
+    std::uint8_t& fl = p.flags[k];
+    if (fl & PairContacts::excluded) {
+      fl = PairContacts::excluded;
+      continue;
+    }
+    const std::uint32_t a = p.i[k], b = p.j[k];
+    const Vec3 d = s.x[a] - s.x[b];
+    const double rs = s.radius[a] + s.radius[b];
+    const double d2 = d.squaredNorm();
+    if (d2 >= rs * rs || d2 == 0.0) {
+      fl = 0;
+      p.shear[k].setZero();
+      continue;
+    }
+    fl = PairContacts::touching;
+    const double dist = std::sqrt(d2);
+    const Vec3 n = d / dist;
+    const double dn = rs - dist;
+    const double li = s.radius[a] - 0.5 * dn, lj = s.radius[b] - 0.5 * dn;
+    const Vec3 vrel = s.v[a] - s.v[b] - li * s.w[a].cross(n) - lj * s.w[b].cross(n);
+    const double r_star = s.radius[a] * s.radius[b] / rs;  // thesis Eq. 5
+    const double m_star = 1.0 / (s.inv_mass[a] + s.inv_mass[b]);  // thesis Eq. 6
+    const PairConstants& pc = table[s.material[a] * nm + s.material[b]];
+    const HertzMindlinResult r =
+        hertz_mindlin(pc, n, dn, li, lj, r_star, m_star, vrel, s.w[a], s.w[b], true, dt, p.shear[k]);
+    p.force[k] = r.force;
+    p.torque_i[k] = r.torque_i;
+    p.torque_j[k] = r.torque_j;
+    p.normal_force[k] = r.normal_force;
+    p.energy[k] = Eigen::Vector3d(r.elastic_energy, r.damping_loss, r.friction_loss);
+  }
+
+  // Gather: every sphere sums its own pairs in pair order.
+  const long n = static_cast<long>(s.size());
+#pragma omp parallel for schedule(static) num_threads(w.params.threads) if (par(w, s.size()))
+  for (long q = 0; q < n; ++q) {
+    Vec3 f = Vec3::Zero(), t = Vec3::Zero();
+    for (std::uint32_t r = p.offset[q]; r < p.offset[q + 1]; ++r) {
+      const std::uint32_t ref = p.ref[r];
+      const std::uint32_t k = ref >> 1;
+      if (!(p.flags[k] & PairContacts::touching)) continue;
+      if (ref & 1u) {
+        f -= p.force[k];
+        t += p.torque_j[k];
+      } else {
+        f += p.force[k];
+        t += p.torque_i[k];
+      }
+    }
+    s.f[q] = f;
+    s.t[q] = t;
+  }
+
+  // Sphere-wall contacts (walls have infinite mass and radius), wall by wall.
+  for (std::size_t wq = 0; wq < w.walls.size(); ++wq) {
+    const Wall& wl = w.walls[wq];
+    WallContacts& c = w.wall_contacts[wq];
+    const long m = static_cast<long>(c.sphere.size());
+#pragma omp parallel for schedule(static) num_threads(w.params.threads) if (par(w, c.sphere.size()))
+    for (long e = 0; e < m; ++e) {
+      const std::uint32_t k = c.sphere[e];
+      const WallProximity pr = wall_proximity(wl, c.patch[e], s.x[k]);
+      const double r = s.radius[k];
+      if (!(pr.gap < r) || s.inv_mass[k] == 0.0) {
+        c.touching[e] = 0;
+        c.shear[e].setZero();
+        continue;
+      }
+      c.touching[e] = 1;
+      const double dn = r - pr.gap;
+      const double l = r - 0.5 * dn;
+      const Vec3 vrel = s.v[k] - l * s.w[k].cross(pr.n) - wl.velocity;
+      const PairConstants& pc = table[s.material[k] * nm + wl.material];
+      const HertzMindlinResult res = hertz_mindlin(pc, pr.n, dn, l, 0.0, r, s.mass[k], vrel,
+                                                   s.w[k], Vec3::Zero(), false, dt, c.shear[e]);
+      c.force[e] = res.force;
+      c.torque[e] = res.torque_i;
+      c.energy[e] = Eigen::Vector3d(res.elastic_energy, res.damping_loss, res.friction_loss);
+    }
+    for (long e = 0; e < m; ++e) {
+      if (!c.touching[e]) continue;
+      s.f[c.sphere[e]] += c.force[e];
+      s.t[c.sphere[e]] += c.torque[e];
+    }
+  }
+}
+
+void stage_walls(World& w) {
+  const Spheres& s = w.spheres;
+  for (std::size_t q = 0; q < w.walls.size(); ++q) {
+    Wall& wl = w.walls[q];
+    const WallContacts& c = w.wall_contacts[q];
+    const Vec3 o = wl.origin + wl.displacement;
+    Vec3 f = Vec3::Zero(), t = Vec3::Zero();
+    for (std::size_t e = 0; e < c.sphere.size(); ++e) {
+      if (!c.touching[e]) continue;
+      const Vec3& fs = c.force[e];
+      f -= fs;
+      t -= (s.x[c.sphere[e]] - o).cross(fs) + c.torque[e];
+    }
+    // Work of the wall on the spheres over this step, trapezoidal in the force.
+    const Vec3 step_disp = wl.velocity * w.dt;
+    wl.work -= 0.5 * (wl.force + f).dot(step_disp);
+    wl.force = f;
+    wl.torque = t;
+  }
+}
+
+void stage_integrate(World& w) {
+  Spheres& s = w.spheres;
+  const double h = 0.5 * w.dt;
+  const Vec3 g = w.params.gravity;
+  const double vmax = w.params.max_speed, wmax = w.params.max_angular_speed;
+  const long n = static_cast<long>(s.size());
+#pragma omp parallel for schedule(static) num_threads(w.params.threads) if (par(w, s.size()))
+  for (long k = 0; k < n; ++k) {
+    if (s.inv_mass[k] > 0.0) s.v[k] += h * (s.f[k] * s.inv_mass[k] + g);
+    s.w[k] += h * s.inv_inertia[k] * s.t[k];
+  }
+  if (vmax > 0.0 || wmax > 0.0) {
+    // thesis section 6: speed caps against 'splattering'; the energy removed is booked.
+    const auto removed = chunked_sum<1>(s.size(), w.params.threads, w.scratch,
+                                        [&](std::size_t k, std::array<double, 1>& acc) {
+      if (vmax > 0.0) {
+        const double v2 = s.v[k].squaredNorm();
+        if (v2 > vmax * vmax) {
+          acc[0] += 0.5 * s.mass[k] * (v2 - vmax * vmax);
+          s.v[k] *= vmax / std::sqrt(v2);
+        }
+      }
+      if (wmax > 0.0) {
+        const double w2 = s.w[k].squaredNorm();
+        if (w2 > wmax * wmax) {
+          acc[0] += 0.5 * s.inertia[k] * (w2 - wmax * wmax);
+          s.w[k] *= wmax / std::sqrt(w2);
+        }
+      }
+    });
+    w.energy.cap_loss += removed[0];
+  }
+  w.time += w.dt;
+  ++w.step_count;
+}
+
+void stage_record(World& w) {
+  const Spheres& s = w.spheres;
+  const Vec3 g = w.params.gravity;
+  const double vlim2 = w.blowup_speed * w.blowup_speed;
+  const auto ke = chunked_sum<4>(s.size(), w.params.threads, w.scratch,
+                                 [&](std::size_t k, std::array<double, 4>& acc) {
+    const double v2 = s.v[k].squaredNorm();
+    acc[0] += 0.5 * s.mass[k] * v2;
+    acc[1] += 0.5 * s.inertia[k] * s.w[k].squaredNorm();
+    if (s.inv_mass[k] > 0.0) acc[2] -= s.mass[k] * g.dot(s.x[k]);
+    // A NaN fails every comparison: flag it as well as an absurd speed.
+    if (!(v2 <= vlim2) || !std::isfinite(s.x[k].squaredNorm()) || !std::isfinite(s.w[k].squaredNorm()))
+      acc[3] += 1.0;
+  });
+  w.energy.kinetic = ke[0];
+  w.energy.rotational = ke[1];
+  w.energy.gravity_potential = ke[2];
+
+  const PairContacts& p = w.pairs;
+  const auto pe = chunked_sum<4>(p.size(), w.params.threads, w.scratch,
+                                 [&](std::size_t k, std::array<double, 4>& acc) {
+    if (!(p.flags[k] & PairContacts::touching)) return;
+    acc[0] += p.energy[k][0];
+    acc[1] += p.energy[k][1];
+    acc[2] += p.energy[k][2];
+    acc[3] += 1.0;
+  });
+  double elastic = pe[0], damp = pe[1], fric = pe[2];
+  std::size_t contacts = static_cast<std::size_t>(pe[3]);
+  double wall_work = 0.0;
+  for (std::size_t q = 0; q < w.walls.size(); ++q) {
+    const WallContacts& c = w.wall_contacts[q];
+    for (std::size_t e = 0; e < c.sphere.size(); ++e) {
+      if (!c.touching[e]) continue;
+      elastic += c.energy[e][0];
+      damp += c.energy[e][1];
+      fric += c.energy[e][2];
+      ++contacts;
+    }
+    wall_work += w.walls[q].work;
+  }
+  w.energy.elastic = elastic;
+  w.energy.damping_loss += damp;
+  w.energy.friction_loss += fric;
+  w.energy.wall_work = wall_work;
+  w.contact_count = contacts;
+
+  if (ke[3] > 0.0) {
+    // Name the first offending sphere (lowest index: deterministic).
+    long bad = -1;
+    for (std::size_t k = 0; k < s.size(); ++k) {
+      const double v2 = s.v[k].squaredNorm();
+      if (!(v2 <= vlim2) || !std::isfinite(s.x[k].squaredNorm()) || !std::isfinite(s.w[k].squaredNorm())) {
+        bad = static_cast<long>(k);
+        break;
+      }
+    }
+    const double speed = s.v[bad].norm();
+    const double dt_c = w.critical_time_step();
+    const char* cause;
+    if (w.step_count <= 20) cause = "spheres overlapping too much at the start (check the initial packing and wall positions)";
+    else if (w.dt > 0.5 * dt_c) cause = "the time step is too large for the stiffest contact or bond; reduce it";
+    else cause = "a sphere squeezed far into another or a wall (a wall moving too fast, or too large a time step)";
+    char buf[512];
+    std::snprintf(buf, sizeof buf,
+                  "simulation blew up at step %llu (t = %.6g s): sphere %lu (id %llu) has %s "
+                  "(speed %.4g m/s, limit %.4g m/s; dt = %.4g s = %.3g x critical); likely cause: %s",
+                  static_cast<unsigned long long>(w.step_count), w.time,
+                  static_cast<unsigned long>(bad), static_cast<unsigned long long>(s.id[bad]),
+                  std::isfinite(speed) ? "an absurd speed" : "a non-finite state", speed,
+                  w.blowup_speed, w.dt, w.dt / dt_c, cause);
+    w.status = {false, w.step_count, bad, buf};
+  }
+}
+
+}  // namespace bpmcal::engine
