@@ -31,7 +31,6 @@ struct HertzMindlinResult {
   Eigen::Vector3d force;       // on body i (N); body j gets -force
   Eigen::Vector3d torque_i;    // on body i (N m)
   Eigen::Vector3d torque_j;    // on body j (N m)
-  double normal_force;         // elastic + damping normal force, >0 repulsive (N)
   double elastic_energy;       // stored in the contact after this step (J)
   double damping_loss;         // dissipated by damping this step (J)
   double friction_loss;        // dissipated by Coulomb slip this step (J)
@@ -42,11 +41,13 @@ struct HertzMindlinResult {
 // v_rel: velocity of i relative to j at the contact point (m/s). wi, wj: angular velocities
 // (rad/s) for rolling friction (wj ignored when has_j is false). shear: the tangential spring
 // (m), updated in place.
-inline HertzMindlinResult hertz_mindlin(const PairConstants& pc, const Eigen::Vector3d& n,
-                                        double dn, double li, double lj, double r_star,
-                                        double m_star, const Eigen::Vector3d& v_rel,
-                                        const Eigen::Vector3d& wi, const Eigen::Vector3d& wj,
-                                        bool has_j, double dt, Eigen::Vector3d& shear) {
+//
+// Cost: sqrt(S m*) is evaluated as sqrt(2 E*) sqrt(m*) (R* dn)^(1/4) with sqrt(2 E*), sqrt(8 G*)
+// precomputed per material pair, so a contact takes four square roots.
+[[gnu::always_inline]] inline HertzMindlinResult hertz_mindlin(
+    const PairConstants& pc, const Eigen::Vector3d& n, double dn, double li, double lj,
+    double r_star, double m_star, const Eigen::Vector3d& v_rel, const Eigen::Vector3d& wi,
+    const Eigen::Vector3d& wj, bool has_j, double dt, Eigen::Vector3d& shear) {
   HertzMindlinResult out;
   const double sq = std::sqrt(r_star * dn);
   const double sn = 2.0 * pc.e_star * sq;  // Eq. 8
@@ -54,7 +55,8 @@ inline HertzMindlinResult hertz_mindlin(const PairConstants& pc, const Eigen::Ve
   const double vn = v_rel.dot(n);
   const Eigen::Vector3d vt = v_rel - vn * n;
   const double fn_el = (2.0 / 3.0) * sn * dn;          // Eq. 2
-  const double cn = pc.damping * std::sqrt(sn * m_star);
+  const double root = std::sqrt(m_star * sq);          // sqrt(m*) (R* dn)^(1/4)
+  const double cn = pc.damping_n * root;               // = -2 sqrt(5/6) beta sqrt(S_n m*)
   const double fn = fn_el - cn * vn;                    // Eq. 3
   double loss_damp = cn * vn * vn * dt;
 
@@ -66,7 +68,7 @@ inline HertzMindlinResult hertz_mindlin(const PairConstants& pc, const Eigen::Ve
     if (r2 > 0.0) shear *= std::sqrt(s2 / r2);
   }
   shear += vt * dt;
-  const double ct = pc.damping * std::sqrt(st * m_star);
+  const double ct = pc.damping_t * root;  // = -2 sqrt(5/6) beta sqrt(S_t m*)
   Eigen::Vector3d ft = -st * shear - ct * vt;  // Eq. 9, 10
   const double cap = pc.friction * (fn > 0.0 ? fn : 0.0);
   const double ft2 = ft.squaredNorm();
@@ -93,7 +95,6 @@ inline HertzMindlinResult hertz_mindlin(const PairConstants& pc, const Eigen::Ve
       if (wj2 > 0.0) out.torque_j -= (pc.rolling * fn * lj / std::sqrt(wj2)) * wj;
     }
   }
-  out.normal_force = fn;
   out.elastic_energy = 0.4 * fn_el * dn + 0.5 * st * shear.squaredNorm();
   out.damping_loss = loss_damp;
   out.friction_loss = loss_fric;

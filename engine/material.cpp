@@ -65,6 +65,8 @@ void MaterialTable::rebuild_pairs() {
       // Mindlin's equivalent shear modulus, as EDEM documents it.
       p.g_star = 1.0 / ((2.0 - ma.poisson) / ma.shear_modulus + (2.0 - mb.poisson) / mb.shear_modulus);
       p.damping = -2.0 * std::sqrt(5.0 / 6.0) * hertz_mindlin_beta(in.restitution);  // Eq. 3, 10
+      p.damping_n = p.damping * std::sqrt(2.0 * p.e_star);
+      p.damping_t = p.damping * std::sqrt(8.0 * p.g_star);
       p.friction = in.friction;
       p.rolling = in.rolling_friction;
     }

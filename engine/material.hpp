@@ -35,6 +35,8 @@ struct PairConstants {
   double e_star = 0;        // equivalent Young's modulus E* (Pa), thesis Eq. 4
   double g_star = 0;        // equivalent shear modulus G* (Pa): 1/G* = (2-nu_i)/G_i + (2-nu_j)/G_j
   double damping = 0;       // -2 sqrt(5/6) beta >= 0 (-), beta from thesis Eq. 7
+  double damping_n = 0;     // damping sqrt(2 E*) (sqrt(Pa)): c_n = damping_n sqrt(m* sqrt(R* dn))
+  double damping_t = 0;     // damping sqrt(8 G*) (sqrt(Pa)): c_t = damping_t sqrt(m* sqrt(R* dn))
   double friction = 0;      // mu_s (-)
   double rolling = 0;       // mu_r (-)
 };

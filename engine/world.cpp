@@ -87,6 +87,7 @@ void World::exclude_pair(std::uint32_t a, std::uint32_t b) {
   if (k >= 0) {
     pairs.flags[k] = PairContacts::excluded;
     pairs.shear[k].setZero();
+    pairs.load[k] = PairContacts::Load{Vec3::Zero(), Vec3::Zero(), Vec3::Zero()};
   }
 }
 
@@ -96,6 +97,7 @@ void World::include_pair(std::uint32_t a, std::uint32_t b) {
   if (k >= 0) {
     pairs.flags[k] = 0;
     pairs.shear[k].setZero();
+    pairs.load[k] = PairContacts::Load{Vec3::Zero(), Vec3::Zero(), Vec3::Zero()};
   }
 }
 
@@ -261,11 +263,15 @@ void build_neighbours(World& w) {
   p.j = std::move(fresh.j);
   p.shear = std::move(shear);
   p.flags = std::move(flags);
-  p.force.assign(np, Vec3::Zero());
-  p.torque_i.assign(np, Vec3::Zero());
-  p.torque_j.assign(np, Vec3::Zero());
-  p.normal_force.assign(np, 0.0);
-  p.energy.assign(np, Eigen::Vector3d::Zero());
+  p.load.assign(np, PairContacts::Load{Vec3::Zero(), Vec3::Zero(), Vec3::Zero()});
+  p.geometry.resize(np);
+  for (std::size_t k = 0; k < np; ++k) {
+    const std::uint32_t a = p.i[k], b = p.j[k];
+    const double ra = s.radius[a], rb = s.radius[b];
+    p.geometry[k] = {ra + rb, ra * rb / (ra + rb), 1.0 / (s.inv_mass[a] + s.inv_mass[b]),
+                     static_cast<std::uint32_t>(s.material[a] * w.materials.size() + s.material[b])};
+  }
+  p.chunk_energy.assign(4 * ((np + kChunk - 1) / kChunk), 0.0);
 
   // Per-sphere references, in pair order.
   const std::size_t n = s.size();
@@ -324,64 +330,88 @@ void build_neighbours(World& w) {
 void stage_contacts(World& w) {
   Spheres& s = w.spheres;
   PairContacts& p = w.pairs;
-  const std::vector<PairConstants>& table = w.materials.pair_table();
+  const PairConstants* const table = w.materials.pair_table().data();
   const std::size_t nm = w.materials.size();
   const double dt = w.dt;
   const long np = static_cast<long>(p.size());
+  // Raw pointers: the compiler then knows the outputs do not alias the sphere state.
+  const Vec3* __restrict x = s.x.data();
+  const Vec3* __restrict v = s.v.data();
+  const Vec3* __restrict om = s.w.data();
+  const double* __restrict radius = s.radius.data();
+  const std::uint32_t* __restrict pi = p.i.data();
+  const std::uint32_t* __restrict pj = p.j.data();
+  const PairContacts::Geometry* __restrict geom = p.geometry.data();
+  std::uint8_t* __restrict flags = p.flags.data();
+  Vec3* __restrict shear = p.shear.data();
+  PairContacts::Load* __restrict load = p.load.data();
 
+  const long chunks = static_cast<long>((p.size() + kChunk - 1) / kChunk);
 #pragma omp parallel for schedule(static) num_threads(w.params.threads) if (par(w, p.size()))
-  for (long k = 0; k < np; ++k) {
-    std::uint8_t& fl = p.flags[k];
-    if (fl & PairContacts::excluded) {
-      fl = PairContacts::excluded;
-      continue;
+  for (long c = 0; c < chunks; ++c) {
+    double e_el = 0.0, e_damp = 0.0, e_fric = 0.0, touching = 0.0;
+    const long kend = std::min(np, (c + 1) * static_cast<long>(kChunk));
+    for (long k = c * static_cast<long>(kChunk); k < kend; ++k) {
+      std::uint8_t& fl = flags[k];
+      if (fl & PairContacts::excluded) {
+        fl = PairContacts::excluded;
+        continue;
+      }
+      const std::uint32_t a = pi[k], b = pj[k];
+      const PairContacts::Geometry& g = geom[k];
+      const Vec3 d = x[a] - x[b];
+      const double d2 = d.squaredNorm();
+      if (d2 >= g.r_sum * g.r_sum || d2 == 0.0) {
+        if (fl) {  // the contact just ended
+          fl = 0;
+          shear[k].setZero();
+          load[k] = PairContacts::Load{Vec3::Zero(), Vec3::Zero(), Vec3::Zero()};
+        }
+        continue;
+      }
+      fl = PairContacts::touching;
+      const double dist = std::sqrt(d2);
+      const Vec3 n = d * (1.0 / dist);
+      const double dn = g.r_sum - dist;
+      const double li = radius[a] - 0.5 * dn, lj = radius[b] - 0.5 * dn;
+      const Vec3 vrel = v[a] - v[b] - (li * om[a] + lj * om[b]).cross(n);
+      const HertzMindlinResult r = hertz_mindlin(table[g.pc], n, dn, li, lj, g.r_star, g.m_star,
+                                                 vrel, om[a], om[b], true, dt, shear[k]);
+      load[k] = PairContacts::Load{r.force, r.torque_i, r.torque_j};
+      e_el += r.elastic_energy;
+      e_damp += r.damping_loss;
+      e_fric += r.friction_loss;
+      touching += 1.0;
     }
-    const std::uint32_t a = p.i[k], b = p.j[k];
-    const Vec3 d = s.x[a] - s.x[b];
-    const double rs = s.radius[a] + s.radius[b];
-    const double d2 = d.squaredNorm();
-    if (d2 >= rs * rs || d2 == 0.0) {
-      fl = 0;
-      p.shear[k].setZero();
-      continue;
-    }
-    fl = PairContacts::touching;
-    const double dist = std::sqrt(d2);
-    const Vec3 n = d / dist;
-    const double dn = rs - dist;
-    const double li = s.radius[a] - 0.5 * dn, lj = s.radius[b] - 0.5 * dn;
-    const Vec3 vrel = s.v[a] - s.v[b] - li * s.w[a].cross(n) - lj * s.w[b].cross(n);
-    const double r_star = s.radius[a] * s.radius[b] / rs;  // thesis Eq. 5
-    const double m_star = 1.0 / (s.inv_mass[a] + s.inv_mass[b]);  // thesis Eq. 6
-    const PairConstants& pc = table[s.material[a] * nm + s.material[b]];
-    const HertzMindlinResult r =
-        hertz_mindlin(pc, n, dn, li, lj, r_star, m_star, vrel, s.w[a], s.w[b], true, dt, p.shear[k]);
-    p.force[k] = r.force;
-    p.torque_i[k] = r.torque_i;
-    p.torque_j[k] = r.torque_j;
-    p.normal_force[k] = r.normal_force;
-    p.energy[k] = Eigen::Vector3d(r.elastic_energy, r.damping_loss, r.friction_loss);
+    double* out = &p.chunk_energy[4 * static_cast<std::size_t>(c)];
+    out[0] = e_el;
+    out[1] = e_damp;
+    out[2] = e_fric;
+    out[3] = touching;
   }
 
   // Gather: every sphere sums its own pairs in pair order.
   const long n = static_cast<long>(s.size());
+  const std::uint32_t* __restrict off = p.offset.data();
+  const std::uint32_t* __restrict refs = p.ref.data();
+  Vec3* __restrict fo = s.f.data();
+  Vec3* __restrict to = s.t.data();
 #pragma omp parallel for schedule(static) num_threads(w.params.threads) if (par(w, s.size()))
   for (long q = 0; q < n; ++q) {
     Vec3 f = Vec3::Zero(), t = Vec3::Zero();
-    for (std::uint32_t r = p.offset[q]; r < p.offset[q + 1]; ++r) {
-      const std::uint32_t ref = p.ref[r];
-      const std::uint32_t k = ref >> 1;
-      if (!(p.flags[k] & PairContacts::touching)) continue;
+    for (std::uint32_t r = off[q]; r < off[q + 1]; ++r) {
+      const std::uint32_t ref = refs[r];
+      const PairContacts::Load& l = load[ref >> 1];
       if (ref & 1u) {
-        f -= p.force[k];
-        t += p.torque_j[k];
+        f -= l.force;
+        t += l.torque_j;
       } else {
-        f += p.force[k];
-        t += p.torque_i[k];
+        f += l.force;
+        t += l.torque_i;
       }
     }
-    s.f[q] = f;
-    s.t[q] = t;
+    fo[q] = f;
+    to[q] = t;
   }
 
   // Sphere-wall contacts (walls have infinite mass and radius), wall by wall.
@@ -494,16 +524,14 @@ void stage_record(World& w) {
   w.energy.gravity_potential = ke[2];
 
   const PairContacts& p = w.pairs;
-  const auto pe = chunked_sum<4>(p.size(), w.params.threads, w.scratch,
-                                 [&](std::size_t k, std::array<double, 4>& acc) {
-    if (!(p.flags[k] & PairContacts::touching)) return;
-    acc[0] += p.energy[k][0];
-    acc[1] += p.energy[k][1];
-    acc[2] += p.energy[k][2];
-    acc[3] += 1.0;
-  });
-  double elastic = pe[0], damp = pe[1], fric = pe[2];
-  std::size_t contacts = static_cast<std::size_t>(pe[3]);
+  double elastic = 0.0, damp = 0.0, fric = 0.0;
+  std::size_t contacts = 0;
+  for (std::size_t c = 0; c + 3 < p.chunk_energy.size(); c += 4) {
+    elastic += p.chunk_energy[c];
+    damp += p.chunk_energy[c + 1];
+    fric += p.chunk_energy[c + 2];
+    contacts += static_cast<std::size_t>(p.chunk_energy[c + 3]);
+  }
   double wall_work = 0.0;
   for (std::size_t q = 0; q < w.walls.size(); ++q) {
     const WallContacts& c = w.wall_contacts[q];

@@ -59,11 +59,26 @@ struct PairContacts {
   std::vector<std::uint32_t> i, j;   // i < j, sorted by (i, j)
   std::vector<Vec3> shear;           // tangential spring (m)
   std::vector<std::uint8_t> flags;
-  // Contact stage output per pair (valid where touching).
-  std::vector<Vec3> force;           // on i (N)
-  std::vector<Vec3> torque_i, torque_j;  // (N m)
-  std::vector<double> normal_force;  // >0 repulsive (N)
-  std::vector<Eigen::Vector3d> energy;  // elastic (J), damping loss (J), friction loss (J)
+  // Constants of each listed pair, set when the list is built (a stream, not random access).
+  struct Geometry {
+    double r_sum;      // r_i + r_j (m)
+    double r_star;     // equivalent radius (m), thesis Eq. 5
+    double m_star;     // equivalent mass (kg), thesis Eq. 6
+    std::uint32_t pc;  // index into the material pair table
+  };
+  std::vector<Geometry> geometry;
+  // Contact stage output per pair, zero where not touching, one record per pair so that the
+  // gather reads one place.
+  struct Load {
+    Vec3 force;     // on i (N); j gets -force
+    Vec3 torque_i;  // (N m)
+    Vec3 torque_j;  // (N m)
+  };
+  std::vector<Load> load;
+  // Energy of the last contacts stage summed per fixed chunk of pairs (in chunk order, so the
+  // totals do not depend on the thread count): elastic (J), damping loss (J), friction loss
+  // (J), touching count, four numbers a chunk.
+  std::vector<double> chunk_energy;
   // Per sphere, its pair references in pair order: 2 * pair + (1 if the sphere is j).
   std::vector<std::uint32_t> offset, ref;
 

@@ -1,0 +1,206 @@
+// `bpmcal bench settle`: the settling benchmark of issue 2 (data/bench/README.md). A bed of
+// spheres read from a plain `x y z r` file settles under gravity in a cylinder 0.12 m across
+// with a floor; rock of thesis Table 6 with restitution 0.5, friction 0.5, no rolling friction,
+// dt = 1e-6 s. Prints particle-steps per second per core (median of --repeat runs) and where
+// the time goes per stage. --scaling N1,N2,... tiles/trims the bed to N spheres and prints the
+// time per particle-step for each size (the linear-cost check).
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <ctime>
+#include <iostream>
+#include <map>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "calibration/cli/command_registry.hpp"
+#include "calibration/input_error.hpp"
+#include "calibration/scene/sphere_file.hpp"
+#include "engine/spatial_order.hpp"
+#include "engine/world.hpp"
+
+namespace bpmcal::cli {
+
+namespace {
+
+using engine::Vec3;
+
+struct BenchOptions {
+  std::string particles = "data/bench/settle_bed.xyzr";
+  unsigned long steps = 5000;
+  int repeat = 3;
+  int threads = 1;
+  std::string scaling;  // comma-separated sphere counts
+  unsigned long scaling_steps = 1000;
+};
+
+constexpr double kCylinderRadius = 0.06;  // (m): 0.12 m across
+constexpr double kTile = 0.13;            // (m) spacing of tiled copies for --scaling
+
+// Builds the settle World from sphere records (already in the order to use), with `copies`
+// cylinders side by side (copy c offset by c * kTile along x and y on a grid).
+engine::World settle_world(const std::vector<calib::SphereRecord>& recs, int copies, int threads) {
+  engine::World w;
+  w.materials.clear();
+  // thesis Table 6 rock with the benchmark's e = 0.5, mu = 0.5, no rolling friction; the walls
+  // are the same material (as in the peers' runs).
+  w.materials.add(engine::Material::rock(), engine::Interaction{0.5, 0.5, 0.0});
+  std::vector<Vec3> pos(recs.size());
+  for (std::size_t k = 0; k < recs.size(); ++k) pos[k] = recs[k].x;
+  const auto order = engine::morton_order(pos, 0.004);
+  for (std::uint32_t k : order)
+    w.spheres.add(recs[k].x, recs[k].r, 2630.0, 0, static_cast<std::uint64_t>(recs[k].line));
+  const int side = static_cast<int>(std::ceil(std::sqrt(static_cast<double>(copies))));
+  for (int c = 0; c < copies; ++c) {
+    const Vec3 o((c % side) * kTile, (c / side) * kTile, 0.0);
+    auto cyl = engine::Wall::cylinder_inner(o, Vec3::UnitZ(), kCylinderRadius,
+                                            std::numeric_limits<double>::infinity(), true, false);
+    cyl.material = 0;
+    cyl.name = "cylinder" + std::to_string(c);
+    w.walls.push_back(cyl);
+  }
+  w.params.dt = 1e-6;
+  w.params.gravity = Vec3(0, 0, -9.81);
+  w.params.threads = threads;
+  return w;
+}
+
+// The bed trimmed or tiled to about n spheres: the lowest spheres of one bed (a shallower bed)
+// for n below the file's count, else copies of it in neighbouring cylinders, each trimmed alike.
+std::vector<calib::SphereRecord> sized_bed(const std::vector<calib::SphereRecord>& bed,
+                                           std::size_t n, int& copies) {
+  copies = static_cast<int>((n + bed.size() - 1) / bed.size());
+  const std::size_t per = n / static_cast<std::size_t>(copies);
+  std::vector<calib::SphereRecord> sorted = bed;
+  std::stable_sort(sorted.begin(), sorted.end(),
+                   [](const calib::SphereRecord& a, const calib::SphereRecord& b) { return a.x.z() < b.x.z(); });
+  sorted.resize(std::min(per, sorted.size()));
+  std::vector<calib::SphereRecord> out;
+  const int side = static_cast<int>(std::ceil(std::sqrt(static_cast<double>(copies))));
+  for (int c = 0; c < copies; ++c) {
+    const Vec3 o((c % side) * kTile, (c / side) * kTile, 0.0);
+    for (const auto& r : sorted) out.push_back({r.x + o, r.r, r.line + 100000L * c});
+  }
+  return out;
+}
+
+double cpu_seconds() {
+  timespec ts{};
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
+  return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
+}
+
+struct RunResult {
+  double seconds;
+  double cpu;  // process CPU time (s): all threads, insensitive to other load on the machine
+  std::vector<std::pair<std::string, double>> stages;
+  std::uint64_t builds;
+  std::size_t contacts;
+  double ke;
+  std::size_t listed;
+};
+
+RunResult run_once(const std::vector<calib::SphereRecord>& recs, int copies, int threads,
+                   unsigned long steps) {
+  engine::World w = settle_world(recs, copies, threads);
+  const engine::StepStatus st = w.initialise();
+  if (!st.ok) throw InputError("bench settle: " + st.message);
+  w.reset_stage_timers();
+  const std::uint64_t b0 = w.neighbour_builds;
+  const double c0 = cpu_seconds();
+  const auto t0 = std::chrono::steady_clock::now();
+  const engine::StepStatus s = w.advance(steps);
+  const double sec = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  const double cpu = cpu_seconds() - c0;
+  if (!s.ok) throw InputError("bench settle: " + s.message);
+  RunResult r{sec, cpu, {}, w.neighbour_builds - b0, w.contact_count, w.energy.kinetic, w.pairs.size()};
+  for (const auto& stg : w.stages) r.stages.emplace_back(stg.name, stg.seconds);
+  return r;
+}
+
+double median(std::vector<double> v) {
+  std::sort(v.begin(), v.end());
+  const std::size_t n = v.size();
+  return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
+}
+
+void run_bench(const BenchOptions& o) {
+  if (o.steps == 0) throw InputError("", 0, "--steps", "expected at least 1 step");
+  if (o.repeat < 1) throw InputError("", 0, "--repeat", "expected at least 1 run");
+  if (o.threads < 1) throw InputError("", 0, "--threads", "expected at least 1 thread");
+  const auto bed = calib::read_sphere_file(o.particles);
+  const std::size_t n = bed.size();
+
+  std::printf("bpmcal bench settle: %zu spheres from %s, %lu steps of 1e-6 s, %d thread(s), %d run(s)\n",
+              n, o.particles.c_str(), o.steps, o.threads, o.repeat);
+  std::vector<double> rates, cpu_rates;
+  RunResult last{};
+  const double work = static_cast<double>(n) * static_cast<double>(o.steps);
+  for (int k = 0; k < o.repeat; ++k) {
+    last = run_once(bed, 1, o.threads, o.steps);
+    rates.push_back(work / last.seconds);
+    cpu_rates.push_back(work / last.cpu);
+    std::printf("  run %d: %.3f s wall, %.3f s CPU: %.4g particle-steps/s wall, %.4g per CPU-second "
+                "(%lu neighbour builds, %zu listed pairs, %zu contacts at end)\n",
+                k + 1, last.seconds, last.cpu, rates.back(), cpu_rates.back(),
+                static_cast<unsigned long>(last.builds), last.listed, last.contacts);
+  }
+  const double med = median(rates);
+  std::printf("median: %.4g particle-steps/s/core by wall clock (%.4g particle-steps/s on %d thread(s)); "
+              "%.4g particle-steps per CPU-second\n",
+              med / o.threads, med, o.threads, median(cpu_rates));
+  std::printf("profile of the last run (share of step time):\n");
+  double total = 0.0;
+  for (const auto& [name, sec] : last.stages) total += sec;
+  for (const auto& [name, sec] : last.stages)
+    std::printf("  %-11s %6.1f %%  %8.1f ns/particle-step\n", name.c_str(), 100.0 * sec / total,
+                1e9 * sec / (static_cast<double>(n) * static_cast<double>(o.steps)));
+
+  if (!o.scaling.empty()) {
+    std::vector<std::size_t> sizes;
+    std::stringstream ss(o.scaling);
+    std::string item;
+    while (std::getline(ss, item, ',')) {
+      char* end = nullptr;
+      const unsigned long v = std::strtoul(item.c_str(), &end, 10);
+      if (item.empty() || *end != '\0' || v < 100)
+        throw InputError("", 0, "--scaling", "expected comma-separated sphere counts >= 100, found '" + item + "'");
+      sizes.push_back(v);
+    }
+    std::printf("scaling (%lu steps, %d thread(s), median of %d):\n", o.scaling_steps, o.threads, o.repeat);
+    std::printf("  %10s %8s %14s %10s\n", "spheres", "copies", "ns/particle-step", "vs first");
+    double first = 0.0;
+    for (std::size_t target : sizes) {
+      int copies = 1;
+      const auto recs = sized_bed(bed, target, copies);
+      std::vector<double> t;
+      for (int k = 0; k < o.repeat; ++k)
+        t.push_back(run_once(recs, copies, o.threads, o.scaling_steps).seconds);
+      const double ns = 1e9 * median(t) / (static_cast<double>(recs.size()) * static_cast<double>(o.scaling_steps)) * o.threads;
+      if (first == 0.0) first = ns;
+      std::printf("  %10zu %8d %14.1f %9.2fx\n", recs.size(), copies, ns, ns / first);
+    }
+  }
+}
+
+void setup(CLI::App& app) {
+  auto* bench = app.add_subcommand("bench", "performance benchmarks");
+  bench->require_subcommand(1);
+  auto opts = std::make_shared<BenchOptions>();
+  auto* settle = bench->add_subcommand("settle", "settling bed benchmark (particle-steps/s/core)");
+  settle->add_option("--particles", opts->particles, "start state, one sphere a line: x y z r (m)");
+  settle->add_option("--steps", opts->steps, "steps per run");
+  settle->add_option("--repeat", opts->repeat, "runs (the median is reported)");
+  settle->add_option("--threads", opts->threads, "OpenMP threads inside the simulation");
+  settle->add_option("--scaling", opts->scaling, "also time these sphere counts, e.g. 1000,10000,100000");
+  settle->add_option("--scaling-steps", opts->scaling_steps, "steps per run of the scaling table");
+  settle->callback([opts] { run_bench(*opts); });
+}
+
+const CommandRegistration reg(50, setup);
+
+}  // namespace
+
+}  // namespace bpmcal::cli
