@@ -12,13 +12,17 @@
 // delta_t is the tangential spring, the time integral of the tangential relative velocity at
 // the contact point since the contact began. Each step it is first rotated into the current
 // tangent plane (its normal component removed and its length kept), so that a contact that
-// rolls over a sphere does not store a spurious normal stretch. When the Coulomb cap is reached
-// the spring is shortened to hold exactly the capped force (the slip); damping then does not
-// act tangentially. 4/3 E* sqrt(R*) dn^(3/2) is evaluated as 2/3 S_n dn (no pow).
+// rolls over a sphere does not store a spurious normal stretch. When the spring force exceeds
+// the Coulomb cap the spring is shortened to hold exactly the capped force (the slip) and
+// damping does not act tangentially; otherwise spring plus damping is capped (as LIGGGHTS's
+// history model does), so damping never loads the spring. 4/3 E* sqrt(R*) dn^(3/2) is
+// evaluated as 2/3 S_n dn (no pow).
 //
 // Energies: stored elastic energy 8/15 E* sqrt(R*) dn^(5/2) = 2/5 F_n dn plus 1/2 S_t |delta_t|^2;
-// damping dissipation (F_nd.v_n + F_td.v_t) dt and friction dissipation mu F_n |slip|, both
-// with the mid-step velocities this step sees.
+// damping dissipation (F_nd.v_n + F_td.v_t) dt, friction dissipation mu F_n |slip| plus the
+// rolling resistance's |tau| |w| dt, with the mid-step velocities this step sees. (The
+// no-slip model is not exactly conservative: S_t changes with dn while the spring is held, so
+// 1/2 S_t |delta_t|^2 is stored energy only to first order.)
 #include <Eigen/Core>
 #include <Eigen/Geometry>  // cross products on Vec3
 #include <cmath>
@@ -69,30 +73,45 @@ struct HertzMindlinResult {
   }
   shear += vt * dt;
   const double ct = pc.damping_t * root;  // = -2 sqrt(5/6) beta sqrt(S_t m*)
-  Eigen::Vector3d ft = -st * shear - ct * vt;  // Eq. 9, 10
   const double cap = pc.friction * (fn > 0.0 ? fn : 0.0);
-  const double ft2 = ft.squaredNorm();
   double loss_fric = 0.0;
-  if (ft2 > cap * cap) {
-    const double ftn = std::sqrt(ft2);
-    ft *= cap / ftn;
-    const Eigen::Vector3d trial = shear;
-    shear = (st > 0.0) ? Eigen::Vector3d(-ft / st) : Eigen::Vector3d::Zero();
-    loss_fric = cap * (trial - shear).norm();
+  Eigen::Vector3d ft = -st * shear;  // Eq. 9, the spring
+  const double fs2 = ft.squaredNorm();
+  if (fs2 > cap * cap) {
+    // Sliding: the spring slips back to hold exactly mu_s F_n; the slip dissipates.
+    const double fs = std::sqrt(fs2);
+    const double keep = cap / fs;
+    loss_fric = cap * (1.0 - keep) * fs / st;  // mu F_n x slip length
+    shear *= keep;
+    ft *= keep;
   } else {
-    loss_damp += ct * vt.squaredNorm() * dt;
+    // Sticking: spring plus damping (Eq. 10), the sum capped at mu_s F_n without touching the
+    // spring, so that damping never charges the spring with energy.
+    Eigen::Vector3d total = ft - ct * vt;
+    const double t2 = total.squaredNorm();
+    if (t2 > cap * cap) total *= cap / std::sqrt(t2);
+    loss_damp -= (total - ft).dot(vt) * dt;
+    ft = total;
   }
-
   out.force = fn * n + ft;
   const Eigen::Vector3d nxft = n.cross(ft);
   out.torque_i = -li * nxft;
   out.torque_j = -lj * nxft;
   if (pc.rolling > 0.0 && fn > 0.0) {
+    // Rolling resistance works against each body's own spin: loss |tau| |w| dt.
     const double wi2 = wi.squaredNorm();
-    if (wi2 > 0.0) out.torque_i -= (pc.rolling * fn * li / std::sqrt(wi2)) * wi;
+    if (wi2 > 0.0) {
+      const double wn = std::sqrt(wi2);
+      out.torque_i -= (pc.rolling * fn * li / wn) * wi;
+      loss_fric += pc.rolling * fn * li * wn * dt;
+    }
     if (has_j) {
       const double wj2 = wj.squaredNorm();
-      if (wj2 > 0.0) out.torque_j -= (pc.rolling * fn * lj / std::sqrt(wj2)) * wj;
+      if (wj2 > 0.0) {
+        const double wn = std::sqrt(wj2);
+        out.torque_j -= (pc.rolling * fn * lj / wn) * wj;
+        loss_fric += pc.rolling * fn * lj * wn * dt;
+      }
     }
   }
   out.elastic_energy = 0.4 * fn_el * dn + 0.5 * st * shear.squaredNorm();
