@@ -19,7 +19,7 @@
 // evaluated as 2/3 S_n dn (no pow).
 //
 // Energies: stored elastic energy 8/15 E* sqrt(R*) dn^(5/2) = 2/5 F_n dn plus 1/2 S_t |delta_t|^2;
-// damping dissipation (F_nd.v_n + F_td.v_t) dt, friction dissipation mu F_n |slip| plus the
+// damping dissipation (trapezoidal in the damping force, see below), friction dissipation mu F_n |slip| plus the
 // rolling resistance's |tau| |w| dt, with the mid-step velocities this step sees. (The
 // no-slip model is not exactly conservative: S_t changes with dn while the spring is held, so
 // 1/2 S_t |delta_t|^2 is stored energy only to first order.)
@@ -44,14 +44,16 @@ struct HertzMindlinResult {
 // contact point (m; lj unused for a wall). r_star, m_star: equivalent radius (m) and mass (kg).
 // v_rel: velocity of i relative to j at the contact point (m/s). wi, wj: angular velocities
 // (rad/s) for rolling friction (wj ignored when has_j is false). shear: the tangential spring
-// (m), updated in place.
+// (m), updated in place. damping_force: the damping force on i of the previous step (N),
+// replaced by this step's (for the energy account).
 //
 // Cost: sqrt(S m*) is evaluated as sqrt(2 E*) sqrt(m*) (R* dn)^(1/4) with sqrt(2 E*), sqrt(8 G*)
 // precomputed per material pair, so a contact takes four square roots.
 [[gnu::always_inline]] inline HertzMindlinResult hertz_mindlin(
     const PairConstants& pc, const Eigen::Vector3d& n, double dn, double li, double lj,
     double r_star, double m_star, const Eigen::Vector3d& v_rel, const Eigen::Vector3d& wi,
-    const Eigen::Vector3d& wj, bool has_j, double dt, Eigen::Vector3d& shear) {
+    const Eigen::Vector3d& wj, bool has_j, double dt, Eigen::Vector3d& shear,
+    Eigen::Vector3d& damping_force) {
   HertzMindlinResult out;
   const double sq = std::sqrt(r_star * dn);
   const double sn = 2.0 * pc.e_star * sq;  // Eq. 8
@@ -62,7 +64,7 @@ struct HertzMindlinResult {
   const double root = std::sqrt(m_star * sq);          // sqrt(m*) (R* dn)^(1/4)
   const double cn = pc.damping_n * root;               // = -2 sqrt(5/6) beta sqrt(S_n m*)
   const double fn = fn_el - cn * vn;                    // Eq. 3
-  double loss_damp = cn * vn * vn * dt;
+  Eigen::Vector3d fd = (-cn * vn) * n;                  // damping force on i, normal part
 
   // Rotate the spring into the current tangent plane, keeping its length.
   const double s2 = shear.squaredNorm();
@@ -90,9 +92,14 @@ struct HertzMindlinResult {
     Eigen::Vector3d total = ft - ct * vt;
     const double t2 = total.squaredNorm();
     if (t2 > cap * cap) total *= cap / std::sqrt(t2);
-    loss_damp -= (total - ft).dot(vt) * dt;
+    fd += total - ft;
     ft = total;
   }
+  // Damping work, trapezoidal in the force: velocity Verlet applies this step's force over the
+  // half kicks either side of v_rel (the mid-step velocity), so booking (F_d,prev + F_d,now)/2
+  // . v_rel dt sums exactly to the kinetic energy the damping removed.
+  const double loss_damp = -0.5 * dt * (fd + damping_force).dot(v_rel);
+  damping_force = fd;
   out.force = fn * n + ft;
   const Eigen::Vector3d nxft = n.cross(ft);
   out.torque_i = -li * nxft;

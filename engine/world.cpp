@@ -87,6 +87,7 @@ void World::exclude_pair(std::uint32_t a, std::uint32_t b) {
   if (k >= 0) {
     pairs.flags[k] = PairContacts::excluded;
     pairs.shear[k].setZero();
+    pairs.damping[k].setZero();
     pairs.load[k] = PairContacts::Load{Vec3::Zero(), Vec3::Zero(), Vec3::Zero()};
   }
 }
@@ -97,6 +98,7 @@ void World::include_pair(std::uint32_t a, std::uint32_t b) {
   if (k >= 0) {
     pairs.flags[k] = 0;
     pairs.shear[k].setZero();
+    pairs.damping[k].setZero();
     pairs.load[k] = PairContacts::Load{Vec3::Zero(), Vec3::Zero(), Vec3::Zero()};
   }
 }
@@ -240,7 +242,7 @@ void build_neighbours(World& w) {
 
   // Carry history over: both lists are sorted by (i, j).
   const std::size_t np = fresh.size();
-  std::vector<Vec3> shear(np, Vec3::Zero());
+  std::vector<Vec3> shear(np, Vec3::Zero()), damping(np, Vec3::Zero());
   std::vector<std::uint8_t> flags(np, 0);
   {
     std::size_t a = 0;
@@ -249,6 +251,7 @@ void build_neighbours(World& w) {
       while (a < p.size() && (p.i[a] < fi || (p.i[a] == fi && p.j[a] < fj))) ++a;
       if (a < p.size() && p.i[a] == fi && p.j[a] == fj) {
         shear[k] = p.shear[a];
+        damping[k] = p.damping[a];
         flags[k] = p.flags[a];
       }
     }
@@ -262,6 +265,7 @@ void build_neighbours(World& w) {
   p.i = std::move(fresh.i);
   p.j = std::move(fresh.j);
   p.shear = std::move(shear);
+  p.damping = std::move(damping);
   p.flags = std::move(flags);
   p.load.assign(np, PairContacts::Load{Vec3::Zero(), Vec3::Zero(), Vec3::Zero()});
   p.geometry.resize(np);
@@ -310,6 +314,7 @@ void build_neighbours(World& w) {
           ++a;
         const bool same = a < old.sphere.size() && old.sphere[a] == k && old.patch[a] == pt;
         nw.shear.push_back(same ? old.shear[a] : Vec3::Zero());
+        nw.damping.push_back(same ? old.damping[a] : Vec3::Zero());
         nw.touching.push_back(same ? old.touching[a] : 0);
       }
     }
@@ -344,6 +349,7 @@ void stage_contacts(World& w) {
   const PairContacts::Geometry* __restrict geom = p.geometry.data();
   std::uint8_t* __restrict flags = p.flags.data();
   Vec3* __restrict shear = p.shear.data();
+  Vec3* __restrict damping = p.damping.data();
   PairContacts::Load* __restrict load = p.load.data();
 
   const long chunks = static_cast<long>((p.size() + kChunk - 1) / kChunk);
@@ -365,6 +371,7 @@ void stage_contacts(World& w) {
         if (fl) {  // the contact just ended
           fl = 0;
           shear[k].setZero();
+          damping[k].setZero();
           load[k] = PairContacts::Load{Vec3::Zero(), Vec3::Zero(), Vec3::Zero()};
         }
         continue;
@@ -376,7 +383,8 @@ void stage_contacts(World& w) {
       const double li = radius[a] - 0.5 * dn, lj = radius[b] - 0.5 * dn;
       const Vec3 vrel = v[a] - v[b] - (li * om[a] + lj * om[b]).cross(n);
       const HertzMindlinResult r = hertz_mindlin(table[g.pc], n, dn, li, lj, g.r_star, g.m_star,
-                                                 vrel, om[a], om[b], true, dt, shear[k]);
+                                                 vrel, om[a], om[b], true, dt, shear[k],
+                                                 damping[k]);
       load[k] = PairContacts::Load{r.force, r.torque_i, r.torque_j};
       e_el += r.elastic_energy;
       e_damp += r.damping_loss;
@@ -427,6 +435,7 @@ void stage_contacts(World& w) {
       if (!(pr.gap < r) || s.inv_mass[k] == 0.0) {
         c.touching[e] = 0;
         c.shear[e].setZero();
+        c.damping[e].setZero();
         continue;
       }
       c.touching[e] = 1;
@@ -435,7 +444,8 @@ void stage_contacts(World& w) {
       const Vec3 vrel = s.v[k] - l * s.w[k].cross(pr.n) - wl.velocity;
       const PairConstants& pc = table[s.material[k] * nm + wl.material];
       const HertzMindlinResult res = hertz_mindlin(pc, pr.n, dn, l, 0.0, r, s.mass[k], vrel,
-                                                   s.w[k], Vec3::Zero(), false, dt, c.shear[e]);
+                                                   s.w[k], Vec3::Zero(), false, dt, c.shear[e],
+                                                   c.damping[e]);
       c.force[e] = res.force;
       c.torque[e] = res.torque_i;
       c.energy[e] = Eigen::Vector3d(res.elastic_energy, res.damping_loss, res.friction_loss);

@@ -58,6 +58,7 @@ struct PairContacts {
 
   std::vector<std::uint32_t> i, j;   // i < j, sorted by (i, j)
   std::vector<Vec3> shear;           // tangential spring (m)
+  std::vector<Vec3> damping;         // damping force on i at the last step (N), energy account
   std::vector<std::uint8_t> flags;
   // Constants of each listed pair, set when the list is built (a stream, not random access).
   struct Geometry {
@@ -91,6 +92,7 @@ struct WallContacts {
   std::vector<std::uint32_t> sphere;  // ascending
   std::vector<std::uint8_t> patch;    // wall patch (see wall_patch_count)
   std::vector<Vec3> shear;            // tangential spring (m)
+  std::vector<Vec3> damping;          // damping force on the sphere at the last step (N)
   std::vector<std::uint8_t> touching;
   std::vector<Vec3> force, torque;    // on the sphere (N, N m)
   std::vector<Eigen::Vector3d> energy;

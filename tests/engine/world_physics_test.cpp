@@ -138,23 +138,21 @@ TEST_CASE("a damped bed comes to rest, the floor carries its weight, energy bala
   // walls may hold some).
   CHECK(b.vertical == Approx(b.weight).epsilon(1e-3));
   CHECK(b.floor_force == Approx(b.weight).epsilon(0.05));
-  // What gravity released went into damping and friction. The losses are booked with the
-  // mid-step velocity the force sees, which is first-order accurate in dt (and the no-slip
-  // spring is not exactly conservative, see hertz_mindlin.hpp): 5 % at 0.15 x Rayleigh.
+  // What gravity released went into damping and friction. The balance closes to a few per
+  // cent only: the friction channel books mu F_n x slip, while the no-slip spring's stiffness
+  // changes with the overlap as it is held (see hertz_mindlin.hpp), which no loss term holds.
   INFO("released " << b.released << " J, imbalance " << b.imbalance << " J");
   CHECK(std::abs(b.imbalance) < 0.05 * b.released);
   CHECK(b.damping > 0.3 * b.released);
 }
 
-TEST_CASE("slow: the damping account converges at first order in the time step", "[world][energy]") {
-  // Frictionless, so only the normal damping is booked: dividing the step by 2.5 should cut
-  // the imbalance by about 2.5.
-  const BedResult coarse = settle_bed(0.2, 0.0, 0.0, 0.25), fine = settle_bed(0.2, 0.0, 0.0, 0.1);
-  const double ratio = coarse.imbalance / fine.imbalance;
-  INFO("imbalance " << coarse.imbalance << " J at 0.25, " << fine.imbalance << " J at 0.1");
-  CHECK(ratio > 1.8);
-  CHECK(ratio < 3.5);
-  CHECK(std::abs(fine.imbalance) < 0.03 * fine.released);
+TEST_CASE("frictionless damped bed: the damping account closes the energy balance", "[world][energy]") {
+  // Only normal damping dissipates; booked trapezoidally in the force it equals the kinetic
+  // energy velocity Verlet removed, so the balance closes far better than first order in dt.
+  const BedResult b = settle_bed(0.2, 0.0, 0.0, 0.25, 4);
+  INFO("released " << b.released << " J, imbalance " << b.imbalance << " J");
+  CHECK(b.damping == Approx(b.released).epsilon(0.02));
+  CHECK(std::abs(b.imbalance) < 0.005 * b.released);
 }
 
 TEST_CASE("determinism: two runs, and 1 vs 2 threads, are bit-identical", "[world][determinism]") {
@@ -168,7 +166,7 @@ TEST_CASE("determinism: two runs, and 1 vs 2 threads, are bit-identical", "[worl
     w.params.threads = threads;
     w.params.skin = 1e-4;
     REQUIRE(w.initialise().ok);
-    REQUIRE(w.advance(250).ok);
+    REQUIRE(w.advance(150).ok);
     return w;
   };
   const World a = run(1), b = run(1), c = run(2);

@@ -1,0 +1,196 @@
+#include "calibration/scene/run_scene.hpp"
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <sstream>
+#include <stdexcept>
+
+#include "calibration/input_error.hpp"
+#include "calibration/io/atomic_file.hpp"
+#include "calibration/scene/scene.hpp"
+#include "engine/snapshot_writer.hpp"
+
+namespace bpmcal::calib {
+
+namespace {
+
+std::string json_string(const std::string& s) {
+  std::string o = "\"";
+  for (const char c : s) {
+    switch (c) {
+      case '"': o += "\\\""; break;
+      case '\\': o += "\\\\"; break;
+      case '\n': o += "\\n"; break;
+      case '\t': o += "\\t"; break;
+      default:
+        if (static_cast<unsigned char>(c) < 0x20) {
+          char b[8];
+          std::snprintf(b, sizeof b, "\\u%04x", c);
+          o += b;
+        } else {
+          o += c;
+        }
+    }
+  }
+  return o + "\"";
+}
+
+std::string num(double v) {
+  if (!std::isfinite(v)) return "null";
+  char b[32];
+  std::snprintf(b, sizeof b, "%.10g", v);
+  return b;
+}
+
+std::string vec(const engine::Vec3& v) {
+  std::string s = "[";
+  s.append(num(v.x())).append(", ").append(num(v.y())).append(", ").append(num(v.z())).append("]");
+  return s;
+}
+
+std::string series_header(const engine::World& w) {
+  std::string h = "time_s,step,kinetic_J,rotational_J,gravity_potential_J,elastic_J,damping_loss_J,"
+                  "friction_loss_J,wall_work_J,total_energy_J,contacts";
+  for (const engine::Wall& wl : w.walls)
+    for (const char* c : {"x", "y", "z"}) h.append(",").append(wl.name).append("_force_").append(c).append("_N");
+  for (const engine::Wall& wl : w.walls)
+    for (const char* c : {"x", "y", "z"})
+      h.append(",").append(wl.name).append("_displacement_").append(c).append("_m");
+  return h + "\n";
+}
+
+void series_row(std::string& out, const engine::World& w) {
+  char b[64];
+  auto add = [&](double v) {
+    std::snprintf(b, sizeof b, ",%.10g", v);
+    out += b;
+  };
+  std::snprintf(b, sizeof b, "%.10g,%llu", w.time, static_cast<unsigned long long>(w.step_count));
+  out += b;
+  const engine::Energies& e = w.energy;
+  for (double v : {e.kinetic, e.rotational, e.gravity_potential, e.elastic + e.bond_elastic,
+                   e.damping_loss, e.friction_loss + e.bond_loss, e.wall_work, e.total()})
+    add(v);
+  out.append(",").append(std::to_string(w.contact_count));
+  for (const engine::Wall& wl : w.walls)
+    for (int c = 0; c < 3; ++c) add(wl.force[c]);
+  for (const engine::Wall& wl : w.walls)
+    for (int c = 0; c < 3; ++c) add(wl.displacement[c]);
+  out += "\n";
+}
+
+std::uint64_t steps_for(double interval, double dt, std::uint64_t fallback) {
+  if (!(interval > 0.0)) return fallback;
+  return std::max<std::uint64_t>(1, static_cast<std::uint64_t>(std::llround(interval / dt)));
+}
+
+}  // namespace
+
+SimResult run_scene(const SimOptions& o) {
+  Scene sc = load_scene(o.scene);
+  engine::World& w = sc.world;
+  if (o.threads > 0) w.params.threads = o.threads;
+
+  io::StagingDir dir(o.out);
+  const std::uint64_t total_steps =
+      static_cast<std::uint64_t>(std::ceil(sc.stop.duration / w.dt - 1e-9));
+  const std::uint64_t series_every = steps_for(sc.output.series_interval, w.dt, std::max<std::uint64_t>(1, total_steps / 1000));
+  const std::uint64_t snap_every = steps_for(sc.output.snapshot_interval, w.dt, 0);
+
+  engine::SnapshotWriter snaps(dir.path(), "snapshots");
+  std::string series = series_header(w);
+  series_row(series, w);
+  snaps.write(w.spheres, w.time);
+
+  SimResult res;
+  const auto t0 = std::chrono::steady_clock::now();
+  auto last_print = t0;
+  res.stop_reason = "duration";
+  w.reset_stage_timers();
+  while (w.step_count < total_steps) {
+    const engine::StepStatus st = w.step();
+    if (!st.ok) throw std::runtime_error(o.scene.string() + ": " + st.message);
+    const bool last = w.step_count == total_steps;
+    bool stop = false;
+    if (sc.stop.kinetic_below >= 0.0 && w.time >= sc.stop.min_time &&
+        w.energy.kinetic + w.energy.rotational < sc.stop.kinetic_below) {
+      stop = true;
+      res.stop_reason = std::string("kinetic energy below ").append(num(sc.stop.kinetic_below)).append(" J");
+    }
+    if (w.step_count % series_every == 0 || last || stop) series_row(series, w);
+    if ((snap_every > 0 && w.step_count % snap_every == 0) || last || stop) snaps.write(w.spheres, w.time);
+    if (o.progress && !o.quiet) {
+      const auto now = std::chrono::steady_clock::now();
+      if (std::chrono::duration<double>(now - last_print).count() > 0.5 || last || stop) {
+        last_print = now;
+        const double el = std::chrono::duration<double>(now - t0).count();
+        const double rate = static_cast<double>(w.step_count) / std::max(el, 1e-9);
+        const double eta = static_cast<double>(total_steps - w.step_count) / std::max(rate, 1e-9);
+        std::fprintf(stderr, "\r[bpmcal sim] t = %.4g / %.4g s, %.0f steps/s, ETA %.0f s   ",
+                     w.time, sc.stop.duration, rate, eta);
+        std::fflush(stderr);
+      }
+    }
+    if (stop) break;
+  }
+  if (o.progress && !o.quiet) std::fprintf(stderr, "\n");
+  res.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  res.steps = w.step_count;
+  res.time = w.time;
+
+  // summary.json: the effective configuration echoed, the final state, the profile.
+  std::ostringstream j;
+  j << "{\n  \"bpmcal_version\": " << json_string(BPMCAL_VERSION) << ",\n"
+    << "  \"scene\": " << json_string(o.scene.string()) << ",\n"
+    << "  \"status\": \"completed\",\n  \"stop_reason\": " << json_string(res.stop_reason) << ",\n"
+    << "  \"spheres\": " << w.spheres.size() << ",\n"
+    << "  \"time_step_s\": " << num(w.dt) << ",\n  \"critical_time_step_s\": " << num(w.critical_time_step()) << ",\n"
+    << "  \"rayleigh_time_step_s\": " << num(w.rayleigh_time_step()) << ",\n"
+    << "  \"steps\": " << w.step_count << ",\n  \"simulated_time_s\": " << num(w.time) << ",\n"
+    << "  \"wall_clock_s\": " << num(res.wall_seconds) << ",\n  \"threads\": " << w.params.threads << ",\n"
+    << "  \"gravity_m_per_s2\": " << vec(w.params.gravity) << ",\n"
+    << "  \"skin_m\": " << num(w.skin) << ",\n  \"neighbour_builds\": " << w.neighbour_builds << ",\n"
+    << "  \"max_speed_m_per_s\": " << num(w.params.max_speed) << ",\n"
+    << "  \"max_angular_speed_rad_per_s\": " << num(w.params.max_angular_speed) << ",\n"
+    << "  \"materials\": [";
+  for (std::size_t k = 0; k < w.materials.size(); ++k) {
+    const engine::Material& m = w.materials.material(static_cast<std::uint32_t>(k));
+    j << (k ? ", " : "") << "{\"name\": " << json_string(m.name) << ", \"density_kg_per_m3\": " << num(m.density)
+      << ", \"shear_modulus_Pa\": " << num(m.shear_modulus) << ", \"poisson\": " << num(m.poisson) << "}";
+  }
+  j << "],\n  \"interactions\": [";
+  bool first = true;
+  for (std::uint32_t a = 0; a < w.materials.size(); ++a)
+    for (std::uint32_t b = a; b < w.materials.size(); ++b) {
+      const engine::Interaction& in = w.materials.interaction(a, b);
+      j << (first ? "" : ", ") << "{\"materials\": [" << json_string(w.materials.material(a).name) << ", "
+        << json_string(w.materials.material(b).name) << "], \"friction\": " << num(in.friction)
+        << ", \"restitution\": " << num(in.restitution) << ", \"rolling_friction\": " << num(in.rolling_friction) << "}";
+      first = false;
+    }
+  const engine::Energies& e = w.energy;
+  j << "],\n  \"final_energy_J\": {\"kinetic\": " << num(e.kinetic) << ", \"rotational\": " << num(e.rotational)
+    << ", \"gravity_potential\": " << num(e.gravity_potential) << ", \"elastic\": " << num(e.elastic)
+    << ", \"damping_loss\": " << num(e.damping_loss) << ", \"friction_loss\": " << num(e.friction_loss)
+    << ", \"wall_work\": " << num(e.wall_work) << ", \"total\": " << num(e.total()) << "},\n"
+    << "  \"contacts\": " << w.contact_count << ",\n  \"walls\": [";
+  for (std::size_t k = 0; k < w.walls.size(); ++k) {
+    const engine::Wall& wl = w.walls[k];
+    j << (k ? ", " : "") << "{\"name\": " << json_string(wl.name) << ", \"force_N\": " << vec(wl.force)
+      << ", \"torque_N_m\": " << vec(wl.torque) << ", \"displacement_m\": " << vec(wl.displacement)
+      << ", \"work_J\": " << num(wl.work) << "}";
+  }
+  j << "],\n  \"stage_seconds\": {";
+  for (std::size_t k = 0; k < w.stages.size(); ++k)
+    j << (k ? ", " : "") << json_string(w.stages[k].name) << ": " << num(w.stages[k].seconds);
+  j << "},\n  \"snapshots\": " << snaps.count() << "\n}\n";
+
+  io::write_file_atomic(dir.path() / "series.csv", series);
+  io::write_file_atomic(dir.path() / "summary.json", j.str());
+  io::write_file_atomic(dir.path() / "scene.toml", sc.source_text);
+  dir.commit();
+  return res;
+}
+
+}  // namespace bpmcal::calib

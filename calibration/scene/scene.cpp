@@ -1,0 +1,547 @@
+#include "calibration/scene/scene.hpp"
+
+#include <toml++/toml.h>
+
+#include <cmath>
+#include <fstream>
+#include <initializer_list>
+#include <random>
+#include <sstream>
+#include <unordered_map>
+
+#include "calibration/input_error.hpp"
+#include "calibration/scene/sphere_file.hpp"
+#include "engine/spatial_order.hpp"
+
+namespace bpmcal::calib {
+
+namespace {
+
+using engine::Vec3;
+constexpr double pi = 3.14159265358979323846;
+
+// Error context: the file name and helpers that read typed values with their source line.
+struct Reader {
+  std::string file;
+
+  [[noreturn]] void fail(const toml::node* n, const std::string& key, const std::string& what) const {
+    throw InputError(file, n ? static_cast<long>(n->source().begin.line) : 0, key, what);
+  }
+
+  // Rejects keys not in `allowed`, naming the first unknown one at its line.
+  void keys(const toml::table& t, const std::string& where,
+            std::initializer_list<const char*> allowed) const {
+    for (auto&& [k, v] : t) {
+      bool ok = false;
+      for (const char* a : allowed) ok = ok || k.str() == a;
+      if (!ok) {
+        std::string list;
+        for (const char* a : allowed) list += std::string(list.empty() ? "" : ", ") + a;
+        throw InputError(file, static_cast<long>(k.source().begin.line), where + std::string(k.str()),
+                         "unknown key (expected one of: " + list + ")");
+      }
+    }
+  }
+
+  const toml::table& table(const toml::table& parent, const char* key, const std::string& where) const {
+    const toml::node* n = parent.get(key);
+    if (!n || !n->is_table()) fail(n ? n : &parent, where + key, "expected a table");
+    return *n->as_table();
+  }
+
+  double number(const toml::table& t, const char* key, const std::string& where, double def,
+                bool required = false) const {
+    const toml::node* n = t.get(key);
+    if (!n) {
+      if (required) fail(&t, where + key, "missing (a number is required)");
+      return def;
+    }
+    if (!n->is_number()) fail(n, where + key, "expected a number");
+    const double v = n->value<double>().value();
+    if (!std::isfinite(v)) fail(n, where + key, "expected a finite number");
+    return v;
+  }
+
+  // A number with a bound: positive (> 0) or non-negative (>= 0).
+  double positive(const toml::table& t, const char* key, const std::string& where, double def,
+                  bool required = false, bool allow_zero = false) const {
+    const double v = number(t, key, where, def, required);
+    if (t.get(key) && (allow_zero ? v < 0.0 : v <= 0.0))
+      fail(t.get(key), where + key, allow_zero ? "expected a number >= 0" : "expected a number > 0");
+    return v;
+  }
+
+  long integer(const toml::table& t, const char* key, const std::string& where, long def,
+               bool required = false) const {
+    const toml::node* n = t.get(key);
+    if (!n) {
+      if (required) fail(&t, where + key, "missing (an integer is required)");
+      return def;
+    }
+    if (!n->is_integer()) fail(n, where + key, "expected an integer");
+    return static_cast<long>(n->value<int64_t>().value());
+  }
+
+  bool boolean(const toml::table& t, const char* key, const std::string& where, bool def) const {
+    const toml::node* n = t.get(key);
+    if (!n) return def;
+    if (!n->is_boolean()) fail(n, where + key, "expected true or false");
+    return n->value<bool>().value();
+  }
+
+  std::string string(const toml::table& t, const char* key, const std::string& where,
+                     const std::string& def, bool required = false) const {
+    const toml::node* n = t.get(key);
+    if (!n) {
+      if (required) fail(&t, where + key, "missing (a string is required)");
+      return def;
+    }
+    if (!n->is_string()) fail(n, where + key, "expected a string");
+    return n->value<std::string>().value();
+  }
+
+  Vec3 vec3(const toml::node* n, const std::string& key) const {
+    if (!n->is_array() || n->as_array()->size() != 3) fail(n, key, "expected an array of 3 numbers");
+    Vec3 v;
+    for (int c = 0; c < 3; ++c) {
+      const toml::node* e = n->as_array()->get(static_cast<std::size_t>(c));
+      if (!e->is_number()) fail(e, key, "expected an array of 3 numbers");
+      v[c] = e->value<double>().value();
+      if (!std::isfinite(v[c])) fail(e, key, "expected finite numbers");
+    }
+    return v;
+  }
+
+  Vec3 vec3(const toml::table& t, const char* key, const std::string& where, const Vec3& def,
+            bool required = false) const {
+    const toml::node* n = t.get(key);
+    if (!n) {
+      if (required) fail(&t, where + key, "missing (an array of 3 numbers is required)");
+      return def;
+    }
+    return vec3(n, where + key);
+  }
+
+  long line(const toml::node* n) const { return n ? static_cast<long>(n->source().begin.line) : 0; }
+};
+
+// Uniform double in [0, 1) from 53 raw bits: the same numbers on every platform.
+struct Random {
+  std::mt19937_64 rng;
+  explicit Random(std::uint64_t seed) : rng(seed) {}
+  double uniform() { return static_cast<double>(rng() >> 11) * 0x1.0p-53; }
+  double normal() {  // Box–Muller
+    const double u1 = 1.0 - uniform(), u2 = uniform();
+    return std::sqrt(-2.0 * std::log(u1)) * std::cos(2.0 * pi * u2);
+  }
+};
+
+struct RadiusLaw {
+  enum class Kind { constant, uniform, normal } kind = Kind::constant;
+  double value = 0, min = 0, max = 0, mean = 0, sd = 0;  // (m)
+  double draw(Random& r) const {
+    switch (kind) {
+      case Kind::constant: return value;
+      case Kind::uniform: return min + (max - min) * r.uniform();
+      case Kind::normal:
+        for (;;) {  // truncated to [min, max] by rejection
+          const double x = mean + sd * r.normal();
+          if (x >= min && x <= max) return x;
+        }
+    }
+    return value;
+  }
+};
+
+RadiusLaw read_radius(const Reader& rd, const toml::table& t, const std::string& where) {
+  rd.keys(t, where, {"distribution", "value", "min", "max", "mean", "sd"});
+  RadiusLaw law;
+  const std::string d = rd.string(t, "distribution", where, "constant");
+  if (d == "constant") {
+    law.kind = RadiusLaw::Kind::constant;
+    law.value = rd.positive(t, "value", where, 0, true);
+  } else if (d == "uniform" || d == "normal") {
+    law.kind = d == "uniform" ? RadiusLaw::Kind::uniform : RadiusLaw::Kind::normal;
+    law.min = rd.positive(t, "min", where, 0, true);
+    law.max = rd.positive(t, "max", where, 0, true);
+    if (law.max < law.min) rd.fail(t.get("max"), where + "max", "expected max >= min");
+    if (law.kind == RadiusLaw::Kind::normal) {
+      law.mean = rd.positive(t, "mean", where, 0, true);
+      law.sd = rd.positive(t, "sd", where, 0, true, true);
+      if (law.mean < law.min || law.mean > law.max)
+        rd.fail(t.get("mean"), where + "mean", "expected min <= mean <= max");
+    }
+  } else {
+    rd.fail(t.get("distribution"), where + "distribution", "expected \"constant\", \"uniform\" or \"normal\"");
+  }
+  return law;
+}
+
+// Random sequential addition of non-overlapping spheres in a box: they are then 'poured' by
+// gravity when the run starts.
+std::vector<SphereRecord> pour(const Reader& rd, const toml::table& g, const std::string& where,
+                               const std::vector<SphereRecord>& existing) {
+  rd.keys(g, where, {"count", "seed", "region_min", "region_max", "radius", "max_attempts"});
+  const long count = rd.integer(g, "count", where, 0, true);
+  if (count < 1) rd.fail(g.get("count"), where + "count", "expected an integer >= 1");
+  Random rng(static_cast<std::uint64_t>(rd.integer(g, "seed", where, 1)));
+  const Vec3 lo = rd.vec3(g, "region_min", where, Vec3::Zero(), true);
+  const Vec3 hi = rd.vec3(g, "region_max", where, Vec3::Zero(), true);
+  if ((hi - lo).minCoeff() <= 0.0) rd.fail(g.get("region_max"), where + "region_max", "expected region_max > region_min in x, y and z");
+  const RadiusLaw law = read_radius(rd, rd.table(g, "radius", where), where + "radius.");
+  const long attempts = rd.integer(g, "max_attempts", where, 2000);
+
+  std::vector<SphereRecord> placed;
+  // Neighbour check by brute force over a coarse grid of buckets.
+  const double rmax = law.kind == RadiusLaw::Kind::constant ? law.value : law.max;
+  const double cell = 2.0 * rmax;
+  std::unordered_map<long long, std::vector<std::size_t>> grid;
+  std::vector<SphereRecord> all = existing;
+  auto key = [&](long x, long y, long z) { return (x * 73856093LL) ^ (y * 19349663LL) ^ (z * 83492791LL); };
+  auto cell_of = [&](const Vec3& p, long& x, long& y, long& z) {
+    x = static_cast<long>(std::floor(p.x() / cell));
+    y = static_cast<long>(std::floor(p.y() / cell));
+    z = static_cast<long>(std::floor(p.z() / cell));
+  };
+  for (std::size_t k = 0; k < all.size(); ++k) {
+    long x, y, z;
+    cell_of(all[k].x, x, y, z);
+    grid[key(x, y, z)].push_back(k);
+  }
+  const long line = rd.line(&g);
+  for (long n = 0; n < count; ++n) {
+    const double r = law.draw(rng);
+    if (2.0 * r > (hi - lo).minCoeff()) rd.fail(&g, where + "radius", "a sphere is larger than the region");
+    bool done = false;
+    for (long a = 0; a < attempts && !done; ++a) {
+      const Vec3 p(lo.x() + r + (hi.x() - lo.x() - 2 * r) * rng.uniform(),
+                   lo.y() + r + (hi.y() - lo.y() - 2 * r) * rng.uniform(),
+                   lo.z() + r + (hi.z() - lo.z() - 2 * r) * rng.uniform());
+      long cx, cy, cz;
+      cell_of(p, cx, cy, cz);
+      bool free = true;
+      const long reach = static_cast<long>(std::ceil((r + std::max(rmax, 0.0)) / cell)) + 1;
+      for (long x = cx - reach; x <= cx + reach && free; ++x)
+        for (long y = cy - reach; y <= cy + reach && free; ++y)
+          for (long z = cz - reach; z <= cz + reach && free; ++z) {
+            const auto it = grid.find(key(x, y, z));
+            if (it == grid.end()) continue;
+            for (std::size_t k : it->second)
+              if ((all[k].x - p).norm() < all[k].r + r) {
+                free = false;
+                break;
+              }
+          }
+      if (!free) continue;
+      grid[key(cx, cy, cz)].push_back(all.size());
+      all.push_back({p, r, line});
+      placed.push_back({p, r, line});
+      done = true;
+    }
+    if (!done)
+      rd.fail(&g, where + "count",
+              "cannot place " + std::to_string(count) + " spheres without overlap in the region (placed " +
+                  std::to_string(n) + "); enlarge the region or reduce count");
+  }
+  return placed;
+}
+
+engine::WallMotion read_motion(const Reader& rd, const toml::table& t, const std::string& where) {
+  rd.keys(t, where, {"type", "velocity", "times", "values"});
+  engine::WallMotion m;
+  const std::string type = rd.string(t, "type", where, "constant_velocity");
+  if (type == "fixed") return m;
+  if (type == "constant_velocity") {
+    m.kind = engine::WallMotion::Kind::constant_velocity;
+    m.velocity = rd.vec3(t, "velocity", where, Vec3::Zero(), true);
+    return m;
+  }
+  if (type != "velocity_program" && type != "displacement_program")
+    rd.fail(t.get("type"), where + "type", "expected \"fixed\", \"constant_velocity\", \"velocity_program\" or \"displacement_program\"");
+  m.kind = type == "velocity_program" ? engine::WallMotion::Kind::velocity_program
+                                      : engine::WallMotion::Kind::displacement_program;
+  const toml::node* tn = t.get("times");
+  const toml::node* vn = t.get("values");
+  if (!tn || !tn->is_array()) rd.fail(tn ? tn : &t, where + "times", "expected an array of times (s)");
+  if (!vn || !vn->is_array()) rd.fail(vn ? vn : &t, where + "values", "expected an array of [x, y, z] values");
+  const toml::array& ta = *tn->as_array();
+  const toml::array& va = *vn->as_array();
+  if (ta.size() < 2 || ta.size() != va.size())
+    rd.fail(vn, where + "values", "expected as many values as times, at least 2");
+  for (std::size_t k = 0; k < ta.size(); ++k) {
+    const toml::node* e = ta.get(k);
+    if (!e->is_number()) rd.fail(e, where + "times", "expected numbers");
+    const double tk = e->value<double>().value();
+    if (k > 0 && !(tk > m.times.back())) rd.fail(e, where + "times", "expected strictly increasing times");
+    m.times.push_back(tk);
+    m.values.push_back(rd.vec3(va.get(k), where + "values"));
+  }
+  return m;
+}
+
+}  // namespace
+
+Scene load_scene(const std::filesystem::path& file) {
+  Scene sc;
+  sc.file = file;
+  Reader rd{file.string()};
+  {
+    std::ifstream in(file);
+    if (!in) throw InputError(file.string(), 0, "", "cannot open the scene file");
+    std::stringstream ss;
+    ss << in.rdbuf();
+    sc.source_text = ss.str();
+  }
+  toml::table root;
+  try {
+    root = toml::parse(sc.source_text, file.string());
+  } catch (const toml::parse_error& e) {
+    throw InputError(file.string(), static_cast<long>(e.source().begin.line), "",
+                     "TOML syntax: " + std::string(e.description()));
+  }
+  rd.keys(root, "", {"simulation", "output", "material", "interaction", "particles", "wall"});
+  engine::World& w = sc.world;
+
+  // [simulation]
+  const toml::table& sim = rd.table(root, "simulation", "");
+  const std::string ws = "simulation.";
+  rd.keys(sim, ws, {"duration", "time_step", "time_step_fraction", "gravity", "threads", "max_speed",
+                    "max_angular_speed_deg", "skin", "stop_kinetic_energy", "stop_min_time"});
+  sc.stop.duration = rd.positive(sim, "duration", ws, 0, true);
+  w.params.dt = rd.positive(sim, "time_step", ws, 0.0);
+  w.params.dt_fraction = rd.positive(sim, "time_step_fraction", ws, 0.2);
+  if (w.params.dt_fraction > 1.0) rd.fail(sim.get("time_step_fraction"), ws + "time_step_fraction", "expected a fraction of the critical step <= 1");
+  w.params.gravity = rd.vec3(sim, "gravity", ws, Vec3(0, 0, -9.81));
+  const long threads = rd.integer(sim, "threads", ws, 1);
+  if (threads < 1 || threads > 1024) rd.fail(sim.get("threads"), ws + "threads", "expected 1..1024");
+  w.params.threads = static_cast<int>(threads);
+  w.params.max_speed = rd.positive(sim, "max_speed", ws, 0.0);
+  w.params.max_angular_speed = rd.positive(sim, "max_angular_speed_deg", ws, 0.0) * pi / 180.0;
+  w.params.skin = rd.positive(sim, "skin", ws, 0.0);
+  sc.stop.kinetic_below = rd.positive(sim, "stop_kinetic_energy", ws, -1.0);
+  sc.stop.min_time = rd.positive(sim, "stop_min_time", ws, 0.0, false, true);
+
+  // [output]
+  if (root.get("output")) {
+    const toml::table& out = rd.table(root, "output", "");
+    rd.keys(out, "output.", {"series_interval", "snapshot_interval"});
+    sc.output.series_interval = rd.positive(out, "series_interval", "output.", 0.0);
+    sc.output.snapshot_interval = rd.positive(out, "snapshot_interval", "output.", 0.0);
+  }
+
+  // [[material]]: without any, thesis Table 6 rock (0) and steel (1).
+  if (const toml::node* mn = root.get("material")) {
+    if (!mn->is_array_of_tables()) rd.fail(mn, "material", "expected [[material]] tables");
+    w.materials.clear();
+    std::size_t k = 0;
+    for (const toml::node& e : *mn->as_array()) {
+      const toml::table& t = *e.as_table();
+      const std::string where = "material[" + std::to_string(k++) + "].";
+      rd.keys(t, where, {"name", "density", "shear_modulus", "poisson"});
+      const std::string name = rd.string(t, "name", where, "", true);
+      if (w.materials.find(name) >= 0) rd.fail(t.get("name"), where + "name", "duplicate material name '" + name + "'");
+      const bool preset = name == "rock" || name == "steel";
+      engine::Material m = name == "steel" ? engine::Material::steel() : engine::Material::rock();
+      m.name = name;
+      m.density = rd.positive(t, "density", where, m.density, !preset);
+      m.shear_modulus = rd.positive(t, "shear_modulus", where, m.shear_modulus, !preset);
+      m.poisson = rd.number(t, "poisson", where, m.poisson, !preset);
+      if (m.poisson <= -1.0 || m.poisson >= 0.5) rd.fail(t.get("poisson"), where + "poisson", "expected -1 < poisson < 0.5");
+      w.materials.add(m, engine::Interaction::rock_rock());
+    }
+    // Table 6 rock-steel between the presets when both exist.
+    const long rock = w.materials.find("rock"), steel = w.materials.find("steel");
+    if (rock >= 0 && steel >= 0)
+      w.materials.set_interaction(static_cast<std::uint32_t>(rock), static_cast<std::uint32_t>(steel),
+                                  engine::Interaction::rock_steel());
+  }
+  auto material_index = [&](const toml::table& t, const char* key, const std::string& where,
+                            const std::string& def) -> std::uint32_t {
+    const std::string name = rd.string(t, key, where, def);
+    const long i = w.materials.find(name);
+    if (i < 0) rd.fail(t.get(key) ? t.get(key) : &t, where + key, "unknown material '" + name + "'");
+    return static_cast<std::uint32_t>(i);
+  };
+
+  // [[interaction]]
+  if (const toml::node* in = root.get("interaction")) {
+    if (!in->is_array_of_tables()) rd.fail(in, "interaction", "expected [[interaction]] tables");
+    std::size_t k = 0;
+    for (const toml::node& e : *in->as_array()) {
+      const toml::table& t = *e.as_table();
+      const std::string where = "interaction[" + std::to_string(k++) + "].";
+      rd.keys(t, where, {"materials", "friction", "restitution", "rolling_friction"});
+      const toml::node* mn = t.get("materials");
+      if (!mn || !mn->is_array() || mn->as_array()->size() != 2 || !mn->as_array()->get(0)->is_string() ||
+          !mn->as_array()->get(1)->is_string())
+        rd.fail(mn ? mn : &t, where + "materials", "expected two material names");
+      std::uint32_t ab[2];
+      for (int q = 0; q < 2; ++q) {
+        const std::string nm = mn->as_array()->get(static_cast<std::size_t>(q))->value<std::string>().value();
+        const long i = w.materials.find(nm);
+        if (i < 0) rd.fail(mn, where + "materials", "unknown material '" + nm + "'");
+        ab[q] = static_cast<std::uint32_t>(i);
+      }
+      engine::Interaction it = w.materials.interaction(ab[0], ab[1]);
+      it.friction = rd.positive(t, "friction", where, it.friction, false, true);
+      it.restitution = rd.positive(t, "restitution", where, it.restitution);
+      if (it.restitution > 1.0) rd.fail(t.get("restitution"), where + "restitution", "expected 0 < restitution <= 1");
+      it.rolling_friction = rd.positive(t, "rolling_friction", where, it.rolling_friction, false, true);
+      w.materials.set_interaction(ab[0], ab[1], it);
+    }
+  }
+
+  // [[particles]]
+  std::vector<SphereRecord> all;
+  std::vector<std::uint32_t> mat_of;
+  std::vector<Vec3> vel_of, spin_of;
+  const toml::node* pn = root.get("particles");
+  if (!pn || !pn->is_array_of_tables()) rd.fail(pn ? pn : &root, "particles", "expected at least one [[particles]] table");
+  {
+    std::size_t k = 0;
+    for (const toml::node& e : *pn->as_array()) {
+      const toml::table& t = *e.as_table();
+      const std::string where = "particles[" + std::to_string(k++) + "].";
+      rd.keys(t, where, {"material", "velocity", "angular_velocity", "spheres", "file", "generate"});
+      const std::uint32_t mat = material_index(t, "material", where, w.materials.material(0).name);
+      const Vec3 vel = rd.vec3(t, "velocity", where, Vec3::Zero());
+      const Vec3 spin = rd.vec3(t, "angular_velocity", where, Vec3::Zero());
+      const int sources = (t.get("spheres") ? 1 : 0) + (t.get("file") ? 1 : 0) + (t.get("generate") ? 1 : 0);
+      if (sources != 1) rd.fail(&t, where.substr(0, where.size() - 1), "expected exactly one of spheres, file, generate");
+      std::vector<SphereRecord> set;
+      if (const toml::node* sn = t.get("spheres")) {
+        if (!sn->is_array()) rd.fail(sn, where + "spheres", "expected an array of [x, y, z, r] (m)");
+        for (const toml::node& s : *sn->as_array()) {
+          if (!s.is_array() || s.as_array()->size() != 4) rd.fail(&s, where + "spheres", "expected [x, y, z, r] (m)");
+          double v[4];
+          for (int c = 0; c < 4; ++c) {
+            const toml::node* q = s.as_array()->get(static_cast<std::size_t>(c));
+            if (!q->is_number()) rd.fail(q, where + "spheres", "expected [x, y, z, r] numbers (m)");
+            v[c] = q->value<double>().value();
+          }
+          if (!(v[3] > 0.0)) rd.fail(&s, where + "spheres", "expected a positive radius, found " + std::to_string(v[3]));
+          set.push_back({Vec3(v[0], v[1], v[2]), v[3], rd.line(&s)});
+        }
+      } else if (const toml::node* fn = t.get("file")) {
+        if (!fn->is_string()) rd.fail(fn, where + "file", "expected a file name");
+        std::filesystem::path p = fn->value<std::string>().value();
+        if (p.is_relative()) p = file.parent_path() / p;
+        set = read_sphere_file(p);
+      } else {
+        const toml::node* g = t.get("generate");
+        if (!g->is_table()) rd.fail(g, where + "generate", "expected a table");
+        set = pour(rd, *g->as_table(), where + "generate.", all);
+      }
+      for (const auto& s : set) {
+        all.push_back(s);
+        mat_of.push_back(mat);
+        vel_of.push_back(vel);
+        spin_of.push_back(spin);
+      }
+    }
+  }
+
+  // [[wall]]
+  std::vector<long> wall_line;
+  if (const toml::node* wn = root.get("wall")) {
+    if (!wn->is_array_of_tables()) rd.fail(wn, "wall", "expected [[wall]] tables");
+    std::size_t k = 0;
+    for (const toml::node& e : *wn->as_array()) {
+      const toml::table& t = *e.as_table();
+      const std::string where = "wall[" + std::to_string(k) + "].";
+      rd.keys(t, where, {"type", "name", "material", "point", "normal", "u", "half_size", "base", "axis",
+                         "radius", "length", "cap_bottom", "cap_top", "motion"});
+      const std::string type = rd.string(t, "type", where, "", true);
+      engine::Wall wl;
+      if (type == "plane") {
+        const Vec3 p = rd.vec3(t, "point", where, Vec3::Zero(), true);
+        const Vec3 n = rd.vec3(t, "normal", where, Vec3::Zero(), true);
+        if (n.norm() == 0.0) rd.fail(t.get("normal"), where + "normal", "expected a non-zero vector");
+        if (const toml::node* hs = t.get("half_size")) {
+          if (!hs->is_array() || hs->as_array()->size() != 2 || !hs->as_array()->get(0)->is_number() ||
+              !hs->as_array()->get(1)->is_number())
+            rd.fail(hs, where + "half_size", "expected [half_u, half_v] (m)");
+          const double a = hs->as_array()->get(0)->value<double>().value();
+          const double b = hs->as_array()->get(1)->value<double>().value();
+          if (!(a > 0 && b > 0)) rd.fail(hs, where + "half_size", "expected positive half sizes");
+          const Vec3 u = rd.vec3(t, "u", where, Vec3::Zero(), true);
+          if ((u - u.dot(n.normalized()) * n.normalized()).norm() < 1e-9 * u.norm() || u.norm() == 0.0)
+            rd.fail(t.get("u"), where + "u", "expected a vector not parallel to the normal");
+          wl = engine::Wall::rectangle(p, n, u, a, b);
+        } else {
+          if (t.get("u")) rd.fail(t.get("u"), where + "u", "only with half_size (a finite plane)");
+          wl = engine::Wall::infinite_plane(p, n);
+        }
+        for (const char* c : {"base", "axis", "radius", "length", "cap_bottom", "cap_top"})
+          if (t.get(c)) rd.fail(t.get(c), where + c, "is a cylinder key; this wall is a plane");
+      } else if (type == "cylinder") {
+        const Vec3 b = rd.vec3(t, "base", where, Vec3::Zero(), true);
+        const Vec3 a = rd.vec3(t, "axis", where, Vec3::Zero(), true);
+        if (a.norm() == 0.0) rd.fail(t.get("axis"), where + "axis", "expected a non-zero vector");
+        const double r = rd.positive(t, "radius", where, 0, true);
+        const double len = rd.positive(t, "length", where, std::numeric_limits<double>::infinity());
+        wl = engine::Wall::cylinder_inner(b, a, r, len, rd.boolean(t, "cap_bottom", where, false),
+                                          rd.boolean(t, "cap_top", where, false));
+        for (const char* c : {"point", "normal", "u", "half_size"})
+          if (t.get(c)) rd.fail(t.get(c), where + c, "is a plane key; this wall is a cylinder");
+      } else {
+        rd.fail(t.get("type"), where + "type", "expected \"plane\" or \"cylinder\"");
+      }
+      wl.name = rd.string(t, "name", where, "wall" + std::to_string(k));
+      for (const engine::Wall& o : w.walls)
+        if (o.name == wl.name) rd.fail(t.get("name") ? t.get("name") : &t, where + "name", "duplicate wall name '" + wl.name + "'");
+      wl.material = material_index(t, "material", where, w.materials.material(w.materials.size() > 1 ? 1 : 0).name);
+      if (const toml::node* mn = t.get("motion")) {
+        if (!mn->is_table()) rd.fail(mn, where + "motion", "expected a table");
+        wl.motion = read_motion(rd, *mn->as_table(), where + "motion.");
+      }
+      // Two coincident planes make the contact with either ambiguous.
+      for (std::size_t q = 0; q < w.walls.size(); ++q) {
+        const engine::Wall& o = w.walls[q];
+        if (o.shape == engine::Wall::Shape::plane && wl.shape == engine::Wall::Shape::plane &&
+            std::abs(std::abs(o.normal.dot(wl.normal)) - 1.0) < 1e-12 &&
+            std::abs((wl.origin - o.origin).dot(o.normal)) < 1e-12 && !o.finite() && !wl.finite())
+          rd.fail(&t, where.substr(0, where.size() - 1), "overlaps wall '" + o.name + "' (the same plane)");
+      }
+      w.walls.push_back(wl);
+      wall_line.push_back(rd.line(&t));
+      ++k;
+    }
+  }
+
+  // Spheres: cache-friendly order, ids = 0..N-1 in the scene's own order.
+  std::vector<Vec3> pos(all.size());
+  double rmin = std::numeric_limits<double>::infinity();
+  for (std::size_t k = 0; k < all.size(); ++k) {
+    pos[k] = all[k].x;
+    rmin = std::min(rmin, all[k].r);
+  }
+  for (std::uint32_t k : engine::morton_order(pos, 4.0 * rmin)) {
+    const std::size_t i = w.spheres.add(all[k].x, all[k].r, w.materials.material(mat_of[k]).density,
+                                        mat_of[k], static_cast<std::uint64_t>(k));
+    w.spheres.v[i] = vel_of[k];
+    w.spheres.w[i] = spin_of[k];
+  }
+  // A sphere may touch a wall but not start deep inside it (more than 5 % of its radius).
+  for (std::size_t q = 0; q < w.walls.size(); ++q) {
+    const engine::Wall& wl = w.walls[q];
+    for (std::size_t k = 0; k < all.size(); ++k)
+      for (int pt = 0; pt < engine::wall_patch_count(wl); ++pt) {
+        const engine::WallProximity p = engine::wall_proximity(wl, pt, all[k].x);
+        if (p.gap < 0.95 * all[k].r)
+          throw InputError(file.string(), wall_line[q], "wall[" + std::to_string(q) + "]",
+                           "sphere " + std::to_string(k) + " (line " + std::to_string(all[k].line) +
+                               ") starts inside wall '" + wl.name + "' (gap " + std::to_string(p.gap) +
+                               " m, radius " + std::to_string(all[k].r) + " m)");
+      }
+  }
+
+  const engine::StepStatus st = w.initialise();
+  if (!st.ok) {
+    const toml::node* tn = sim.get("time_step");
+    throw InputError(file.string(), rd.line(tn ? tn : &sim), tn ? "simulation.time_step" : "simulation", st.message);
+  }
+  return sc;
+}
+
+}  // namespace bpmcal::calib

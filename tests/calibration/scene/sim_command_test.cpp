@@ -1,0 +1,144 @@
+// `bpmcal sim`: the shipped example runs and its output is physical; bad scenes give one-line
+// file:line:key errors, a non-zero exit, and no output folder.
+#include <catch2/catch.hpp>
+
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <vector>
+
+namespace fs = std::filesystem;
+
+namespace {
+
+struct Run {
+  int status;
+  std::string output;  // stdout + stderr
+};
+
+Run bpmcal(const std::string& args) {
+  const std::string cmd = std::string(BPMCAL_BINARY) + " sim " + args + " 2>&1";
+  FILE* p = popen(cmd.c_str(), "r");
+  REQUIRE(p);
+  std::string out;
+  char buf[4096];
+  while (std::fgets(buf, sizeof buf, p)) out += buf;
+  const int rc = pclose(p);
+  return {WIFEXITED(rc) ? WEXITSTATUS(rc) : -1, out};
+}
+
+std::string slurp(const fs::path& p) {
+  std::ifstream in(p);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+fs::path scratch(const std::string& name) {
+  const fs::path d = fs::temp_directory_path() / ("bpmcal_scene_test_" + std::to_string(::getpid())) / name;
+  fs::create_directories(d.parent_path());
+  fs::remove_all(d);
+  return d;
+}
+
+std::vector<std::vector<double>> csv_rows(const std::string& text, std::vector<std::string>& header) {
+  std::stringstream s(text);
+  std::string line;
+  std::getline(s, line);
+  std::stringstream h(line);
+  std::string cell;
+  while (std::getline(h, cell, ',')) header.push_back(cell);
+  std::vector<std::vector<double>> rows;
+  while (std::getline(s, line)) {
+    std::stringstream r(line);
+    std::vector<double> row;
+    while (std::getline(r, cell, ',')) row.push_back(std::stod(cell));
+    rows.push_back(row);
+  }
+  return rows;
+}
+
+// A minimal valid scene with one line replaced or appended, written to a temp file.
+fs::path scene_with(const std::string& name, const std::string& extra, const std::string& sim_extra = "") {
+  const fs::path p = scratch(name + ".toml");
+  std::ofstream o(p);
+  o << "[simulation]\nduration = 0.001\n" << sim_extra
+    << "\n[[particles]]\nspheres = [[0.0, 0.0, 0.01, 0.001]]\n\n"
+       "[[wall]]\ntype = \"plane\"\nname = \"floor\"\npoint = [0.0, 0.0, 0.0]\nnormal = [0.0, 0.0, 1.0]\n"
+    << extra;
+  return p;
+}
+
+}  // namespace
+
+TEST_CASE("bpmcal sim runs the shipped example scene and writes a physical series", "[sim]") {
+  const fs::path out = scratch("example");
+  const Run r = bpmcal(std::string(BPMCAL_SOURCE_DIR) + "/data/scenes/example_pour.toml --quiet --out " + out.string());
+  INFO(r.output);
+  REQUIRE(r.status == 0);
+  for (const char* f : {"series.csv", "summary.json", "snapshots.h5", "snapshots.xmf", "scene.toml"})
+    CHECK(fs::exists(out / f));
+  std::vector<std::string> header;
+  const auto rows = csv_rows(slurp(out / "series.csv"), header);
+  REQUIRE(header.size() > 11);
+  CHECK(header[0] == "time_s");
+  CHECK(header[9] == "total_energy_J");
+  CHECK(std::find(header.begin(), header.end(), "plate_force_z_N") != header.end());
+  CHECK(std::find(header.begin(), header.end(), "plate_displacement_z_m") != header.end());
+  // 0.06 s at one row per ms, plus the start.
+  CHECK(rows.size() >= 60);
+  CHECK(rows.size() <= 62);
+  CHECK(rows.back()[0] == Approx(0.06).epsilon(1e-3));
+  // The plate follows its velocity programme: at rest to 0.03 s, ramp to 0.5 m/s by 0.04 s,
+  // then constant: displacement -(0.5 * 0.01 / 2 + 0.5 * 0.02) = -0.0125 m at 0.06 s.
+  const auto dz = std::find(header.begin(), header.end(), "plate_displacement_z_m") - header.begin();
+  CHECK(rows.back()[static_cast<std::size_t>(dz)] == Approx(-0.0125).epsilon(1e-3));
+  // Energy account closes: total (incl. losses and wall work) stays within 1 % of the start.
+  CHECK(rows.back()[9] == Approx(rows.front()[9]).epsilon(0.01));
+  // Gravity did work: potential energy fell.
+  CHECK(rows.back()[4] < rows.front()[4]);
+  const std::string xmf = slurp(out / "snapshots.xmf");
+  CHECK(xmf.find("snapshots.h5:/snapshot_000000/position_m") != std::string::npos);
+  CHECK(xmf.find("CollectionType=\"Temporal\"") != std::string::npos);
+  CHECK(slurp(out / "summary.json").find("\"status\": \"completed\"") != std::string::npos);
+}
+
+TEST_CASE("bpmcal sim is deterministic: two runs give identical series", "[sim][determinism]") {
+  const fs::path a = scratch("det_a"), b = scratch("det_b");
+  const std::string scene = std::string(BPMCAL_SOURCE_DIR) + "/data/scenes/example_pour.toml --quiet";
+  REQUIRE(bpmcal(scene + " --out " + a.string()).status == 0);
+  REQUIRE(bpmcal(scene + " --threads 2 --out " + b.string()).status == 0);
+  CHECK(slurp(a / "series.csv") == slurp(b / "series.csv"));
+}
+
+TEST_CASE("bad scenes: one-line file:line:key errors, exit 2, nothing written", "[sim][errors]") {
+  struct Case {
+    const char* name;
+    std::string extra, sim_extra;
+    const char* expect;  // in the message, after "FILE:LINE: "
+  };
+  const std::vector<Case> cases = {
+      {"unknown_key", "", "durration = 1.0\n", ":3: simulation.durration: unknown key"},
+      {"wrong_type", "", "gravity = \"down\"\n", ":3: simulation.gravity: expected an array of 3 numbers"},
+      {"negative_radius", "\n[[particles]]\nspheres = [[0.0, 0.0, 0.02, -0.001]]\n", "",
+       "particles[1].spheres: expected a positive radius"},
+      {"overlapping_walls", "\n[[wall]]\ntype = \"plane\"\npoint = [1.0, 2.0, 0.0]\nnormal = [0.0, 0.0, 1.0]\n", "",
+       ":13: wall[1]: overlaps wall 'floor' (the same plane)"},
+      {"unstable_step", "", "time_step = 1e-3\n", ":3: simulation.time_step: time step 0.001 s is above the critical step"},
+      {"unknown_material", "material = \"granite\"\n", "", "wall[0].material: unknown material 'granite'"},
+      {"inside_wall", "\n[[particles]]\nspheres = [[0.0, 0.0, 0.0002, 0.001]]\n", "", "starts inside wall 'floor'"},
+  };
+  for (const Case& c : cases) {
+    const fs::path scene = scene_with(c.name, c.extra, c.sim_extra);
+    const fs::path out = scratch(std::string(c.name) + "_out");
+    const Run r = bpmcal(scene.string() + " --quiet --out " + out.string());
+    INFO(c.name << ": " << r.output);
+    CHECK(r.status == 2);
+    CHECK(r.output.find(scene.string() + ":") != std::string::npos);
+    CHECK(r.output.find(c.expect) != std::string::npos);
+    CHECK(std::count(r.output.begin(), r.output.end(), '\n') == 1);
+    CHECK_FALSE(fs::exists(out));
+  }
+}
