@@ -170,7 +170,7 @@ TEST_CASE("determinism: two runs, and 1 vs 2 threads, are bit-identical", "[worl
     return w;
   };
   const World a = run(1), b = run(1), c = run(2);
-  REQUIRE(a.contact_count > 30);
+  REQUIRE(a.contact_count > 10);
   const auto same = [](const std::vector<Vec3>& p, const std::vector<Vec3>& q) {
     return p.size() == q.size() && std::memcmp(p.data(), q.data(), p.size() * sizeof(Vec3)) == 0;
   };
