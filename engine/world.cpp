@@ -7,6 +7,7 @@
 #include <limits>
 
 #include "engine/hertz_mindlin.hpp"
+#include "engine/pair_kernel.hpp"
 #include "engine/time_step.hpp"
 
 namespace bpmcal::engine {
@@ -352,50 +353,15 @@ void stage_contacts(World& w) {
   Vec3* __restrict damping = p.damping.data();
   PairContacts::Load* __restrict load = p.load.data();
 
+  PairKernelArgs args{x, v, om, radius, pi, pj, geom, table, flags, shear, damping, load, dt, false};
+  for (const PairConstants& pc : w.materials.pair_table()) args.rolling = args.rolling || pc.rolling > 0.0;
   const long chunks = static_cast<long>((p.size() + kChunk - 1) / kChunk);
 #pragma omp parallel for schedule(static) num_threads(w.params.threads) if (par(w, p.size()))
   for (long c = 0; c < chunks; ++c) {
-    double e_el = 0.0, e_damp = 0.0, e_fric = 0.0, touching = 0.0;
     const long kend = std::min(np, (c + 1) * static_cast<long>(kChunk));
-    for (long k = c * static_cast<long>(kChunk); k < kend; ++k) {
-      std::uint8_t& fl = flags[k];
-      if (fl & PairContacts::excluded) {
-        fl = PairContacts::excluded;
-        continue;
-      }
-      const std::uint32_t a = pi[k], b = pj[k];
-      const PairContacts::Geometry& g = geom[k];
-      const Vec3 d = x[a] - x[b];
-      const double d2 = d.squaredNorm();
-      if (d2 >= g.r_sum * g.r_sum || d2 == 0.0) {
-        if (fl) {  // the contact just ended
-          fl = 0;
-          shear[k].setZero();
-          damping[k].setZero();
-          load[k] = PairContacts::Load{Vec3::Zero(), Vec3::Zero(), Vec3::Zero()};
-        }
-        continue;
-      }
-      fl = PairContacts::touching;
-      const double dist = std::sqrt(d2);
-      const Vec3 n = d * (1.0 / dist);
-      const double dn = g.r_sum - dist;
-      const double li = radius[a] - 0.5 * dn, lj = radius[b] - 0.5 * dn;
-      const Vec3 vrel = v[a] - v[b] - (li * om[a] + lj * om[b]).cross(n);
-      const HertzMindlinResult r = hertz_mindlin(table[g.pc], n, dn, li, lj, g.r_star, g.m_star,
-                                                 vrel, om[a], om[b], true, dt, shear[k],
-                                                 damping[k]);
-      load[k] = PairContacts::Load{r.force, r.torque_i, r.torque_j};
-      e_el += r.elastic_energy;
-      e_damp += r.damping_loss;
-      e_fric += r.friction_loss;
-      touching += 1.0;
-    }
+    const std::array<double, 4> e = pair_forces(args, c * static_cast<long>(kChunk), kend);
     double* out = &p.chunk_energy[4 * static_cast<std::size_t>(c)];
-    out[0] = e_el;
-    out[1] = e_damp;
-    out[2] = e_fric;
-    out[3] = touching;
+    for (int q = 0; q < 4; ++q) out[q] = e[q];
   }
 
   // Gather: every sphere sums its own pairs in pair order.

@@ -1,0 +1,226 @@
+#include "engine/pair_kernel.hpp"
+
+#include <cmath>
+
+#include "engine/world.hpp"
+
+namespace bpmcal::engine {
+
+namespace {
+
+constexpr int B = 64;  // batch of touching pairs staged at once
+
+struct Batch {
+  // Inputs.
+  alignas(64) double dx[B], dy[B], dz[B], d2[B], rsum[B], ra[B], rb[B], rstar[B], mstar[B];
+  alignas(64) double dvx[B], dvy[B], dvz[B], wax[B], way[B], waz[B], wbx[B], wby[B], wbz[B];
+  alignas(64) double sx[B], sy[B], sz[B], pdx[B], pdy[B], pdz[B];
+  alignas(64) double es[B], gs[B], cnf[B], ctf[B], mu[B];
+  // Outputs.
+  alignas(64) double fx[B], fy[B], fz[B], tix[B], tiy[B], tiz[B], tjx[B], tjy[B], tjz[B];
+  alignas(64) double fnv[B], lia[B], ljb[B], eel[B], edm[B], efr[B];
+  long idx[B];
+};
+
+// The Hertz–Mindlin law of hertz_mindlin.hpp over m staged pairs, branch-free.
+__attribute__((target_clones("avx512f", "avx2", "default")))
+void batch_law(Batch& b, int m, double dt) {
+  for (int q = 0; q < m; ++q) {
+    const double dist = std::sqrt(b.d2[q]);
+    const double inv = 1.0 / dist;
+    const double nx = b.dx[q] * inv, ny = b.dy[q] * inv, nz = b.dz[q] * inv;
+    const double dn = b.rsum[q] - dist;
+    const double li = b.ra[q] - 0.5 * dn, lj = b.rb[q] - 0.5 * dn;
+    // v_rel = (v_a - v_b) - (li w_a + lj w_b) x n
+    const double cx = li * b.wax[q] + lj * b.wbx[q];
+    const double cy = li * b.way[q] + lj * b.wby[q];
+    const double cz = li * b.waz[q] + lj * b.wbz[q];
+    const double vrx = b.dvx[q] - (cy * nz - cz * ny);
+    const double vry = b.dvy[q] - (cz * nx - cx * nz);
+    const double vrz = b.dvz[q] - (cx * ny - cy * nx);
+
+    const double sq = std::sqrt(b.rstar[q] * dn);
+    const double sn = 2.0 * b.es[q] * sq;  // thesis Eq. 8
+    const double st = 8.0 * b.gs[q] * sq;  // thesis Eq. 11
+    const double vn = vrx * nx + vry * ny + vrz * nz;
+    const double vtx = vrx - vn * nx, vty = vry - vn * ny, vtz = vrz - vn * nz;
+    const double fn_el = (2.0 / 3.0) * sn * dn;  // Eq. 2
+    const double root = std::sqrt(b.mstar[q] * sq);
+    const double cn = b.cnf[q] * root;
+    const double fn = fn_el - cn * vn;  // Eq. 3
+    double fdx = (-cn * vn) * nx, fdy = (-cn * vn) * ny, fdz = (-cn * vn) * nz;
+
+    // Rotate the spring into the tangent plane, keeping its length.
+    double sx = b.sx[q], sy = b.sy[q], sz = b.sz[q];
+    const double s2 = sx * sx + sy * sy + sz * sz;
+    const double sdn = sx * nx + sy * ny + sz * nz;
+    sx -= sdn * nx;
+    sy -= sdn * ny;
+    sz -= sdn * nz;
+    const double r2 = sx * sx + sy * sy + sz * sz;
+    const double scale = r2 > 0.0 ? std::sqrt(s2 / (r2 > 0.0 ? r2 : 1.0)) : 1.0;
+    sx *= scale;
+    sy *= scale;
+    sz *= scale;
+    sx += vtx * dt;
+    sy += vty * dt;
+    sz += vtz * dt;
+
+    const double ct = b.ctf[q] * root;
+    const double cap = b.mu[q] * (fn > 0.0 ? fn : 0.0);
+    const double fsx = -st * sx, fsy = -st * sy, fsz = -st * sz;  // Eq. 9
+    const double fs2 = fsx * fsx + fsy * fsy + fsz * fsz;
+    const bool sliding = fs2 > cap * cap;
+    // Sliding: the spring slips back to hold mu F_n.
+    const double fsn = std::sqrt(fs2);
+    const double keep = cap / (sliding ? fsn : 1.0);
+    const double loss_slide = cap * (1.0 - keep) * fsn / st;
+    // Sticking: spring + damping (Eq. 10), the sum capped.
+    double tx = fsx - ct * vtx, ty = fsy - ct * vty, tz = fsz - ct * vtz;
+    const double t2 = tx * tx + ty * ty + tz * tz;
+    const double tscale = t2 > cap * cap ? cap / std::sqrt(t2 > 0.0 ? t2 : 1.0) : 1.0;
+    tx *= tscale;
+    ty *= tscale;
+    tz *= tscale;
+    const double ftx = sliding ? fsx * keep : tx;
+    const double fty = sliding ? fsy * keep : ty;
+    const double ftz = sliding ? fsz * keep : tz;
+    sx = sliding ? sx * keep : sx;
+    sy = sliding ? sy * keep : sy;
+    sz = sliding ? sz * keep : sz;
+    fdx = sliding ? fdx : fdx + (tx - fsx);
+    fdy = sliding ? fdy : fdy + (ty - fsy);
+    fdz = sliding ? fdz : fdz + (tz - fsz);
+    b.efr[q] = sliding ? loss_slide : 0.0;
+    b.edm[q] = -0.5 * dt * ((fdx + b.pdx[q]) * vrx + (fdy + b.pdy[q]) * vry + (fdz + b.pdz[q]) * vrz);
+    b.pdx[q] = fdx;
+    b.pdy[q] = fdy;
+    b.pdz[q] = fdz;
+    b.sx[q] = sx;
+    b.sy[q] = sy;
+    b.sz[q] = sz;
+
+    b.fx[q] = fn * nx + ftx;
+    b.fy[q] = fn * ny + fty;
+    b.fz[q] = fn * nz + ftz;
+    const double nfx = ny * ftz - nz * fty, nfy = nz * ftx - nx * ftz, nfz = nx * fty - ny * ftx;
+    b.tix[q] = -li * nfx;
+    b.tiy[q] = -li * nfy;
+    b.tiz[q] = -li * nfz;
+    b.tjx[q] = -lj * nfx;
+    b.tjy[q] = -lj * nfy;
+    b.tjz[q] = -lj * nfz;
+    b.fnv[q] = fn;
+    b.lia[q] = li;
+    b.ljb[q] = lj;
+    b.eel[q] = 0.4 * fn_el * dn + 0.5 * st * (sx * sx + sy * sy + sz * sz);
+  }
+}
+
+}  // namespace
+
+std::array<double, 4> pair_forces(const PairKernelArgs& a, long begin, long end) {
+  const auto* geom = static_cast<const PairContacts::Geometry*>(a.geometry);
+  auto* load = static_cast<PairContacts::Load*>(a.load);
+  std::array<double, 4> sum{};
+  Batch b;
+  int m = 0;
+
+  auto flush = [&] {
+    batch_law(b, m, a.dt);
+    for (int q = 0; q < m; ++q) {
+      const long k = b.idx[q];
+      PairContacts::Load& l = load[k];
+      l.force = Vec3(b.fx[q], b.fy[q], b.fz[q]);
+      l.torque_i = Vec3(b.tix[q], b.tiy[q], b.tiz[q]);
+      l.torque_j = Vec3(b.tjx[q], b.tjy[q], b.tjz[q]);
+      double loss_fric = b.efr[q];
+      if (a.rolling) {
+        // Rolling resistance (hertz_mindlin.hpp), rare enough to stay scalar.
+        const std::uint32_t i = a.pi[k], j = a.pj[k];
+        const PairConstants& pc = a.table[geom[k].pc];
+        const double fn = b.fnv[q];
+        if (pc.rolling > 0.0 && fn > 0.0) {
+          const double wi2 = a.w[i].squaredNorm();
+          if (wi2 > 0.0) {
+            const double wn = std::sqrt(wi2);
+            l.torque_i -= (pc.rolling * fn * b.lia[q] / wn) * a.w[i];
+            loss_fric += pc.rolling * fn * b.lia[q] * wn * a.dt;
+          }
+          const double wj2 = a.w[j].squaredNorm();
+          if (wj2 > 0.0) {
+            const double wn = std::sqrt(wj2);
+            l.torque_j -= (pc.rolling * fn * b.ljb[q] / wn) * a.w[j];
+            loss_fric += pc.rolling * fn * b.ljb[q] * wn * a.dt;
+          }
+        }
+      }
+      a.shear[k] = Vec3(b.sx[q], b.sy[q], b.sz[q]);
+      a.damping[k] = Vec3(b.pdx[q], b.pdy[q], b.pdz[q]);
+      sum[0] += b.eel[q];
+      sum[1] += b.edm[q];
+      sum[2] += loss_fric;
+      sum[3] += 1.0;
+    }
+    m = 0;
+  };
+
+  for (long k = begin; k < end; ++k) {
+    std::uint8_t& fl = a.flags[k];
+    if (fl & PairContacts::excluded) {
+      fl = PairContacts::excluded;
+      continue;
+    }
+    const std::uint32_t i = a.pi[k], j = a.pj[k];
+    const PairContacts::Geometry& g = geom[k];
+    const Vec3 d = a.x[i] - a.x[j];
+    const double d2 = d.squaredNorm();
+    if (d2 >= g.r_sum * g.r_sum || d2 == 0.0) {
+      if (fl) {  // the contact just ended
+        fl = 0;
+        a.shear[k].setZero();
+        a.damping[k].setZero();
+        load[k] = PairContacts::Load{Vec3::Zero(), Vec3::Zero(), Vec3::Zero()};
+      }
+      continue;
+    }
+    fl = PairContacts::touching;
+    const PairConstants& pc = a.table[g.pc];
+    b.idx[m] = k;
+    b.dx[m] = d.x();
+    b.dy[m] = d.y();
+    b.dz[m] = d.z();
+    b.d2[m] = d2;
+    b.rsum[m] = g.r_sum;
+    b.ra[m] = a.radius[i];
+    b.rb[m] = a.radius[j];
+    b.rstar[m] = g.r_star;
+    b.mstar[m] = g.m_star;
+    const Vec3 dv = a.v[i] - a.v[j];
+    b.dvx[m] = dv.x();
+    b.dvy[m] = dv.y();
+    b.dvz[m] = dv.z();
+    b.wax[m] = a.w[i].x();
+    b.way[m] = a.w[i].y();
+    b.waz[m] = a.w[i].z();
+    b.wbx[m] = a.w[j].x();
+    b.wby[m] = a.w[j].y();
+    b.wbz[m] = a.w[j].z();
+    b.sx[m] = a.shear[k].x();
+    b.sy[m] = a.shear[k].y();
+    b.sz[m] = a.shear[k].z();
+    b.pdx[m] = a.damping[k].x();
+    b.pdy[m] = a.damping[k].y();
+    b.pdz[m] = a.damping[k].z();
+    b.es[m] = pc.e_star;
+    b.gs[m] = pc.g_star;
+    b.cnf[m] = pc.damping_n;
+    b.ctf[m] = pc.damping_t;
+    b.mu[m] = pc.friction;
+    if (++m == B) flush();
+  }
+  if (m > 0) flush();
+  return sum;
+}
+
+}  // namespace bpmcal::engine

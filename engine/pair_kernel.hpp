@@ -1,0 +1,39 @@
+#pragma once
+// The sphere-sphere Hertz–Mindlin stage in batches (the step's hot loop). The law is exactly
+// hertz_mindlin.hpp's (the same operations in the same order, so results agree with it to the
+// last bit up to the compiler's choice of instructions): this file only reorganises the work
+// so that the arithmetic vectorises. A scalar pass finds the touching pairs of a batch and
+// stages their inputs in structure-of-arrays form; a straight-line loop, branches turned into
+// selects, computes the forces for the whole batch; a scalar pass writes them back. The batch
+// function is compiled for AVX-512, AVX2 and the baseline and picked at run time; with
+// floating-point contraction off (engine/CMakeLists.txt) every variant gives identical bits.
+#include <array>
+#include <cstdint>
+
+#include "engine/material.hpp"
+#include "engine/spheres.hpp"
+
+namespace bpmcal::engine {
+
+struct PairKernelArgs {
+  const Vec3* x;
+  const Vec3* v;
+  const Vec3* w;
+  const double* radius;
+  const std::uint32_t* pi;
+  const std::uint32_t* pj;
+  const void* geometry;  // PairContacts::Geometry*
+  const PairConstants* table;
+  std::uint8_t* flags;
+  Vec3* shear;
+  Vec3* damping;
+  void* load;  // PairContacts::Load*
+  double dt;
+  bool rolling;  // any material pair with rolling friction
+};
+
+// Forces of pairs [begin, end); returns elastic energy (J), damping loss (J), friction loss (J)
+// and the touching count, summed in pair order.
+std::array<double, 4> pair_forces(const PairKernelArgs& a, long begin, long end);
+
+}  // namespace bpmcal::engine
