@@ -1,0 +1,85 @@
+// The batched, vectorised pair kernel computes exactly the law of hertz_mindlin.hpp.
+#include <catch2/catch.hpp>
+#include <random>
+
+#include "engine/hertz_mindlin.hpp"
+#include "engine/pair_kernel.hpp"
+#include "engine/world.hpp"
+
+using namespace bpmcal::engine;
+
+TEST_CASE("batched pair kernel matches the scalar Hertz-Mindlin law", "[contact][kernel]") {
+  MaterialTable mt;  // rock, steel: Table 6 (with rolling friction)
+  std::mt19937_64 rng(42);
+  auto u = [&] { return static_cast<double>(rng() >> 11) * 0x1.0p-53 - 0.5; };
+  const int n = 300;  // several batches, pairs touching and not, sliding and sticking
+  Spheres s;
+  for (int k = 0; k < 2 * n; ++k) {
+    const double r = 1e-3 * (1.0 + 0.5 * u());
+    const Vec3 base = Vec3(k / 2 * 0.01, 0, 0);
+    const Vec3 off = (k % 2) ? Vec3(2.0 * r + 4e-5 * u(), 3e-4 * u(), 3e-4 * u()) : Vec3::Zero();
+    s.add(base + off, r, (k % 3) ? 2630.0 : 7800.0, (k % 3) ? 0 : 1, k);
+    const double calm = (k / 2) % 2 ? 1.0 : 1e-4;  // every other pair nearly at rest: it sticks
+    s.v.back() = calm * Vec3(u(), u(), u());
+    s.w.back() = calm * 300.0 * Vec3(u(), u(), u());
+  }
+  PairContacts p;
+  for (int k = 0; k < n; ++k) {
+    const std::uint32_t a = 2 * k, b = 2 * k + 1;
+    p.i.push_back(a);
+    p.j.push_back(b);
+    p.flags.push_back(k % 17 == 0 ? PairContacts::excluded : 0);
+    p.shear.push_back(Vec3(u(), u(), u()) * ((k % 2) ? 1e-4 : 1e-10));  // some slide, some stick
+    p.damping.push_back(Vec3(u(), u(), u()) * 1e-3);
+    p.load.push_back({Vec3::Zero(), Vec3::Zero(), Vec3::Zero()});
+    const double ra = s.radius[a], rb = s.radius[b];
+    p.geometry.push_back({ra + rb, ra * rb / (ra + rb), 1.0 / (s.inv_mass[a] + s.inv_mass[b]),
+                          static_cast<std::uint32_t>(s.material[a] * mt.size() + s.material[b])});
+  }
+  const PairContacts before = p;
+  const double dt = 1e-7;
+  PairKernelArgs args{s.x.data(), s.v.data(), s.w.data(), s.radius.data(), p.i.data(), p.j.data(),
+                      p.geometry.data(), mt.pair_table().data(), p.flags.data(), p.shear.data(),
+                      p.damping.data(), p.load.data(), dt, true};
+  const auto sums = pair_forces(args, 0, n);
+
+  double el = 0, dmp = 0, fr = 0;
+  int touching = 0, sliding = 0;
+  for (int k = 0; k < n; ++k) {
+    const std::uint32_t a = p.i[k], b = p.j[k];
+    const Vec3 d = s.x[a] - s.x[b];
+    const double rs = s.radius[a] + s.radius[b];
+    if ((before.flags[k] & PairContacts::excluded) || d.norm() >= rs) {
+      CHECK(p.load[k].force == Vec3::Zero());
+      continue;
+    }
+    ++touching;
+    const double dist = d.norm();
+    const Vec3 nrm = d * (1.0 / dist);
+    const double dn = rs - dist;
+    const double li = s.radius[a] - 0.5 * dn, lj = s.radius[b] - 0.5 * dn;
+    const Vec3 vrel = s.v[a] - s.v[b] - (li * s.w[a] + lj * s.w[b]).cross(nrm);
+    Vec3 shear = before.shear[k], damping = before.damping[k];
+    const HertzMindlinResult r =
+        hertz_mindlin(mt.pair_table()[p.geometry[k].pc], nrm, dn, li, lj, p.geometry[k].r_star,
+                      p.geometry[k].m_star, vrel, s.w[a], s.w[b], true, dt, shear, damping);
+    const double fn = r.force.dot(nrm);
+    if ((r.force - fn * nrm).norm() >= (1.0 - 1e-9) * mt.pair_table()[p.geometry[k].pc].friction * fn) ++sliding;
+    const double scale = r.force.norm() + 1e-30;
+    CHECK((p.load[k].force - r.force).norm() < 1e-12 * scale);
+    CHECK((p.load[k].torque_i - r.torque_i).norm() < 1e-12 * scale * 1e-3);
+    CHECK((p.load[k].torque_j - r.torque_j).norm() < 1e-12 * scale * 1e-3);
+    CHECK((p.shear[k] - shear).norm() <= 1e-12 * shear.norm());
+    CHECK((p.damping[k] - damping).norm() <= 1e-12 * damping.norm() + 1e-300);
+    el += r.elastic_energy;
+    dmp += r.damping_loss;
+    fr += r.friction_loss;
+  }
+  REQUIRE(touching > 100);
+  REQUIRE(sliding > 10);
+  REQUIRE(touching - sliding > 10);
+  CHECK(sums[3] == touching);
+  CHECK(sums[0] == Approx(el).epsilon(1e-12));
+  CHECK(sums[1] == Approx(dmp).epsilon(1e-12));
+  CHECK(sums[2] == Approx(fr).epsilon(1e-12));
+}
