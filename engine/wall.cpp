@@ -59,15 +59,23 @@ WallProximity wall_proximity(const Wall& w, int patch, const V& x) {
   const double s = d.dot(w.normal);
   const V radial = d - s * w.normal;
   const double rho = radial.norm();
+  // The tube and its caps are thin shells, touchable from either side (a sphere outside the
+  // tube is pushed outwards, not through it).
   switch (patch) {
     case 0:
-      if (s >= 0.0 && s <= w.length && rho > 0.0) return {w.radius - rho, -radial / rho};
+      if (s >= 0.0 && s <= w.length && rho > 0.0) {
+        const V out = radial / rho;
+        return rho <= w.radius ? WallProximity{w.radius - rho, -out} : WallProximity{rho - w.radius, out};
+      }
       return {inf, w.normal};
     case 1:
-      if (w.cap_bottom && rho <= w.radius) return {s, w.normal};
+      if (w.cap_bottom && rho <= w.radius) return s >= 0.0 ? WallProximity{s, w.normal} : WallProximity{-s, -w.normal};
       return {inf, w.normal};
     default:
-      if (w.cap_top && rho <= w.radius) return {w.length - s, -w.normal};
+      if (w.cap_top && rho <= w.radius) {
+        const double h = w.length - s;
+        return h >= 0.0 ? WallProximity{h, -w.normal} : WallProximity{-h, w.normal};
+      }
       return {inf, w.normal};
   }
 }

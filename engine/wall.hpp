@@ -22,8 +22,9 @@ struct Wall {
   // plane: a point on it and the unit normal pointing to the side the spheres are on. An
   // infinite plane is a half-space: everything behind it is solid. A finite plane is the
   // rectangle origin + a*u + b*v, |a| <= half_u, |b| <= half_v, touchable from both sides.
-  // cylinder: origin is a point on the axis, normal the unit axis direction; the inner surface
-  // at `radius` spans axial coordinates [0, length] from origin; caps close either end.
+  // cylinder: origin is a point on the axis, normal the unit axis direction; the tube at
+  // `radius` spans axial coordinates [0, length] from origin; caps close either end. Tube and
+  // caps are thin shells (spheres are meant to be inside; one outside is kept outside).
   Eigen::Vector3d origin = Eigen::Vector3d::Zero();           // (m)
   Eigen::Vector3d normal = Eigen::Vector3d::UnitZ();          // unit (-)
   Eigen::Vector3d u = Eigen::Vector3d::UnitX();               // plane in-plane axis, unit (-)
@@ -59,8 +60,9 @@ struct Wall {
 inline int wall_patch_count(const Wall& w) { return w.shape == Wall::Shape::plane ? 1 : 3; }
 
 // The nearest point of patch `patch` of `w` (at its current displacement) to a sphere centre
-// `x`: the gap (distance of `x` from the surface, negative when `x` is behind an infinite plane
-// or outside a cylinder) and the unit normal pointing from the surface towards `x`. A patch
+// `x`: the gap (distance of `x` from the surface, negative when `x` is behind an infinite plane;
+// cylinder patches are thin shells, touchable from both sides) and the unit normal pointing from
+// the surface towards `x`. A patch
 // that `x` cannot touch (beyond a cylinder's ends, a disabled cap) gives an infinite gap.
 struct WallProximity {
   double gap;

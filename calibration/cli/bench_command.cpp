@@ -41,7 +41,8 @@ constexpr double kTile = 0.13;            // (m) spacing of tiled copies for --s
 
 // Builds the settle World from sphere records (already in the order to use), with `copies`
 // cylinders side by side (copy c offset by c * kTile along x and y on a grid).
-engine::World settle_world(const std::vector<calib::SphereRecord>& recs, int copies, int threads) {
+engine::World settle_world(const std::vector<calib::SphereRecord>& recs, int copies, int threads,
+                           double cylinder_radius = kCylinderRadius) {
   engine::World w;
   w.materials.clear();
   // thesis Table 6 rock with the benchmark's e = 0.5, mu = 0.5, no rolling friction; the walls
@@ -55,7 +56,7 @@ engine::World settle_world(const std::vector<calib::SphereRecord>& recs, int cop
   const int side = static_cast<int>(std::ceil(std::sqrt(static_cast<double>(copies))));
   for (int c = 0; c < copies; ++c) {
     const Vec3 o((c % side) * kTile, (c / side) * kTile, 0.0);
-    auto cyl = engine::Wall::cylinder_inner(o, Vec3::UnitZ(), kCylinderRadius,
+    auto cyl = engine::Wall::cylinder_inner(o, Vec3::UnitZ(), cylinder_radius,
                                             std::numeric_limits<double>::infinity(), true, false);
     cyl.material = 0;
     cyl.name = "cylinder" + std::to_string(c);
@@ -67,21 +68,27 @@ engine::World settle_world(const std::vector<calib::SphereRecord>& recs, int cop
   return w;
 }
 
-// The bed trimmed or tiled to about n spheres: the lowest spheres of one bed (a shallower bed)
-// for n below the file's count, else copies of it in neighbouring cylinders, each trimmed alike.
+// The bed cut or tiled to about n spheres, keeping its depth and packing: below the file's
+// count, the central column of spheres lying wholly within some radius (the cylinder wall then
+// at that radius); above it, copies of the whole bed in neighbouring cylinders.
 std::vector<calib::SphereRecord> sized_bed(const std::vector<calib::SphereRecord>& bed,
-                                           std::size_t n, int& copies) {
+                                           std::size_t n, int& copies, double& radius) {
   copies = static_cast<int>((n + bed.size() - 1) / bed.size());
-  const std::size_t per = n / static_cast<std::size_t>(copies);
-  std::vector<calib::SphereRecord> sorted = bed;
-  std::stable_sort(sorted.begin(), sorted.end(),
-                   [](const calib::SphereRecord& a, const calib::SphereRecord& b) { return a.x.z() < b.x.z(); });
-  sorted.resize(std::min(per, sorted.size()));
+  radius = kCylinderRadius;
+  std::vector<calib::SphereRecord> core = bed;
+  if (copies == 1 && n < bed.size()) {
+    auto reach = [](const calib::SphereRecord& s) { return std::hypot(s.x.x(), s.x.y()) + s.r; };
+    std::stable_sort(core.begin(), core.end(), [&](const calib::SphereRecord& a, const calib::SphereRecord& b) {
+      return reach(a) < reach(b);
+    });
+    core.resize(n);
+    radius = reach(core.back());
+  }
   std::vector<calib::SphereRecord> out;
   const int side = static_cast<int>(std::ceil(std::sqrt(static_cast<double>(copies))));
   for (int c = 0; c < copies; ++c) {
     const Vec3 o((c % side) * kTile, (c / side) * kTile, 0.0);
-    for (const auto& r : sorted) out.push_back({r.x + o, r.r, r.line + 100000L * c});
+    for (const auto& r : core) out.push_back({r.x + o, r.r, r.line + 100000L * c});
   }
   return out;
 }
@@ -103,8 +110,8 @@ struct RunResult {
 };
 
 RunResult run_once(const std::vector<calib::SphereRecord>& recs, int copies, int threads,
-                   unsigned long steps) {
-  engine::World w = settle_world(recs, copies, threads);
+                   unsigned long steps, double radius = kCylinderRadius) {
+  engine::World w = settle_world(recs, copies, threads, radius);
   const engine::StepStatus st = w.initialise();
   if (!st.ok) throw InputError("bench settle: " + st.message);
   w.reset_stage_timers();
@@ -169,18 +176,25 @@ void run_bench(const BenchOptions& o) {
         throw InputError("", 0, "--scaling", "expected comma-separated sphere counts >= 100, found '" + item + "'");
       sizes.push_back(v);
     }
-    std::printf("scaling (%lu steps, %d thread(s), median of %d):\n", o.scaling_steps, o.threads, o.repeat);
-    std::printf("  %10s %8s %14s %10s\n", "spheres", "copies", "ns/particle-step", "vs first");
+    std::printf("scaling (%lu steps, %d thread(s), median of %d): time per particle-step\n",
+                o.scaling_steps, o.threads, o.repeat);
+    std::printf("  %10s %7s %16s %16s %9s\n", "spheres", "copies", "CPU ns", "wall ns x thr", "CPU vs 1st");
     double first = 0.0;
     for (std::size_t target : sizes) {
       int copies = 1;
-      const auto recs = sized_bed(bed, target, copies);
-      std::vector<double> t;
-      for (int k = 0; k < o.repeat; ++k)
-        t.push_back(run_once(recs, copies, o.threads, o.scaling_steps).seconds);
-      const double ns = 1e9 * median(t) / (static_cast<double>(recs.size()) * static_cast<double>(o.scaling_steps)) * o.threads;
-      if (first == 0.0) first = ns;
-      std::printf("  %10zu %8d %14.1f %9.2fx\n", recs.size(), copies, ns, ns / first);
+      double radius = kCylinderRadius;
+      const auto recs = sized_bed(bed, target, copies, radius);
+      std::vector<double> t, c;
+      for (int k = 0; k < o.repeat; ++k) {
+        const RunResult r = run_once(recs, copies, o.threads, o.scaling_steps, radius);
+        t.push_back(r.seconds);
+        c.push_back(r.cpu);
+      }
+      const double ps = static_cast<double>(recs.size()) * static_cast<double>(o.scaling_steps);
+      const double cpu_ns = 1e9 * median(c) / ps;
+      const double wall_ns = 1e9 * median(t) / ps * o.threads;
+      if (first == 0.0) first = cpu_ns;
+      std::printf("  %10zu %7d %16.1f %16.1f %8.2fx\n", recs.size(), copies, cpu_ns, wall_ns, cpu_ns / first);
     }
   }
 }
