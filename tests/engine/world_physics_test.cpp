@@ -129,7 +129,7 @@ BedResult settle_bed(double e, double mu, double mu_r, double fraction, int n = 
 }
 }  // namespace
 
-TEST_CASE("a damped bed comes to rest, the floor carries its weight, energy balances", "[world][energy]") {
+TEST_CASE("slow: a damped bed comes to rest, the floor carries its weight, energy balances", "[world][energy]") {
   const BedResult b = settle_bed(0.2, 0.5, 0.001, 0.15, 4);  // thesis Table 6 rock-rock
   REQUIRE(b.released > 0);
   // At rest: kinetic energy a vanishing fraction of the potential energy released.
@@ -146,7 +146,7 @@ TEST_CASE("a damped bed comes to rest, the floor carries its weight, energy bala
   CHECK(b.damping > 0.3 * b.released);
 }
 
-TEST_CASE("frictionless damped bed: the damping account closes the energy balance", "[world][energy]") {
+TEST_CASE("slow: frictionless damped bed: the damping account closes the energy balance", "[world][energy]") {
   // Only normal damping dissipates; booked trapezoidally in the force it equals the kinetic
   // energy velocity Verlet removed, so the balance closes far better than first order in dt.
   const BedResult b = settle_bed(0.2, 0.0, 0.0, 0.25, 4);
