@@ -150,9 +150,9 @@ void run_bench(const BenchOptions& o) {
     rates.push_back(work / last.seconds);
     cpu_rates.push_back(work / last.cpu);
     std::printf("  run %d: %.3f s wall, %.3f s CPU: %.4g particle-steps/s wall, %.4g per CPU-second "
-                "(%lu neighbour builds, %zu listed pairs, %zu contacts at end)\n",
+                "(%lu neighbour builds, %zu listed pairs, %zu contacts, kinetic energy %.17g J at end)\n",
                 k + 1, last.seconds, last.cpu, rates.back(), cpu_rates.back(),
-                static_cast<unsigned long>(last.builds), last.listed, last.contacts);
+                static_cast<unsigned long>(last.builds), last.listed, last.contacts, last.ke);
   }
   const double med = median(rates);
   std::printf("median: %.4g particle-steps/s/core by wall clock (%.4g particle-steps/s on %d thread(s)); "
