@@ -2,7 +2,7 @@
 // A seeded random source whose every transform is written out here, so that the same seed gives
 // bit-identical numbers on every platform with IEEE doubles (std::*_distribution leaves its
 // algorithm to the library). The engine is std::mt19937_64, whose output the standard fixes.
-#include <Eigen/Core>
+#include <Eigen/Dense>
 #include <cstdint>
 #include <random>
 
