@@ -1,0 +1,24 @@
+#include "engine/geometry/cluster_template.hpp"
+
+#include <numbers>
+
+namespace bpmcal::engine {
+
+double ClusterTemplate::solid_volume() const {
+  double v = 0.0;
+  for (double r : radii) v += r * r * r;
+  return 4.0 / 3.0 * std::numbers::pi * v;
+}
+
+Eigen::Vector3d ClusterTemplate::volume_centre() const {
+  Eigen::Vector3d m = Eigen::Vector3d::Zero();
+  double v = 0.0;
+  for (std::size_t i = 0; i < positions.size(); ++i) {
+    const double w = radii[i] * radii[i] * radii[i];
+    m += w * positions[i];
+    v += w;
+  }
+  return v > 0.0 ? Eigen::Vector3d(m / v) : Eigen::Vector3d::Zero();
+}
+
+}  // namespace bpmcal::engine
