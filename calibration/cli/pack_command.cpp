@@ -29,6 +29,8 @@ void setup(CLI::App& app) {
   cmd->add_option("--initial-fraction", opt->initial_fraction, "insertion fraction; below the target, radii grow from it")
       ->capture_default_str();
   cmd->add_option("--max-steps", opt->max_steps, "FIRE steps budget")->capture_default_str();
+  cmd->add_option("--repeat", opt->repeat, "benchmark: pack N times (same seed), print the median time")
+      ->capture_default_str();
   cmd->add_option("--output,-o", opt->output, "sphere file to write: .xyzr (x y z r, m) or .h5")->required();
   cmd->callback([opt] { calib::run_pack(*opt, std::cout); });
 }

@@ -1,5 +1,6 @@
 #include "calibration/geometry_io/pack_run.hpp"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <numbers>
@@ -66,17 +67,26 @@ void run_pack(const PackOptions& o, std::ostream& out) {
                      "about " + std::to_string(static_cast<long>(expected)) +
                          " spheres would be needed; the limit is 2,000,000 (a smaller container or a larger --unit)");
 
-  const auto t0 = std::chrono::steady_clock::now();
-  engine::Rng rng(o.seed);
-  const auto radii = engine::sample_radii_for_volume(dist, o.solid_fraction * box.volume(), rng);
-  if (radii.empty()) throw InputError("", 0, "--container", "the container is too small for even one sphere at this fraction");
+  if (o.repeat < 1 || o.repeat > 100) throw InputError("", 0, "--repeat", "must be in [1, 100]");
   engine::PackingOptions popt;
   popt.container = box;
   popt.max_overlap = o.max_overlap;
   popt.initial_fraction = o.initial_fraction;
   popt.max_sweeps = o.max_steps;
-  const auto res = engine::pack_radius_growth(radii, popt, rng);
-  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  engine::PackingResult res;
+  std::vector<double> times;
+  for (int k = 0; k < o.repeat; ++k) {
+    // Each repeat is the same seeded run (same result, bit for bit); only the time varies.
+    const auto t0 = std::chrono::steady_clock::now();
+    engine::Rng rng(o.seed);
+    const auto radii = engine::sample_radii_for_volume(dist, o.solid_fraction * box.volume(), rng);
+    if (radii.empty())
+      throw InputError("", 0, "--container", "the container is too small for even one sphere at this fraction");
+    res = engine::pack_radius_growth(radii, popt, rng);
+    times.push_back(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
+  }
+  std::sort(times.begin(), times.end());
+  const double seconds = times[times.size() / 2];
   if (!res.reached) {
     std::ostringstream e;
     e.precision(4);
@@ -91,7 +101,8 @@ void run_pack(const PackOptions& o, std::ostream& out) {
   const std::string config = effective_config(o, dist, box);
   std::ostringstream summary;
   summary.precision(6);
-  summary << "spheres " << c.size() << ", solid fraction " << res.solid_fraction << ", max overlap " << res.max_overlap
+  summary << "spheres " << c.size() << ", solid fraction " << res.solid_fraction << ", interior "
+          << res.interior_fraction << ", max overlap " << res.max_overlap
           << " of the smaller radius";
   try {
     if (h5) {
@@ -107,9 +118,11 @@ void run_pack(const PackOptions& o, std::ostream& out) {
   s.precision(4);
   s << "packed " << c.size() << " spheres in a " << box.describe() << "\n"
     << "  solid fraction reached: " << res.solid_fraction << " (target " << o.solid_fraction << ")\n"
+    << "  interior solid fraction (2 r_max from the walls): " << res.interior_fraction << "\n"
     << "  max overlap: " << 100 * res.max_overlap << " % of the smaller radius (tolerance " << 100 * o.max_overlap
     << " %)\n"
-    << "  FIRE steps: " << res.sweeps << ", time " << seconds << " s\n"
+    << "  FIRE steps: " << res.sweeps << ", time " << seconds << " s"
+    << (o.repeat > 1 ? " (median of " + std::to_string(o.repeat) + " runs)" : std::string()) << "\n"
     << "wrote " << o.output << "\n";
   out << s.str();
 }

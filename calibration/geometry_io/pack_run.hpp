@@ -18,6 +18,7 @@ struct PackOptions {
   double initial_fraction = 1.0;   // start fraction (-); below the target: grow radii from it
   long max_steps = 60000;          // FIRE steps budget (-)
   std::string output;              // .xyzr (x y z r, metres) or .h5 (HDF5 cluster)
+  int repeat = 1;                  // benchmark: pack this many times, report the median time
 };
 
 // Packs and writes `output`; prints a brief report to `out`. Throws InputError on bad options

@@ -39,6 +39,19 @@ void Container::confine(Eigen::Vector3d& x, double r) const {
   for (int d = 0; d < 3; ++d) x[d] = std::clamp(x[d], -half_extents[d] + r, half_extents[d] - r);
 }
 
+Container Container::shrunk(double margin) const {
+  Container c = *this;
+  c.radius = std::max(0.0, radius - margin);
+  c.height = std::max(0.0, height - 2.0 * margin);
+  c.half_extents = (half_extents.array() - margin).cwiseMax(0.0);
+  return c;
+}
+
+bool Container::contains(const Eigen::Vector3d& x) const {
+  if (kind == Kind::cylinder) return x[0] * x[0] + x[1] * x[1] <= radius * radius && std::abs(x[2]) <= 0.5 * height;
+  return (x.cwiseAbs() - half_extents).maxCoeff() <= 0.0;
+}
+
 std::string Container::validate() const {
   std::ostringstream e;
   if (kind == Kind::cylinder) {

@@ -21,6 +21,9 @@ struct Container {
   // Moves the centre of a sphere of radius r to the nearest point where the sphere lies
   // entirely inside (a projection onto the shrunk container).
   void confine(Eigen::Vector3d& x, double r) const;
+  // The container moved inward by `margin` (m) on every side (sizes clamped at 0).
+  Container shrunk(double margin) const;
+  bool contains(const Eigen::Vector3d& x) const;
   std::string validate() const;  // empty when valid
   std::string describe() const;  // e.g. "cylinder radius 0.03 m height 0.06 m"
 };

@@ -150,6 +150,13 @@ PackingResult pack_radius_growth(const std::vector<double>& radii, const Packing
   for (std::size_t i = 0; i < radii.size(); ++i) res.radii[i] = s_good * radii[i];
   res.solid_fraction = volume_of(radii, s_good) / vc;
   res.max_overlap = max_relative_overlap(res.positions, res.radii);
+  const Container inner = opt.container.shrunk(2.0 * s_good * *std::max_element(radii.begin(), radii.end()));
+  if (inner.volume() > 0.0) {
+    double v = 0.0;
+    for (std::size_t i = 0; i < radii.size(); ++i)
+      if (inner.contains(res.positions[i])) v += std::pow(res.radii[i], 3);
+    res.interior_fraction = 4.0 / 3.0 * std::numbers::pi * v / inner.volume();
+  }
   res.reached = done && (s_good >= 1.0) && res.max_overlap <= opt.max_overlap;
   return res;
 }

@@ -44,6 +44,10 @@ struct PackingResult {
   double scale = 1.0;                      // reached radius scale s (1 when reached)
   double solid_fraction = 0.0;             // sum of sphere volumes / container volume (-)
   double target_fraction = 0.0;            // the same for the requested radii (-)
+  // Solid fraction away from the walls: volume of the spheres whose centres lie in the container
+  // shrunk by 2 r_max, over that region's volume (-). Walls loosen the bed next to them, so the
+  // interior (what a carved rock sees) is denser than the container average.
+  double interior_fraction = 0.0;
   double max_overlap = 0.0;                // largest overlap / smaller radius, final check (-)
   long sweeps = 0;                         // FIRE steps done
   long growth_steps = 0;

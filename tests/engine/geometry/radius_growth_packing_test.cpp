@@ -25,11 +25,11 @@ void check_inside(const Container& c, const PackingResult& p) {
 }
 }  // namespace
 
-TEST_CASE("bimodal radius-growth packing reaches 0.58 in a cylinder", "[geometry][packing]") {
+TEST_CASE("bimodal packing reaches 0.58 in a cylinder", "[geometry][packing]") {
   PackingOptions opt;
   opt.container.kind = Container::Kind::cylinder;
-  opt.container.radius = 0.02;
-  opt.container.height = 0.04;
+  opt.container.radius = 0.015;
+  opt.container.height = 0.03;
   const double target = 0.58;
   const auto dist = thesis_bimodal(1e-3);
   Rng rng(11);
@@ -42,6 +42,22 @@ TEST_CASE("bimodal radius-growth packing reaches 0.58 in a cylinder", "[geometry
   // Independent check of the final state, not the packer's own bookkeeping.
   CHECK(find_overlaps(p.positions, p.radii, opt.max_overlap).empty());
   check_inside(opt.container, p);
+}
+
+TEST_CASE("radius growth from a dilute start reaches the target too", "[geometry][packing]") {
+  PackingOptions opt;
+  opt.container.kind = Container::Kind::box;
+  opt.container.half_extents = {0.008, 0.008, 0.008};
+  opt.initial_fraction = 0.3;
+  Rng rng(12);
+  const auto radii = sample_radii_for_volume(thesis_bimodal(1e-3), 0.55 * opt.container.volume(), rng);
+  const auto p = pack_radius_growth(radii, opt, rng);
+  REQUIRE(p.reached);
+  CHECK(p.growth_steps > 0);
+  CHECK(find_overlaps(p.positions, p.radii, opt.max_overlap).empty());
+  check_inside(opt.container, p);
+  // Walls loosen the bed next to them: the interior is denser than the average.
+  CHECK(p.interior_fraction > p.solid_fraction);
 }
 
 TEST_CASE("mono-sized packing in a box and determinism", "[geometry][packing]") {
