@@ -1,6 +1,7 @@
 #include "engine/geometry/radius_growth_packing.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <numbers>
 
@@ -29,6 +30,8 @@ namespace {
 // their units (m) and "time" is dimensionless. Inertia lets the bed rearrange collectively,
 // which plain overlap projection does only by slow diffusion near jamming.
 struct Fire {
+  Fire(const Container& c, const std::vector<double>& radii, std::vector<Eigen::Vector3d>& centres)
+      : box(c), r0(radii), x(centres), r0_max(*std::max_element(radii.begin(), radii.end())) {}
   const Container& box;
   const std::vector<double>& r0;
   std::vector<Eigen::Vector3d>& x;
@@ -39,6 +42,38 @@ struct Fire {
   long since_negative = 0;
   static constexpr double dt_max = 0.5, alpha0 = 0.1;
 
+  // Verlet pair list (Verlet 1967): pairs closer than r_i + r_j + skin, rebuilt from the cell
+  // grid only when the largest displacement since the build (plus any radius growth) could have
+  // used up the skin. Near convergence FIRE moves little, so most steps reuse the list and visit
+  // ~10 pairs per sphere instead of the ~150 candidates of the 27 grid cells.
+  std::vector<std::array<std::uint32_t, 2>> pairs;
+  std::vector<Eigen::Vector3d> x_built;
+  double s_built = -1.0;
+  double skin = 0.0;  // (m)
+
+  void rebuild(double s) {
+    const double r_min = *std::min_element(r0.begin(), r0.end());
+    skin = 2.0 * s * r_min;
+    pairs.clear();
+    grid.build(x, box.lo(), box.hi(), 2.0 * s * r0_max + skin);
+    grid.for_each_pair([&](std::uint32_t i, std::uint32_t j) {
+      const double cut = s * (r0[i] + r0[j]) + skin;
+      if ((x[j] - x[i]).squaredNorm() < cut * cut) pairs.push_back({std::min(i, j), std::max(i, j)});
+    });
+    // Sorted pairs give a fixed summation order whatever the grid's visiting order.
+    std::sort(pairs.begin(), pairs.end());
+    x_built = x;
+    s_built = s;
+  }
+
+  bool list_stale(double s) const {
+    if (s_built < 0.0) return true;
+    double d2 = 0.0;
+    for (std::size_t i = 0; i < x.size(); ++i) d2 = std::max(d2, (x[i] - x_built[i]).squaredNorm());
+    // Two spheres can approach by twice the largest displacement, and growth adds to both radii.
+    return 2.0 * std::sqrt(d2) + 2.0 * (s - s_built) * r0_max > skin;
+  }
+
   // One step at radius scale s; returns the largest relative overlap before the step.
   double step(double s) {
     const std::size_t n = x.size();
@@ -47,21 +82,21 @@ struct Fire {
       f.assign(n, Eigen::Vector3d::Zero());
     }
     for (auto& fi : f) fi.setZero();
-    grid.build(x, box.lo(), box.hi(), 2.0 * s * r0_max * 1.0001);
+    if (list_stale(s)) rebuild(s);
     double worst = 0.0;
-    grid.for_each_pair([&](std::uint32_t i, std::uint32_t j) {
+    for (const auto& [i, j] : pairs) {
       const double ri = s * r0[i], rj = s * r0[j];
       const Eigen::Vector3d d = x[j] - x[i];
       const double dist2 = d.squaredNorm();
       const double sum = ri + rj;
-      if (dist2 >= sum * sum) return;
+      if (dist2 >= sum * sum) continue;
       const double dist = std::sqrt(dist2);
       const double ov = sum - dist;
       worst = std::max(worst, ov / std::min(ri, rj));
       const Eigen::Vector3d nrm = dist > 1e-12 * sum ? Eigen::Vector3d(d / dist) : Eigen::Vector3d::UnitX();
       f[i] -= ov * nrm;
       f[j] += ov * nrm;
-    });
+    }
     double p = 0.0, vn = 0.0, fn = 0.0;
     for (std::size_t i = 0; i < n; ++i) {
       p += f[i].dot(v[i]);
@@ -113,7 +148,7 @@ PackingResult pack_radius_growth(const std::vector<double>& radii, const Packing
   std::vector<Eigen::Vector3d> x(radii.size());
   for (std::size_t i = 0; i < radii.size(); ++i) x[i] = random_point_in(opt.container, s * radii[i], rng);
 
-  Fire fire{opt.container, radii, x, {}, *std::max_element(radii.begin(), radii.end()), {}, {}};
+  Fire fire(opt.container, radii, x);
   // Growth (when starting dilute): one FIRE step per growth step, growth waiting while the worst
   // overlap exceeds a loose tolerance. At the target scale, FIRE runs until the worst overlap is
   // below half of max_overlap (so that the last step cannot take a pair past it); when it has

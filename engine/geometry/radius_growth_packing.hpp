@@ -5,7 +5,8 @@
 // The final radii r_i are given (sampled so that their volume is the target fraction of the
 // container). Centres are inserted uniformly at random with radii s * r_i (overlaps allowed);
 // then the harmonic overlap energy E = sum over overlapping pairs of overlap^2 / 2 is minimised
-// with FIRE (Bitzek et al. 2006, PRL 97, 170201), pairs found with a cell grid (O(N) per step),
+// with FIRE (Bitzek et al. 2006, PRL 97, 170201), pairs from a Verlet list built with a cell
+// grid (O(N) per step),
 // each centre projected back into the container after every step. With a dilute start
 // (initial_fraction below the target) the radii grow by `growth` per step whenever the worst
 // overlap is below a loose tolerance (an overlap-removal cousin of Lubachevsky & Stillinger

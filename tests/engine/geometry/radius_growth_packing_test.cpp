@@ -47,7 +47,7 @@ TEST_CASE("bimodal packing reaches 0.58 in a cylinder", "[geometry][packing]") {
 TEST_CASE("radius growth from a dilute start reaches the target too", "[geometry][packing]") {
   PackingOptions opt;
   opt.container.kind = Container::Kind::box;
-  opt.container.half_extents = {0.008, 0.008, 0.008};
+  opt.container.half_extents = {0.01, 0.01, 0.01};
   opt.initial_fraction = 0.3;
   Rng rng(12);
   const auto radii = sample_radii_for_volume(thesis_bimodal(1e-3), 0.55 * opt.container.volume(), rng);
