@@ -1,5 +1,6 @@
 #include "calibration/geometry_io/cluster_run.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 #include <ostream>
@@ -73,22 +74,63 @@ void run_cluster(const ClusterOptions& o, std::ostream& out) {
       << overlaps.size() << " pair(s) beyond it)";
     throw InputError(o.packing, 0, "", e.str());
   }
-  // The placed shape must lie within the packing, or the rock would be cut flat by its wall.
+  // The placed shape must lie within the packing, or the rock would be cut flat by its wall:
+  // every vertex of the shape's surface mesh, placed, needs a sphere centre within 1.25 r_max
+  // (inside a bed any point is within r_max of the centre of a sphere it lies in, or a little
+  // more in a void; centres binned in cells of that size, the vertex's block of 27 searched).
+  // This catches a rock poking out of a cylinder diagonally, which a bounding-box test misses;
+  // for a convex bed, vertices inside mean the whole (convex hull of the) shape is inside.
   engine::Aabb bed;
   bed.lo = bed.hi = packing.positions.front();
-  for (const auto& x : packing.positions) {
-    bed.lo = bed.lo.cwiseMin(x);
-    bed.hi = bed.hi.cwiseMax(x);
+  double r_max = 0.0;
+  for (std::size_t i = 0; i < packing.size(); ++i) {
+    bed.lo = bed.lo.cwiseMin(packing.positions[i]);
+    bed.hi = bed.hi.cwiseMax(packing.positions[i]);
+    r_max = std::max(r_max, packing.radii[i]);
   }
   const engine::Aabb placed = engine::placed_bounds(*spec.shape, pose);
-  if ((placed.lo - bed.lo).minCoeff() < 0.0 || (bed.hi - placed.hi).minCoeff() < 0.0) {
-    std::ostringstream e;
-    e.precision(4);
-    e << "the placed shape (" << 1e3 * placed.extent().x() << " x " << 1e3 * placed.extent().y() << " x "
-      << 1e3 * placed.extent().z() << " mm) reaches beyond the packing (sphere centres span "
-      << 1e3 * bed.extent().x() << " x " << 1e3 * bed.extent().y() << " x " << 1e3 * bed.extent().z()
-      << " mm); pack a larger container or choose a smaller --size";
-    throw InputError("", 0, "--shape", e.str());
+  {
+    const double h = 1.25 * r_max;
+    int n[3];
+    for (int d = 0; d < 3; ++d) n[d] = std::max(1, static_cast<int>(std::floor(bed.extent()[d] / h)) + 1);
+    auto cell_of = [&](const Eigen::Vector3d& x, int c[3]) {
+      for (int d = 0; d < 3; ++d) c[d] = static_cast<int>(std::floor((x[d] - bed.lo[d]) / h));
+    };
+    auto at = [&](int x, int y, int z) { return (static_cast<std::size_t>(z) * n[1] + y) * n[0] + x; };
+    std::vector<std::vector<std::uint32_t>> cells(static_cast<std::size_t>(n[0]) * n[1] * n[2]);
+    for (std::size_t i = 0; i < packing.size(); ++i) {
+      int c[3];
+      cell_of(packing.positions[i], c);
+      cells[at(std::min(c[0], n[0] - 1), std::min(c[1], n[1] - 1), std::min(c[2], n[2] - 1))].push_back(
+          static_cast<std::uint32_t>(i));
+    }
+    for (const auto& v : spec.mesh.vertices) {
+      const Eigen::Vector3d w = pose.to_world(v);
+      int c[3];
+      cell_of(w, c);
+      bool near = false;
+      for (int dz = -1; dz <= 1 && !near; ++dz)
+        for (int dy = -1; dy <= 1 && !near; ++dy)
+          for (int dx = -1; dx <= 1 && !near; ++dx) {
+            const int x = c[0] + dx, y = c[1] + dy, z = c[2] + dz;
+            if (x < 0 || y < 0 || z < 0 || x >= n[0] || y >= n[1] || z >= n[2]) continue;
+            for (std::uint32_t i : cells[at(x, y, z)])
+              if ((packing.positions[i] - w).squaredNorm() <= h * h) {
+                near = true;
+                break;
+              }
+          }
+      if (!near) {
+        std::ostringstream e;
+        e.precision(4);
+        e << "the placed shape (" << 1e3 * placed.extent().x() << " x " << 1e3 * placed.extent().y() << " x "
+          << 1e3 * placed.extent().z() << " mm) reaches beyond the packing at (" << 1e3 * w.x() << ", " << 1e3 * w.y()
+          << ", " << 1e3 * w.z() << ") mm (sphere centres span " << 1e3 * bed.extent().x() << " x "
+          << 1e3 * bed.extent().y() << " x " << 1e3 * bed.extent().z()
+          << " mm); pack a larger container or choose a smaller --size";
+        throw InputError("", 0, "--shape", e.str());
+      }
+    }
   }
 
   const auto inside = engine::carve(packing.positions, *spec.shape, pose);

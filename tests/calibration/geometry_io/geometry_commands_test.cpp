@@ -133,6 +133,7 @@ TEST_CASE("bpmcal cluster carves a ball whose inside fraction matches the bed", 
 TEST_CASE("bpmcal cluster rejects an open mesh, overlapping spheres and bad sizes", "[geometry][cli]") {
   TempDir d;
   REQUIRE(run("pack --container box:0.03,0.03,0.03 --solid-fraction 0.5 --seed 2 --output " + d / "bed.xyzr").status == 0);
+  REQUIRE(run("pack --container cylinder:0.02,0.04 --solid-fraction 0.5 --seed 2 --output " + d / "cyl.xyzr").status == 0);
   TriangleMesh holed = sphere_mesh(0.01, 3);
   holed.triangles.pop_back();
   { std::ofstream(d / "holed.stl", std::ios::binary) << stl_binary(holed, "holed"); }
@@ -149,7 +150,9 @@ TEST_CASE("bpmcal cluster rejects an open mesh, overlapping spheres and bad size
         Case{"--packing " + d / "bed.xyzr" + " --shape sphere:0.005 --size -0.01", "--size"},
         Case{"--packing " + d / "bed.xyzr" + " --shape ellipsoid:1,-1,1", "must be > 0"},
         Case{"--packing " + d / "bed.xyzr" + " --shape sphere:1 --size 0.05", "reaches beyond the packing"},
-        Case{"--packing " + d / "missing.xyzr" + " --shape sphere:0.005", "cannot open"}}) {
+        Case{"--packing " + d / "missing.xyzr" + " --shape sphere:0.005", "cannot open"},
+        // A cube whose corners poke out of a cylinder bed diagonally (inside its bounding box).
+        Case{"--packing " + d / "cyl.xyzr" + " --shape box:1,1,1 --size 0.034", "reaches beyond the packing at"}}) {
     const auto r = run("cluster " + c.args + " --output " + out);
     INFO(c.args << "\n" << r.output);
     CHECK(r.status == 2);
