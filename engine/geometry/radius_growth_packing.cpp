@@ -177,10 +177,9 @@ PackingResult pack_radius_growth(const std::vector<double>& radii, const Packing
     }
   }
   const double s_good = s;
-  std::vector<Eigen::Vector3d> x_good = x;
   res.sweeps = used;
   res.scale = s_good;
-  res.positions = std::move(x_good);
+  res.positions = std::move(x);
   res.radii.resize(radii.size());
   for (std::size_t i = 0; i < radii.size(); ++i) res.radii[i] = s_good * radii[i];
   res.solid_fraction = volume_of(radii, s_good) / vc;
