@@ -177,7 +177,7 @@ TEST_CASE("shipped rock shapes are closed and regenerate bit-identically", "[geo
   }
 }
 
-TEST_CASE("the 26 mm benchmark rock has 1,000-1,500 spheres and no overlaps", "[geometry][data]") {
+TEST_CASE("the 26 mm benchmark rock has 1000 to 1500 spheres and no overlaps", "[geometry][data]") {
   const auto c = read_xyzr(fs::path(BPMCAL_SOURCE_DIR) / "data/clusters/rock26mm.xyzr");
   CHECK(c.size() >= 1000);
   CHECK(c.size() <= 1500);

@@ -151,6 +151,16 @@ TEST_CASE("STL ASCII and binary round trips, and errors naming the file", "[geom
     for (std::size_t t = 0; t < m.triangles.size(); ++t)
       for (int k = 0; k < 3; ++k) REQUIRE((r.vertices[r.triangles[t][k]] - m.vertices[m.triangles[t][k]]).norm() == 0.0);
   }
+  // Windows line ends (CRLF) read the same.
+  std::string crlf;
+  for (char ch : stl_ascii(m, "ellipsoid")) {
+    if (ch == '\n') crlf += '\r';
+    crlf += ch;
+  }
+  const fs::path w = temp_file("crlf.stl");
+  write(w, crlf);
+  CHECK(read_closed_stl(w).triangles.size() == m.triangles.size());
+  fs::remove(w);
   // Binary written from the ASCII read-back is byte-identical to the first binary.
   CHECK(stl_binary(read_stl(a), "bpmcal test ellipsoid") == stl_binary(m, "bpmcal test ellipsoid"));
 
