@@ -1,6 +1,11 @@
 # Shared build settings for every bpmcal target.
 add_library(bpmcal_options INTERFACE)
 target_compile_options(bpmcal_options INTERFACE -Wall -Wextra -Wpedantic)
+# GCC 12 reports false -Wrestrict positives inside std::string's operator+ at -O2 (GCC bug 105329),
+# which breaks -Werror builds of ordinary string concatenation.
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_LESS 13)
+  target_compile_options(bpmcal_options INTERFACE -Wno-restrict)
+endif()
 if(BPMCAL_WERROR)
   target_compile_options(bpmcal_options INTERFACE -Werror)
 endif()
