@@ -20,11 +20,7 @@ private:
     std::string s;
     if (!file.empty()) {
       s += file;
-      if (line > 0) {
-        // Two appends, not ":" + to_string(): GCC 12 -O2 warns falsely (-Wrestrict, PR 105329).
-        s += ':';
-        s += std::to_string(line);
-      }
+      if (line > 0) s += ":" + std::to_string(line);
       s += ": ";
     }
     if (!key.empty()) s += key + ": ";

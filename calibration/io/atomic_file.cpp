@@ -46,12 +46,7 @@ StagingDir::StagingDir(fs::path final_path, bool overwrite)
     throw InputError(final_.string(), 0, "", "exists already (pass --force to replace it)");
   const fs::path parent = final_.has_parent_path() ? final_.parent_path() : fs::path(".");
   fs::create_directories(parent);
-  // Built by appends: "." + string trips a false GCC 12 -Wrestrict at -O2 (PR 105329).
-  std::string hidden(".");
-  hidden += final_.filename().string();
-  hidden += ".partial.";
-  hidden += std::to_string(::getpid());
-  temp_ = parent / hidden;
+  temp_ = parent / ("." + final_.filename().string() + ".partial." + std::to_string(::getpid()));
   fs::remove_all(temp_);
   fs::create_directories(temp_);
 }
