@@ -1,0 +1,39 @@
+#pragma once
+// Bond formation at t_bond (thesis 2.2.5 and 3.2.1 iii): every pair of spheres whose CONTACT radii
+// overlap, contact radius = physical radius x `contact_factor` (slightly above 1, so that pairs
+// that touch, or nearly touch, after packing are glued), becomes a stress-free parallel bond.
+// Pairs are found with a cell grid (O(N)) and bonded in canonical, lexicographic (i, j) order,
+// i < j, so the bond list, and the per-bond strengths drawn in that order, are reproducible.
+#include "engine/bond_strength_distribution.hpp"
+#include "engine/parallel_bond.hpp"
+
+#include <cstdint>
+#include <functional>
+#include <string>
+
+namespace bpmcal::engine {
+
+struct BondFormationParams {
+  double contact_factor = 1.05;  // contact radius / physical radius (-), thesis 3.2.1 iii "slightly higher"
+  enum class RadiusMode { absolute, multiplier } radius_mode = RadiusMode::multiplier;
+  double radius_absolute = 6.4e-3;  // R_b when absolute (m); thesis Table 6
+  double radius_multiplier = 1.0;   // R_b = multiplier x min(R_i, R_j) when multiplier (-)
+  StrengthDistribution sigma_c = StrengthDistribution::constant_value(36e6);  // Pa, thesis Table 6
+  StrengthDistribution tau_c = StrengthDistribution::constant_value(24e6);    // Pa, thesis Table 6
+  std::uint64_t seed = 1;  // strengths: sigma_c of all bonds from seed, tau_c from a second stream
+};
+
+// Empty when valid, else "field = value: rule" (includes the two distributions).
+std::string validate(const BondFormationParams& p);
+
+// Optional filter: bond a < b only when it returns true (e.g. only the spheres of one cluster).
+using BondPairFilter = std::function<bool(std::uint32_t, std::uint32_t)>;
+
+// All pairs (i < j) with |x_i - x_j| < contact_factor (R_i + R_j), lexicographic order.
+std::vector<std::pair<std::uint32_t, std::uint32_t>> find_bond_pairs(const Spheres& s,
+                                                                      double contact_factor);
+
+// Builds the bond set at the spheres' current positions (the reference state) and its adjacency.
+Bonds form_bonds(const Spheres& s, const BondFormationParams& p, const BondPairFilter& filter = {});
+
+}  // namespace bpmcal::engine

@@ -1,0 +1,246 @@
+#include "engine/parallel_bond.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <sstream>
+
+namespace bpmcal::engine {
+
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+
+// Below this many bonds the OpenMP fork costs more than it saves.
+constexpr std::size_t kParallelBonds = 4096;
+
+// Rotates v (perpendicular to a) by the rotation taking unit a onto unit b:
+// v' = c v + (a x b) x v + (a x b) ((a x b) . v) / (1 + c), c = a . b (Rodrigues, no
+// normalisation of the axis needed). The bond frame never turns by ~180 deg in one step.
+Vec3 carry(const Vec3& v, const Vec3& a, const Vec3& b) {
+  const double c = a.dot(b);
+  const Vec3 k = a.cross(b);
+  return c * v + k.cross(v) + k * (k.dot(v) / (1.0 + c));
+}
+
+// Rotation of v (perpendicular to unit n) about n by angle phi.
+Vec3 spin(const Vec3& v, const Vec3& n, double phi) {
+  return std::cos(phi) * v + std::sin(phi) * n.cross(v);
+}
+
+}  // namespace
+
+std::string validate(const BondParams& p) {
+  std::ostringstream os;
+  if (!(p.kn > 0.0) || !std::isfinite(p.kn)) {
+    os << "kn = " << p.kn << ": must be > 0 (N/m^3)";
+  } else if (!(p.ks > 0.0) || !std::isfinite(p.ks)) {
+    os << "ks = " << p.ks << ": must be > 0 (N/m^3)";
+  } else if (!(p.damping_ratio >= 0.0) || !(p.damping_ratio <= 1.0)) {
+    os << "damping_ratio = " << p.damping_ratio << ": must be in [0, 1]";
+  }
+  return os.str();
+}
+
+BondSection bond_section(double rb) {
+  const double r2 = rb * rb;
+  return {kPi * r2, kPi * r2 * r2 / 4.0, kPi * r2 * r2 / 2.0};
+}
+
+std::size_t Bonds::add(const Spheres& s, std::uint32_t a, std::uint32_t b, double bond_radius,
+                       double strength_sigma, double strength_tau) {
+  if (a > b) std::swap(a, b);
+  const Vec3 d = s.x[b] - s.x[a];
+  const double len = d.norm();
+  i.push_back(a);
+  j.push_back(b);
+  radius.push_back(bond_radius);
+  rest_length.push_back(len);
+  sigma_c.push_back(strength_sigma);
+  tau_c.push_back(strength_tau);
+  intact.push_back(1);
+  n_prev.push_back(d / len);
+  fn.push_back(0.0);
+  fs.push_back(Vec3::Zero());
+  mt.push_back(0.0);
+  mb.push_back(Vec3::Zero());
+  sigma.push_back(0.0);
+  tau.push_back(0.0);
+  out_force_j.push_back(Vec3::Zero());
+  out_torque_i.push_back(Vec3::Zero());
+  out_torque_j.push_back(Vec3::Zero());
+  out_dissipated.push_back(0.0);
+  ++intact_count;
+  return i.size() - 1;
+}
+
+void Bonds::rebuild_adjacency(std::size_t sphere_count) {
+  adj_offset.assign(sphere_count + 1, 0);
+  for (std::size_t b = 0; b < size(); ++b) {
+    ++adj_offset[i[b] + 1];
+    ++adj_offset[j[b] + 1];
+  }
+  for (std::size_t s = 0; s < sphere_count; ++s) adj_offset[s + 1] += adj_offset[s];
+  adj.assign(adj_offset[sphere_count], 0);
+  std::vector<std::uint32_t> fill(adj_offset.begin(), adj_offset.end() - 1);
+  // Bonds visited in ascending order, so each sphere's list is ascending.
+  for (std::size_t b = 0; b < size(); ++b) {
+    adj[fill[i[b]]++] = static_cast<std::uint32_t>(b);
+    adj[fill[j[b]]++] = static_cast<std::uint32_t>(b);
+  }
+}
+
+bool Bonds::bonded(std::uint32_t a, std::uint32_t b) const {
+  if (adj_offset.empty() || a + 1 >= adj_offset.size()) return false;
+  for (std::uint32_t k = adj_offset[a]; k < adj_offset[a + 1]; ++k) {
+    const std::uint32_t bond = adj[k];
+    if (intact[bond] && (i[bond] == b || j[bond] == b)) return true;
+  }
+  return false;
+}
+
+BondStepStats bond_stage(Spheres& s, Bonds& bonds, const BondParams& p, double dt, double time) {
+  BondStepStats stats;
+  const std::size_t nb = bonds.size();
+  if (nb == 0) return stats;
+  const bool damped = p.damping_ratio > 0.0;
+
+  // 1-5: per-bond update into per-bond slots; every bond alone, so any schedule is exact.
+#pragma omp parallel for schedule(static) if (nb >= kParallelBonds)
+  for (std::size_t b = 0; b < nb; ++b) {
+    if (!bonds.intact[b]) continue;
+    const std::uint32_t i = bonds.i[b], j = bonds.j[b];
+    const Vec3 dvec = s.x[j] - s.x[i];
+    const double d = dvec.norm();
+    const Vec3 n = dvec / d;
+    const double li = s.radius[i] + 0.5 * (d - s.radius[i] - s.radius[j]);  // centre i -> x_c
+    const double lj = d - li;                                                 // x_c <- centre j
+    const BondSection sec = bond_section(bonds.radius[b]);
+
+    // 1. carry the stored vectors into the current frame (P&C 2004 sec. 2.3.2)
+    const Vec3& n0 = bonds.n_prev[b];
+    const double phi = 0.5 * (s.w[i] + s.w[j]).dot(n) * dt;
+    Vec3 fs = spin(carry(bonds.fs[b], n0, n), n, phi);
+    Vec3 mb = spin(carry(bonds.mb[b], n0, n), n, phi);
+    fs -= fs.dot(n) * n;  // remove the rounding drift out of the shear plane
+    mb -= mb.dot(n) * n;
+
+    // 2. increments, thesis Eq. 13-16 (P&C 2004 eq. 11-12)
+    const Vec3 vc = (s.v[j] + s.w[j].cross(-lj * n)) - (s.v[i] + s.w[i].cross(li * n));
+    const double vn = vc.dot(n);
+    const Vec3 vs = vc - vn * n;
+    const Vec3 wr = s.w[j] - s.w[i];
+    const double wt = wr.dot(n);
+    const Vec3 wb = wr - wt * n;
+    fs -= p.ks * sec.area * dt * vs;
+    mb -= p.kn * sec.inertia * dt * wb;
+    const double mt = bonds.mt[b] - p.ks * sec.polar * dt * wt;
+
+    // 3. normal force in total form (exact integral of thesis Eq. 12), tension positive
+    const double fn = p.kn * sec.area * (d - bonds.rest_length[b]);
+
+    bonds.n_prev[b] = n;
+    bonds.fs[b] = fs;
+    bonds.mb[b] = mb;
+    bonds.mt[b] = mt;
+    bonds.fn[b] = fn;
+
+    // 4. maximum stresses, P&C 2004 eq. 13 (thesis Eq. 17-18)
+    const double rb = bonds.radius[b];
+    bonds.sigma[b] = fn / sec.area + mb.norm() * rb / sec.inertia;
+    bonds.tau[b] = fs.norm() / sec.area + std::abs(mt) * rb / sec.polar;
+
+    // loads on j, then the dashpots (5) on the output only
+    Vec3 force_j = -fn * n + fs;
+    Vec3 fs_out = fs;
+    Vec3 moment_j = mb + mt * n;
+    double dissipated = 0.0;
+    if (damped) {
+      const double m_red = 1.0 / (s.inv_mass[i] + s.inv_mass[j]);
+      const double i_red = 1.0 / (s.inv_inertia[i] + s.inv_inertia[j]);
+      const double z2 = 2.0 * p.damping_ratio;
+      const double cn = z2 * std::sqrt(p.kn * sec.area * m_red);
+      const double cs = z2 * std::sqrt(p.ks * sec.area * m_red);
+      const double cb = z2 * std::sqrt(p.kn * sec.inertia * i_red);
+      const double ct = z2 * std::sqrt(p.ks * sec.polar * i_red);
+      const Vec3 fd_s = -cs * vs;
+      force_j += -cn * vn * n + fd_s;
+      fs_out += fd_s;
+      moment_j += -cb * wb - ct * wt * n;
+      dissipated = (cn * vn * vn + cs * vs.squaredNorm() + cb * wb.squaredNorm() + ct * wt * wt) * dt;
+    }
+    bonds.out_force_j[b] = force_j;
+    // shear acts at x_c: lever -lj n from j, +li n from i; normal force has no lever
+    bonds.out_torque_j[b] = (-lj * n).cross(fs_out) + moment_j;
+    bonds.out_torque_i[b] = (li * n).cross(-fs_out) - moment_j;
+    bonds.out_dissipated[b] = dissipated;
+  }
+
+  // Breakage, serially in bond order.
+  for (std::size_t b = 0; b < nb; ++b) {
+    if (!bonds.intact[b]) continue;
+    const double rs = bonds.sigma[b] / bonds.sigma_c[b];
+    const double rt = bonds.tau[b] / bonds.tau_c[b];
+    if (rs >= 1.0 || rt >= 1.0) {
+      const std::uint32_t i = bonds.i[b];
+      const Vec3 dvec = s.x[bonds.j[b]] - s.x[i];
+      const double d = dvec.norm();
+      const double li = s.radius[i] + 0.5 * (d - s.radius[i] - s.radius[bonds.j[b]]);
+      BondBreak ev;
+      ev.bond = b;
+      ev.time = time;
+      ev.mode = rs >= rt ? BreakMode::tension : BreakMode::shear;
+      ev.position = s.x[i] + (li / d) * dvec;
+      ev.sigma = bonds.sigma[b];
+      ev.tau = bonds.tau[b];
+      bonds.breaks.push_back(ev);
+      bonds.intact[b] = 0;
+      --bonds.intact_count;
+      ++stats.broken_now;
+    }
+  }
+
+  // Accumulate per sphere, its bonds in ascending order.
+  const std::size_t ns = s.size();
+#pragma omp parallel for schedule(static) if (nb >= kParallelBonds)
+  for (std::size_t k = 0; k < ns; ++k) {
+    Vec3 f = Vec3::Zero(), t = Vec3::Zero();
+    bool any = false;
+    for (std::uint32_t a = bonds.adj_offset[k]; a < bonds.adj_offset[k + 1]; ++a) {
+      const std::uint32_t b = bonds.adj[a];
+      if (!bonds.intact[b]) continue;
+      any = true;
+      if (bonds.j[b] == k) {
+        f += bonds.out_force_j[b];
+        t += bonds.out_torque_j[b];
+      } else {
+        f -= bonds.out_force_j[b];
+        t += bonds.out_torque_i[b];
+      }
+    }
+    if (any) {
+      s.f[k] += f;
+      s.t[k] += t;
+    }
+  }
+
+  if (damped) {
+    for (std::size_t b = 0; b < nb; ++b)
+      if (bonds.intact[b]) stats.dissipated += bonds.out_dissipated[b];
+  }
+  return stats;
+}
+
+double bond_energy(const Bonds& bonds, const BondParams& p) {
+  double e = 0.0;
+  for (std::size_t b = 0; b < bonds.size(); ++b) {
+    if (!bonds.intact[b]) continue;
+    const BondSection sec = bond_section(bonds.radius[b]);
+    e += bonds.fn[b] * bonds.fn[b] / (2.0 * p.kn * sec.area) +
+         bonds.fs[b].squaredNorm() / (2.0 * p.ks * sec.area) +
+         bonds.mt[b] * bonds.mt[b] / (2.0 * p.ks * sec.polar) +
+         bonds.mb[b].squaredNorm() / (2.0 * p.kn * sec.inertia);
+  }
+  return e;
+}
+
+}  // namespace bpmcal::engine

@@ -1,0 +1,132 @@
+#pragma once
+// Parallel bonds of Potyondy & Cundall (2004), as used in thesis section 2.2.5 (Eq. 12-18).
+//
+// Design note
+// -----------
+// A bond is a persistent record keyed by its canonical pair (i < j), stored in structure-of-arrays
+// form (`Bonds`). It is created once, at t_bond, with its reference state (rest length, frame
+// normal, zero loads) and from then on carries four loads, all as acting ON SPHERE j:
+//   fn  normal force, a scalar along n = (x_j - x_i)/|x_j - x_i|, TENSION POSITIVE (N);
+//   fs  shear force, a vector in the plane normal to n (N);
+//   mt  twisting moment, a scalar about n (N m);
+//   mb  bending moment, a vector in the plane normal to n (N m).
+// Sphere i receives the opposite loads; the shear force also acts at the bond centre
+// x_c = x_i + (R_i + (d - R_i - R_j)/2) n, so both spheres feel its moment about their centre.
+//
+// Per step (`bond_stage`):
+//  1. frame update: fs and mb are carried from the previous frame n_prev into the current one by
+//     the rotation taking n_prev onto n (Rodrigues) followed by the rigid spin of the pair about n,
+//     (w_i + w_j)/2 . n dt -- "the shear force vector is rotated to the new shear plane"
+//     (Potyondy & Cundall 2004, sec. 2.3.2; the same as PFC's parallel-bond update);
+//  2. increments (thesis Eq. 12-16, P&C 2004 eq. 11-12):
+//       dFs = -ks A vs dt,  dMt = -ks J wt dt,  dMb = -kn I wb dt,
+//     with vs the shear part of the velocity of j relative to i at x_c and wt, wb the twist and
+//     bending parts of w_j - w_i; velocities are those the integrator holds when forces are
+//     evaluated (mid-step in velocity Verlet, so vs dt is the step's displacement increment);
+//  3. the normal force is kept in its total form fn = kn A (d - d0): d(d)/dt = v_rel . n exactly,
+//     so this is the time integral of Eq. 12 without the drift of summing increments;
+//  4. stresses (P&C 2004 eq. 13, tension positive): sigma = fn/A + |mb| R_b / I,
+//     tau = |fs|/A + |mt| R_b / J; the bond breaks when sigma >= sigma_c or tau >= tau_c,
+//     i.e. when max(sigma/sigma_c, tau/tau_c) >= 1 (mode: the larger ratio);
+//  5. optional viscous bond damping (see BondParams::damping_ratio) adds dashpot loads on the
+//     relative velocities to the output only, never to the stored spring loads or the stresses.
+//
+// Determinism: steps 1-5 write each bond's loads into its own slot (OpenMP over bonds is fine,
+// every bond is computed alone); breakage is then applied serially in bond order; finally every
+// sphere sums its bonds' slots in ascending bond order (adjacency built at formation), so the
+// result does not depend on the thread count. A bond that breaks in a step applies no load in
+// that step; afterwards the pair interacts by Hertz-Mindlin only (thesis 2.2.5).
+#include "engine/spheres.hpp"
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+namespace bpmcal::engine {
+
+// Stiffness and damping of the bond material; strengths live per bond (see bond_formation.hpp).
+struct BondParams {
+  double kn = 1670e9;  // normal stiffness per unit area (N/m^3); thesis Table 6
+  double ks = 667e9;   // shear stiffness per unit area (N/m^3); thesis Table 6
+  // Critical-damping ratio of a viscous dashpot in parallel with each of the bond's four springs,
+  // c = 2 zeta sqrt(k m*) with m* (or I*) the reduced mass (inertia) of the pair; 0 = none
+  // (the thesis). For quasi-static verification only: it dissipates rigid relative motion.
+  double damping_ratio = 0.0;
+};
+
+// Empty when valid, else "field = value: rule".
+std::string validate(const BondParams& p);
+
+enum class BreakMode : std::uint8_t { tension, shear };
+
+struct BondBreak {
+  std::size_t bond = 0;         // index into Bonds
+  double time = 0.0;            // simulation time of breakage (s)
+  BreakMode mode = BreakMode::tension;
+  Vec3 position = Vec3::Zero(); // bond centre at breakage (m)
+  double sigma = 0.0;           // normal stress at breakage, tension positive (Pa)
+  double tau = 0.0;             // shear stress at breakage (Pa)
+};
+
+struct Bonds {
+  // identity and geometry (set at formation)
+  std::vector<std::uint32_t> i, j;    // sphere indices, i < j
+  std::vector<double> radius;         // bond disc radius R_b (m)
+  std::vector<double> rest_length;    // centre distance at formation d0 (m)
+  std::vector<double> sigma_c;        // tensile strength (Pa)
+  std::vector<double> tau_c;          // shear strength (Pa)
+  // state
+  std::vector<std::uint8_t> intact;   // 1 while the bond holds
+  std::vector<Vec3> n_prev;           // unit normal of the frame the vectors below are in
+  std::vector<double> fn;             // normal force on j, tension positive (N)
+  std::vector<Vec3> fs;               // shear force on j (N)
+  std::vector<double> mt;             // twisting moment on j about n (N m)
+  std::vector<Vec3> mb;               // bending moment on j (N m)
+  std::vector<double> sigma, tau;     // stresses of the last evaluation (Pa)
+  // per-step output slots (loads including damping)
+  std::vector<Vec3> out_force_j;      // force on j; on i it is the opposite (N)
+  std::vector<Vec3> out_torque_i;     // torque on i about its centre (N m)
+  std::vector<Vec3> out_torque_j;     // torque on j about its centre (N m)
+  std::vector<double> out_dissipated; // energy dissipated by bond damping this step (J)
+  // adjacency: the bonds of sphere s are adj[adj_offset[s] .. adj_offset[s+1]), ascending
+  std::vector<std::uint32_t> adj_offset;
+  std::vector<std::uint32_t> adj;
+  // events, in the order they happened
+  std::vector<BondBreak> breaks;
+  std::size_t intact_count = 0;
+
+  std::size_t size() const { return i.size(); }
+  std::size_t broken_count() const { return size() - intact_count; }
+
+  // Appends a stress-free bond between a < b (any order accepted; stored as i < j) at the
+  // spheres' current positions. Call rebuild_adjacency() after the last add.
+  std::size_t add(const Spheres& s, std::uint32_t a, std::uint32_t b, double bond_radius,
+                  double strength_sigma, double strength_tau);
+  // Sizes the per-sphere adjacency for `sphere_count` spheres.
+  void rebuild_adjacency(std::size_t sphere_count);
+  // True when an intact bond joins a and b (either order). O(bonds of a).
+  bool bonded(std::uint32_t a, std::uint32_t b) const;
+};
+
+struct BondStepStats {
+  std::size_t broken_now = 0;  // bonds broken in this call
+  double dissipated = 0.0;     // energy dissipated by bond damping in this call (J)
+};
+
+// One bond stage: updates every intact bond, breaks those over strength (recorded in
+// bonds.breaks with `time`), and ADDS the loads of the remaining intact bonds to s.f and s.t.
+BondStepStats bond_stage(Spheres& s, Bonds& bonds, const BondParams& p, double dt, double time);
+
+// Elastic energy stored in the intact bonds (J):
+// sum fn^2/(2 kn A) + |fs|^2/(2 ks A) + mt^2/(2 ks J) + |mb|^2/(2 kn I).
+double bond_energy(const Bonds& bonds, const BondParams& p);
+
+// Bond disc section properties (P&C 2004 eq. 9 / thesis Eq. 16).
+struct BondSection {
+  double area;     // A = pi R_b^2 (m^2)
+  double inertia;  // I = pi R_b^4 / 4 (m^4)
+  double polar;    // J = pi R_b^4 / 2 (m^4)
+};
+BondSection bond_section(double bond_radius);
+
+}  // namespace bpmcal::engine
