@@ -116,23 +116,31 @@ BondStepStats bond_stage(Spheres& s, Bonds& bonds, const BondParams& p, double d
     const double lj = d - li;                                                 // x_c <- centre j
     const BondSection sec = bond_section(bonds.radius[b]);
 
-    // 1. carry the stored vectors into the current frame (P&C 2004 sec. 2.3.2)
+    // Relative motion is measured in the mid-step frame n_mid (halfway between the previous and
+    // the current normal): with mid-step velocities this makes a rigid rotation of the pair
+    // produce no load to second order in the step's rotation angle.
     const Vec3& n0 = bonds.n_prev[b];
-    const double phi = 0.5 * (s.w[i] + s.w[j]).dot(n) * dt;
+    const Vec3 nm = (n0 + n).normalized();
+    const Vec3 vc = (s.v[j] + s.w[j].cross(-lj * nm)) - (s.v[i] + s.w[i].cross(li * nm));
+    const double vn = vc.dot(nm);
+    const Vec3 vs = vc - vn * nm;
+    const Vec3 wr = s.w[j] - s.w[i];
+    const double wt = wr.dot(nm);
+    const Vec3 wb = wr - wt * nm;
+
+    // 1. carry the stored vectors into the current frame (P&C 2004 sec. 2.3.2): the rotation
+    //    taking n_prev onto n, then the pair's rigid spin about the normal
+    const double phi = 0.5 * (s.w[i] + s.w[j]).dot(nm) * dt;
     Vec3 fs = spin(carry(bonds.fs[b], n0, n), n, phi);
     Vec3 mb = spin(carry(bonds.mb[b], n0, n), n, phi);
-    fs -= fs.dot(n) * n;  // remove the rounding drift out of the shear plane
-    mb -= mb.dot(n) * n;
 
-    // 2. increments, thesis Eq. 13-16 (P&C 2004 eq. 11-12)
-    const Vec3 vc = (s.v[j] + s.w[j].cross(-lj * n)) - (s.v[i] + s.w[i].cross(li * n));
-    const double vn = vc.dot(n);
-    const Vec3 vs = vc - vn * n;
-    const Vec3 wr = s.w[j] - s.w[i];
-    const double wt = wr.dot(n);
-    const Vec3 wb = wr - wt * n;
-    fs -= p.ks * sec.area * dt * vs;
-    mb -= p.kn * sec.inertia * dt * wb;
+    // 2. increments, thesis Eq. 13-16 (P&C 2004 eq. 11-12), laid into the current shear plane
+    Vec3 dfs = -p.ks * sec.area * dt * vs;
+    Vec3 dmb = -p.kn * sec.inertia * dt * wb;
+    fs += dfs - dfs.dot(n) * n;
+    mb += dmb - dmb.dot(n) * n;
+    fs -= fs.dot(n) * n;  // keep the stored vectors exactly in the plane despite rounding
+    mb -= mb.dot(n) * n;
     const double mt = bonds.mt[b] - p.ks * sec.polar * dt * wt;
 
     // 3. normal force in total form (exact integral of thesis Eq. 12), tension positive

@@ -38,6 +38,8 @@
 // that step; afterwards the pair interacts by Hertz-Mindlin only (thesis 2.2.5).
 #include "engine/spheres.hpp"
 
+#include <Eigen/Geometry>
+
 #include <cstdint>
 #include <string>
 #include <vector>
