@@ -11,20 +11,28 @@ namespace {
 constexpr double kPi = 3.14159265358979323846;
 
 // Below this many bonds the OpenMP fork costs more than it saves.
-constexpr std::size_t kParallelBonds = 4096;
+constexpr std::size_t kParallelBonds = 2048;
 
-// Rotates v (perpendicular to a) by the rotation taking unit a onto unit b:
-// v' = c v + (a x b) x v + (a x b) ((a x b) . v) / (1 + c), c = a . b (Rodrigues, no
-// normalisation of the axis needed). The bond frame never turns by ~180 deg in one step.
-Vec3 carry(const Vec3& v, const Vec3& a, const Vec3& b) {
-  const double c = a.dot(b);
-  const Vec3 k = a.cross(b);
+// Rotates v (perpendicular to a) by the rotation taking unit a onto unit b, given c = a . b and
+// k = a x b: v' = c v + k x v + k (k . v) / (1 + c) (Rodrigues without normalising the axis).
+// The bond frame never turns by ~180 deg in one step.
+inline Vec3 carry(const Vec3& v, double c, const Vec3& k) {
   return c * v + k.cross(v) + k * (k.dot(v) / (1.0 + c));
 }
 
-// Rotation of v (perpendicular to unit n) about n by angle phi.
-Vec3 spin(const Vec3& v, const Vec3& n, double phi) {
-  return std::cos(phi) * v + std::sin(phi) * n.cross(v);
+// Rotation of v (perpendicular to unit n) about n by angle phi; for the tiny angles of one step,
+// Taylor series exact to rounding (|phi| < 1e-2: the next terms are below 1e-16).
+inline Vec3 spin(const Vec3& v, const Vec3& n, double phi) {
+  double c, s;
+  if (std::abs(phi) < 1e-2) {
+    const double p2 = phi * phi;
+    c = 1.0 - 0.5 * p2 * (1.0 - p2 / 12.0 * (1.0 - p2 / 30.0));
+    s = phi * (1.0 - p2 / 6.0 * (1.0 - p2 / 20.0 * (1.0 - p2 / 42.0)));
+  } else {
+    c = std::cos(phi);
+    s = std::sin(phi);
+  }
+  return c * v + s * n.cross(v);
 }
 
 }  // namespace
@@ -98,64 +106,96 @@ bool Bonds::bonded(std::uint32_t a, std::uint32_t b) const {
   return false;
 }
 
-BondStepStats bond_stage(Spheres& s, Bonds& bonds, const BondParams& p, double dt, double time) {
+BondStepStats bond_stage(Spheres& s, Bonds& bonds, const BondParams& p, double dt, double time,
+                         int threads) {
   BondStepStats stats;
   const std::size_t nb = bonds.size();
   if (nb == 0) return stats;
   const bool damped = p.damping_ratio > 0.0;
 
+  // Raw pointers: the compiler then knows the per-bond outputs do not alias the sphere state.
+  const Vec3* __restrict x = s.x.data();
+  const Vec3* __restrict v = s.v.data();
+  const Vec3* __restrict w = s.w.data();
+  const double* __restrict rad = s.radius.data();
+  const double* __restrict inv_m = s.inv_mass.data();
+  const double* __restrict inv_in = s.inv_inertia.data();
+  const std::uint32_t* __restrict bi = bonds.i.data();
+  const std::uint32_t* __restrict bj = bonds.j.data();
+  const std::uint8_t* __restrict intact = bonds.intact.data();
+  const double* __restrict brad = bonds.radius.data();
+  const double* __restrict rest = bonds.rest_length.data();
+  Vec3* __restrict nprev = bonds.n_prev.data();
+  Vec3* __restrict bfs = bonds.fs.data();
+  Vec3* __restrict bmb = bonds.mb.data();
+  double* __restrict bmt = bonds.mt.data();
+  double* __restrict bfn = bonds.fn.data();
+  double* __restrict bsig = bonds.sigma.data();
+  double* __restrict btau = bonds.tau.data();
+  Vec3* __restrict ofj = bonds.out_force_j.data();
+  Vec3* __restrict oti = bonds.out_torque_i.data();
+  Vec3* __restrict otj = bonds.out_torque_j.data();
+  double* __restrict odis = bonds.out_dissipated.data();
+  const double kn = p.kn, ks = p.ks, zeta = p.damping_ratio;
+
   // 1-5: per-bond update into per-bond slots; every bond alone, so any schedule is exact.
-#pragma omp parallel for schedule(static) if (nb >= kParallelBonds)
+#pragma omp parallel for schedule(static) num_threads(threads) if (threads > 1 && nb >= kParallelBonds)
   for (std::size_t b = 0; b < nb; ++b) {
-    if (!bonds.intact[b]) continue;
-    const std::uint32_t i = bonds.i[b], j = bonds.j[b];
-    const Vec3 dvec = s.x[j] - s.x[i];
+    if (!intact[b]) continue;
+    const std::uint32_t i = bi[b], j = bj[b];
+    const Vec3 dvec = x[j] - x[i];
     const double d = dvec.norm();
-    const Vec3 n = dvec / d;
-    const double li = s.radius[i] + 0.5 * (d - s.radius[i] - s.radius[j]);  // centre i -> x_c
-    const double lj = d - li;                                                 // x_c <- centre j
-    const BondSection sec = bond_section(bonds.radius[b]);
+    const Vec3 n = dvec * (1.0 / d);
+    const double li = rad[i] + 0.5 * (d - rad[i] - rad[j]);  // centre i -> x_c
+    const double lj = d - li;                                 // x_c <- centre j
+    const double rb = brad[b];
+    const double area = kPi * rb * rb;      // A = pi Rb^2
+    const double inertia = 0.25 * area * rb * rb;  // I = pi Rb^4 / 4
+    const double polar = 2.0 * inertia;     // J = pi Rb^4 / 2
 
     // Relative motion is measured in the mid-step frame n_mid (halfway between the previous and
     // the current normal): with mid-step velocities this makes a rigid rotation of the pair
     // produce no load to second order in the step's rotation angle.
-    const Vec3& n0 = bonds.n_prev[b];
+    const Vec3 n0 = nprev[b];
     const Vec3 nm = (n0 + n).normalized();
-    const Vec3 vc = (s.v[j] + s.w[j].cross(-lj * nm)) - (s.v[i] + s.w[i].cross(li * nm));
+    const Vec3 vc = (v[j] + w[j].cross(-lj * nm)) - (v[i] + w[i].cross(li * nm));
     const double vn = vc.dot(nm);
     const Vec3 vs = vc - vn * nm;
-    const Vec3 wr = s.w[j] - s.w[i];
+    const Vec3 wr = w[j] - w[i];
     const double wt = wr.dot(nm);
     const Vec3 wb = wr - wt * nm;
 
     // 1. carry the stored vectors into the current frame (P&C 2004 sec. 2.3.2): the rotation
     //    taking n_prev onto n, then the pair's rigid spin about the normal
-    const double phi = 0.5 * (s.w[i] + s.w[j]).dot(nm) * dt;
-    Vec3 fs = spin(carry(bonds.fs[b], n0, n), n, phi);
-    Vec3 mb = spin(carry(bonds.mb[b], n0, n), n, phi);
+    const double phi = 0.5 * (w[i] + w[j]).dot(nm) * dt;
+    const double c0 = n0.dot(n);
+    const Vec3 k0 = n0.cross(n);
+    Vec3 fs = spin(carry(bfs[b], c0, k0), n, phi);
+    Vec3 mb = spin(carry(bmb[b], c0, k0), n, phi);
 
     // 2. increments, thesis Eq. 13-16 (P&C 2004 eq. 11-12), laid into the current shear plane
-    Vec3 dfs = -p.ks * sec.area * dt * vs;
-    Vec3 dmb = -p.kn * sec.inertia * dt * wb;
-    fs += dfs - dfs.dot(n) * n;
-    mb += dmb - dmb.dot(n) * n;
-    fs -= fs.dot(n) * n;  // keep the stored vectors exactly in the plane despite rounding
+    const Vec3 dfs = (-ks * area * dt) * vs;
+    const Vec3 dmb = (-kn * inertia * dt) * wb;
+    fs += dfs;
+    mb += dmb;
+    fs -= fs.dot(n) * n;  // into the plane: the increments' tilt and the rounding drift
     mb -= mb.dot(n) * n;
-    const double mt = bonds.mt[b] - p.ks * sec.polar * dt * wt;
+    const double mt = bmt[b] - ks * polar * dt * wt;
 
     // 3. normal force in total form (exact integral of thesis Eq. 12), tension positive
-    const double fn = p.kn * sec.area * (d - bonds.rest_length[b]);
+    const double fn = kn * area * (d - rest[b]);
 
-    bonds.n_prev[b] = n;
-    bonds.fs[b] = fs;
-    bonds.mb[b] = mb;
-    bonds.mt[b] = mt;
-    bonds.fn[b] = fn;
+    nprev[b] = n;
+    bfs[b] = fs;
+    bmb[b] = mb;
+    bmt[b] = mt;
+    bfn[b] = fn;
 
-    // 4. maximum stresses, P&C 2004 eq. 13 (thesis Eq. 17-18)
-    const double rb = bonds.radius[b];
-    bonds.sigma[b] = fn / sec.area + mb.norm() * rb / sec.inertia;
-    bonds.tau[b] = fs.norm() / sec.area + std::abs(mt) * rb / sec.polar;
+    // 4. maximum stresses, P&C 2004 eq. 13 (thesis Eq. 17-18): Rb/I = 2 Rb/J = 4/(pi Rb^3)
+    const double inv_area = 1.0 / area;
+    const double rb_over_i = 4.0 * inv_area / rb;
+    bsig[b] = fn * inv_area + mb.norm() * rb_over_i;
+    btau[b] = fs.norm() * inv_area + std::abs(mt) * 0.5 * rb_over_i;
 
     // loads on j, then the dashpots (5) on the output only
     Vec3 force_j = -fn * n + fs;
@@ -163,32 +203,33 @@ BondStepStats bond_stage(Spheres& s, Bonds& bonds, const BondParams& p, double d
     Vec3 moment_j = mb + mt * n;
     double dissipated = 0.0;
     if (damped) {
-      const double m_red = 1.0 / (s.inv_mass[i] + s.inv_mass[j]);
-      const double i_red = 1.0 / (s.inv_inertia[i] + s.inv_inertia[j]);
-      const double z2 = 2.0 * p.damping_ratio;
-      const double cn = z2 * std::sqrt(p.kn * sec.area * m_red);
-      const double cs = z2 * std::sqrt(p.ks * sec.area * m_red);
-      const double cb = z2 * std::sqrt(p.kn * sec.inertia * i_red);
-      const double ct = z2 * std::sqrt(p.ks * sec.polar * i_red);
+      const double m_red = 1.0 / (inv_m[i] + inv_m[j]);
+      const double i_red = 1.0 / (inv_in[i] + inv_in[j]);
+      const double z2 = 2.0 * zeta;
+      const double cn = z2 * std::sqrt(kn * area * m_red);
+      const double cs = z2 * std::sqrt(ks * area * m_red);
+      const double cb = z2 * std::sqrt(kn * inertia * i_red);
+      const double ct = z2 * std::sqrt(ks * polar * i_red);
       const Vec3 fd_s = -cs * vs;
       force_j += -cn * vn * n + fd_s;
       fs_out += fd_s;
       moment_j += -cb * wb - ct * wt * n;
       dissipated = (cn * vn * vn + cs * vs.squaredNorm() + cb * wb.squaredNorm() + ct * wt * wt) * dt;
     }
-    bonds.out_force_j[b] = force_j;
+    ofj[b] = force_j;
     // shear acts at x_c: lever -lj n from j, +li n from i; normal force has no lever
-    bonds.out_torque_j[b] = (-lj * n).cross(fs_out) + moment_j;
-    bonds.out_torque_i[b] = (li * n).cross(-fs_out) - moment_j;
-    bonds.out_dissipated[b] = dissipated;
+    const Vec3 nxf = n.cross(fs_out);
+    otj[b] = -lj * nxf + moment_j;
+    oti[b] = -li * nxf - moment_j;
+    odis[b] = dissipated;
   }
 
   // Breakage, serially in bond order.
   for (std::size_t b = 0; b < nb; ++b) {
     if (!bonds.intact[b]) continue;
-    const double rs = bonds.sigma[b] / bonds.sigma_c[b];
-    const double rt = bonds.tau[b] / bonds.tau_c[b];
-    if (rs >= 1.0 || rt >= 1.0) {
+    if (bonds.sigma[b] >= bonds.sigma_c[b] || bonds.tau[b] >= bonds.tau_c[b]) {
+      const double rs = bonds.sigma[b] / bonds.sigma_c[b];
+      const double rt = bonds.tau[b] / bonds.tau_c[b];
       const std::uint32_t i = bonds.i[b];
       const Vec3 dvec = s.x[bonds.j[b]] - s.x[i];
       const double d = dvec.norm();
@@ -209,7 +250,7 @@ BondStepStats bond_stage(Spheres& s, Bonds& bonds, const BondParams& p, double d
 
   // Accumulate per sphere, its bonds in ascending order.
   const std::size_t ns = s.size();
-#pragma omp parallel for schedule(static) if (nb >= kParallelBonds)
+#pragma omp parallel for schedule(static) num_threads(threads) if (threads > 1 && nb >= kParallelBonds)
   for (std::size_t k = 0; k < ns; ++k) {
     Vec3 f = Vec3::Zero(), t = Vec3::Zero();
     bool any = false;

@@ -116,8 +116,10 @@ struct BondStepStats {
 };
 
 // One bond stage: updates every intact bond, breaks those over strength (recorded in
-// bonds.breaks with `time`), and ADDS the loads of the remaining intact bonds to s.f and s.t.
-BondStepStats bond_stage(Spheres& s, Bonds& bonds, const BondParams& p, double dt, double time);
+// bonds.breaks with `time`, the time the state belongs to), and ADDS the loads of the remaining
+// intact bonds to s.f and s.t. `threads` OpenMP threads (the result does not depend on it).
+BondStepStats bond_stage(Spheres& s, Bonds& bonds, const BondParams& p, double dt, double time,
+                         int threads = 1);
 
 // Elastic energy stored in the intact bonds (J):
 // sum fn^2/(2 kn A) + |fs|^2/(2 ks A) + mt^2/(2 ks J) + |mb|^2/(2 kn I).
