@@ -1,5 +1,7 @@
 #include "engine/bond_formation.hpp"
 
+#include "engine/pair_search.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <sstream>
@@ -26,64 +28,15 @@ std::string validate(const BondFormationParams& p) {
 
 std::vector<std::pair<std::uint32_t, std::uint32_t>> find_bond_pairs(const Spheres& s,
                                                                       double contact_factor) {
-  std::vector<std::pair<std::uint32_t, std::uint32_t>> pairs;
-  const std::size_t n = s.size();
-  if (n < 2) return pairs;
-  Vec3 lo = s.x[0], hi = s.x[0];
-  double rmax = 0.0;
-  for (std::size_t k = 0; k < n; ++k) {
-    lo = lo.cwiseMin(s.x[k]);
-    hi = hi.cwiseMax(s.x[k]);
-    rmax = std::max(rmax, s.radius[k]);
-  }
-  // Cell edge >= the largest possible bonding distance: every candidate lies in the 27 cells
-  // around; coarsened for sparse sets so that the grid never outgrows the sphere count.
-  double cell = 2.0 * contact_factor * rmax;
-  Eigen::Array<long long, 3, 1> dims;
-  for (;;) {
-    dims = ((hi - lo) / cell).array().floor().cast<long long>() + 1;
-    if (static_cast<double>(dims.x()) * static_cast<double>(dims.y()) * static_cast<double>(dims.z()) <=
-        8.0 * static_cast<double>(n) + 64.0)
-      break;
-    cell *= 2.0;
-  }
-  const auto cell_of = [&](const Vec3& p) {
-    const auto c = ((p - lo) / cell).array().floor().cast<long long>().min(dims - 1);
-    return Eigen::Array<long long, 3, 1>(c);
-  };
-  const auto key = [&](const Eigen::Array<long long, 3, 1>& c) {
-    return (c.z() * dims.y() + c.y()) * dims.x() + c.x();
-  };
-  std::vector<std::pair<long long, std::uint32_t>> order(n);
-  for (std::size_t k = 0; k < n; ++k) order[k] = {key(cell_of(s.x[k])), static_cast<std::uint32_t>(k)};
-  std::sort(order.begin(), order.end());
-  std::vector<long long> keys(n);
-  for (std::size_t k = 0; k < n; ++k) keys[k] = order[k].first;
-
-  for (std::size_t a = 0; a < n; ++a) {
-    const Eigen::Array<long long, 3, 1> c = cell_of(s.x[a]);
-    for (long long dz = -1; dz <= 1; ++dz)
-      for (long long dy = -1; dy <= 1; ++dy)
-        for (long long dx = -1; dx <= 1; ++dx) {
-          const Eigen::Array<long long, 3, 1> q(c.x() + dx, c.y() + dy, c.z() + dz);
-          if ((q < 0).any() || (q >= dims).any()) continue;
-          const long long kq = key(q);
-          auto it = std::lower_bound(keys.begin(), keys.end(), kq);
-          for (; it != keys.end() && *it == kq; ++it) {
-            const std::uint32_t b = order[static_cast<std::size_t>(it - keys.begin())].second;
-            if (b <= a) continue;
-            const double reach = contact_factor * (s.radius[a] + s.radius[b]);
-            if ((s.x[b] - s.x[a]).squaredNorm() < reach * reach)
-              pairs.emplace_back(static_cast<std::uint32_t>(a), b);
-          }
-        }
-  }
-  std::sort(pairs.begin(), pairs.end());
+  // The engine's O(N) cell-grid search, sorted by (i, j).
+  const PairIndexList list = pairs_within(s, contact_factor);
+  std::vector<std::pair<std::uint32_t, std::uint32_t>> pairs(list.size());
+  for (std::size_t k = 0; k < list.size(); ++k) pairs[k] = {list.i[k], list.j[k]};
   return pairs;
 }
 
 Bonds form_bonds(const Spheres& s, const BondFormationParams& p, const BondPairFilter& filter) {
-  auto pairs = find_bond_pairs(s, p.contact_factor);
+  auto pairs = find_bond_pairs(s, p.contact_factor);  // already sorted
   if (filter) {
     pairs.erase(std::remove_if(pairs.begin(), pairs.end(),
                                [&](const auto& pr) { return !filter(pr.first, pr.second); }),

@@ -2,7 +2,7 @@
 // Bond formation at t_bond (thesis 2.2.5 and 3.2.1 iii): every pair of spheres whose CONTACT radii
 // overlap, contact radius = physical radius x `contact_factor` (slightly above 1, so that pairs
 // that touch, or nearly touch, after packing are glued), becomes a stress-free parallel bond.
-// Pairs are found with a cell grid (O(N)) and bonded in canonical, lexicographic (i, j) order,
+// Pairs are found with the engine's cell grid (pair_search.hpp, O(N)) and bonded in canonical, lexicographic (i, j) order,
 // i < j, so the bond list, and the per-bond strengths drawn in that order, are reproducible.
 #include "engine/bond_strength_distribution.hpp"
 #include "engine/parallel_bond.hpp"
