@@ -41,7 +41,7 @@ std::shared_ptr<BondModel> install_bonds(World& w, Bonds bonds, const BondParams
     }
     m->released_energy += released;
     m->damping_energy += st.dissipated;
-    world.energy.bond_elastic = bond_energy(bonds, m->params);
+    world.energy.bond_elastic = st.energy;
     world.energy.bond_loss = m->released_energy + m->damping_energy;
   };
   w.add_stage("contacts", std::move(stage));

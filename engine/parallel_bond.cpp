@@ -77,6 +77,7 @@ std::size_t Bonds::add(const Spheres& s, std::uint32_t a, std::uint32_t b, doubl
   out_torque_i.push_back(Vec3::Zero());
   out_torque_j.push_back(Vec3::Zero());
   out_dissipated.push_back(0.0);
+  out_energy.push_back(0.0);
   ++intact_count;
   return i.size() - 1;
 }
@@ -106,42 +107,50 @@ bool Bonds::bonded(std::uint32_t a, std::uint32_t b) const {
   return false;
 }
 
-BondStepStats bond_stage(Spheres& s, Bonds& bonds, const BondParams& p, double dt, double time,
-                         int threads) {
-  BondStepStats stats;
-  const std::size_t nb = bonds.size();
-  if (nb == 0) return stats;
-  const bool damped = p.damping_ratio > 0.0;
+namespace {
 
-  // Raw pointers: the compiler then knows the per-bond outputs do not alias the sphere state.
-  const Vec3* __restrict x = s.x.data();
-  const Vec3* __restrict v = s.v.data();
-  const Vec3* __restrict w = s.w.data();
-  const double* __restrict rad = s.radius.data();
-  const double* __restrict inv_m = s.inv_mass.data();
-  const double* __restrict inv_in = s.inv_inertia.data();
-  const std::uint32_t* __restrict bi = bonds.i.data();
-  const std::uint32_t* __restrict bj = bonds.j.data();
-  const std::uint8_t* __restrict intact = bonds.intact.data();
-  const double* __restrict brad = bonds.radius.data();
-  const double* __restrict rest = bonds.rest_length.data();
-  Vec3* __restrict nprev = bonds.n_prev.data();
-  Vec3* __restrict bfs = bonds.fs.data();
-  Vec3* __restrict bmb = bonds.mb.data();
-  double* __restrict bmt = bonds.mt.data();
-  double* __restrict bfn = bonds.fn.data();
-  double* __restrict bsig = bonds.sigma.data();
-  double* __restrict btau = bonds.tau.data();
-  Vec3* __restrict ofj = bonds.out_force_j.data();
-  Vec3* __restrict oti = bonds.out_torque_i.data();
-  Vec3* __restrict otj = bonds.out_torque_j.data();
-  double* __restrict odis = bonds.out_dissipated.data();
-  const double kn = p.kn, ks = p.ks, zeta = p.damping_ratio;
+// One bond's update (steps 1-5 of the header's design note): advances its stored loads and
+// stresses and returns the loads it applies this step.
+struct BondLoads {
+  Vec3 force_j;   // force on j; on i the opposite (N)
+  Vec3 torque_i;  // (N m)
+  Vec3 torque_j;  // (N m)
+  double dissipated;  // by the bond dashpots this step (J)
+  double energy;      // stored in the bond's springs after the update (J)
+};
 
-  // 1-5: per-bond update into per-bond slots; every bond alone, so any schedule is exact.
-#pragma omp parallel for schedule(static) num_threads(threads) if (threads > 1 && nb >= kParallelBonds)
-  for (std::size_t b = 0; b < nb; ++b) {
-    if (!intact[b]) continue;
+struct BondKernel {
+  // Raw pointers: the compiler then knows the bond state does not alias the sphere state.
+  const Vec3* __restrict x;
+  const Vec3* __restrict v;
+  const Vec3* __restrict w;
+  const double* __restrict rad;
+  const double* __restrict inv_m;
+  const double* __restrict inv_in;
+  const std::uint32_t* __restrict bi;
+  const std::uint32_t* __restrict bj;
+  const double* __restrict brad;
+  const double* __restrict rest;
+  Vec3* __restrict nprev;
+  Vec3* __restrict bfs;
+  Vec3* __restrict bmb;
+  double* __restrict bmt;
+  double* __restrict bfn;
+  double* __restrict bsig;
+  double* __restrict btau;
+  double kn, ks, inv_kn, inv_ks, zeta, dt;
+  bool damped;
+
+  BondKernel(Spheres& s, Bonds& bonds, const BondParams& p, double step)
+      : x(s.x.data()), v(s.v.data()), w(s.w.data()), rad(s.radius.data()),
+        inv_m(s.inv_mass.data()), inv_in(s.inv_inertia.data()), bi(bonds.i.data()),
+        bj(bonds.j.data()), brad(bonds.radius.data()), rest(bonds.rest_length.data()),
+        nprev(bonds.n_prev.data()), bfs(bonds.fs.data()), bmb(bonds.mb.data()),
+        bmt(bonds.mt.data()), bfn(bonds.fn.data()), bsig(bonds.sigma.data()),
+        btau(bonds.tau.data()), kn(p.kn), ks(p.ks), inv_kn(1.0 / p.kn), inv_ks(1.0 / p.ks), zeta(p.damping_ratio), dt(step),
+        damped(p.damping_ratio > 0.0) {}
+
+  __attribute__((always_inline)) inline BondLoads operator()(std::size_t b) const {
     const std::uint32_t i = bi[b], j = bj[b];
     const Vec3 dvec = x[j] - x[i];
     const double d = dvec.norm();
@@ -149,15 +158,21 @@ BondStepStats bond_stage(Spheres& s, Bonds& bonds, const BondParams& p, double d
     const double li = rad[i] + 0.5 * (d - rad[i] - rad[j]);  // centre i -> x_c
     const double lj = d - li;                                 // x_c <- centre j
     const double rb = brad[b];
-    const double area = kPi * rb * rb;      // A = pi Rb^2
-    const double inertia = 0.25 * area * rb * rb;  // I = pi Rb^4 / 4
-    const double polar = 2.0 * inertia;     // J = pi Rb^4 / 2
+    const double rb2 = rb * rb;
+    const double area = kPi * rb2;             // A = pi Rb^2
+    const double inertia = 0.25 * area * rb2;  // I = pi Rb^4 / 4
+    const double polar = 2.0 * inertia;        // J = pi Rb^4 / 2
+    const double inv_rb = 1.0 / rb;
 
     // Relative motion is measured in the mid-step frame n_mid (halfway between the previous and
     // the current normal): with mid-step velocities this makes a rigid rotation of the pair
     // produce no load to second order in the step's rotation angle.
     const Vec3 n0 = nprev[b];
-    const Vec3 nm = (n0 + n).normalized();
+    const double c0 = n0.dot(n);
+    // |n0 + n|^2 = 2 (1 + c0); one Newton step of 1/sqrt from 1 normalises the half-sum to
+    // O(alpha^4) for a frame turn alpha per step, without a square root or a division
+    const Vec3 nh = 0.5 * (n0 + n);
+    const Vec3 nm = (0.5 * (3.0 - 0.5 * (1.0 + c0))) * nh;
     const Vec3 vc = (v[j] + w[j].cross(-lj * nm)) - (v[i] + w[i].cross(li * nm));
     const double vn = vc.dot(nm);
     const Vec3 vs = vc - vn * nm;
@@ -168,7 +183,6 @@ BondStepStats bond_stage(Spheres& s, Bonds& bonds, const BondParams& p, double d
     // 1. carry the stored vectors into the current frame (P&C 2004 sec. 2.3.2): the rotation
     //    taking n_prev onto n, then the pair's rigid spin about the normal
     const double phi = 0.5 * (w[i] + w[j]).dot(nm) * dt;
-    const double c0 = n0.dot(n);
     const Vec3 k0 = n0.cross(n);
     Vec3 fs = spin(carry(bfs[b], c0, k0), n, phi);
     Vec3 mb = spin(carry(bmb[b], c0, k0), n, phi);
@@ -192,10 +206,16 @@ BondStepStats bond_stage(Spheres& s, Bonds& bonds, const BondParams& p, double d
     bfn[b] = fn;
 
     // 4. maximum stresses, P&C 2004 eq. 13 (thesis Eq. 17-18): Rb/I = 2 Rb/J = 4/(pi Rb^3)
-    const double inv_area = 1.0 / area;
-    const double rb_over_i = 4.0 * inv_area / rb;
-    bsig[b] = fn * inv_area + mb.norm() * rb_over_i;
-    btau[b] = fs.norm() * inv_area + std::abs(mt) * 0.5 * rb_over_i;
+    const double inv_rb2 = inv_rb * inv_rb;
+    const double inv_area = inv_rb2 * (1.0 / kPi);
+    const double rb_over_i = 4.0 * inv_area * inv_rb;
+    const double mb2 = mb.squaredNorm(), fs2 = fs.squaredNorm();
+    bsig[b] = fn * inv_area + std::sqrt(mb2) * rb_over_i;
+    btau[b] = std::sqrt(fs2) * inv_area + std::abs(mt) * 0.5 * rb_over_i;
+    // stored energy fn^2/(2 kn A) + |fs|^2/(2 ks A) + |mb|^2/(2 kn I) + mt^2/(2 ks J),
+    // with 1/I = 4/(A Rb^2) and 1/J = 2/(A Rb^2)
+    const double energy = 0.5 * inv_area *
+                          ((fn * fn + 4.0 * mb2 * inv_rb2) * inv_kn + (fs2 + 2.0 * mt * mt * inv_rb2) * inv_ks);
 
     // loads on j, then the dashpots (5) on the output only
     Vec3 force_j = -fn * n + fs;
@@ -216,66 +236,83 @@ BondStepStats bond_stage(Spheres& s, Bonds& bonds, const BondParams& p, double d
       moment_j += -cb * wb - ct * wt * n;
       dissipated = (cn * vn * vn + cs * vs.squaredNorm() + cb * wb.squaredNorm() + ct * wt * wt) * dt;
     }
-    ofj[b] = force_j;
     // shear acts at x_c: lever -lj n from j, +li n from i; normal force has no lever
     const Vec3 nxf = n.cross(fs_out);
-    otj[b] = -lj * nxf + moment_j;
-    oti[b] = -li * nxf - moment_j;
-    odis[b] = dissipated;
+    return {force_j, -li * nxf - moment_j, -lj * nxf + moment_j, dissipated, energy};
   }
+};
 
-  // Breakage, serially in bond order.
-  for (std::size_t b = 0; b < nb; ++b) {
-    if (!bonds.intact[b]) continue;
+}  // namespace
+
+BondStepStats bond_stage(Spheres& s, Bonds& bonds, const BondParams& p, double dt, double time,
+                         int threads) {
+  BondStepStats stats;
+  const std::size_t nb = bonds.size();
+  if (nb == 0) return stats;
+  const BondKernel kernel(s, bonds, p, dt);
+  Vec3* __restrict f = s.f.data();
+  Vec3* __restrict t = s.t.data();
+
+  const auto record_break = [&](std::size_t b) {
+    const std::uint32_t i = bonds.i[b];
+    const Vec3 dvec = s.x[bonds.j[b]] - s.x[i];
+    const double d = dvec.norm();
+    const double li = s.radius[i] + 0.5 * (d - s.radius[i] - s.radius[bonds.j[b]]);
+    const double rs = bonds.sigma[b] / bonds.sigma_c[b];
+    const double rt = bonds.tau[b] / bonds.tau_c[b];
+    BondBreak ev;
+    ev.bond = b;
+    ev.time = time;
+    ev.mode = rs >= rt ? BreakMode::tension : BreakMode::shear;
+    ev.position = s.x[i] + (li / d) * dvec;
+    ev.sigma = bonds.sigma[b];
+    ev.tau = bonds.tau[b];
+    bonds.breaks.push_back(ev);
+    bonds.intact[b] = 0;
+    --bonds.intact_count;
+    ++stats.broken_now;
+  };
+  // Bond order for breakage and for every sphere's sum: the same additions, in the same order,
+  // whichever path below runs, so the result does not depend on the thread count.
+  const auto apply = [&](std::size_t b, const BondLoads& l) {
     if (bonds.sigma[b] >= bonds.sigma_c[b] || bonds.tau[b] >= bonds.tau_c[b]) {
-      const double rs = bonds.sigma[b] / bonds.sigma_c[b];
-      const double rt = bonds.tau[b] / bonds.tau_c[b];
-      const std::uint32_t i = bonds.i[b];
-      const Vec3 dvec = s.x[bonds.j[b]] - s.x[i];
-      const double d = dvec.norm();
-      const double li = s.radius[i] + 0.5 * (d - s.radius[i] - s.radius[bonds.j[b]]);
-      BondBreak ev;
-      ev.bond = b;
-      ev.time = time;
-      ev.mode = rs >= rt ? BreakMode::tension : BreakMode::shear;
-      ev.position = s.x[i] + (li / d) * dvec;
-      ev.sigma = bonds.sigma[b];
-      ev.tau = bonds.tau[b];
-      bonds.breaks.push_back(ev);
-      bonds.intact[b] = 0;
-      --bonds.intact_count;
-      ++stats.broken_now;
+      record_break(b);  // a bond that breaks applies no load in this step
+      return;
     }
-  }
+    const std::uint32_t i = bonds.i[b], j = bonds.j[b];
+    f[i] -= l.force_j;
+    f[j] += l.force_j;
+    t[i] += l.torque_i;
+    t[j] += l.torque_j;
+    stats.dissipated += l.dissipated;
+    stats.energy += l.energy;
+  };
 
-  // Accumulate per sphere, its bonds in ascending order.
-  const std::size_t ns = s.size();
-#pragma omp parallel for schedule(static) num_threads(threads) if (threads > 1 && nb >= kParallelBonds)
-  for (std::size_t k = 0; k < ns; ++k) {
-    Vec3 f = Vec3::Zero(), t = Vec3::Zero();
-    bool any = false;
-    for (std::uint32_t a = bonds.adj_offset[k]; a < bonds.adj_offset[k + 1]; ++a) {
-      const std::uint32_t b = bonds.adj[a];
-      if (!bonds.intact[b]) continue;
-      any = true;
-      if (bonds.j[b] == k) {
-        f += bonds.out_force_j[b];
-        t += bonds.out_torque_j[b];
-      } else {
-        f -= bonds.out_force_j[b];
-        t += bonds.out_torque_i[b];
-      }
-    }
-    if (any) {
-      s.f[k] += f;
-      s.t[k] += t;
-    }
-  }
-
-  if (damped) {
+  if (threads <= 1 || nb < kParallelBonds) {
+    // Fused: evaluate and apply bond by bond.
     for (std::size_t b = 0; b < nb; ++b)
-      if (bonds.intact[b]) stats.dissipated += bonds.out_dissipated[b];
+      if (bonds.intact[b]) apply(b, kernel(b));
+    return stats;
   }
+  // Parallel: every bond evaluated alone into its slot, then applied serially in bond order.
+  const std::uint8_t* __restrict intact = bonds.intact.data();
+  Vec3* __restrict ofj = bonds.out_force_j.data();
+  Vec3* __restrict oti = bonds.out_torque_i.data();
+  Vec3* __restrict otj = bonds.out_torque_j.data();
+  double* __restrict odis = bonds.out_dissipated.data();
+  double* __restrict oen = bonds.out_energy.data();
+#pragma omp parallel for schedule(static) num_threads(threads)
+  for (std::size_t b = 0; b < nb; ++b) {
+    if (!intact[b]) continue;
+    const BondLoads l = kernel(b);
+    ofj[b] = l.force_j;
+    oti[b] = l.torque_i;
+    otj[b] = l.torque_j;
+    odis[b] = l.dissipated;
+    oen[b] = l.energy;
+  }
+  for (std::size_t b = 0; b < nb; ++b)
+    if (bonds.intact[b]) apply(b, BondLoads{ofj[b], oti[b], otj[b], odis[b], oen[b]});
   return stats;
 }
 

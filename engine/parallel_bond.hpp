@@ -31,10 +31,11 @@
 //  5. optional viscous bond damping (see BondParams::damping_ratio) adds dashpot loads on the
 //     relative velocities to the output only, never to the stored spring loads or the stresses.
 //
-// Determinism: steps 1-5 write each bond's loads into its own slot (OpenMP over bonds is fine,
-// every bond is computed alone); breakage is then applied serially in bond order; finally every
-// sphere sums its bonds' slots in ascending bond order (adjacency built at formation), so the
-// result does not depend on the thread count. A bond that breaks in a step applies no load in
+// Determinism: steps 1-5 touch only the bond's own record, so with several threads every bond
+// is evaluated alone into its output slot (out_*); breakage and the addition of the loads to the
+// spheres then run serially in bond order. With one thread the same additions run fused in the
+// same order, so the result is bit-identical for any thread count. A bond that breaks applies no
+// load in
 // that step; afterwards the pair interacts by Hertz-Mindlin only (thesis 2.2.5).
 #include "engine/spheres.hpp"
 
@@ -85,12 +86,14 @@ struct Bonds {
   std::vector<double> mt;             // twisting moment on j about n (N m)
   std::vector<Vec3> mb;               // bending moment on j (N m)
   std::vector<double> sigma, tau;     // stresses of the last evaluation (Pa)
-  // per-step output slots (loads including damping)
+  // per-step output slots of the multi-threaded path (loads including damping)
   std::vector<Vec3> out_force_j;      // force on j; on i it is the opposite (N)
   std::vector<Vec3> out_torque_i;     // torque on i about its centre (N m)
   std::vector<Vec3> out_torque_j;     // torque on j about its centre (N m)
   std::vector<double> out_dissipated; // energy dissipated by bond damping this step (J)
+  std::vector<double> out_energy;     // energy stored in the bond after this step (J)
   // adjacency: the bonds of sphere s are adj[adj_offset[s] .. adj_offset[s+1]), ascending
+  // (for queries: bonded(), bond time step, output)
   std::vector<std::uint32_t> adj_offset;
   std::vector<std::uint32_t> adj;
   // events, in the order they happened
@@ -113,6 +116,7 @@ struct Bonds {
 struct BondStepStats {
   std::size_t broken_now = 0;  // bonds broken in this call
   double dissipated = 0.0;     // energy dissipated by bond damping in this call (J)
+  double energy = 0.0;         // stored in the bonds intact after this call (J), = bond_energy()
 };
 
 // One bond stage: updates every intact bond, breaks those over strength (recorded in

@@ -252,7 +252,9 @@ TEST_CASE("parallel bond: stored energy equals the work done on a linear path", 
   pr.s.v[1] = Vec3(0.01, 0.0, 0.0);
   pr.s.w[0] = Vec3(-1.0, 0, 0);
   pr.s.w[1] = Vec3(1.0, 0, 0);
-  for (int k = 0; k < n; ++k) step(pr, dt, k * dt);
+  BondStepStats st;
+  for (int k = 0; k < n; ++k) st = step(pr, dt, k * dt);
+  CHECK(st.energy == Approx(bond_energy(pr.bonds, pr.p)).epsilon(1e-12));
   const double un = 0.01 * n * dt, th = 2.0 * n * dt;
   const double expected = 0.5 * pr.p.kn * sec.area * un * un + 0.5 * pr.p.ks * sec.polar * th * th;
   CHECK(bond_energy(pr.bonds, pr.p) == Approx(expected).epsilon(1e-6));
