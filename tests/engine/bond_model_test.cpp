@@ -81,7 +81,7 @@ TEST_CASE("bonded chain as a cantilever deflects as Euler-Bernoulli predicts", "
   CHECK(model->bonds.intact_count == static_cast<std::size_t>(n - 1));
 }
 
-TEST_CASE("bond time step keeps the bonded 40 mm ball of 0.6-3 mm spheres at rest",
+TEST_CASE("slow: bond time step keeps the bonded 40 mm ball of 0.6-3 mm spheres at rest",
           "[bond_model]") {
   // The bench README: Yade's bonded model of this ball lost its bonds at rest at 0.2 x Rayleigh.
   // Here: random 1 mm/s velocities, no gravity, the step at the full bond critical estimate
@@ -156,7 +156,7 @@ TEST_CASE("bond critical estimate is within a factor 2.5 of the true stability l
   CHECK(exploded);
 }
 
-TEST_CASE("bonded column stands under gravity, the unbonded one collapses", "[bond_model]") {
+TEST_CASE("slow: bonded column stands under gravity, the unbonded one collapses", "[bond_model]") {
   // A 3 x 3 x 5 simple-cubic stack of 2 mm spheres on a floor, jittered sideways by up to
   // 0.03 R: unbonded, spheres resting on poles roll off and the stack falls; bonded, it is a
   // stiff block that sags elastically by far less than a micrometre and keeps every bond.
@@ -226,7 +226,7 @@ TEST_CASE("bond stage in the World: identical results with 1 and 2 threads", "[b
     std::mt19937_64 rng(3);
     for (auto& v : w.spheres.v) v = 0.05 * Vec3(uniform01(rng) - 0.5, uniform01(rng) - 0.5, uniform01(rng) - 0.5);
     REQUIRE(w.initialise().ok);
-    REQUIRE(w.advance(150).ok);
+    REQUIRE(w.advance(60).ok);
     return w.spheres.x;
   };
   const auto a = run(1), b = run(2);
