@@ -223,8 +223,10 @@ struct BondKernel {
     Vec3 moment_j = mb + mt * n;
     double dissipated = 0.0;
     if (damped) {
-      const double m_red = 1.0 / (inv_m[i] + inv_m[j]);
-      const double i_red = 1.0 / (inv_in[i] + inv_in[j]);
+      // reduced mass and inertia; 0 when both spheres are fixed (nothing to damp)
+      const double im = inv_m[i] + inv_m[j], ii = inv_in[i] + inv_in[j];
+      const double m_red = im > 0.0 ? 1.0 / im : 0.0;
+      const double i_red = ii > 0.0 ? 1.0 / ii : 0.0;
       const double z2 = 2.0 * zeta;
       const double cn = z2 * std::sqrt(kn * area * m_red);
       const double cs = z2 * std::sqrt(ks * area * m_red);

@@ -280,6 +280,12 @@ TEST_CASE("parallel bond: viscous bond damping dissipates relative motion only",
   CHECK(-pr.s.f[1].x() == Approx(spring + c * 0.1).epsilon(1e-9));
   CHECK(st.dissipated == Approx(c * 0.01 * dt).epsilon(1e-9));
   CHECK(spring > fn_before);
+  // two fixed spheres: no dashpot, finite loads
+  pr.s.inv_mass[0] = pr.s.inv_mass[1] = 0.0;
+  pr.s.inv_inertia[0] = pr.s.inv_inertia[1] = 0.0;
+  step(pr, dt, 2 * dt);
+  CHECK(std::isfinite(pr.s.f[1].x()));
+  CHECK(-pr.s.f[1].x() == Approx(pr.bonds.fn[0]).epsilon(1e-12));
 }
 
 TEST_CASE("parallel bond: parameter validation names the field", "[parallel_bond]") {
