@@ -1,6 +1,6 @@
 #pragma once
-// Local non-viscous damping (Cundall 1987; Potyondy & Cundall 2004, sec. 2.2, eq. 6-7, with
-// alpha = 0.7 in PFC's default) for quasi-static bonded tests: each component of the unbalanced
+// Local non-viscous damping (Cundall 1987; the damping Potyondy & Cundall 2004 use in PFC, with
+// alpha = 0.7 there) for quasi-static bonded tests: each component of the unbalanced
 // force and moment on a sphere is reduced by alpha |F_k| in the direction opposing its velocity,
 //   F_k <- F_k - alpha |F_k| sign(v_k),   M_k <- M_k - alpha |M_k| sign(w_k).
 // It vanishes at equilibrium (F = 0), so a damped static solution is the undamped one; it is not

@@ -180,14 +180,14 @@ struct BondKernel {
     const double wt = wr.dot(nm);
     const Vec3 wb = wr - wt * nm;
 
-    // 1. carry the stored vectors into the current frame (P&C 2004 sec. 2.3.2): the rotation
+    // 1. carry the stored vectors into the current frame (P&C 2004): the rotation
     //    taking n_prev onto n, then the pair's rigid spin about the normal
     const double phi = 0.5 * (w[i] + w[j]).dot(nm) * dt;
     const Vec3 k0 = n0.cross(n);
     Vec3 fs = spin(carry(bfs[b], c0, k0), n, phi);
     Vec3 mb = spin(carry(bmb[b], c0, k0), n, phi);
 
-    // 2. increments, thesis Eq. 13-16 (P&C 2004 eq. 11-12), laid into the current shear plane
+    // 2. increments, thesis Eq. 13-16 (P&C 2004), laid into the current shear plane
     const Vec3 dfs = (-ks * area * dt) * vs;
     const Vec3 dmb = (-kn * inertia * dt) * wb;
     fs += dfs;
@@ -205,7 +205,7 @@ struct BondKernel {
     bmt[b] = mt;
     bfn[b] = fn;
 
-    // 4. maximum stresses, P&C 2004 eq. 13 (thesis Eq. 17-18): Rb/I = 2 Rb/J = 4/(pi Rb^3)
+    // 4. maximum stresses, thesis Eq. 17-18 (P&C 2004), tension positive: Rb/I = 2 Rb/J = 4/(pi Rb^3)
     const double inv_rb2 = inv_rb * inv_rb;
     const double inv_area = inv_rb2 * (1.0 / kPi);
     const double rb_over_i = 4.0 * inv_area * inv_rb;

@@ -17,16 +17,18 @@
 //  1. frame update: fs and mb are carried from the previous frame n_prev into the current one by
 //     the rotation taking n_prev onto n (Rodrigues) followed by the rigid spin of the pair about n,
 //     (w_i + w_j)/2 . n dt -- "the shear force vector is rotated to the new shear plane"
-//     (Potyondy & Cundall 2004, sec. 2.3.2; the same as PFC's parallel-bond update);
-//  2. increments (thesis Eq. 12-16, P&C 2004 eq. 11-12):
+//     (Potyondy & Cundall 2004, parallel-bond update; as in PFC);
+//  2. increments (thesis Eq. 13-16; P&C 2004 parallel-bond force-displacement law):
 //       dFs = -ks A vs dt,  dMt = -ks J wt dt,  dMb = -kn I wb dt,
 //     with vs the shear part of the velocity of j relative to i at x_c and wt, wb the twist and
 //     bending parts of w_j - w_i; velocities are those the integrator holds when forces are
-//     evaluated (mid-step in velocity Verlet, so vs dt is the step's displacement increment);
+//     evaluated (mid-step in velocity Verlet, so vs dt is the step's displacement increment),
+//     split into normal and shear parts in the mid-step frame (n_prev + n)/|n_prev + n|, which
+//     makes a rigid rotation of the pair load-free to second order in the step;
 //  3. the normal force is kept in its total form fn = kn A (d - d0): d(d)/dt = v_rel . n exactly,
-//     so this is the time integral of Eq. 12 without the drift of summing increments;
-//  4. stresses (P&C 2004 eq. 13, tension positive): sigma = fn/A + |mb| R_b / I,
-//     tau = |fs|/A + |mt| R_b / J; the bond breaks when sigma >= sigma_c or tau >= tau_c,
+//     so this is the time integral of thesis Eq. 12 without the drift of summing increments;
+//  4. maximum stresses (thesis Eq. 17-18, P&C 2004; tension positive):
+//     sigma = fn/A + |mb| R_b / I,  tau = |fs|/A + |mt| R_b / J (2M/J = M/I in the thesis); the bond breaks when sigma >= sigma_c or tau >= tau_c,
 //     i.e. when max(sigma/sigma_c, tau/tau_c) >= 1 (mode: the larger ratio);
 //  5. optional viscous bond damping (see BondParams::damping_ratio) adds dashpot loads on the
 //     relative velocities to the output only, never to the stored spring loads or the stresses.
@@ -35,8 +37,7 @@
 // is evaluated alone into its output slot (out_*); breakage and the addition of the loads to the
 // spheres then run serially in bond order. With one thread the same additions run fused in the
 // same order, so the result is bit-identical for any thread count. A bond that breaks applies no
-// load in
-// that step; afterwards the pair interacts by Hertz-Mindlin only (thesis 2.2.5).
+// load in that step; afterwards the pair interacts by Hertz-Mindlin only (thesis 2.2.5).
 #include "engine/spheres.hpp"
 
 #include <Eigen/Geometry>
@@ -129,7 +130,7 @@ BondStepStats bond_stage(Spheres& s, Bonds& bonds, const BondParams& p, double d
 // sum fn^2/(2 kn A) + |fs|^2/(2 ks A) + mt^2/(2 ks J) + |mb|^2/(2 kn I).
 double bond_energy(const Bonds& bonds, const BondParams& p);
 
-// Bond disc section properties (P&C 2004 eq. 9 / thesis Eq. 16).
+// Bond disc section properties (thesis Eq. 16; P&C 2004).
 struct BondSection {
   double area;     // A = pi R_b^2 (m^2)
   double inertia;  // I = pi R_b^4 / 4 (m^4)

@@ -156,7 +156,7 @@ TEST_CASE("parallel bond: pure twisting breaks at M = tau_c J / Rb", "[parallel_
 TEST_CASE("parallel bond: combined tension and bending break by the summed stress",
           "[parallel_bond]") {
   // Hold a bending moment at half the bending strength, then pull: sigma = Fn/A + M Rb/I
-  // reaches sigma_c when Fn = sigma_c A / 2 (P&C 2004 eq. 13).
+  // reaches sigma_c when Fn = sigma_c A / 2 (thesis Eq. 17).
   Pair pr = make_pair();
   const BondSection sec = bond_section(kRb);
   const double dt = 1e-7, omega = 20.0;
@@ -211,7 +211,7 @@ TEST_CASE("parallel bond: a rigidly rotating pair builds no load", "[parallel_bo
 TEST_CASE("parallel bond: stored shear force and bending moment turn with the bond frame",
           "[parallel_bond]") {
   // Preload shear and bending, then rotate the pair rigidly a quarter turn about an axis off
-  // the bond normal: the loads must come out as the rotated preload (P&C 2004 sec. 2.3.2).
+  // the bond normal: the loads must come out as the rotated preload (P&C 2004 parallel-bond update).
   Pair pr = make_pair();
   const double dt = 1e-7;
   pr.s.v[1] = Vec3(0, 0.1, 0);
