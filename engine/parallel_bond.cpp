@@ -318,6 +318,18 @@ BondStepStats bond_stage(Spheres& s, Bonds& bonds, const BondParams& p, double d
   return stats;
 }
 
+std::vector<std::size_t> broken_count_at(const Bonds& bonds, const std::vector<double>& times) {
+  // breaks are appended in time order, so each count is an upper bound search
+  std::vector<std::size_t> out;
+  out.reserve(times.size());
+  for (double t : times) {
+    const auto it = std::upper_bound(bonds.breaks.begin(), bonds.breaks.end(), t,
+                                     [](double v, const BondBreak& e) { return v < e.time; });
+    out.push_back(static_cast<std::size_t>(it - bonds.breaks.begin()));
+  }
+  return out;
+}
+
 double bond_energy(const Bonds& bonds, const BondParams& p) {
   double e = 0.0;
   for (std::size_t b = 0; b < bonds.size(); ++b) {

@@ -126,6 +126,10 @@ struct BondStepStats {
 BondStepStats bond_stage(Spheres& s, Bonds& bonds, const BondParams& p, double dt, double time,
                          int threads = 1);
 
+// Number of bonds broken at or before each of `times` (s), from bonds.breaks (the count of
+// broken bonds over time that a virtual test reports).
+std::vector<std::size_t> broken_count_at(const Bonds& bonds, const std::vector<double>& times);
+
 // Elastic energy stored in the intact bonds (J):
 // sum fn^2/(2 kn A) + |fs|^2/(2 ks A) + mt^2/(2 ks J) + |mb|^2/(2 kn I).
 double bond_energy(const Bonds& bonds, const BondParams& p);

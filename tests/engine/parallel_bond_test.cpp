@@ -297,3 +297,14 @@ TEST_CASE("parallel bond: parameter validation names the field", "[parallel_bond
   p.damping_ratio = 2.0;
   CHECK(validate(p).find("damping_ratio") == 0);
 }
+
+TEST_CASE("parallel bond: broken bonds counted over time", "[parallel_bond]") {
+  Bonds b;
+  for (double t : {1e-3, 2e-3, 2e-3, 5e-3}) {
+    BondBreak e;
+    e.time = t;
+    b.breaks.push_back(e);
+  }
+  CHECK(broken_count_at(b, {0.0, 1e-3, 1.5e-3, 2e-3, 4e-3, 1.0}) ==
+        std::vector<std::size_t>{0, 1, 1, 3, 3, 4});
+}
