@@ -27,9 +27,9 @@
 namespace bpmcal::reports {
 
 struct Axis {
-  std::string label;                 // with its unit: "Height D (mm)"
+  std::string label{};               // with its unit: "Height D (mm)"
   ScaleKind scale = ScaleKind::linear;
-  std::optional<double> min, max;    // fixed range in data units; unset = from the data
+  std::optional<double> min{}, max{};  // fixed range in data units; unset = from the data
   bool include_zero = false;         // linear axes: extend the data range to 0
 };
 
@@ -37,7 +37,7 @@ enum class LegendPosition { top_left, top_right, bottom_left, bottom_right, hidd
 
 struct ContourOptions {
   int levels = 10;             // about this many bands (nice values of the field)
-  std::string colour_label;    // colour bar title with unit: "Mean strength (MPa)"
+  std::string colour_label{};  // colour bar title with unit: "Mean strength (MPa)"
   bool lines = true;           // thin iso-lines over the fills
 };
 

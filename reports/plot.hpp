@@ -23,9 +23,9 @@ public:
 enum class Marker { none, circle, square, triangle, diamond, cross, star };
 
 struct Style {
-  std::string colour;            // "#rrggbb"; empty = the next palette colour
+  std::string colour{};          // "#rrggbb"; empty = the next palette colour
   double line_width_px = 1.8;    // lines, steps, reference lines, marker outlines
-  std::string dash;              // SVG stroke-dasharray ("6 3"); empty = solid
+  std::string dash{};            // SVG stroke-dasharray ("6 3"); empty = solid
   Marker marker = Marker::none;  // scatter defaults to circle
   double marker_size_px = 4.0;   // marker radius
   double opacity = 1.0;          // fill opacity of bands, bars, histograms and markers
