@@ -256,7 +256,7 @@ void Figure::draw_contour(SvgWriter& w, const PlotFrame& f) const {
     }
     if (d.empty()) continue;
     const std::string c = band_colour(k);
-    w.leaf("path", {{"d", d.str()}, {"fill", c}, {"stroke", c}, {"stroke-width", "0.6"},
+    w.leaf("path", {{"d", d.str()}, {"fill", c}, {"stroke", c}, {"stroke-width", "1"},
                     {"stroke-linejoin", "round"}});
   }
   if (!contour_options_.lines) return;

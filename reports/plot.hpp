@@ -38,7 +38,7 @@ inline constexpr double kTitleFontPx = 15.0;
 inline constexpr double kLabelFontPx = 13.0;
 inline constexpr double kTickFontPx = 11.5;
 // Mean advance width of DejaVu Sans per em, for laying out labels without a font engine.
-inline constexpr double kCharWidthEm = 0.6;
+inline constexpr double kCharWidthEm = 0.64;
 
 inline double text_width_px(std::string_view text, double font_px) {
   // Count code points, not bytes (µ, ², – are two or three bytes in UTF-8).

@@ -1,0 +1,60 @@
+#pragma once
+// DoeView: what the report shows of a design-of-experiments analysis of one response, filled from
+// the doe/ library's analysis (doe_adapter.hpp) or by hand in tests.
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "reports/marching_squares.hpp"
+
+namespace bpmcal::reports {
+
+struct EffectView {
+  std::string term;         // "A", "AB", "A:B"
+  double effect = 0;        // response units: mean at + minus mean at - (2 x coefficient)
+  double half_normal_q = 0; // half-normal score of |effect| (Daniel 1959)
+};
+
+// Mean response at each level of one factor (main-effect plot).
+struct MainEffectView {
+  std::string factor;
+  std::vector<double> levels;  // coded
+  std::vector<double> means;
+};
+
+// Mean response at the levels of factor a, one line per level of factor b (interaction plot).
+struct InteractionView {
+  std::string factor_a, factor_b;
+  std::vector<double> levels_a;
+  std::vector<double> levels_b;
+  std::vector<std::vector<double>> means;  // means[j][i]: at b = levels_b[j], a = levels_a[i]
+};
+
+// A fitted second-order surface over two factors (the others held at a stated value), sampled on a
+// grid in coded units, with the stationary point or optimum.
+struct SurfaceView {
+  std::string factor_x, factor_y;
+  std::string held;             // "other factors at 0 (coded)"
+  Grid2D grid;
+  std::optional<double> opt_x, opt_y, opt_value;
+  std::string nature;           // "maximum", "minimum", "saddle point", "ridge"
+  double r2 = 0, r2_adj = 0, r2_pred = 0;
+};
+
+struct DoeView {
+  std::string title;         // "Screening of bond parameters"
+  std::string response;      // "mean strength"
+  std::string unit;          // "MPa"
+  std::string design;        // "2^(5-1) resolution V, 16 runs"
+  std::string source;        // file read
+  int runs = 0;
+  std::vector<EffectView> effects;
+  bool has_lenth = false;
+  double pse = 0, me = 0, sme = 0, alpha = 0.05;  // Lenth 1989, in response units
+  std::vector<MainEffectView> main_effects;
+  std::vector<InteractionView> interactions;
+  std::optional<SurfaceView> surface;
+  std::vector<std::string> notes;  // aliased terms, warnings from the analysis
+};
+
+}  // namespace bpmcal::reports
