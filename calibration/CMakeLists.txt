@@ -6,5 +6,6 @@ bpmcal_layer(bpm_calibration
   EXCLUDE "/cli/")
 file(GLOB_RECURSE cli_srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cli/*.cpp)
 add_executable(bpmcal ${cli_srcs})
-target_link_libraries(bpmcal PRIVATE bpm_calibration bpmcal_options)
+# bpm_reports for `bpmcal report` (reports/ builds on calibration/, so it links here, not into it).
+target_link_libraries(bpmcal PRIVATE bpm_calibration bpm_reports bpmcal_options)
 set_target_properties(bpmcal PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})

@@ -119,7 +119,7 @@ Figure strength_histogram(const DatasetView& d) {
     }
     f.line("Weibull fit (scaled)", xs, ys, {.colour = kOrange, .line_width_px = 2.2});
   }
-  f.vline(d.mean_MPa, "mean " + fmt(d.mean_MPa, 4) + " MPa", {.colour = "#444444", .line_width_px = 1.4});
+  if (d.has_statistics) f.vline(d.mean_MPa, "mean " + fmt(d.mean_MPa, 4) + " MPa", {.colour = "#444444", .line_width_px = 1.4});
   return f;
 }
 
@@ -145,7 +145,7 @@ Figure force_vs_size_figure(const DatasetView& d, bool against_mass) {
     const std::string var = against_mass ? "m" : "D";
     f.line("fit Fc = " + fmt(p.coefficient, 3) + "·" + var + "^" + fmt(p.exponent, 3) + " (r = " + fmt(p.r, 2) + ")",
            xs, ys, {.colour = kBlue, .line_width_px = 2.2});
-    if (!against_mass && d.mean_MPa > 0) {
+    if (!against_mass && d.has_statistics && d.mean_MPa > 0) {
       // Constant strength (no size effect): Fc = sigma pi D^2 / 2.8, thesis Eq. 19 inverted.
       std::vector<double> yc;
       for (double x : xs) yc.push_back(d.mean_MPa * 1e6 * std::numbers::pi * (x * 1e-3) * (x * 1e-3) / 2.8);
@@ -190,6 +190,7 @@ Figure curves_figure(const DatasetView& d, int max_curves) {
 void add_dataset_sections(HtmlReport& r, const DatasetView& d) {
   r.section("Lab data: " + d.name);
   std::string intro = d.description;
+  if (!d.rock.empty()) intro += (intro.empty() ? "" : " ") + std::string("Rock: ") + d.rock + ".";
   if (d.synthetic) {
     r.note("This data set is synthetic: it was generated to honour what the thesis states about its "
            "116 tests and is not a record of real rocks.", "warning");
@@ -208,12 +209,16 @@ void add_dataset_sections(HtmlReport& r, const DatasetView& d) {
   t.caption = "Strength statistics over the broken rocks.";
   t.columns = {{"Quantity", "", false}, {"Value", "", true}, {"Unit", "", false}};
   t.rows = {{"Tests", std::to_string(n), "–"},
-            {"Broken / unbroken", std::to_string(broken) + " / " + std::to_string(n - broken), "–"},
-            {"Mean strength", fmt(d.mean_MPa, 4), "MPa"},
-            {"Standard deviation", fmt(d.sd_MPa, 3), "MPa"},
-            {"Median", fmt(d.median_MPa, 4), "MPa"},
-            {"10 % / 90 % quantile", fmt(d.q10_MPa, 3) + " / " + fmt(d.q90_MPa, 3), "MPa"}};
-  if (!d.rock.empty()) t.rows.insert(t.rows.begin(), {"Rock", d.rock, ""});
+            {"Broken / unbroken", std::to_string(broken) + " / " + std::to_string(n - broken), "–"}};
+  if (d.has_statistics) {
+    t.rows.push_back({"Mean strength", fmt(d.mean_MPa, 4), "MPa"});
+    t.rows.push_back({"Standard deviation", fmt(d.sd_MPa, 3), "MPa"});
+    t.rows.push_back({"Median", fmt(d.median_MPa, 4), "MPa"});
+    t.rows.push_back({"10 % / 90 % quantile", fmt(d.q10_MPa, 3) + " / " + fmt(d.q90_MPa, 3), "MPa"});
+  } else {
+    r.note("Strength statistics, the Weibull fit and the size-effect fits were not available for "
+           "this data set; only the measured values are shown.", "warning");
+  }
   if (d.has_weibull) {
     const WeibullView& w = d.weibull;
     const std::string ci = format_fixed(100 * w.confidence, 1) + " %";
@@ -235,12 +240,16 @@ void add_dataset_sections(HtmlReport& r, const DatasetView& d) {
   r.table(t);
 
   const Figure wf = weibull_figure(d), hf = strength_histogram(d);
-  r.figures({&wf, &hf},
+  if (!d.has_weibull && d.weibull.plot_F.empty()) {
+    r.figure(hf, "Histogram of strength over the broken rocks.");
+  } else {
+    r.figures({&wf, &hf},
             {"Weibull probability plot: a two-parameter Weibull sample falls on a straight line of "
              "slope m. Points: broken rocks at censoring-adjusted median ranks; line: maximum-"
              "likelihood fit with the unbroken rocks right-censored; band: pointwise confidence "
              "band (delta method). The dotted line marks F = 63.2 %, where σ = σ0.",
              "Histogram of strength with the fitted Weibull density scaled to the counts."});
+  }
   const Figure fh = force_vs_size_figure(d, false), fm = force_vs_size_figure(d, true);
   r.figures({&fh, &fm},
             {"Critical force against height (thesis Figure 40) with the log–log power-law fit. A "

@@ -66,7 +66,8 @@ struct DatasetView {
   double contact_threshold_N = 50, compression_limit = 0.10;
   std::vector<SpecimenView> specimens;
   std::vector<CurveView> curves;
-  // Strength statistics over the broken specimens.
+  // Strength statistics over the broken specimens (has_statistics false: not computed).
+  bool has_statistics = false;
   double mean_MPa = 0, sd_MPa = 0, median_MPa = 0, q10_MPa = 0, q90_MPa = 0;
   WeibullView weibull;
   bool has_weibull = false;

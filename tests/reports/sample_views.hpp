@@ -68,6 +68,7 @@ inline DatasetView sample_dataset(int n = 116, std::uint64_t seed = 7) {
   const double nb = static_cast<double>(strengths.size());
   double sum = 0, sq = 0;
   for (double v : strengths) sum += v;
+  d.has_statistics = true;
   d.mean_MPa = sum / nb;
   for (double v : strengths) sq += (v - d.mean_MPa) * (v - d.mean_MPa);
   d.sd_MPa = std::sqrt(sq / (nb - 1));

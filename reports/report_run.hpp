@@ -1,0 +1,30 @@
+#pragma once
+// `bpmcal report`: one self-contained HTML report from whatever inputs are given — a lab (or
+// virtual) SPB data set, a DoE design with measured responses — written as OUTDIR/report.html.
+// Everything is computed and rendered in memory first and the file written atomically, so a bad
+// input leaves no half-written report behind.
+#include <filesystem>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace bpmcal::reports {
+
+struct ReportOptions {
+  std::filesystem::path out_dir;                 // created if missing; report.html goes inside
+  std::optional<std::filesystem::path> dataset;  // SPB data set folder (data/README.md)
+  std::optional<std::filesystem::path> design;   // DoE design CSV with response columns
+  std::vector<std::string> responses;            // response columns of the design to analyse
+  std::string title = "bpmcal report";
+};
+
+struct ReportSummary {
+  std::filesystem::path file;
+  int figures = 0;
+  std::vector<std::string> parts;  // "data set kallered-synthetic", "DoE response strength_MPa"
+};
+
+// Throws InputError (file:line: key: what) for bad or missing input.
+ReportSummary run_report(const ReportOptions& options);
+
+}  // namespace bpmcal::reports
