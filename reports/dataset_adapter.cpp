@@ -2,10 +2,33 @@
 
 #include <cmath>
 
+#include "calibration/labdata/weibull_fit.hpp"
+
 namespace bpmcal::reports {
 
+WeibullCovariance weibull_covariance(const std::vector<double>& failures, const std::vector<double>& censored,
+                                     double shape, double scale) {
+  // log L as a function of (k, u = ln s).
+  auto L = [&](double k, double u) { return calib::weibull_log_likelihood(failures, censored, k, std::exp(u)); };
+  const double k = shape, u = std::log(scale);
+  const double hk = 1e-4 * k, hu = 1e-4;
+  const double l0 = L(k, u);
+  const double lkk = (L(k + hk, u) - 2 * l0 + L(k - hk, u)) / (hk * hk);
+  const double luu = (L(k, u + hu) - 2 * l0 + L(k, u - hu)) / (hu * hu);
+  const double lku = (L(k + hk, u + hu) - L(k + hk, u - hu) - L(k - hk, u + hu) + L(k - hk, u - hu)) / (4 * hk * hu);
+  // Observed information I = -H; covariance = I^-1 for the 2 x 2 case.
+  const double a = -lkk, b = -lku, d = -luu;
+  const double det = a * d - b * b;
+  WeibullCovariance c;
+  if (!(det > 0)) return c;
+  c.var_shape = d / det;
+  c.var_ln_scale = a / det;
+  c.cov = -b / det;
+  return c;
+}
+
 DatasetView dataset_view(const calib::Dataset& ds, const calib::DatasetAnalysis& an,
-                         const std::string& source) {
+                         const calib::DatasetStatistics& st, const std::string& source) {
   DatasetView v;
   const calib::DatasetInfo& info = ds.info;
   v.name = info.name.empty() ? source : info.name;
@@ -17,6 +40,7 @@ DatasetView dataset_view(const calib::Dataset& ds, const calib::DatasetAnalysis&
   v.contact_threshold_N = info.contact_threshold_N;
   v.compression_limit = info.compression_limit;
 
+  std::vector<double> failures_MPa, censored_MPa;
   for (std::size_t i = 0; i < an.records.size() && i < ds.records.size(); ++i) {
     const calib::RecordAnalysis& a = an.records[i];
     const calib::SpbRecord& r = ds.records[i];
@@ -32,6 +56,7 @@ DatasetView dataset_view(const calib::Dataset& ds, const calib::DatasetAnalysis&
     s.sequential = b.mode == "sequential";
     s.ambiguous = b.ambiguous;
     v.specimens.push_back(s);
+    if (std::isfinite(a.strength_Pa)) (s.broken ? failures_MPa : censored_MPa).push_back(a.strength_Pa * 1e-6);
 
     CurveView c;
     c.id = a.id;
@@ -53,6 +78,49 @@ DatasetView dataset_view(const calib::Dataset& ds, const calib::DatasetAnalysis&
     v.findings.push_back({calib::severity_name(p.severity), p.record, p.where,
                           p.key.empty() ? p.message : p.key + ": " + p.message});
   }
+
+  const calib::Summary& s = st.strength_Pa;
+  if (s.n > 0) {
+    v.has_statistics = true;
+    v.mean_MPa = s.mean * 1e-6;
+    v.sd_MPa = s.sd * 1e-6;
+    v.median_MPa = s.median * 1e-6;
+    for (const auto& [p, q] : s.quantiles) {
+      if (std::abs(p - 0.10) < 1e-9) v.q10_MPa = q * 1e-6;
+      if (std::abs(p - 0.90) < 1e-9) v.q90_MPa = q * 1e-6;
+    }
+  }
+  const calib::WeibullFit& w = st.weibull;
+  if (w.ok) {
+    v.has_weibull = true;
+    WeibullView& wv = v.weibull;
+    wv.modulus = w.shape;
+    wv.scale_MPa = w.scale * 1e-6;
+    wv.confidence = w.confidence;
+    // Profile-likelihood intervals: better coverage than Wald at n ~ 100 (Lawless 2003, 5.2).
+    wv.modulus_lo = w.shape_lr_lo;
+    wv.modulus_hi = w.shape_lr_hi;
+    wv.scale_lo_MPa = w.scale_lr_lo * 1e-6;
+    wv.scale_hi_MPa = w.scale_lr_hi * 1e-6;
+    const WeibullCovariance cov = weibull_covariance(failures_MPa, censored_MPa, w.shape, wv.scale_MPa);
+    wv.var_m = cov.var_shape;
+    wv.var_ln_s0 = cov.var_ln_scale;
+    wv.cov_m_ln_s0 = cov.cov;
+    wv.ks_statistic = st.goodness.ks_D;
+    wv.ks_p = st.goodness.ks_p;
+    wv.ad_statistic = st.goodness.ad_A2_star;
+    for (const auto& row : st.weibull_plot) {
+      wv.plot_strength_MPa.push_back(row.value * 1e-6);
+      wv.plot_F.push_back(row.median_rank);
+    }
+  }
+  auto power = [](const calib::PowerLawFit& f, const char* unit, PowerLawView& out) {
+    if (f.n < 3) return false;
+    out = {f.prefactor, f.exponent, std::copysign(std::sqrt(std::max(f.r_squared, 0.0)), f.exponent), unit};
+    return true;
+  };
+  v.has_force_vs_height = power(st.force_vs_height_fit, "mm", v.force_vs_height);
+  v.has_force_vs_mass = power(st.force_vs_mass_fit, "g", v.force_vs_mass);
   return v;
 }
 

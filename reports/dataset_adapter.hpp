@@ -6,6 +6,7 @@
 #include <string>
 
 #include "calibration/labdata/dataset_checks.hpp"
+#include "calibration/labdata/dataset_statistics.hpp"
 #include "calibration/labdata/spb_record.hpp"
 #include "reports/dataset_view.hpp"
 
@@ -13,6 +14,17 @@ namespace bpmcal::reports {
 
 // source: the folder or file the data set was read from (echoed in the report).
 DatasetView dataset_view(const calib::Dataset& dataset, const calib::DatasetAnalysis& analysis,
-                         const std::string& source);
+                         const calib::DatasetStatistics& statistics, const std::string& source);
+
+// Covariance of (shape k, ln scale) of a censored Weibull fit: the inverse of the observed
+// information, by central differences of calib::weibull_log_likelihood at the estimate (step
+// 1e-4 relative; the log-likelihood is smooth, so the truncation error is ~1e-8 relative).
+// Returns {var k, var ln s, cov}. The labdata fit gives standard errors but not the covariance,
+// which the delta-method band needs.
+struct WeibullCovariance {
+  double var_shape = 0, var_ln_scale = 0, cov = 0;
+};
+WeibullCovariance weibull_covariance(const std::vector<double>& failures, const std::vector<double>& censored,
+                                     double shape, double scale);
 
 }  // namespace bpmcal::reports

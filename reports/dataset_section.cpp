@@ -5,7 +5,7 @@
 #include <numbers>
 
 #include "reports/colour.hpp"
-#include "reports/normal_quantile.hpp"
+#include "calibration/labdata/weibull_fit.hpp"
 #include "reports/number_format.hpp"
 
 namespace bpmcal::reports {
@@ -56,7 +56,7 @@ Figure weibull_figure(const DatasetView& d) {
     auto [lo, hi] = strength_range(d);
     if (!(lo <= hi)) lo = hi = w.scale_MPa;
     const std::vector<double> s = log_space(lo / 1.25, hi * 1.2, 80);
-    const double z = normal_quantile(0.5 + 0.5 * w.confidence);
+    const double z = calib::normal_quantile(0.5 + 0.5 * w.confidence);
     std::vector<double> F, F_lo, F_hi;
     for (double x : s) {
       // y = m (ln s - ln s0); Var y by the delta method on (m, ln s0).

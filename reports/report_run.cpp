@@ -4,6 +4,7 @@
 #include "calibration/io/atomic_file.hpp"
 #include "calibration/labdata/dataset_checks.hpp"
 #include "calibration/labdata/dataset_folder.hpp"
+#include "calibration/labdata/dataset_statistics.hpp"
 #include "reports/dataset_adapter.hpp"
 #include "reports/dataset_section.hpp"
 #include "reports/html_report.hpp"
@@ -28,7 +29,8 @@ ReportSummary run_report(const ReportOptions& o) {
   if (o.dataset) {
     const calib::Dataset ds = calib::read_dataset_folder(*o.dataset);
     const calib::DatasetAnalysis an = calib::analyse_dataset(ds, calib::analysis_options_for(ds.info));
-    const DatasetView view = dataset_view(ds, an, o.dataset->string());
+    const calib::DatasetStatistics st = calib::dataset_statistics(an);
+    const DatasetView view = dataset_view(ds, an, st, o.dataset->string());
     add_dataset_sections(report, view);
     report.provenance("data set", o.dataset->string());
     summary.parts.push_back("data set " + view.name);
