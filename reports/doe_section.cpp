@@ -23,29 +23,36 @@ std::string response_label(const DoeView& d) {
 std::vector<EffectView> by_magnitude(const DoeView& d) {
   std::vector<EffectView> e = d.effects;
   std::stable_sort(e.begin(), e.end(), [](const EffectView& a, const EffectView& b) {
-    return std::abs(a.effect) > std::abs(b.effect);
+    return std::abs(a.standardised) > std::abs(b.standardised);
   });
   return e;
+}
+
+std::string factor_title(const DoeView& d, const std::string& letter) {
+  for (const auto& f : d.factors) {
+    if (f.letter == letter && !f.name.empty() && f.name != letter) return letter + ": " + f.name;
+  }
+  return letter;
 }
 
 }  // namespace
 
 BarChart pareto_chart(const DoeView& d) {
-  // Standardised effect t = effect / PSE; Lenth's ME and SME become t-quantiles on that scale.
-  const bool std_scale = d.has_lenth && d.pse > 0;
-  BarChart b("Pareto chart of " + std::string(std_scale ? "standardised " : "") + "effects",
-             std_scale ? "|effect| / PSE (standardised effect, –)" : "|effect| (" + d.unit + ")");
-  const double scale = std_scale ? d.pse : 1.0;
+  // Bars on the standardised scale (effect / PSE, or t); the margins are quantiles on it.
+  BarChart b("Pareto chart of standardised effects", d.basis + " (standardised effect, –)");
+  const bool refs = d.ref_individual > 0;
   for (const auto& e : by_magnitude(d)) {
-    const double v = std::abs(e.effect) / scale;
-    const bool active = d.has_lenth && std::abs(e.effect) > d.me;
-    const bool strong = d.has_lenth && std::abs(e.effect) > d.sme;
-    b.bar(e.term + (e.effect < 0 ? " (−)" : " (+)"), v,
+    const double v = std::abs(e.standardised);
+    const bool active = refs && v > d.ref_individual;
+    const bool strong = refs && d.ref_simultaneous > 0 && v > d.ref_simultaneous;
+    b.bar(e.term + (e.standardised < 0 ? " (−)" : " (+)"), v,
           strong ? "#b2182b" : active ? series_colour(1) : series_colour(0));
   }
-  if (d.has_lenth) {
-    b.reference(d.me / scale, "ME", {.colour = "#444444", .line_width_px = 1.5, .dash = "6 4"});
-    b.reference(d.sme / scale, "SME", {.colour = "#b2182b", .line_width_px = 1.5, .dash = "2 3"});
+  if (refs) {
+    b.reference(d.ref_individual, d.ref_individual_label, {.colour = "#444444", .line_width_px = 1.5, .dash = "6 4"});
+  }
+  if (d.ref_simultaneous > 0) {
+    b.reference(d.ref_simultaneous, d.ref_simultaneous_label, {.colour = "#b2182b", .line_width_px = 1.5, .dash = "2 3"});
   }
   return b;
 }
@@ -57,6 +64,7 @@ Figure half_normal_figure(const DoeView& d) {
   std::vector<double> q, a, qa, aa;
   double qmax = 0;
   for (const auto& e : d.effects) {
+    if (!std::isfinite(e.half_normal_q) || !std::isfinite(e.effect)) continue;
     const bool active = d.has_lenth && std::abs(e.effect) > d.me;
     (active ? qa : q).push_back(e.half_normal_q);
     (active ? aa : a).push_back(std::abs(e.effect));
@@ -71,6 +79,7 @@ Figure half_normal_figure(const DoeView& d) {
   f.scatter("inert", q, a, {.colour = series_colour(0), .marker_size_px = 4});
   if (!qa.empty()) f.scatter("active (|effect| > ME)", qa, aa, {.colour = series_colour(1), .marker_size_px = 4.5});
   for (const auto& e : d.effects) {
+    if (!std::isfinite(e.half_normal_q) || !std::isfinite(e.effect)) continue;
     if (!d.has_lenth || std::abs(e.effect) > d.me) f.annotate(e.half_normal_q, std::abs(e.effect), e.term);
   }
   return f;
@@ -84,7 +93,7 @@ Figure main_effects_figure(const DoeView& d) {
   int count = 0;
   for (std::size_t k = 0; k < d.main_effects.size(); ++k) {
     const auto& m = d.main_effects[k];
-    f.line(m.factor, m.levels, m.means,
+    f.line(factor_title(d, m.factor), m.levels, m.means,
            {.colour = series_colour(static_cast<int>(k)), .line_width_px = 2.0, .marker = Marker::circle,
             .marker_size_px = 4});
     for (double v : m.means) {
@@ -104,7 +113,7 @@ Figure interaction_figure(const DoeView& d, const InteractionView& in) {
   }
   const double pad = (kCodedPad - 1.0) * (hi - lo) / 2.0;
   Figure f("Interaction " + in.factor_a + " × " + in.factor_b,
-           {in.factor_a + " (coded)", ScaleKind::linear, lo - pad, hi + pad}, {response_label(d)});
+           {factor_title(d, in.factor_a) + " (coded)", ScaleKind::linear, lo - pad, hi + pad}, {response_label(d)});
   f.legend(LegendPosition::top_left);
   for (std::size_t j = 0; j < in.levels_b.size() && j < in.means.size(); ++j) {
     f.line(in.factor_b + " = " + fmt(in.levels_b[j], 3), in.levels_a, in.means[j],
@@ -117,7 +126,8 @@ Figure interaction_figure(const DoeView& d, const InteractionView& in) {
 
 Figure surface_figure(const DoeView& d) {
   const SurfaceView& s = *d.surface;
-  Figure f("Fitted response surface", {s.factor_x + " (coded)"}, {s.factor_y + " (coded)"});
+  Figure f("Fitted response surface", {factor_title(d, s.factor_x) + " (coded)"},
+           {factor_title(d, s.factor_y) + " (coded)"});
   f.contour(s.grid, {.levels = 10, .colour_label = response_label(d)});
   f.legend(LegendPosition::bottom_left);
   if (s.opt_x && s.opt_y) {
@@ -135,26 +145,47 @@ void add_doe_sections(HtmlReport& r, const DoeView& d) {
   r.paragraph(intro);
   for (const auto& n : d.notes) r.note(n, "warning");
 
+  if (!d.factors.empty()) {
+    Table ft;
+    ft.caption = "Factors and their coding.";
+    ft.columns = {{"Factor", "", false}, {"Name", "", false}, {"Low (coded −1)", "", true},
+                  {"High (coded +1)", "", true}, {"Units", "", false}, {"Scale", "", false}};
+    for (const auto& f : d.factors) {
+      ft.rows.push_back({f.letter, f.name, fmt(f.low, 4), fmt(f.high, 4), f.units, f.scale});
+    }
+    r.table(ft);
+  }
+
   if (!d.effects.empty()) {
     Table t;
     t.caption = "Effects in Pareto order" + std::string(d.has_lenth ? " with Lenth's pseudo standard error (PSE = " +
                 fmt(d.pse, 3) + " " + d.unit + ", ME = " + fmt(d.me, 3) + ", SME = " + fmt(d.sme, 3) +
                 ", α = " + fmt(d.alpha, 2) + ")." : ".");
-    t.columns = {{"Term", "", false}, {"Effect", d.unit, true}, {"|Effect| / PSE", "–", true}, {"Verdict", "", false}};
+    t.columns = {{"Term", "", false}, {"Effect", d.unit, true}, {d.basis, "–", true}, {"Verdict", "", false}};
     for (const auto& e : by_magnitude(d)) {
-      const double a = std::abs(e.effect);
-      std::string verdict = !d.has_lenth ? "" : a > d.sme ? "active (beyond SME)" : a > d.me ? "likely active (beyond ME)" : "inert";
-      t.rows.push_back({e.term, fmt(e.effect, 4), d.pse > 0 ? fmt(a / d.pse, 3) : "–", verdict});
+      const double a = std::abs(e.standardised);
+      const std::string verdict = d.ref_individual <= 0 ? ""
+                                  : d.ref_simultaneous > 0 && a > d.ref_simultaneous ? "active (beyond " + d.ref_simultaneous_label + ")"
+                                  : a > d.ref_individual ? "likely active (beyond " + d.ref_individual_label + ")"
+                                                         : "inert";
+      t.rows.push_back({e.term, std::isfinite(e.effect) ? fmt(e.effect, 4) : "–", fmt(e.standardised, 3), verdict});
     }
     r.table(t);
     const BarChart pc = pareto_chart(d);
-    const Figure hn = half_normal_figure(d);
-    r.figures({&pc, &hn},
-              {"Pareto chart: bars are |effect| / PSE, longest first, with the sign of each effect; "
-               "effects beyond Lenth's margin of error ME are likely active, beyond the simultaneous "
-               "margin SME active with family-wise confidence (Lenth 1989).",
-               "Half-normal plot (Daniel 1959): inert effects lie near the dashed line through the "
-               "origin; active ones stand above it."});
+    const std::string pareto_caption =
+        d.has_lenth ? "Pareto chart: bars are |effect| / PSE, longest first, with the sign of each effect; "
+                      "effects beyond Lenth's margin of error ME are likely active, beyond the simultaneous "
+                      "margin SME active with family-wise confidence (Lenth 1989)."
+                    : "Pareto chart: bars are |" + d.basis + "|, longest first, with the sign of each term; the "
+                      "lines are the individual and the Bonferroni-simultaneous critical values at α = " + fmt(d.alpha, 2) + ".";
+    if (d.has_lenth) {
+      const Figure hn = half_normal_figure(d);
+      r.figures({&pc, &hn}, {pareto_caption,
+                             "Half-normal plot (Daniel 1959): inert effects lie near the dashed line through the "
+                             "origin; active ones stand above it."});
+    } else {
+      r.figure(pc, pareto_caption);
+    }
   }
   if (!d.main_effects.empty()) {
     const Figure me = main_effects_figure(d);

@@ -10,9 +10,11 @@
 namespace bpmcal::reports {
 
 struct EffectView {
-  std::string term;         // "A", "AB", "A:B"
-  double effect = 0;        // response units: mean at + minus mean at - (2 x coefficient)
-  double half_normal_q = 0; // half-normal score of |effect| (Daniel 1959)
+  std::string term;          // "A", "AB", "A^2"
+  double effect = 0;         // response units: mean at + minus mean at - (2 x coefficient); NaN
+                             // for terms of non-two-level models
+  double standardised = 0;   // signed Pareto value on DoeView::basis (effect / PSE, or t)
+  double half_normal_q = 0;  // half-normal score of |effect| (Daniel 1959); NaN: not plotted
 };
 
 // Mean response at each level of one factor (main-effect plot).
@@ -41,6 +43,12 @@ struct SurfaceView {
   double r2 = 0, r2_adj = 0, r2_pred = 0;
 };
 
+struct FactorView {
+  std::string letter, name, units;  // "A", "kn_bond", "Pa"
+  double low = -1, high = 1;        // natural values at coded -1 / +1
+  std::string scale;                // "linear", "log"
+};
+
 struct DoeView {
   std::string title;         // "Screening of bond parameters"
   std::string response;      // "mean strength"
@@ -48,9 +56,16 @@ struct DoeView {
   std::string design;        // "2^(5-1) resolution V, 16 runs"
   std::string source;        // file read
   int runs = 0;
+  std::vector<FactorView> factors;
   std::vector<EffectView> effects;
   bool has_lenth = false;
   double pse = 0, me = 0, sme = 0, alpha = 0.05;  // Lenth 1989, in response units
+  // The Pareto chart's scale and its two reference lines on that scale: Lenth's ME / PSE and
+  // SME / PSE for unreplicated two-level designs, or t(1 - alpha/2, df) and its Bonferroni
+  // version when the residual has degrees of freedom.
+  std::string basis = "|effect| / PSE";
+  double ref_individual = 0, ref_simultaneous = 0;
+  std::string ref_individual_label = "ME", ref_simultaneous_label = "SME";
   std::vector<MainEffectView> main_effects;
   std::vector<InteractionView> interactions;
   std::optional<SurfaceView> surface;

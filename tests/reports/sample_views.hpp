@@ -112,7 +112,7 @@ inline DoeView sample_doe() {
   d.runs = 16;
   const char* terms[] = {"A", "B", "C", "D", "AB", "AC", "AD", "BC", "BD", "CD", "ABC", "ABD", "ACD", "BCD", "ABCD"};
   const double effects[] = {21.6, 3.1, 9.9, 14.6, 0.1, -18.1, 16.6, 2.4, -0.4, -1.1, 1.5, 1.4, -1.6, -0.6, 0.1};
-  for (int k = 0; k < 15; ++k) d.effects.push_back({terms[k], effects[k], 0.0});
+  for (int k = 0; k < 15; ++k) d.effects.push_back({terms[k], effects[k], effects[k] / 2.1, 0.0});
   std::vector<int> order(15);
   for (int k = 0; k < 15; ++k) order[k] = k;
   std::sort(order.begin(), order.end(), [&](int a, int b) { return std::abs(effects[a]) < std::abs(effects[b]); });
@@ -127,6 +127,8 @@ inline DoeView sample_doe() {
   d.pse = 2.1;
   d.me = 5.4;
   d.sme = 10.9;
+  d.ref_individual = d.me / d.pse;
+  d.ref_simultaneous = d.sme / d.pse;
   for (const char* f : {"A", "B", "C", "D"}) {
     const double e = effects[f[0] - 'A'];
     d.main_effects.push_back({f, {-1, 1}, {70 - e / 2, 70 + e / 2}});
