@@ -109,6 +109,9 @@ std::string BarChart::svg(std::string_view id) const {
   }
   w.close();
 
+  // Labels alternate sides of their lines (first to the left, then to the right, ...), so two
+  // close lines such as Lenth's ME and SME keep readable labels.
+  bool left_side = true;
   for (const auto& r : refs_) {
     const double x = l.x(r.value);
     PathData d;
@@ -117,9 +120,11 @@ std::string BarChart::svg(std::string_view id) const {
                            {"stroke-width", format_px(r.style.line_width_px)},
                            {"stroke-dasharray", r.style.dash}};
     w.leaf("path", a);
-    w.text("text", {{"x", format_px(x)}, {"y", format_px(l.top - 7)}, {"text-anchor", "middle"},
-                    {"font-size", format_px(kTickFontPx)}, {"fill", r.style.colour}},
+    w.text("text", {{"x", format_px(left_side ? x - 3 : x + 3)}, {"y", format_px(l.top - 7)},
+                    {"text-anchor", left_side ? "end" : "start"}, {"font-size", format_px(kTickFontPx)},
+                    {"fill", r.style.colour}},
            r.label + " = " + format_significant(r.value, 3));
+    left_side = !left_side;
   }
 
   w.open("g", {{"class", "axes"}, {"fill", kMuted}, {"font-size", format_px(kTickFontPx)}});

@@ -88,11 +88,18 @@ DoeView doe_view(const doe::AnalysisResult& a, const doe::Design& design, const 
     v.ref_simultaneous_label = "Bonferroni";
   }
   for (const auto& al : a.fit.aliased) {
-    std::string s = "Term " + al.term + " is aliased with";
-    for (std::size_t k = 0; k < al.aliases.size(); ++k) {
-      s += (k ? ", " : " ") + al.aliases[k].first + " (" + format_significant(al.aliases[k].second, 3) + ")";
+    // Term order = number of factor letters (labels are letters, with ^n for powers).
+    const auto order = std::count_if(al.term.begin(), al.term.end(), [](char c) { return c >= 'A' && c <= 'Z'; });
+    if (order > 2) {
+      ++v.higher_order_aliases;
+      continue;
     }
-    v.notes.push_back(s + " and was not estimated separately.");
+    std::string s;
+    for (std::size_t k = 0; k < al.aliases.size(); ++k) {
+      const double c = al.aliases[k].second;
+      s += (k ? ", " : "") + al.aliases[k].first + " (" + (c > 0 ? "+" : "") + format_significant(c, 3) + ")";
+    }
+    v.aliases.emplace_back(al.term, s);
   }
 
   for (const auto& m : a.main_effects) v.main_effects.push_back({m.factor, m.levels, m.means});

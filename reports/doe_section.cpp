@@ -144,6 +144,20 @@ void add_doe_sections(HtmlReport& r, const DoeView& d) {
   if (d.runs > 0) intro += " " + std::to_string(d.runs) + " runs.";
   r.paragraph(intro);
   for (const auto& n : d.notes) r.note(n, "warning");
+  if (!d.aliases.empty() || d.higher_order_aliases > 0) {
+    if (!d.aliases.empty()) {
+      Table at;
+      at.caption = "Terms the design cannot separate: each is estimated together with (aliased with) the "
+                   "listed model terms, with the coefficient of the combination.";
+      at.columns = {{"Term", "", false}, {"Aliased with", "", false}};
+      for (const auto& [term, with] : d.aliases) at.rows.push_back({term, with});
+      r.table(at);
+    }
+    if (d.higher_order_aliases > 0) {
+      r.paragraph(std::to_string(d.higher_order_aliases) +
+                  " interactions of three or more factors are aliased as well and are not listed.");
+    }
+  }
 
   if (!d.factors.empty()) {
     Table ft;

@@ -69,7 +69,11 @@ struct DoeView {
   std::vector<MainEffectView> main_effects;
   std::vector<InteractionView> interactions;
   std::optional<SurfaceView> surface;
-  std::vector<std::string> notes;  // aliased terms, warnings from the analysis
+  // Candidate terms the design cannot separate from estimated ones: term -> "AB (+1)". Only
+  // main effects and two-factor interactions are listed; higher-order ones are counted.
+  std::vector<std::pair<std::string, std::string>> aliases;
+  int higher_order_aliases = 0;
+  std::vector<std::string> notes;  // warnings from the analysis
 };
 
 }  // namespace bpmcal::reports

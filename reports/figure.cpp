@@ -478,18 +478,29 @@ std::string Figure::svg(std::string_view id) const {
           w.leaf("path", a);
           break;
         }
-        case Kind::scatter: {
-          w.open("g", {{"class", "scatter"}});
-          for (std::size_t i = 0; i < std::min(s.x.size(), s.y.size()); ++i) {
-            if (!px_ok(s.x[i], s.y[i])) continue;
-            draw_marker(w, s.style.marker, f.x(s.x[i]), f.y(s.y[i]), s.style.marker_size_px,
-                        s.style.colour, s.style.hollow, s.style.opacity);
-          }
-          w.close();
-          break;
-        }
+        case Kind::scatter:
+          break;  // drawn unclipped below
       }
     }
+  }
+  w.close();
+  // Scatter markers are not clipped, so that a point on the edge of the axis range shows whole;
+  // points whose centre lies outside the plot area are left out instead.
+  auto inside = [&](double px, double py) {
+    const double eps = 0.01;
+    return px >= f.left - eps && px <= right + eps && py >= f.top - eps && py <= bottom + eps;
+  };
+  for (const auto& s : series_) {
+    if (s.kind != Kind::scatter) continue;
+    w.open("g", {{"class", "scatter"}});
+    for (std::size_t i = 0; i < std::min(s.x.size(), s.y.size()); ++i) {
+      if (!px_ok(s.x[i], s.y[i])) continue;
+      const double px = f.x(s.x[i]), py = f.y(s.y[i]);
+      if (!inside(px, py)) continue;
+      draw_marker(w, s.style.marker, px, py, s.style.marker_size_px, s.style.colour, s.style.hollow,
+                  s.style.opacity);
+    }
+    w.close();
   }
   for (const auto& n : notes_) {
     if (!px_ok(n.x, n.y)) continue;
@@ -497,7 +508,6 @@ std::string Figure::svg(std::string_view id) const {
                     {"font-size", format_px(kTickFontPx)}, {"fill", kInk}},
            n.text);
   }
-  w.close();
 
   // Axes: frame, ticks, tick labels, axis titles.
   w.open("g", {{"class", "axes"}, {"fill", kMuted}, {"font-size", format_px(kTickFontPx)}});

@@ -14,7 +14,9 @@
 // them. Points outside an axis's domain (v <= 0 on log10, F outside (0, 1)) are dropped. Axis
 // ranges come from the data, widened to nice ticks (nice_ticks.hpp), unless fixed in Axis.
 // Layers are drawn in a fixed order whatever the call order: contour fills, histograms, bands,
-// lines and steps, reference lines, scatter, annotations.
+// lines and steps, reference lines (all clipped to the plot area), then scatter markers (not
+// clipped, so a point on the edge shows whole; points outside the area are left out) and
+// annotations.
 #include <optional>
 #include <string>
 #include <vector>

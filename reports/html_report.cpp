@@ -26,8 +26,9 @@ nav.toc a { color: var(--accent); text-decoration: none; }
 .note { border-left: 4px solid var(--accent); background: #eef5fb; padding: 8px 12px; margin: 12px 0;
   max-width: 90ch; }
 .note.warning { border-color: #d55e00; background: #fdf1ea; }
-table { border-collapse: collapse; margin: 10px 0 18px; font-size: 13.5px; }
-caption { caption-side: top; text-align: left; color: var(--muted); padding-bottom: 4px; }
+table { border-collapse: collapse; margin: 4px 0 18px; font-size: 13.5px; }
+p.table-caption { color: var(--muted); font-size: 13.5px; margin: 16px 0 2px; }
+p.table-caption b { color: var(--ink); }
 th, td { padding: 4px 10px; border-bottom: 1px solid var(--rule); text-align: left; vertical-align: top; }
 th { background: #f0f0ee; font-weight: 600; border-bottom: 2px solid #bbb; }
 th .unit { font-weight: normal; color: var(--muted); }
@@ -84,10 +85,13 @@ HtmlReport& HtmlReport::note(std::string text, std::string kind) {
 
 HtmlReport& HtmlReport::table(const Table& t) {
   ++tables_;
-  std::string h = "<table>\n";
+  // The caption is a paragraph above the table, not a <caption>, so that a narrow table does
+  // not squeeze its caption into a narrow column.
+  std::string h;
   if (!t.caption.empty()) {
-    h += "<caption><b>Table " + std::to_string(tables_) + ".</b> " + xml_escape(t.caption) + "</caption>\n";
+    h += "<p class=\"table-caption\"><b>Table " + std::to_string(tables_) + ".</b> " + xml_escape(t.caption) + "</p>\n";
   }
+  h += "<table>\n";
   h += "<thead><tr>";
   for (const auto& c : t.columns) {
     h += c.numeric ? "<th class=\"num\">" : "<th>";

@@ -67,7 +67,7 @@ Ticks log10_ticks(double lo, double hi, int target) {
   const int e0 = static_cast<int>(std::floor(std::log10(lo) + kSnap));
   const int e1 = static_cast<int>(std::ceil(std::log10(hi) - kSnap));
   Ticks t;
-  if (e1 - e0 >= 2) {
+  if (e1 - e0 >= 2 && std::log10(hi / lo) >= 1.5) {
     const int stride = std::max(1, (e1 - e0 + target - 1) / target);
     const int first = static_cast<int>(std::floor(static_cast<double>(e0) / stride)) * stride;
     const int last = static_cast<int>(std::ceil(static_cast<double>(e1) / stride)) * stride;

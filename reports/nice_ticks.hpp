@@ -6,7 +6,7 @@
 // 1, 2, 5, 10 on a log scale, and the axis is widened outwards to whole steps ("loose" labels), so
 // that the first and last tick are the ends of the axis.
 //
-// Log10 axes tick at decades when the data span at least two of them (every k-th decade when
+// Log10 axes tick at decades when the data span at least 1.5 decades (every k-th decade when
 // there are too many), else at the 1-2-5 sequence (10, 20, 50, 100 ...), and when even that gives
 // fewer than three ticks (a range such as 12..18) they fall back to linear nice ticks, still
 // placed on the log scale.

@@ -1,15 +1,35 @@
 #include "reports/report_run.hpp"
 
+#include <algorithm>
+
 #include "calibration/input_error.hpp"
+#include "calibration/doe/design_csv.hpp"
 #include "calibration/io/atomic_file.hpp"
 #include "calibration/labdata/dataset_checks.hpp"
 #include "calibration/labdata/dataset_folder.hpp"
 #include "calibration/labdata/dataset_statistics.hpp"
 #include "reports/dataset_adapter.hpp"
 #include "reports/dataset_section.hpp"
+#include "reports/doe_adapter.hpp"
+#include "reports/doe_section.hpp"
+#include "doe/analysis.hpp"
+#include "doe/design_error.hpp"
 #include "reports/html_report.hpp"
 
 namespace bpmcal::reports {
+namespace {
+
+// "mean_strength_MPa" -> {"mean strength", "MPa"}: the unit is the part after the last '_' when
+// the file follows the units-in-headers rule; a name without '_' has no unit.
+std::pair<std::string, std::string> split_unit(const std::string& column) {
+  const auto us = column.rfind('_');
+  std::string name = us == std::string::npos ? column : column.substr(0, us);
+  const std::string unit = us == std::string::npos ? "" : column.substr(us + 1);
+  std::replace(name.begin(), name.end(), '_', ' ');
+  return {name, unit};
+}
+
+}  // namespace
 
 ReportSummary run_report(const ReportOptions& o) {
   if (!o.dataset && !o.design) {
@@ -37,7 +57,27 @@ ReportSummary run_report(const ReportOptions& o) {
     subtitle = "Single particle breakage data set " + view.name;
   }
   if (o.design) {
-    throw InputError(o.design->string(), 0, "--design", "DoE reports need the doe/ analysis (branch doe), not merged yet");
+    const calib::DesignFile file = calib::read_design_csv(o.design->string());
+    for (const std::string& column : o.responses) {
+      const Eigen::VectorXd y = calib::response_values(file, column);
+      doe::AnalysisOptions ao;
+      doe::AnalysisResult a;
+      try {
+        a = doe::analyze(file.design, y, column, ao);
+      } catch (const doe::DesignError& e) {
+        throw InputError(o.design->string(), 0, column, e.what());
+      }
+      const auto [name, unit] = split_unit(column);
+      DoeView view = doe_view(a, file.design, file.factors, unit, ao.alpha);
+      view.response = name;
+      view.title = name + " (" + o.design->filename().string() + ")";
+      view.source = o.design->string();
+      add_doe_sections(report, view);
+      summary.parts.push_back("DoE response " + column);
+    }
+    report.provenance("design", o.design->string());
+    if (subtitle.empty()) subtitle = "Design of experiments " + o.design->filename().string();
+    else subtitle += "; design of experiments " + o.design->filename().string();
   }
   report.subtitle(subtitle);
   summary.file = o.out_dir / "report.html";

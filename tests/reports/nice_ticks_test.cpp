@@ -75,6 +75,9 @@ TEST_CASE("log10 ticks: decades, 1-2-5 and the linear fallback") {
   // 15..45 mm rock heights: 10, 20, 50 as well.
   t = log10_ticks(15.0, 45.0, 5);
   CHECK_THAT(t.labels, Equals(std::vector<std::string>{"10", "20", "50"}));
+  // 2..35 MPa strengths: 1.24 decades, too few for decade ticks alone: 2, 5, 10, 20, 50.
+  t = log10_ticks(2.0, 35.0, 5);
+  CHECK_THAT(t.labels, Equals(std::vector<std::string>{"2", "5", "10", "20", "50"}));
   // 12..18: fewer than 3 ticks of 1-2-5 (10, 20), so linear nice ticks 12, 14, 16, 18.
   t = log10_ticks(12.0, 18.0, 4);
   CHECK_THAT(t.labels, Equals(std::vector<std::string>{"12", "14", "16", "18"}));

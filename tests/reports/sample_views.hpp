@@ -152,7 +152,9 @@ inline DoeView sample_doe() {
   s.r2_adj = 0.95;
   s.r2_pred = 0.9;
   d.surface = s;
-  d.notes = {"Term BC is aliased with AD (+1) and was not estimated."};
+  d.aliases = {{"BC", "AD (+1)"}};
+  d.higher_order_aliases = 3;
+  d.notes = {"A note <with> markup characters & more."};
   return d;
 }
 
