@@ -37,34 +37,30 @@ struct TempDir {
 };
 
 struct Rendering {
-  int screenshot_status = -1, dom_status = -1;
+  int status = -1;
   std::string png;   // the screenshot file's bytes
-  std::string dom;   // --dump-dom output
-  std::string log;   // stderr of both runs
+  std::string dom;   // --dump-dom output: the DOM after rendering
+  std::string log;   // the browser's stderr log
 };
 
-// Renders file `html` at 1200 x height px. Each run gets its own fresh profile folder.
+// Renders file `html` at 1200 x height px in one browser run (--screenshot and --dump-dom
+// together), with a fresh profile folder.
 inline Rendering render_in_chromium(const std::filesystem::path& html, const std::filesystem::path& work,
                                     int height_px = 3000) {
   Rendering r;
-  const std::string flags =
-      " --headless --no-sandbox --disable-gpu --disable-quic --no-first-run"
-      " --disable-background-networking --disable-component-update --disable-sync"
-      " --enable-logging=stderr --v=0 --hide-scrollbars";
   const std::string url = "file://" + std::filesystem::absolute(html).string();
   const auto png = work / "screenshot.png";
-  const std::string shot = std::string("timeout 120 ") + kChromium + flags + " --user-data-dir=" +
-                           (work / "profile1").string() + " --screenshot=" + png.string() +
-                           " --window-size=1200," + std::to_string(height_px) + " '" + url + "' > " +
-                           (work / "shot.out").string() + " 2> " + (work / "shot.err").string();
-  r.screenshot_status = std::system(shot.c_str());
-  const std::string dump = std::string("timeout 120 ") + kChromium + flags + " --user-data-dir=" +
-                           (work / "profile2").string() + " --dump-dom '" + url + "' > " +
-                           (work / "dom.html").string() + " 2> " + (work / "dom.err").string();
-  r.dom_status = std::system(dump.c_str());
+  const std::string cmd =
+      std::string("timeout 120 ") + kChromium +
+      " --headless --no-sandbox --disable-gpu --disable-quic --no-first-run"
+      " --disable-background-networking --disable-component-update --disable-sync"
+      " --enable-logging=stderr --v=0 --hide-scrollbars --user-data-dir=" + (work / "profile").string() +
+      " --screenshot=" + png.string() + " --dump-dom --window-size=1200," + std::to_string(height_px) +
+      " '" + url + "' > " + (work / "dom.html").string() + " 2> " + (work / "chromium.err").string();
+  r.status = std::system(cmd.c_str());
   r.png = read_all(png);
   r.dom = read_all(work / "dom.html");
-  r.log = read_all(work / "shot.err") + read_all(work / "dom.err");
+  r.log = read_all(work / "chromium.err");
   return r;
 }
 

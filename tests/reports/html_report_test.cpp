@@ -1,11 +1,8 @@
 #include <catch2/catch.hpp>
-#include <filesystem>
-#include <fstream>
 
 #include "reports/dataset_section.hpp"
 #include "reports/doe_section.hpp"
 #include "reports/html_report.hpp"
-#include "tests/reports/chromium.hpp"
 #include "tests/reports/sample_views.hpp"
 #include "tests/reports/xml_check.hpp"
 
@@ -68,30 +65,4 @@ TEST_CASE("a full sample report has every figure inline, unique ids and identica
   CHECK(count_of(h, "http://") == count_of(h, "http://www.w3.org/2000/svg"));
   for (int k = 1; k <= 11; ++k) CHECK(count_of(h, "id=\"fig" + std::to_string(k) + "-title\"") == 1);
   CHECK(sample_report().html() == h);
-}
-
-TEST_CASE("the sample report renders in headless Chromium: not blank, every plot, no console errors") {
-  if (!std::filesystem::exists(test::kChromium)) {
-    FAIL("headless Chromium not found at /usr/bin/chromium: install Debian's chromium package "
-         "(scripts/install_deps.sh does) — this test renders the HTML report in a real browser");
-  }
-  test::TempDir dir("report-render");
-  const HtmlReport r = sample_report();
-  const auto html_path = dir.path / "report.html";
-  std::ofstream(html_path, std::ios::binary) << r.html();
-  const test::Rendering out = test::render_in_chromium(html_path, dir.path);
-  INFO(out.log.substr(0, 4000));
-  REQUIRE(out.screenshot_status == 0);
-  REQUIRE(out.dom_status == 0);
-  const auto [w, h] = test::png_size(out.png);
-  CHECK(w == 1200);
-  CHECK(h == 3000);
-  // A blank 1200 x 3000 page compresses to a few kB; eleven plots, text and tables to far more.
-  CHECK(out.png.size() > 150000);
-  CHECK(count_of(out.dom, "<svg") == static_cast<std::size_t>(r.figure_count()));
-  CHECK(count_of(out.dom, "</svg>") == static_cast<std::size_t>(r.figure_count()));
-  CHECK(test::page_problems(out.log).empty());
-  if (const char* keep = std::getenv("BPMCAL_KEEP_SCREENSHOT")) {
-    std::ofstream(keep, std::ios::binary) << out.png;
-  }
 }
