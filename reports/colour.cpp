@@ -8,9 +8,10 @@
 namespace bpmcal::reports {
 
 std::string series_colour(int index) {
-  // Okabe–Ito order, black moved last (black is kept for the axes).
+  // Okabe–Ito order; its yellow (#f0e442) is replaced by Tol's indigo (#332288), since thin
+  // yellow lines vanish on a white page.
   static const std::array<const char*, 8> palette = {"#0072b2", "#d55e00", "#009e73", "#e69f00",
-                                                     "#cc79a7", "#56b4e9", "#000000", "#f0e442"};
+                                                     "#cc79a7", "#56b4e9", "#000000", "#332288"};
   const int n = static_cast<int>(palette.size());
   return palette[static_cast<std::size_t>(((index % n) + n) % n)];
 }

@@ -1,6 +1,6 @@
 #pragma once
 // Colours of the reports. Series take the Okabe–Ito palette (Okabe & Ito 2008, "Color Universal
-// Design"), distinguishable with the common colour-vision deficiencies and in greyscale print;
+// Design", yellow swapped for an indigo that shows as a thin line), distinguishable with the common colour-vision deficiencies and in greyscale print;
 // contour fills take viridis (van der Walt & Smith 2015), perceptually uniform and monotonic in
 // lightness, sampled at its nine published anchor colours and interpolated linearly in sRGB.
 #include <string>

@@ -18,7 +18,8 @@ std::string design_text(const doe::Design& d) {
     const int p = static_cast<int>(std::lround(std::log2(static_cast<double>(d.relation->words.size()) + 1.0)));
     s = "2^(" + std::to_string(d.k) + "−" + std::to_string(p) + ") fractional factorial, resolution " +
         doe::roman(doe::resolution(*d.relation));
-  } else if (d.kind == "pb") s = "Plackett–Burman";
+  } else if (d.kind == "fractional") s = "two-level fractional factorial";
+  else if (d.kind == "pb") s = "Plackett–Burman";
   else if (d.kind == "ccd") s = "central composite";
   else if (d.kind == "bbd") s = "Box–Behnken";
   else if (d.kind == "lhs") s = "Latin hypercube";
