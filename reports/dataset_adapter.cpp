@@ -109,6 +109,7 @@ DatasetView dataset_view(const calib::Dataset& ds, const calib::DatasetAnalysis&
     wv.ks_statistic = st.goodness.ks_D;
     wv.ks_p = st.goodness.ks_p;
     wv.ad_statistic = st.goodness.ad_A2_star;
+    wv.ad_critical_5 = st.goodness.ad_critical_5;
     for (const auto& row : st.weibull_plot) {
       wv.plot_strength_MPa.push_back(row.value * 1e-6);
       wv.plot_F.push_back(row.median_rank);

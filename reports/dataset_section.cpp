@@ -228,14 +228,19 @@ void add_dataset_sections(HtmlReport& r, const DatasetView& d) {
                       fmt(w.scale_MPa, 4) + " [" + fmt(w.scale_lo_MPa, 4) + ", " + fmt(w.scale_hi_MPa, 4) + "]", "MPa"});
     if (w.ks_p >= 0) t.rows.push_back({"Kolmogorov–Smirnov D (p)", fmt(w.ks_statistic, 3) + " (" + fmt(w.ks_p, 2) + ")", "–"});
     if (w.ad_statistic >= 0) {
-      t.rows.push_back({"Anderson–Darling A² (p)", fmt(w.ad_statistic, 3) + (w.ad_p >= 0 ? " (" + fmt(w.ad_p, 2) + ")" : ""), "–"});
+      std::string v = fmt(w.ad_statistic, 3);
+      if (w.ad_critical_5 > 0) {
+        v += std::string(w.ad_statistic > w.ad_critical_5 ? " > " : " < ") + fmt(w.ad_critical_5, 3) +
+             (w.ad_statistic > w.ad_critical_5 ? ": Weibull rejected at 5 %" : ": not rejected at 5 %");
+      }
+      t.rows.push_back({"Anderson–Darling A²*", v, "–"});
     }
   }
   if (d.has_force_vs_height) {
-    t.rows.push_back({"Size effect Fc ∝ D^b", fmt(d.force_vs_height.exponent, 3) + " (r = " + fmt(d.force_vs_height.r, 2) + ")", "–"});
+    t.rows.push_back({"Size-effect exponent b in Fc ∝ D^b", fmt(d.force_vs_height.exponent, 3) + " (r = " + fmt(d.force_vs_height.r, 2) + ")", "–"});
   }
   if (d.has_force_vs_mass) {
-    t.rows.push_back({"Size effect Fc ∝ m^b", fmt(d.force_vs_mass.exponent, 3) + " (r = " + fmt(d.force_vs_mass.r, 2) + ")", "–"});
+    t.rows.push_back({"Size-effect exponent b in Fc ∝ m^b", fmt(d.force_vs_mass.exponent, 3) + " (r = " + fmt(d.force_vs_mass.r, 2) + ")", "–"});
   }
   r.table(t);
 

@@ -38,7 +38,8 @@ struct WeibullView {
   double modulus_lo = 0, modulus_hi = 0, scale_lo_MPa = 0, scale_hi_MPa = 0;  // intervals
   double confidence = 0.95;
   double ks_statistic = 0, ks_p = -1;  // Kolmogorov–Smirnov (p < 0: not given)
-  double ad_statistic = -1, ad_p = -1; // Anderson–Darling
+  double ad_statistic = -1;            // Anderson–Darling A2* (< 0: not given)
+  double ad_critical_5 = -1;           // its 5 % critical value (D'Agostino & Stephens 1986)
   // Plotting positions of the broken specimens (censoring-adjusted median ranks).
   std::vector<double> plot_strength_MPa, plot_F;
 };
