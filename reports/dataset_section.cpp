@@ -188,7 +188,7 @@ Figure curves_figure(const DatasetView& d, int max_curves) {
 }
 
 void add_dataset_sections(HtmlReport& r, const DatasetView& d) {
-  r.section("Lab data: " + d.name);
+  r.section("Data set: " + d.name);
   std::string intro = d.description;
   if (!d.rock.empty()) intro += (intro.empty() ? "" : " ") + std::string("Rock: ") + d.rock + ".";
   if (d.synthetic) {

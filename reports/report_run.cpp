@@ -9,6 +9,7 @@
 #include "calibration/labdata/dataset_folder.hpp"
 #include "calibration/labdata/dataset_statistics.hpp"
 #include "reports/dataset_adapter.hpp"
+#include "reports/comparison_section.hpp"
 #include "reports/dataset_section.hpp"
 #include "reports/doe_adapter.hpp"
 #include "reports/doe_section.hpp"
@@ -32,6 +33,9 @@ std::pair<std::string, std::string> split_unit(const std::string& column) {
 }  // namespace
 
 ReportSummary run_report(const ReportOptions& o) {
+  if (o.simulated && !o.dataset) {
+    throw InputError(o.simulated->string(), 0, "--simulated", "needs --dataset DIR, the measured data set to compare with");
+  }
   if (!o.dataset && !o.design) {
     throw InputError("", 0, "report", "nothing to report: give --dataset DIR and/or --design FILE.csv --response NAME");
   }
@@ -46,15 +50,27 @@ ReportSummary run_report(const ReportOptions& o) {
   HtmlReport report(o.title);
   ReportSummary summary;
   std::string subtitle;
-  if (o.dataset) {
-    const calib::Dataset ds = calib::read_dataset_folder(*o.dataset);
+  auto load = [](const std::filesystem::path& dir) {
+    const calib::Dataset ds = calib::read_dataset_folder(dir);
     const calib::DatasetAnalysis an = calib::analyse_dataset(ds, calib::analysis_options_for(ds.info));
     const calib::DatasetStatistics st = calib::dataset_statistics(an);
-    const DatasetView view = dataset_view(ds, an, st, o.dataset->string());
+    return dataset_view(ds, an, st, dir.string());
+  };
+  if (o.dataset) {
+    const DatasetView view = load(*o.dataset);
+    std::optional<DatasetView> sim;
+    if (o.simulated) sim = load(*o.simulated);
+    if (sim) add_comparison_section(report, view, *sim);
     add_dataset_sections(report, view);
     report.provenance("data set", o.dataset->string());
     summary.parts.push_back("data set " + view.name);
     subtitle = "Single particle breakage data set " + view.name;
+    if (sim) {
+      add_dataset_sections(report, *sim);
+      report.provenance("simulated data set", o.simulated->string());
+      summary.parts.push_back("simulated data set " + sim->name);
+      subtitle += " against " + sim->name;
+    }
   }
   if (o.design) {
     const calib::DesignFile file = calib::read_design_csv(o.design->string());

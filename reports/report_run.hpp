@@ -13,6 +13,9 @@ namespace bpmcal::reports {
 struct ReportOptions {
   std::filesystem::path out_dir;                 // created if missing; report.html goes inside
   std::optional<std::filesystem::path> dataset;  // SPB data set folder (data/README.md)
+  // A second data set of the same format compared with `dataset` — typically the virtual tests
+  // of a calibrated material against the lab tests.
+  std::optional<std::filesystem::path> simulated;
   std::optional<std::filesystem::path> design;   // DoE design CSV with response columns
   std::vector<std::string> responses;            // response columns of the design to analyse
   std::string title = "bpmcal report";

@@ -1,4 +1,4 @@
-// `bpmcal report OUTDIR [--dataset DIR] [--design FILE.csv --response NAME ...] [--title T]`:
+// `bpmcal report OUTDIR [--dataset DIR [--simulated DIR]] [--design FILE.csv --response NAME ...] [--title T]`:
 // a self-contained HTML report (reports/report_run.hpp does the work).
 #include <iostream>
 
@@ -15,6 +15,8 @@ void setup_report(CLI::App& app) {
                 "data set and/or a DoE analysis to OUTDIR/report.html");
   cmd->add_option("outdir", opt->out_dir, "Output folder (created if missing)")->required();
   cmd->add_option("--dataset", opt->dataset, "SPB data set folder (dataset.toml, index.csv, records/)");
+  cmd->add_option("--simulated", opt->simulated,
+                  "Second SPB data set (e.g. virtual tests) compared with --dataset");
   cmd->add_option("--design", opt->design, "DoE design CSV with measured response columns");
   cmd->add_option("--response", opt->responses, "Response column of --design to analyse (repeatable)");
   cmd->add_option("--title", opt->title, "Report title")->capture_default_str();

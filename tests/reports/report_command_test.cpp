@@ -44,11 +44,13 @@ std::size_t count_of(const std::string& s, const std::string& what) {
 }
 
 // A small synthetic SPB data set (the shipped generator, fewer rocks to stay fast).
-fs::path make_dataset(const fs::path& dir) {
+fs::path make_dataset(const fs::path& dir, std::uint64_t seed = 20120601, const std::string& name = "dataset") {
   calib::SynthOptions o;
   o.count = 40;
+  o.seed = seed;
+  o.name = name;
   const calib::SynthResult r = calib::synthesize_dataset(o);
-  const fs::path ds = dir / "dataset";
+  const fs::path ds = dir / name;
   fs::create_directories(ds);
   calib::write_dataset_folder(r.dataset, ds);
   return ds;
@@ -110,6 +112,9 @@ TEST_CASE("bpmcal report: bad input gives one line, exit 2, and no report") {
   CHECK(r.out.find("nope_MPa") != std::string::npos);
   CHECK(std::count(r.out.begin(), r.out.end(), '\n') == 1);  // one line
   CHECK_FALSE(fs::exists(out / "report.html"));
+  r = bpmcal_cli("report " + out.string() + " --simulated " + design.string());
+  CHECK(r.status == 2);
+  CHECK(r.out.find("needs --dataset") != std::string::npos);
   // OUTDIR that is a file.
   std::ofstream(dir.path / "afile") << "x";
   r = bpmcal_cli("report " + (dir.path / "afile").string() + " --design " + design.string() + " --response strength_MPa");
@@ -161,4 +166,20 @@ TEST_CASE("bpmcal report on a data set and a design: complete, self-contained, r
   for (const char* title : {"Weibull plot of strength", "Critical force against height", "Half-normal plot of effects"}) {
     CHECK(shot.dom.find(title) != std::string::npos);
   }
+}
+
+TEST_CASE("bpmcal report --simulated compares two data sets of the same format") {
+  test::TempDir dir("report-cli-compare");
+  const fs::path lab = make_dataset(dir.path, 20120601, "lab"), sim = make_dataset(dir.path, 77, "virtual");
+  const fs::path out = dir.path / "out";
+  const Run r = bpmcal_cli("report " + out.string() + " --dataset " + lab.string() + " --simulated " + sim.string());
+  INFO(r.out);
+  REQUIRE(r.status == 0);
+  const std::string html = test::read_all(out / "report.html");
+  const auto check = test::check_xml(html, true);
+  REQUIRE_FALSE(check.error);
+  // Comparison (Weibull, ECDF, curves) + 5 figures for each data set.
+  CHECK(check.elements.at("svg") == 3 + 5 + 5);
+  CHECK(html.find("Measured against simulated: lab / virtual") != std::string::npos);
+  CHECK(html.find("Two-sample KS distance") != std::string::npos);
 }
