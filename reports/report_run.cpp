@@ -6,7 +6,7 @@
 #include "calibration/doe/design_csv.hpp"
 #include "calibration/io/atomic_file.hpp"
 #include "calibration/labdata/dataset_checks.hpp"
-#include "calibration/labdata/dataset_folder.hpp"
+#include "calibration/labdata/dataset_import.hpp"
 #include "calibration/labdata/dataset_statistics.hpp"
 #include "reports/dataset_adapter.hpp"
 #include "reports/comparison_section.hpp"
@@ -51,7 +51,7 @@ ReportSummary run_report(const ReportOptions& o) {
   ReportSummary summary;
   std::string subtitle;
   auto load = [](const std::filesystem::path& dir) {
-    const calib::Dataset ds = calib::read_dataset_folder(dir);
+    const calib::Dataset ds = calib::load_dataset(dir);  // folder, HDF5 bundle or long CSV
     const calib::DatasetAnalysis an = calib::analyse_dataset(ds, calib::analysis_options_for(ds.info));
     const calib::DatasetStatistics st = calib::dataset_statistics(an);
     return dataset_view(ds, an, st, dir.string());

@@ -12,7 +12,7 @@ namespace bpmcal::reports {
 
 struct ReportOptions {
   std::filesystem::path out_dir;                 // created if missing; report.html goes inside
-  std::optional<std::filesystem::path> dataset;  // SPB data set folder (data/README.md)
+  std::optional<std::filesystem::path> dataset;  // SPB data set: folder, HDF5 bundle or long CSV (data/README.md)
   // A second data set of the same format compared with `dataset` — typically the virtual tests
   // of a calibrated material against the lab tests.
   std::optional<std::filesystem::path> simulated;

@@ -14,7 +14,7 @@ void setup_report(CLI::App& app) {
       "report", "Write a self-contained HTML report (inline SVG plots, no scripts, no network) of a "
                 "data set and/or a DoE analysis to OUTDIR/report.html");
   cmd->add_option("outdir", opt->out_dir, "Output folder (created if missing)")->required();
-  cmd->add_option("--dataset", opt->dataset, "SPB data set folder (dataset.toml, index.csv, records/)");
+  cmd->add_option("--dataset", opt->dataset, "SPB data set: folder (dataset.toml, index.csv, records/), HDF5 bundle (.h5) or long CSV");
   cmd->add_option("--simulated", opt->simulated,
                   "Second SPB data set (e.g. virtual tests) compared with --dataset");
   cmd->add_option("--design", opt->design, "DoE design CSV with measured response columns");
