@@ -78,7 +78,6 @@ Figure comparison_weibull_figure(const DatasetView& m, const DatasetView& s) {
   const Ticks ends = weibull_ticks(Flo, Fhi, 0.0);
   Figure f("Weibull plot: measured and simulated", {"Hiramatsu–Oka strength σ (MPa)", ScaleKind::log10},
            {"Failure probability F (%)", ScaleKind::weibull, ends.lo, ends.hi});
-  f.legend(LegendPosition::top_left);
   if (lo > hi) return f;
   add_weibull(f, m, "measured", kMeasured, Marker::circle, lo / 1.1, hi * 1.1);
   add_weibull(f, s, "simulated", kSimulated, Marker::square, lo / 1.1, hi * 1.1);
@@ -88,7 +87,6 @@ Figure comparison_weibull_figure(const DatasetView& m, const DatasetView& s) {
 Figure comparison_cdf_figure(const DatasetView& m, const DatasetView& s) {
   Figure f("Empirical distribution of strength", {"Hiramatsu–Oka strength σ (MPa)", ScaleKind::linear},
            {"Fraction of broken rocks F (–)", ScaleKind::linear, 0.0, 1.0});
-  f.legend(LegendPosition::bottom_right);
   for (const Side& side : {Side{&m, "measured", kMeasured}, Side{&s, "simulated", kSimulated}}) {
     const DatasetView* d = side.data;
     const std::string& who = side.who;
@@ -108,7 +106,6 @@ Figure comparison_cdf_figure(const DatasetView& m, const DatasetView& s) {
 Figure comparison_curves_figure(const DatasetView& m, const DatasetView& s, int per_set) {
   Figure f("Force–displacement: measured and simulated",
            {"Displacement δ (mm)", ScaleKind::linear, 0.0, std::nullopt}, {"Force F (N)", ScaleKind::linear, 0.0, std::nullopt});
-  f.legend(LegendPosition::top_left);
   for (const Side& side : {Side{&m, "measured", kMeasured}, Side{&s, "simulated", kSimulated}}) {
     const DatasetView* d = side.data;
     const std::string& who = side.who;

@@ -43,14 +43,12 @@ Figure weibull_figure(const DatasetView& d) {
   const WeibullView& w = d.weibull;
   Figure f("Weibull plot of strength", {"Hiramatsu–Oka strength σ (MPa)", ScaleKind::log10},
            {"Failure probability F (%)", ScaleKind::weibull});
-  f.legend(LegendPosition::top_left);
   if (!w.plot_F.empty()) {
     // The probability range of the points, not of the band (whose tails run towards 0 and 1).
     const auto [lo, hi] = std::minmax_element(w.plot_F.begin(), w.plot_F.end());
     const Ticks ends = weibull_ticks(*lo, *hi, 0.0);
     f = Figure(f.title(), {"Hiramatsu–Oka strength σ (MPa)", ScaleKind::log10},
                {"Failure probability F (%)", ScaleKind::weibull, ends.lo, ends.hi});
-    f.legend(LegendPosition::top_left);
   }
   if (d.has_weibull && w.modulus > 0 && w.scale_MPa > 0) {
     auto [lo, hi] = strength_range(d);
@@ -127,7 +125,6 @@ Figure force_vs_size_figure(const DatasetView& d, bool against_mass) {
   const std::string x_label = against_mass ? "Mass m (g)" : "Height D (mm)";
   Figure f(against_mass ? "Critical force against mass" : "Critical force against height",
            {x_label, ScaleKind::log10}, {"Critical force Fc (N)", ScaleKind::log10});
-  f.legend(LegendPosition::bottom_right);
   std::vector<double> xb, yb, xu, yu;
   for (const auto& s : d.specimens) {
     const double x = against_mass ? s.mass_g : s.height_mm;
@@ -164,7 +161,6 @@ Figure force_vs_size_figure(const DatasetView& d, bool against_mass) {
 Figure curves_figure(const DatasetView& d, int max_curves) {
   Figure f("Force–displacement curves", {"Displacement δ (mm)", ScaleKind::linear, 0.0, std::nullopt},
            {"Force F (N)", ScaleKind::linear, 0.0, std::nullopt});
-  f.legend(LegendPosition::top_left);
   // An even spread over the range of peak forces: sort, then take equally spaced ranks.
   std::vector<const CurveView*> sorted;
   for (const auto& c : d.curves) {

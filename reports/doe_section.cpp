@@ -60,7 +60,6 @@ BarChart pareto_chart(const DoeView& d) {
 Figure half_normal_figure(const DoeView& d) {
   Figure f("Half-normal plot of effects", {"Half-normal quantile (–)", ScaleKind::linear, 0.0, std::nullopt},
            {"|Effect| (" + (d.unit.empty() ? std::string("–") : d.unit) + ")", ScaleKind::linear, 0.0, std::nullopt});
-  f.legend(LegendPosition::top_left);
   std::vector<double> q, a, qa, aa;
   double qmax = 0;
   for (const auto& e : d.effects) {
@@ -88,7 +87,6 @@ Figure half_normal_figure(const DoeView& d) {
 Figure main_effects_figure(const DoeView& d) {
   Figure f("Main effects (mean response at each level)",
            {"Factor level (coded)", ScaleKind::linear, -kCodedPad, kCodedPad}, {response_label(d)});
-  f.legend(LegendPosition::top_left);
   double grand = 0;
   int count = 0;
   for (std::size_t k = 0; k < d.main_effects.size(); ++k) {
@@ -114,7 +112,6 @@ Figure interaction_figure(const DoeView& d, const InteractionView& in) {
   const double pad = (kCodedPad - 1.0) * (hi - lo) / 2.0;
   Figure f("Interaction " + in.factor_a + " × " + in.factor_b,
            {factor_title(d, in.factor_a) + " (coded)", ScaleKind::linear, lo - pad, hi + pad}, {response_label(d)});
-  f.legend(LegendPosition::top_left);
   for (std::size_t j = 0; j < in.levels_b.size() && j < in.means.size(); ++j) {
     f.line(in.factor_b + " = " + fmt(in.levels_b[j], 3), in.levels_a, in.means[j],
            {.colour = series_colour(static_cast<int>(j) * 2), .line_width_px = 2.0,
@@ -129,7 +126,6 @@ Figure surface_figure(const DoeView& d) {
   Figure f("Fitted response surface", {factor_title(d, s.factor_x) + " (coded)"},
            {factor_title(d, s.factor_y) + " (coded)"});
   f.contour(s.grid, {.levels = 10, .colour_label = response_label(d)});
-  f.legend(LegendPosition::bottom_left);
   if (s.opt_x && s.opt_y) {
     f.scatter(s.nature.empty() ? "optimum" : s.nature, {*s.opt_x}, {*s.opt_y},
               {.colour = "#ffffff", .marker = Marker::star, .marker_size_px = 7});

@@ -306,6 +306,48 @@ void Figure::draw_colour_bar(SvgWriter& w, const PlotFrame& f) const {
   w.close();
 }
 
+LegendPosition Figure::place_legend(const PlotFrame& f, double box_w, double box_h) const {
+  // Sample every layer as pixel points (line segments at a few points each, so that a line
+  // crossing a corner counts even between its vertices) and count those under each candidate box.
+  std::vector<Point2> pts;
+  auto ok = [&](double x, double y) { return scale_accepts(x_axis_.scale, x) && scale_accepts(y_axis_.scale, y); };
+  for (const auto& s : series_) {
+    const std::size_t n = std::min(s.x.size(), s.y.size());
+    for (std::size_t i = 0; i < n; ++i) {
+      if (!ok(s.x[i], s.y[i])) continue;
+      pts.push_back({f.x(s.x[i]), f.y(s.y[i])});
+      if (s.kind == Kind::band && i < s.y2.size() && ok(s.x[i], s.y2[i])) pts.push_back({f.x(s.x[i]), f.y(s.y2[i])});
+      const bool joined = s.kind == Kind::line || s.kind == Kind::steps || s.kind == Kind::band;
+      if (joined && i + 1 < n && ok(s.x[i + 1], s.y[i + 1])) {
+        for (int k = 1; k < 8; ++k) {
+          const double t = k / 8.0;
+          pts.push_back({f.x(s.x[i]) + t * (f.x(s.x[i + 1]) - f.x(s.x[i])),
+                         f.y(s.y[i]) + t * (f.y(s.y[i + 1]) - f.y(s.y[i]))});
+        }
+      }
+    }
+  }
+  if (field_) return LegendPosition::bottom_left;  // a contour fills every corner alike
+  LegendPosition best = LegendPosition::top_right;
+  std::size_t best_count = static_cast<std::size_t>(-1);
+  for (LegendPosition p : {LegendPosition::top_right, LegendPosition::top_left, LegendPosition::bottom_right,
+                           LegendPosition::bottom_left}) {
+    const bool right = p == LegendPosition::top_right || p == LegendPosition::bottom_right;
+    const bool top = p == LegendPosition::top_left || p == LegendPosition::top_right;
+    const double x0 = right ? f.left + f.width - box_w - 8.0 : f.left + 8.0;
+    const double y0 = top ? f.top + 8.0 : f.top + f.height - box_h - 8.0;
+    std::size_t count = 0;
+    for (const Point2& q : pts) {
+      if (q.x >= x0 - 4 && q.x <= x0 + box_w + 4 && q.y >= y0 - 4 && q.y <= y0 + box_h + 4) ++count;
+    }
+    if (count < best_count) {
+      best = p;
+      best_count = count;
+    }
+  }
+  return best;
+}
+
 void Figure::draw_legend(SvgWriter& w, const PlotFrame& f) const {
   if (legend_ == LegendPosition::hidden) return;
   std::vector<const Series*> entries;
@@ -319,8 +361,9 @@ void Figure::draw_legend(SvgWriter& w, const PlotFrame& f) const {
   const double row = 18.0, swatch = 24.0, pad = 7.0;
   const double box_w = pad + swatch + 6.0 + text_w + pad;
   const double box_h = pad + row * static_cast<double>(entries.size()) + pad - 4.0;
-  const bool right = legend_ == LegendPosition::top_right || legend_ == LegendPosition::bottom_right;
-  const bool top = legend_ == LegendPosition::top_left || legend_ == LegendPosition::top_right;
+  const LegendPosition pos = legend_ == LegendPosition::automatic ? place_legend(f, box_w, box_h) : legend_;
+  const bool right = pos == LegendPosition::top_right || pos == LegendPosition::bottom_right;
+  const bool top = pos == LegendPosition::top_left || pos == LegendPosition::top_right;
   const double x0 = right ? f.left + f.width - box_w - 8.0 : f.left + 8.0;
   const double y0 = top ? f.top + 8.0 : f.top + f.height - box_h - 8.0;
   w.open("g", {{"class", "legend"}});

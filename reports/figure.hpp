@@ -35,7 +35,9 @@ struct Axis {
   bool include_zero = false;         // linear axes: extend the data range to 0
 };
 
-enum class LegendPosition { top_left, top_right, bottom_left, bottom_right, hidden };
+// automatic: the inside corner whose legend box covers the fewest data points (ties in the order
+// top right, top left, bottom right, bottom left).
+enum class LegendPosition { automatic, top_left, top_right, bottom_left, bottom_right, hidden };
 
 struct ContourOptions {
   int levels = 10;             // about this many bands (nice values of the field)
@@ -97,13 +99,14 @@ private:
               std::vector<double> y2, Style style);
   void draw_contour(SvgWriter& w, const PlotFrame& f) const;
   void draw_legend(SvgWriter& w, const PlotFrame& f) const;
+  LegendPosition place_legend(const PlotFrame& f, double box_w, double box_h) const;
   void draw_colour_bar(SvgWriter& w, const PlotFrame& f) const;
   std::vector<double> contour_levels() const;
 
   std::string title_;
   Axis x_axis_, y_axis_;
   double width_ = 640, height_ = 400;
-  LegendPosition legend_ = LegendPosition::top_right;
+  LegendPosition legend_ = LegendPosition::automatic;
   std::vector<Series> series_;
   std::vector<Note> notes_;
   std::optional<Grid2D> field_;

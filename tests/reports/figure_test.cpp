@@ -147,3 +147,28 @@ TEST_CASE("a staircase goes horizontally first, then vertically") {
     CHECK(d.find(buf) != std::string::npos);
   }
 }
+
+TEST_CASE("an automatic legend takes the emptiest corner") {
+  // Points crowd the top right and the bottom left; the top left is empty.
+  std::vector<double> x, y;
+  for (int i = 0; i < 20; ++i) {
+    x.push_back(9.0 + 0.05 * i);
+    y.push_back(9.0 + 0.04 * i);
+    x.push_back(0.1 + 0.05 * i);
+    y.push_back(0.2 + 0.03 * i);
+    x.push_back(9.0 + 0.05 * i);
+    y.push_back(0.1 + 0.04 * i);
+  }
+  Figure f("legend", {"x", ScaleKind::linear, 0.0, 10.0}, {"y", ScaleKind::linear, 0.0, 10.0});
+  f.scatter("crowd", x, y);
+  const PlotFrame fr = f.frame();
+  const std::string svg = f.svg("l");
+  bool found = false;
+  for (const auto& r : test::elements_named(svg, "rect")) {
+    if (test::attr(r, "stroke") != "#bbbbbb") continue;  // the legend box
+    found = true;
+    CHECK(std::stod(test::attr(r, "x")) < fr.left + fr.width / 2);  // left half
+    CHECK(std::stod(test::attr(r, "y")) < fr.top + fr.height / 2);  // top half
+  }
+  CHECK(found);
+}
