@@ -27,6 +27,8 @@ std::string validate(const SpbOptions& o) {
     os << "local_damping = " << o.local_damping << ": must be in [0, 1)";
   else if (!(o.overlap_tolerance >= 0.0 && o.overlap_tolerance < 1.0))
     os << "overlap_tolerance = " << o.overlap_tolerance << ": must be in [0, 1)";
+  else if (!(o.skin_fraction > 0.0 && o.skin_fraction <= 2.0))
+    os << "skin_fraction = " << o.skin_fraction << ": must be in (0, 2]";
   return os.str();
 }
 
@@ -120,6 +122,9 @@ SpbResult run_spb_test(const ClusterTemplate& t, const SpbMaterial& m, const Spb
   w.params.dt = 0.0;
   w.params.dt_fraction = o.dt_fraction;
   w.params.threads = 1;
+  double rmin = std::numeric_limits<double>::infinity();
+  for (double rk : r) rmin = std::min(rmin, rk);
+  w.params.skin = o.skin_fraction * rmin;
 
   engine::Wall bottom = engine::Wall::infinite_plane(Vec3(0.0, 0.0, zlo), Vec3::UnitZ());
   bottom.name = "bottom plate";

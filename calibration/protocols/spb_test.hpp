@@ -64,6 +64,9 @@ struct SpbOptions {
   double mass_scale = 1.0;       // density multiplier (-), reported in every output
   double local_damping = 0.0;    // Cundall local damping alpha in [0, 1) (-), 0 = none
   double overlap_tolerance = 0.05;  // largest allowed overlap / smaller radius in a template (-)
+  // Verlet skin / smallest radius (-). The moving plate uses up the skin, so a wide one saves
+  // neighbour rebuilds; the spheres of a bonded rock hardly move relative to each other.
+  double skin_fraction = 0.5;
 };
 
 // Empty when valid, else one line "field = value: rule".

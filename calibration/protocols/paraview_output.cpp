@@ -1,0 +1,40 @@
+#include "calibration/protocols/paraview_output.hpp"
+
+#include <sstream>
+
+#include "calibration/io/atomic_file.hpp"
+#include "calibration/labdata/number_text.hpp"
+
+namespace bpmcal::calib {
+
+void write_paraview(const SpbResult& r, const std::filesystem::path& stem) {
+  const std::size_t n = r.final_x.size();
+  std::ostringstream sp;
+  sp << "# vtk DataFile Version 3.0\nbpmcal virtual test spheres\nASCII\nDATASET POLYDATA\nPOINTS " << n << " double\n";
+  for (const auto& x : r.final_x)
+    sp << format_number(x.x()) << ' ' << format_number(x.y()) << ' ' << format_number(x.z()) << '\n';
+  sp << "VERTICES " << n << ' ' << 2 * n << '\n';
+  for (std::size_t k = 0; k < n; ++k) sp << "1 " << k << '\n';
+  sp << "POINT_DATA " << n << "\nSCALARS radius_m double 1\nLOOKUP_TABLE default\n";
+  for (double rad : r.final_r) sp << format_number(rad) << '\n';
+  sp << "SCALARS fragment_id int 1\nLOOKUP_TABLE default\n";
+  for (std::size_t k = 0; k < n; ++k)
+    sp << (k < r.fragments.label.size() ? static_cast<long>(r.fragments.label[k]) : -1L) << '\n';
+  io::write_file_atomic(stem.string() + "_spheres.vtk", sp.str());
+
+  const engine::Bonds& b = r.final_bonds;
+  const std::size_t nb = b.size();
+  std::ostringstream bo;
+  bo << "# vtk DataFile Version 3.0\nbpmcal virtual test bonds\nASCII\nDATASET POLYDATA\nPOINTS " << n << " double\n";
+  for (const auto& x : r.final_x)
+    bo << format_number(x.x()) << ' ' << format_number(x.y()) << ' ' << format_number(x.z()) << '\n';
+  bo << "LINES " << nb << ' ' << 3 * nb << '\n';
+  for (std::size_t k = 0; k < nb; ++k) bo << "2 " << b.i[k] << ' ' << b.j[k] << '\n';
+  bo << "CELL_DATA " << nb << "\nSCALARS intact int 1\nLOOKUP_TABLE default\n";
+  for (std::size_t k = 0; k < nb; ++k) bo << static_cast<int>(b.intact[k]) << '\n';
+  bo << "SCALARS normal_stress_Pa double 1\nLOOKUP_TABLE default\n";
+  for (std::size_t k = 0; k < nb; ++k) bo << format_number(b.sigma[k]) << '\n';
+  io::write_file_atomic(stem.string() + "_bonds.vtk", bo.str());
+}
+
+}  // namespace bpmcal::calib

@@ -1,0 +1,338 @@
+#include "calibration/protocols/spb_batch.hpp"
+
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <mutex>
+#include <random>
+#include <sstream>
+#include <thread>
+
+#include "calibration/io/atomic_file.hpp"
+#include "calibration/labdata/dataset_folder.hpp"
+#include "calibration/labdata/dataset_statistics.hpp"
+#include "calibration/labdata/json_writer.hpp"
+#include "calibration/labdata/number_text.hpp"
+#include "calibration/protocols/paraview_output.hpp"
+#include "engine/bond_strength_distribution.hpp"
+
+namespace bpmcal::calib {
+
+namespace {
+
+// SplitMix64 (Steele, Lea & Flood 2014): decorrelates the per-test seeds (seed, k).
+std::uint64_t splitmix64(std::uint64_t x) {
+  x += 0x9E3779B97F4A7C15ull;
+  x = (x ^ (x >> 30)) * 0xBF58476D1CE4E5B9ull;
+  x = (x ^ (x >> 27)) * 0x94D049BB133111EBull;
+  return x ^ (x >> 31);
+}
+
+std::string distribution_text(const engine::StrengthDistribution& d) {
+  using K = engine::StrengthDistribution::Kind;
+  switch (d.kind) {
+    case K::constant: return "constant " + format_number(d.value) + " Pa";
+    case K::uniform: return "uniform " + format_number(d.low) + " to " + format_number(d.high) + " Pa";
+    case K::truncated_normal:
+      return "truncated normal mean " + format_number(d.mean) + " sd " + format_number(d.sd) + " within " +
+             format_number(d.low) + " to " + format_number(d.high) + " Pa";
+    case K::weibull: return "weibull modulus " + format_number(d.modulus) + " scale " + format_number(d.scale) + " Pa";
+  }
+  return "";
+}
+
+// The effective configuration, echoed into every output (STYLE.md: the thin CLI).
+std::vector<std::pair<std::string, std::string>> config_pairs(const BatchPlan& plan, const SpbMaterial& m,
+                                                              const SpbOptions& o) {
+  std::vector<std::pair<std::string, std::string>> c;
+  auto num = [](double v) { return format_number(v); };
+  c.emplace_back("bond_kn_N_per_m3", num(m.bond.kn));
+  c.emplace_back("bond_ks_N_per_m3", num(m.bond.ks));
+  c.emplace_back("bond_damping_ratio", num(m.bond.damping_ratio));
+  c.emplace_back("bond_sigma_c", distribution_text(m.formation.sigma_c));
+  c.emplace_back("bond_tau_c", distribution_text(m.formation.tau_c));
+  c.emplace_back("bond_radius", m.formation.radius_mode == engine::BondFormationParams::RadiusMode::absolute
+                                    ? num(m.formation.radius_absolute) + " m"
+                                    : num(m.formation.radius_multiplier) + " x min(Ri, Rj)");
+  c.emplace_back("contact_radius_factor", num(m.formation.contact_factor));
+  c.emplace_back("rock_density_kg_m3", num(m.rock.density));
+  c.emplace_back("rock_shear_modulus_Pa", num(m.rock.shear_modulus));
+  c.emplace_back("rock_poisson", num(m.rock.poisson));
+  c.emplace_back("steel_density_kg_m3", num(m.steel.density));
+  c.emplace_back("steel_shear_modulus_Pa", num(m.steel.shear_modulus));
+  c.emplace_back("steel_poisson", num(m.steel.poisson));
+  c.emplace_back("rock_rock_friction", num(m.rock_rock.friction));
+  c.emplace_back("rock_rock_restitution", num(m.rock_rock.restitution));
+  c.emplace_back("rock_rock_rolling_friction", num(m.rock_rock.rolling_friction));
+  c.emplace_back("rock_steel_friction", num(m.rock_steel.friction));
+  c.emplace_back("rock_steel_restitution", num(m.rock_steel.restitution));
+  c.emplace_back("rock_steel_rolling_friction", num(m.rock_steel.rolling_friction));
+  c.emplace_back("plate_speed_m_per_s", num(o.press.speed));
+  c.emplace_back("plate_programme", o.press.staircase ? "staircase, strokes of " + num(o.press.stroke_fraction) +
+                                                            " x gap0 at twice the mean speed, pauses as long"
+                                                      : "constant speed");
+  c.emplace_back("contact_threshold_N", num(o.press.contact_threshold_N));
+  c.emplace_back("compression_limit", num(o.press.compression_limit));
+  c.emplace_back("stop_force_fraction", num(o.press.stop_force_fraction));
+  c.emplace_back("extra_stroke", num(o.press.extra_stroke));
+  c.emplace_back("gravity", o.gravity ? "on (-9.81 m/s2 z)" : "off");
+  c.emplace_back("dt_fraction", num(o.dt_fraction));
+  c.emplace_back("mass_scale", num(o.mass_scale));
+  c.emplace_back("local_damping", num(o.local_damping));
+  c.emplace_back("tests", std::to_string(plan.tests));
+  c.emplace_back("seed", std::to_string(plan.seed));
+  std::string names;
+  for (const auto& t : plan.templates) names += (names.empty() ? "" : ", ") + t.name;
+  c.emplace_back("templates", names);
+  std::string hs;
+  for (double h : plan.heights_m) hs += (hs.empty() ? "" : ", ") + format_number(1e3 * h);
+  c.emplace_back("heights_mm", hs.empty() ? "as the templates" : hs);
+  c.emplace_back("orientation", plan.random_orientation ? "uniform random (Shoemake 1992), seeded" : "template");
+  std::sort(c.begin(), c.end());
+  return c;
+}
+
+}  // namespace
+
+std::string validate(const BatchPlan& p) {
+  std::ostringstream os;
+  if (p.templates.empty()) os << "templates: at least one cluster template is needed";
+  else if (p.tests < 1) os << "tests = " << p.tests << ": at least 1";
+  else {
+    for (double h : p.heights_m)
+      if (!(h > 0.0) || !std::isfinite(h)) {
+        os << "heights = " << h << ": every height must be positive (m)";
+        break;
+      }
+  }
+  return os.str();
+}
+
+std::vector<BatchTest> plan_tests(const BatchPlan& p) {
+  std::vector<BatchTest> out;
+  for (int k = 0; k < p.tests; ++k) {
+    BatchTest t;
+    t.index = k;
+    char id[32];
+    std::snprintf(id, sizeof id, "%04d", k + 1);
+    t.id = p.id_prefix + id;
+    t.template_index = static_cast<std::size_t>(k) % p.templates.size();
+    std::mt19937_64 rng(splitmix64(p.seed ^ splitmix64(static_cast<std::uint64_t>(k) + 1)));
+    const double u1 = engine::uniform01(rng), u2 = engine::uniform01(rng), u3 = engine::uniform01(rng);
+    if (p.random_orientation) t.placement.rotation = uniform_rotation(u1, u2, u3);
+    const double uh = engine::uniform01(rng);
+    if (!p.heights_m.empty()) {
+      const auto idx = std::min(p.heights_m.size() - 1, static_cast<std::size_t>(uh * static_cast<double>(p.heights_m.size())));
+      t.placement.height_m = p.heights_m[idx];
+    }
+    t.placement.strength_seed = rng();
+    out.push_back(t);
+  }
+  return out;
+}
+
+DatasetInfo batch_dataset_info(const BatchPlan& plan, const SpbMaterial& m, const SpbOptions& o) {
+  DatasetInfo info;
+  info.name = "virtual-spb";
+  info.description = "Virtual single particle breakage tests (bpmcal spb): bonded-particle clusters "
+                     "pressed between two steel plates.";
+  info.synthetic = true;
+  info.rock = "bonded-particle model (Potyondy & Cundall 2004 parallel bonds, Hertz-Mindlin contacts)";
+  info.density_kg_m3 = m.rock.density;
+  info.provenance = std::string("bpmcal ") + BPMCAL_VERSION + " virtual SPB test";
+  info.rig = "virtual plate press: fixed bottom plate, top plate closing along -z";
+  info.contact_threshold_N = o.press.contact_threshold_N;
+  info.compression_limit = o.press.compression_limit;
+  info.notes = "Masses are the solid spheres' mass at the rock density (a packed cluster is lighter than "
+               "the solid rock of its envelope). Time is simulated time" +
+               std::string(o.mass_scale > 1.0 ? " under mass scaling (see generator.mass_scale)." : ".");
+  info.generator = config_pairs(plan, m, o);
+  return info;
+}
+
+BatchResult run_batch(const BatchPlan& plan, const SpbMaterial& m, const SpbOptions& o, int threads,
+                      const std::function<void(int, int)>& progress, bool keep_state) {
+  BatchResult br;
+  br.tests = plan_tests(plan);
+  const int n = static_cast<int>(br.tests.size());
+  br.results.resize(br.tests.size());
+  if (threads <= 0) threads = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  threads = std::min(threads, n);
+  const auto t0 = std::chrono::steady_clock::now();
+  std::atomic<int> next{0};
+  std::atomic<int> done{0};
+  std::mutex mu;
+  auto worker = [&]() {
+    for (;;) {
+      const int k = next.fetch_add(1);
+      if (k >= n) return;
+      const BatchTest& t = br.tests[static_cast<std::size_t>(k)];
+      br.results[static_cast<std::size_t>(k)] =
+          run_spb_test(plan.templates[t.template_index], m, o, t.placement, keep_state);
+      const int d = done.fetch_add(1) + 1;
+      if (progress) {
+        std::lock_guard<std::mutex> lock(mu);
+        progress(d, n);
+      }
+    }
+  };
+  if (threads <= 1) {
+    worker();
+  } else {
+    std::vector<std::thread> pool;
+    for (int k = 0; k < threads; ++k) pool.emplace_back(worker);
+    for (auto& th : pool) th.join();
+  }
+  br.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+
+  br.dataset.info = batch_dataset_info(plan, m, o);
+  for (std::size_t k = 0; k < br.tests.size(); ++k) {
+    SpbRecord rec = br.results[k].record;
+    rec.id = br.tests[k].id;
+    rec.notes = plan.templates[br.tests[k].template_index].name + "; stop: " + br.results[k].press.stop_reason;
+    br.dataset.records.push_back(std::move(rec));
+  }
+  br.analysis = analyse_dataset(br.dataset, analysis_options_for(br.dataset.info));
+  // The stated outcome and mode are the detection's (the virtual rig states what it saw).
+  for (std::size_t k = 0; k < br.dataset.records.size(); ++k) {
+    const auto& a = br.analysis.records[k];
+    SpbRecord& rec = br.dataset.records[k];
+    if (a.breakage.contact) {
+      rec.broken = a.breakage.broken;
+      rec.mode = a.breakage.mode;
+      rec.critical_force_N = a.breakage.critical_force_N;
+    }
+  }
+  return br;
+}
+
+std::string batch_summary_json(const BatchResult& r, const BatchPlan& plan, const SpbMaterial& m,
+                               const SpbOptions& o) {
+  JsonWriter j;
+  j.begin_object();
+  j.member("format", "bpmcal virtual SPB batch summary 1");
+  j.key("configuration").begin_object();
+  for (const auto& [k, v] : config_pairs(plan, m, o)) j.member(k, v);
+  j.end_object();
+  j.key("tests").begin_array();
+  for (std::size_t k = 0; k < r.tests.size(); ++k) {
+    const BatchTest& t = r.tests[k];
+    const SpbResult& s = r.results[k];
+    const RecordAnalysis& a = r.analysis.records[k];
+    j.begin_object();
+    j.member("id", t.id);
+    j.member("template", plan.templates[t.template_index].name);
+    j.key("rotation_wxyz").begin_array();
+    j.value(t.placement.rotation.w()).value(t.placement.rotation.x()).value(t.placement.rotation.y()).value(
+        t.placement.rotation.z());
+    j.end_array();
+    j.member("scale", s.scale);
+    j.member("strength_seed", std::to_string(t.placement.strength_seed));
+    j.member("spheres", static_cast<int>(s.spheres));
+    j.member("bonds", static_cast<int>(s.bonds));
+    j.member("mass_g", 1e3 * s.mass_kg);
+    j.member("gap0_mm", 1e3 * s.envelope_height_m);
+    j.member("height_mm", 1e3 * s.press.height_m);
+    j.member("stop", s.press.stop_reason);
+    j.member("peak_force_N", s.press.peak_force_N);
+    j.member("critical_force_N", a.breakage.critical_force_N);
+    j.member("broken", a.breakage.broken);
+    j.member("mode", a.breakage.mode);
+    j.member("strength_MPa", 1e-6 * a.strength_Pa);
+    j.member("compression_at_break", a.breakage.compression_at_break);
+    j.member("secant_stiffness_N_per_mm", 1e-3 * a.breakage.secant_stiffness_N_per_m);
+    j.member("detection_confidence", a.breakage.confidence);
+    j.member("broken_bonds", static_cast<int>(s.broken_bonds));
+    j.member("broken_tension", static_cast<int>(s.broken_tension));
+    j.member("broken_shear", static_cast<int>(s.broken_shear));
+    j.member("fragments", static_cast<int>(s.fragments.fragments.size()));
+    j.member("largest_fragment_mass_fraction", s.fragments.largest_mass_fraction);
+    j.member("t10_percent", s.t10);
+    j.member("dt_s", s.dt);
+    j.member("steps", static_cast<double>(s.press.steps));
+    j.end_object();
+  }
+  j.end_array();
+  const DatasetStatistics st = dataset_statistics(r.analysis);
+  j.key("statistics").begin_object();
+  j.member("records", st.records).member("usable", st.usable).member("broken", st.broken);
+  j.member("censored", st.censored).member("single", st.single).member("sequential", st.sequential);
+  j.member("ambiguous", st.ambiguous);
+  j.member("mean_critical_force_N", st.critical_force_N.mean);
+  j.member("sd_critical_force_N", st.critical_force_N.sd);
+  j.member("mean_strength_MPa", 1e-6 * st.strength_Pa.mean);
+  j.member("sd_strength_MPa", 1e-6 * st.strength_Pa.sd);
+  j.member("median_compression_at_break", st.compression_at_break.median);
+  j.member("weibull_ok", st.weibull.ok);
+  j.member("weibull_modulus", st.weibull.shape);
+  j.member("weibull_scale_MPa", 1e-6 * st.weibull.scale);
+  j.end_object();
+  j.key("problems").begin_array();
+  for (const auto& p : r.analysis.problems) j.value(p.text());
+  j.end_array();
+  j.end_object();
+  return j.str() + "\n";
+}
+
+namespace {
+
+std::string test_json(const BatchTest& t, const SpbResult& s) {
+  JsonWriter j;
+  j.begin_object();
+  j.member("id", t.id);
+  j.member("original_size_for_t10_mm", 1e3 * (std::isfinite(s.press.height_m) ? s.press.height_m : s.envelope_height_m));
+  j.member("t10_percent", s.t10);
+  j.member("largest_fragment_mass_fraction", s.fragments.largest_mass_fraction);
+  j.key("fragments").begin_array();  // heaviest first
+  std::vector<const engine::Fragment*> fr;
+  for (const auto& f : s.fragments.fragments) fr.push_back(&f);
+  std::stable_sort(fr.begin(), fr.end(), [](const auto* a, const auto* b) { return a->mass > b->mass; });
+  for (const auto* f : fr) {
+    j.begin_object();
+    j.member("mass_g", 1e3 * f->mass);
+    j.member("diameter_mm", 1e3 * f->diameter);
+    j.member("spheres", static_cast<int>(f->sphere_count));
+    j.end_object();
+  }
+  j.end_array();
+  j.key("broken_bonds_over_time").begin_object();
+  j.key("time_s").begin_array();
+  for (const auto& b : s.breaks) j.value(b.time);
+  j.end_array();
+  j.key("mode").begin_array();
+  for (const auto& b : s.breaks) j.value(b.mode == engine::BreakMode::tension ? "tension" : "shear");
+  j.end_array();
+  j.key("position_mm").begin_array();
+  for (const auto& b : s.breaks) {
+    j.begin_array();
+    j.value(1e3 * b.position.x()).value(1e3 * b.position.y()).value(1e3 * b.position.z());
+    j.end_array();
+  }
+  j.end_array();
+  j.end_object();
+  j.key("broken_bonds_per_sample").begin_array();
+  for (auto c : s.press.broken_bonds) j.value(static_cast<int>(c));
+  j.end_array();
+  j.end_object();
+  return j.str() + "\n";
+}
+
+}  // namespace
+
+void write_batch(const BatchResult& r, const BatchPlan& plan, const SpbMaterial& m, const SpbOptions& o,
+                 const std::filesystem::path& out, bool overwrite, bool vtk) {
+  io::StagingDir stage(out, overwrite);
+  write_dataset_folder(r.dataset, stage.path());
+  std::filesystem::create_directories(stage.path() / "virtual");
+  for (std::size_t k = 0; k < r.tests.size(); ++k) {
+    io::write_file_atomic(stage.path() / "virtual" / (r.tests[k].id + ".json"), test_json(r.tests[k], r.results[k]));
+    if (vtk && !r.results[k].final_x.empty())
+      write_paraview(r.results[k], stage.path() / "virtual" / r.tests[k].id);
+  }
+  io::write_file_atomic(stage.path() / "summary.json", batch_summary_json(r, plan, m, o));
+  stage.commit();
+}
+
+}  // namespace bpmcal::calib

@@ -1,0 +1,245 @@
+#include "calibration/protocols/spb_config.hpp"
+
+#include <fstream>
+#include <initializer_list>
+#include <sstream>
+#include <toml++/toml.h>
+
+#include "calibration/input_error.hpp"
+#include "engine/bond_formation.hpp"
+#include "engine/bond_strength_distribution.hpp"
+
+namespace bpmcal::calib {
+
+namespace {
+
+struct Reader {
+  std::string file;
+
+  long line(const toml::node* n) const { return n ? static_cast<long>(n->source().begin.line) : 0; }
+  [[noreturn]] void fail(const toml::node* n, const std::string& key, const std::string& what) const {
+    throw InputError(file, line(n), key, what);
+  }
+  void keys(const toml::table& t, const std::string& where, std::initializer_list<const char*> allowed) const {
+    for (auto&& [k, v] : t) {
+      bool ok = false;
+      for (const char* a : allowed) ok = ok || k.str() == a;
+      if (!ok) {
+        std::string list;
+        for (const char* a : allowed) list += std::string(list.empty() ? "" : ", ") + a;
+        throw InputError(file, static_cast<long>(k.source().begin.line), where + std::string(k.str()),
+                         "unknown key (expected one of: " + list + ")");
+      }
+    }
+  }
+  const toml::table* table(const toml::table& parent, const char* key) const {
+    const toml::node* n = parent.get(key);
+    if (!n) return nullptr;
+    if (!n->is_table()) fail(n, key, "expected a table");
+    return n->as_table();
+  }
+  void number(const toml::table& t, const char* key, const std::string& where, double& out) const {
+    const toml::node* n = t.get(key);
+    if (!n) return;
+    if (!n->is_number()) fail(n, where + key, "expected a number");
+    out = n->value<double>().value();
+  }
+  void boolean(const toml::table& t, const char* key, const std::string& where, bool& out) const {
+    const toml::node* n = t.get(key);
+    if (!n) return;
+    if (!n->is_boolean()) fail(n, where + key, "expected true or false");
+    out = n->value<bool>().value();
+  }
+  void integer(const toml::table& t, const char* key, const std::string& where, long long& out) const {
+    const toml::node* n = t.get(key);
+    if (!n) return;
+    if (!n->is_integer()) fail(n, where + key, "expected an integer");
+    out = n->value<long long>().value();
+  }
+  void strength(const toml::table& t, const char* key, const std::string& where,
+                engine::StrengthDistribution& d) const {
+    const toml::node* n = t.get(key);
+    if (!n) return;
+    const std::string k = where + key;
+    if (n->is_number()) {
+      d = engine::StrengthDistribution::constant_value(n->value<double>().value());
+    } else if (n->is_table()) {
+      const toml::table& s = *n->as_table();
+      const toml::node* kind = s.get("kind");
+      if (!kind || !kind->is_string()) fail(kind ? kind : n, k + ".kind", "expected a string: constant, uniform, truncated_normal or weibull");
+      const std::string kd = kind->value<std::string>().value();
+      engine::StrengthDistribution out;
+      if (kd == "constant") {
+        keys(s, k + ".", {"kind", "value"});
+        out.kind = engine::StrengthDistribution::Kind::constant;
+        number(s, "value", k + ".", out.value);
+      } else if (kd == "uniform") {
+        keys(s, k + ".", {"kind", "low", "high"});
+        out.kind = engine::StrengthDistribution::Kind::uniform;
+        number(s, "low", k + ".", out.low);
+        number(s, "high", k + ".", out.high);
+      } else if (kd == "truncated_normal") {
+        keys(s, k + ".", {"kind", "mean", "sd", "low", "high"});
+        out.kind = engine::StrengthDistribution::Kind::truncated_normal;
+        number(s, "mean", k + ".", out.mean);
+        number(s, "sd", k + ".", out.sd);
+        number(s, "low", k + ".", out.low);
+        number(s, "high", k + ".", out.high);
+      } else if (kd == "weibull") {
+        keys(s, k + ".", {"kind", "modulus", "scale"});
+        out.kind = engine::StrengthDistribution::Kind::weibull;
+        number(s, "modulus", k + ".", out.modulus);
+        number(s, "scale", k + ".", out.scale);
+      } else {
+        fail(kind, k + ".kind", "expected constant, uniform, truncated_normal or weibull, found '" + kd + "'");
+      }
+      if (std::string msg = engine::validate(out); !msg.empty()) fail(n, k, msg);
+      d = out;
+    } else {
+      fail(n, k, "expected a number (Pa) or a distribution table");
+    }
+  }
+  void material(const toml::table& root, const char* key, engine::Material& m) const {
+    if (const toml::table* t = table(root, key)) {
+      const std::string w = std::string(key) + ".";
+      keys(*t, w, {"density", "shear_modulus", "poisson"});
+      number(*t, "density", w, m.density);
+      number(*t, "shear_modulus", w, m.shear_modulus);
+      number(*t, "poisson", w, m.poisson);
+    }
+  }
+  void interaction(const toml::table& root, const char* key, engine::Interaction& in) const {
+    if (const toml::table* t = table(root, key)) {
+      const std::string w = std::string(key) + ".";
+      keys(*t, w, {"friction", "restitution", "rolling_friction"});
+      number(*t, "friction", w, in.friction);
+      number(*t, "restitution", w, in.restitution);
+      number(*t, "rolling_friction", w, in.rolling_friction);
+    }
+  }
+};
+
+}  // namespace
+
+void parse_spb_config(const std::string& text, const std::string& file, SpbConfig& cfg) {
+  Reader rd{file};
+  toml::table root;
+  try {
+    root = toml::parse(text, file);
+  } catch (const toml::parse_error& e) {
+    throw InputError(file, static_cast<long>(e.source().begin.line), "", std::string(e.description()));
+  }
+  rd.keys(root, "", {"bond", "rock", "steel", "rock_rock", "rock_steel", "test", "batch"});
+  SpbMaterial& m = cfg.material;
+  if (const toml::table* b = rd.table(root, "bond")) {
+    rd.keys(*b, "bond.", {"kn", "ks", "damping_ratio", "radius_multiplier", "radius", "contact_radius_factor",
+                          "sigma_c", "tau_c"});
+    rd.number(*b, "kn", "bond.", m.bond.kn);
+    rd.number(*b, "ks", "bond.", m.bond.ks);
+    rd.number(*b, "damping_ratio", "bond.", m.bond.damping_ratio);
+    if (b->get("radius_multiplier") && b->get("radius"))
+      rd.fail(b->get("radius"), "bond.radius", "give either radius (m) or radius_multiplier (-), not both");
+    if (b->get("radius_multiplier")) {
+      m.formation.radius_mode = engine::BondFormationParams::RadiusMode::multiplier;
+      rd.number(*b, "radius_multiplier", "bond.", m.formation.radius_multiplier);
+    }
+    if (b->get("radius")) {
+      m.formation.radius_mode = engine::BondFormationParams::RadiusMode::absolute;
+      rd.number(*b, "radius", "bond.", m.formation.radius_absolute);
+    }
+    rd.number(*b, "contact_radius_factor", "bond.", m.formation.contact_factor);
+    rd.strength(*b, "sigma_c", "bond.", m.formation.sigma_c);
+    rd.strength(*b, "tau_c", "bond.", m.formation.tau_c);
+  }
+  rd.material(root, "rock", m.rock);
+  rd.material(root, "steel", m.steel);
+  rd.interaction(root, "rock_rock", m.rock_rock);
+  rd.interaction(root, "rock_steel", m.rock_steel);
+  SpbOptions& o = cfg.options;
+  if (const toml::table* t = rd.table(root, "test")) {
+    rd.keys(*t, "test.", {"speed", "staircase", "stroke_fraction", "contact_threshold_N", "compression_limit",
+                          "stop_force_fraction", "extra_stroke", "gravity", "dt_fraction", "mass_scale",
+                          "local_damping", "overlap_tolerance", "skin_fraction"});
+    rd.number(*t, "speed", "test.", o.press.speed);
+    rd.boolean(*t, "staircase", "test.", o.press.staircase);
+    rd.number(*t, "stroke_fraction", "test.", o.press.stroke_fraction);
+    rd.number(*t, "contact_threshold_N", "test.", o.press.contact_threshold_N);
+    rd.number(*t, "compression_limit", "test.", o.press.compression_limit);
+    rd.number(*t, "stop_force_fraction", "test.", o.press.stop_force_fraction);
+    rd.number(*t, "extra_stroke", "test.", o.press.extra_stroke);
+    rd.boolean(*t, "gravity", "test.", o.gravity);
+    rd.number(*t, "dt_fraction", "test.", o.dt_fraction);
+    rd.number(*t, "mass_scale", "test.", o.mass_scale);
+    rd.number(*t, "local_damping", "test.", o.local_damping);
+    rd.number(*t, "overlap_tolerance", "test.", o.overlap_tolerance);
+    rd.number(*t, "skin_fraction", "test.", o.skin_fraction);
+    const std::string msg = validate(o);
+    if (!msg.empty()) rd.fail(t, "test", msg);
+  }
+  if (const toml::table* t = rd.table(root, "batch")) {
+    rd.keys(*t, "batch.", {"tests", "seed", "clusters", "heights_mm", "random_orientation"});
+    long long tests = cfg.plan.tests, seed = static_cast<long long>(cfg.plan.seed);
+    rd.integer(*t, "tests", "batch.", tests);
+    rd.integer(*t, "seed", "batch.", seed);
+    if (tests < 1 || tests > 1000000) rd.fail(t->get("tests"), "batch.tests", "expected 1 to 1000000 tests");
+    if (seed < 0) rd.fail(t->get("seed"), "batch.seed", "expected a non-negative integer");
+    cfg.plan.tests = static_cast<int>(tests);
+    cfg.plan.seed = static_cast<std::uint64_t>(seed);
+    rd.boolean(*t, "random_orientation", "batch.", cfg.plan.random_orientation);
+    if (const toml::node* c = t->get("clusters")) {
+      if (!c->is_array()) rd.fail(c, "batch.clusters", "expected an array of file names");
+      cfg.cluster_files.clear();
+      for (const auto& e : *c->as_array()) {
+        if (!e.is_string()) rd.fail(&e, "batch.clusters", "expected file names (strings)");
+        cfg.cluster_files.push_back(e.value<std::string>().value());
+      }
+    }
+    if (const toml::node* h = t->get("heights_mm")) {
+      if (!h->is_array()) rd.fail(h, "batch.heights_mm", "expected an array of heights (mm)");
+      cfg.plan.heights_m.clear();
+      for (const auto& e : *h->as_array()) {
+        if (!e.is_number() || !(e.value<double>().value() > 0.0))
+          rd.fail(&e, "batch.heights_mm", "expected positive heights (mm)");
+        cfg.plan.heights_m.push_back(1e-3 * e.value<double>().value());
+      }
+    }
+  }
+  std::string msg = engine::validate(m.bond);
+  if (!msg.empty()) rd.fail(rd.table(root, "bond"), "bond", msg);
+  msg = engine::validate(m.formation);
+  if (!msg.empty()) rd.fail(rd.table(root, "bond"), "bond", msg);
+}
+
+void read_spb_config(const std::filesystem::path& path, SpbConfig& cfg) {
+  std::ifstream in(path);
+  if (!in) throw InputError(path.string(), 0, "", "cannot open the parameter file");
+  std::stringstream ss;
+  ss << in.rdbuf();
+  parse_spb_config(ss.str(), path.string(), cfg);
+}
+
+void validate_spb_config(const SpbConfig& cfg, const std::string& source) {
+  auto check = [&](const std::string& msg, const char* key) {
+    if (!msg.empty()) throw InputError(source, 0, key, msg);
+  };
+  check(engine::validate(cfg.material.bond), "bond");
+  check(engine::validate(cfg.material.formation), "bond");
+  check(validate(cfg.options), "test");
+  check(validate(cfg.plan), "batch");
+  auto positive = [&](double v, const char* key) {
+    if (!(v > 0.0) || !std::isfinite(v)) throw InputError(source, 0, key, "expected a positive number");
+  };
+  positive(cfg.material.rock.density, "rock.density");
+  positive(cfg.material.rock.shear_modulus, "rock.shear_modulus");
+  positive(cfg.material.steel.density, "steel.density");
+  positive(cfg.material.steel.shear_modulus, "steel.shear_modulus");
+  for (const auto* in : {&cfg.material.rock_rock, &cfg.material.rock_steel}) {
+    if (!(in->restitution > 0.0 && in->restitution <= 1.0))
+      throw InputError(source, 0, "restitution", "expected a coefficient in (0, 1]");
+    if (!(in->friction >= 0.0) || !(in->rolling_friction >= 0.0))
+      throw InputError(source, 0, "friction", "expected non-negative coefficients");
+  }
+  for (const auto& t : cfg.plan.templates) check(validate_template(t, cfg.material, cfg.options), "cluster");
+}
+
+}  // namespace bpmcal::calib

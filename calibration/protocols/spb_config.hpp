@@ -1,0 +1,51 @@
+#pragma once
+// The parameter file of `bpmcal spb` (TOML; example data/spb-examples/table6.toml). Every table
+// and key is optional; defaults are thesis Table 6 and the protocol defaults. Units in the keys'
+// comments; strengths are either a number (constant, Pa) or a table with `kind`:
+//
+//   [bond]
+//   kn = 1670e9                 # normal stiffness per area (N/m3)
+//   ks = 667e9                  # shear stiffness per area (N/m3)
+//   damping_ratio = 0.0         # bond dashpot critical-damping ratio (-)
+//   radius_multiplier = 1.0     # R_b = multiplier x min(Ri, Rj) (-) ...
+//   # radius = 6.4e-3           # ... or an absolute bond radius (m)
+//   contact_radius_factor = 1.05  # bonds where contact radii (factor x radius) overlap (-)
+//   sigma_c = 36e6              # normal strength (Pa): a number, or
+//   tau_c = { kind = "weibull", modulus = 3.0, scale = 24e6 }
+//       # kinds: constant {value}, uniform {low, high}, truncated_normal {mean, sd, low, high},
+//       # weibull {modulus, scale}
+//   [rock]   density, shear_modulus, poisson        (kg/m3, Pa, -)
+//   [steel]  density, shear_modulus, poisson
+//   [rock_rock]  friction, restitution, rolling_friction   (-)
+//   [rock_steel] friction, restitution, rolling_friction
+//   [test]   speed (m/s), staircase (bool), stroke_fraction, contact_threshold_N,
+//            compression_limit (0-1), stop_force_fraction, extra_stroke, gravity (bool),
+//            dt_fraction, mass_scale, local_damping, overlap_tolerance, skin_fraction
+//   [batch]  tests, seed, clusters = ["file.xyzr", ...], heights_mm = [...],
+//            random_orientation (bool)
+//
+// Errors: InputError "file:line: key: what was expected".
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "calibration/protocols/spb_batch.hpp"
+
+namespace bpmcal::calib {
+
+struct SpbConfig {
+  SpbMaterial material;
+  SpbOptions options;
+  BatchPlan plan;                          // templates not loaded yet: see cluster_files
+  std::vector<std::string> cluster_files;  // as written (relative to the working directory)
+};
+
+// Parses TOML text into `cfg` (keys present override what cfg holds).
+void parse_spb_config(const std::string& text, const std::string& file, SpbConfig& cfg);
+void read_spb_config(const std::filesystem::path& path, SpbConfig& cfg);
+
+// Validates the whole configuration (material, options, plan), throwing InputError with the
+// given source name (a file or "command line").
+void validate_spb_config(const SpbConfig& cfg, const std::string& source);
+
+}  // namespace bpmcal::calib
