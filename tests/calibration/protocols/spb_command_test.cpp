@@ -1,0 +1,140 @@
+// `bpmcal spb` through the executable: a small run writes a data set the lab-data tools read;
+// bad input gives a one-line error, a non-zero exit and no output folder.
+#include <catch2/catch.hpp>
+
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <unistd.h>
+
+#include "calibration/protocols/cluster_source.hpp"
+
+namespace fs = std::filesystem;
+
+namespace {
+
+struct Run {
+  int status;
+  std::string output;
+};
+
+Run run_cli(const std::string& args) {
+  const std::string cmd = std::string(BPMCAL_BINARY) + " " + args + " 2>&1";
+  FILE* p = popen(cmd.c_str(), "r");
+  REQUIRE(p);
+  std::string out;
+  char buf[4096];
+  while (std::fgets(buf, sizeof buf, p)) out += buf;
+  const int rc = pclose(p);
+  return {WIFEXITED(rc) ? WEXITSTATUS(rc) : -1, out};
+}
+
+fs::path scratch(const std::string& name) {
+  const fs::path d = fs::temp_directory_path() / ("bpmcal_spb_test_" + std::to_string(::getpid())) / name;
+  fs::remove_all(d);
+  fs::create_directories(d);
+  return d;
+}
+
+void write(const fs::path& p, const std::string& text) {
+  std::ofstream(p) << text;
+}
+
+std::string ball_file(const fs::path& dir) {
+  const auto t = bpmcal::calib::fcc_ball(1e-3, 3.6e-3);
+  std::ostringstream os;
+  os.precision(17);
+  for (std::size_t k = 0; k < t.size(); ++k)
+    os << t.x[k].x() << ' ' << t.x[k].y() << ' ' << t.x[k].z() << ' ' << t.r[k] << '\n';
+  const fs::path p = dir / "ball.xyzr";
+  write(p, os.str());
+  return p.string();
+}
+
+int lines(const std::string& s) {
+  int n = 0;
+  for (char c : s) n += c == '\n';
+  return n;
+}
+
+}  // namespace
+
+TEST_CASE("bpmcal spb: a small batch writes a lab-format data set that bpmcal data check accepts") {
+  const fs::path d = scratch("ok");
+  const std::string ball = ball_file(d);
+  const fs::path out = d / "out";
+  const Run r = run_cli("spb --cluster " + ball + " --tests 2 --seed 3 --speed 0.5 --sigma-c 2e6 --tau-c 2e6 --threads 2 --vtk --out " +
+                       out.string());
+  INFO(r.output);
+  REQUIRE(r.status == 0);
+  CHECK(fs::exists(out / "dataset.toml"));
+  CHECK(fs::exists(out / "index.csv"));
+  CHECK(fs::exists(out / "records" / "v0001.csv"));
+  CHECK(fs::exists(out / "records" / "v0002.csv"));
+  CHECK(fs::exists(out / "summary.json"));
+  CHECK(fs::exists(out / "virtual" / "v0001.json"));
+  CHECK(fs::exists(out / "virtual" / "v0001_bonds.vtk"));
+  const Run check = run_cli("data check " + out.string());
+  INFO(check.output);
+  CHECK(check.status == 0);
+  CHECK(check.output.find("0 errors") != std::string::npos);
+  // An existing folder is not replaced without --force.
+  const Run again = run_cli("spb --cluster " + ball + " --tests 1 --out " + out.string());
+  CHECK(again.status != 0);
+  CHECK_THAT(again.output, Catch::Contains("--force"));
+}
+
+TEST_CASE("bpmcal spb: --help shows an example") {
+  const Run r = run_cli("spb --help");
+  CHECK(r.status == 0);
+  CHECK_THAT(r.output, Catch::Contains("Example"));
+  CHECK_THAT(r.output, Catch::Contains("--tests"));
+  const Run b = run_cli("bench spb --help");
+  CHECK(b.status == 0);
+  CHECK_THAT(b.output, Catch::Contains("--quasi-static"));
+}
+
+TEST_CASE("bpmcal spb: bad input is one line, a non-zero exit and no output") {
+  const fs::path d = scratch("bad");
+  const std::string ball = ball_file(d);
+  const fs::path out = d / "out";
+
+  write(d / "overlap.xyzr", "0 0 0 0.001\n0.0015 0 0 0.001\n0 0.003 0 0.001\n");
+  Run r = run_cli("spb --cluster " + (d / "overlap.xyzr").string() + " --tests 1 --out " + out.string());
+  CHECK(r.status != 0);
+  CHECK(lines(r.output) == 1);
+  CHECK_THAT(r.output, Catch::Contains("overlap"));
+  CHECK_FALSE(fs::exists(out));
+
+  r = run_cli("spb --cluster " + ball + " --bond-radius-multiplier 1.5 --tests 1 --out " + out.string());
+  CHECK(r.status != 0);
+  CHECK(lines(r.output) == 1);
+  CHECK_THAT(r.output, Catch::Contains("multiplier"));
+  CHECK_FALSE(fs::exists(out));
+
+  r = run_cli("spb --cluster " + ball + " --bond-radius 0.01 --tests 1 --out " + out.string());
+  CHECK(r.status != 0);
+  CHECK_THAT(r.output, Catch::Contains("larger than the largest sphere"));
+  CHECK_FALSE(fs::exists(out));
+
+  r = run_cli("spb --cluster " + ball + " --compression 150 --tests 1 --out " + out.string());
+  CHECK(r.status != 0);
+  CHECK(lines(r.output) == 1);
+  CHECK_THAT(r.output, Catch::Contains("between 0 and 100"));
+  CHECK_FALSE(fs::exists(out));
+
+  write(d / "p.toml", "[bond]\nkn = 1e12\nstrength = 5\n");
+  r = run_cli("spb --cluster " + ball + " --params " + (d / "p.toml").string() + " --out " + out.string());
+  CHECK(r.status != 0);
+  CHECK(lines(r.output) == 1);
+  CHECK_THAT(r.output, Catch::Contains("p.toml:3: bond.strength: unknown key"));
+  CHECK_FALSE(fs::exists(out));
+
+  write(d / "q.toml", "[bond]\ntau_c = { kind = \"weibull\", modulus = -1, scale = 2e7 }\n");
+  r = run_cli("spb --cluster " + ball + " --params " + (d / "q.toml").string() + " --out " + out.string());
+  CHECK(r.status != 0);
+  CHECK_THAT(r.output, Catch::Contains("q.toml:2: bond.tau_c"));
+  CHECK_FALSE(fs::exists(out));
+}
