@@ -16,6 +16,7 @@
 #include "calibration/input_error.hpp"
 #include "calibration/labdata/dataset_folder.hpp"
 #include "calibration/protocols/cluster_source.hpp"
+#include "calibration/protocols/cylinder_test.hpp"
 #include "calibration/protocols/spb_batch.hpp"
 #include "calibration/protocols/spb_config.hpp"
 #include "calibration/protocols/spb_test.hpp"
@@ -45,6 +46,9 @@ struct SpbCommandOptions {
   std::string params;                 // TOML parameter file
   std::vector<std::string> clusters;  // x y z r (m) sphere files
   bool generated_rock = false;
+  std::string cylinder;        // "D,H" in mm: the BPM_coarse cylinder bed (thesis 5.2.2)
+  double cylinder_unit = 2.0;  // nominal fraction radius of the bed (mm)
+  bool diametral = false;
   int tests = -1;
   long long seed = -1;
   double speed = 0.0;
@@ -125,8 +129,24 @@ calib::SpbConfig effective_config(const SpbCommandOptions& c) {
   if (!c.clusters.empty()) cfg.cluster_files = c.clusters;
   for (const auto& f : cfg.cluster_files) cfg.plan.templates.push_back(calib::read_cluster_template(f));
   if (c.generated_rock) cfg.plan.templates.push_back(calib::generated_rock({}));
+  if (!c.cylinder.empty()) {
+    const auto dh = parse_list_mm(c.cylinder, "--cylinder");
+    if (dh.size() != 2) throw InputError("", 0, "--cylinder", "expected D,H in mm, e.g. 80,80");
+    calib::CylinderSpec cs;
+    cs.diameter = dh[0];
+    cs.height = dh[1];
+    cs.unit = 1e-3 * c.cylinder_unit;
+    cs.loading = c.diametral ? calib::CylinderSpec::Loading::diametral : calib::CylinderSpec::Loading::axial;
+    if (std::string msg = calib::validate(cs); !msg.empty()) throw InputError("", 0, "--cylinder", msg);
+    ClusterTemplate bed = calib::cylinder_bed(cs);
+    const Eigen::Quaterniond q = calib::cylinder_placement(cs, 1).rotation;
+    for (auto& x : bed.x) x = q * x;
+    if (c.diametral) bed.name += "-diametral";
+    cfg.plan.templates.push_back(std::move(bed));
+    cfg.plan.random_orientation = false;  // the cylinder is loaded as specified
+  }
   if (cfg.plan.templates.empty())
-    throw InputError("", 0, "--cluster", "no cluster given (--cluster FILE, [batch] clusters, or --generated-rock)");
+    throw InputError("", 0, "--cluster", "no cluster given (--cluster FILE, [batch] clusters, --generated-rock or --cylinder)");
   calib::validate_spb_config(cfg, c.params.empty() ? std::string("command line") : c.params);
   return cfg;
 }
@@ -184,15 +204,33 @@ struct BenchSpbOptions {
   int threads = 2;
   bool quasi_static = false;
   int quasi_tests = 16;
+  double local_damping = -1.0;  // < 0: protocol default
+  double bond_damping = -1.0;
+  double dt_fraction = 0.0;
+  double mass_scale = 0.0;
 };
 
+// The bench's protocol options: defaults, then any overrides.
+calib::SpbOptions bench_options(const BenchSpbOptions& b, double default_speed) {
+  calib::SpbOptions o;
+  o.press.speed = b.speed > 0 ? b.speed : (default_speed > 0 ? default_speed : o.press.speed);
+  if (b.local_damping >= 0) o.local_damping = b.local_damping;
+  if (b.dt_fraction > 0) o.dt_fraction = b.dt_fraction;
+  if (b.mass_scale > 0) o.mass_scale = b.mass_scale;
+  return o;
+}
+
 // Case (a): Table 6 material (contact factor and bond radius as the protocol defaults).
-calib::SpbMaterial rock_material() { return {}; }
+calib::SpbMaterial rock_material(const BenchSpbOptions& b) {
+  calib::SpbMaterial m;
+  if (b.bond_damping >= 0) m.bond.damping_ratio = b.bond_damping;
+  return m;
+}
 
 // Case (b): bonds between all touching pairs, bond radius = the smaller sphere radius,
 // 36 / 24 MPa (data/bench/README.md); "touching" up to 1 % of the radii sum.
-calib::SpbMaterial ball_material() {
-  calib::SpbMaterial m;
+calib::SpbMaterial ball_material(const BenchSpbOptions& b) {
+  calib::SpbMaterial m = rock_material(b);
   m.formation.contact_factor = 1.01;
   m.formation.radius_mode = engine::BondFormationParams::RadiusMode::multiplier;
   m.formation.radius_multiplier = 1.0;
@@ -246,25 +284,23 @@ void bench_single(const char* name, const ClusterTemplate& t, const calib::SpbMa
 
 void run_bench_spb(const BenchSpbOptions& b) {
   if (b.repeat < 1) throw InputError("", 0, "--repeat", "expected at least 1 run");
-  if (b.which != "rock" && b.which != "ball" && b.which != "all" && b.which != "batch")
-    throw InputError("", 0, "--case", "expected rock, ball, batch or all, found '" + b.which + "'");
+  if (b.which != "rock" && b.which != "ball" && b.which != "all" && b.which != "batch" && b.which != "none")
+    throw InputError("", 0, "--case", "expected rock, ball, batch, all or none, found '" + b.which + "'");
   if (b.which == "rock" || b.which == "all") {
-    calib::SpbOptions o;
-    if (b.speed > 0) o.press.speed = b.speed;
+    const calib::SpbOptions o = bench_options(b, 0.0);
     calib::SpbPlacement p;
     p.height_m = 26e-3;
-    bench_single("a (26 mm rock, Table 6, to 10 %)", bench_rock(b.rock), rock_material(), o, p, b.repeat);
+    bench_single("a (26 mm rock, Table 6, to 10 %)", bench_rock(b.rock), rock_material(b), o, p, b.repeat);
   }
   if (b.which == "batch" || b.which == "all") {
     calib::BatchPlan plan;
     plan.templates.push_back(bench_rock(b.rock));
     plan.tests = b.batch;
     plan.heights_m = {26e-3};
-    calib::SpbOptions o;
-    if (b.speed > 0) o.press.speed = b.speed;
+    const calib::SpbOptions o = bench_options(b, 0.0);
     std::vector<double> secs;
     for (int k = 0; k < b.repeat; ++k) {
-      const auto r = calib::run_batch(plan, rock_material(), o, b.threads);
+      const auto r = calib::run_batch(plan, rock_material(b), o, b.threads);
       secs.push_back(r.wall_seconds);
       std::printf("  batch run %d: %d tests on %d threads in %.2f s wall\n", k + 1, plan.tests, b.threads, r.wall_seconds);
     }
@@ -272,9 +308,8 @@ void run_bench_spb(const BenchSpbOptions& b) {
                 plan.tests, b.threads, median(secs));
   }
   if (b.which == "ball" || b.which == "all") {
-    calib::SpbOptions o;
-    o.press.speed = b.speed > 0 ? b.speed : 0.05;
-    bench_single("b (40 mm ball, 36/24 MPa, 0.05 m/s to 10 %)", calib::read_cluster_template(b.ball), ball_material(),
+    const calib::SpbOptions o = bench_options(b, 0.05);
+    bench_single("b (40 mm ball, 36/24 MPa, 0.05 m/s to 10 %)", calib::read_cluster_template(b.ball), ball_material(b),
                  o, {}, b.repeat);
     std::printf("case b reference: Yade 2023.02a about 1.4e6 particle-steps/s on one core (data/bench/README.md)\n");
   }
@@ -285,12 +320,11 @@ void run_bench_spb(const BenchSpbOptions& b) {
     plan.templates.push_back(bench_rock(b.rock));
     plan.tests = b.quasi_tests;
     plan.heights_m = {26e-3};
-    calib::SpbOptions o;
-    if (b.speed > 0) o.press.speed = b.speed;
+    const calib::SpbOptions o = bench_options(b, 0.0);
     calib::SpbOptions half = o;
     half.press.speed *= 0.5;
     auto mean_fc = [&](const calib::SpbOptions& opt, int& broken) {
-      const auto r = calib::run_batch(plan, rock_material(), opt, b.threads);
+      const auto r = calib::run_batch(plan, rock_material(b), opt, b.threads);
       double s = 0;
       broken = 0;
       for (const auto& a : r.analysis.records) {
@@ -318,12 +352,16 @@ void setup(CLI::App& app) {
       "  bpmcal spb --cluster data/clusters/rock26mm.xyzr --params data/spb-examples/table6.toml \\\n"
       "             --tests 32 --seed 7 --heights 22,26,30 --out out/spb-table6\n"
       "  bpmcal spb --generated-rock --sigma-c 36e6 --tau-c 24e6 --kn 1670e9 --ks 667e9 --tests 4 --out out/quick\n"
+      "  bpmcal spb --cylinder 80,80 --tests 1 --out out/cylinder        (BPM_coarse cylinder, thesis 5.2.2)\n"
       "Writes a lab-format data set (dataset.toml, index.csv, records/<id>.csv) plus summary.json and\n"
       "virtual/<id>.json (fragments, broken bonds over time); `bpmcal data stats OUT` reads it.\n"
       "Command-line values override the parameter file (see calibration/protocols/spb_config.hpp).");
   spb->add_option("--params", c->params, "TOML parameter file ([bond], [rock], [rock_rock], [test], [batch], ...)");
   spb->add_option("--cluster", c->clusters, "cluster template, one sphere a line: x y z r (m); repeatable");
   spb->add_flag("--generated-rock", c->generated_rock, "add the generated 26 mm bimodal rock as a template");
+  spb->add_option("--cylinder", c->cylinder, "BPM_coarse cylinder test (thesis 5.2.2): bed D,H (mm); orientation fixed");
+  spb->add_option("--cylinder-unit", c->cylinder_unit, "cylinder bed's nominal fraction radius (mm, default 2)");
+  spb->add_flag("--diametral", c->diametral, "load the cylinder on its side instead of its ends");
   spb->add_option("--tests", c->tests, "number of virtual tests (default 32)");
   spb->add_option("--seed", c->seed, "batch seed: orientations, sizes, bond strengths (default 1)");
   spb->add_option("--speed", c->speed, "top plate speed (m/s)");
@@ -363,6 +401,10 @@ void setup(CLI::App& app) {
   bs->add_option("--threads", bo->threads, "threads for the batch case and the quasi-static check");
   bs->add_flag("--quasi-static", bo->quasi_static, "run the halved-speed check on a batch");
   bs->add_option("--quasi-tests", bo->quasi_tests, "tests per batch in the quasi-static check");
+  bs->add_option("--local-damping", bo->local_damping, "Cundall local damping alpha (override)");
+  bs->add_option("--bond-damping", bo->bond_damping, "bond damping ratio (override)");
+  bs->add_option("--dt-fraction", bo->dt_fraction, "fraction of the critical step (override)");
+  bs->add_option("--mass-scale", bo->mass_scale, "density multiplier (override)");
   bs->callback([bo] { run_bench_spb(*bo); });
 }
 

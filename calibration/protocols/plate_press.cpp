@@ -66,7 +66,8 @@ engine::WallMotion press_motion(const PressOptions& o, double gap0) {
 }
 
 PressResult run_plate_press(engine::World& w, std::size_t top, std::size_t bottom, double gap0,
-                            const PressOptions& o, const std::function<std::uint32_t()>& broken_count) {
+                            const PressOptions& o, const std::function<std::uint32_t()>& broken_count,
+                            const std::function<bool()>& split) {
   PressResult res;
   res.dt = w.dt;
   SpbRecord& rec = res.record;
@@ -133,7 +134,7 @@ PressResult run_plate_press(engine::World& w, std::size_t top, std::size_t botto
         if (!dropped) {
           dropped = true;
           drop_travel = d;
-        } else if ((d - drop_travel) / res.height_m >= o.extra_stroke) {
+        } else if ((d - drop_travel) / res.height_m >= o.extra_stroke && (!split || split())) {
           sample();
           res.broken = true;
           res.stop_reason = "broken";

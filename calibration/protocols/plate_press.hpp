@@ -11,9 +11,11 @@
 //    (50 N); the log always holds a sample at that step, so the lab-data detection finds the
 //    same height;
 //  - the press stops at the compression limit (10 % of the height beyond contact), or once the
-//    rock has broken: the force has fallen below stop_force_fraction of the peak (a main drop)
-//    and stayed there for a further extra_stroke (a fraction of the height), so that the record
-//    shows the drop and some travel after it;
+//    rock has broken: the force has fallen below stop_force_fraction of the peak (a main drop),
+//    the specimen has split (the caller's `split` test, e.g. largest fragment below a mass
+//    fraction: a chipped corner drops the force too, but the lab reloads the rock after a chip,
+//    thesis 5.1, and so does the press), and it stayed so for a further extra_stroke (a fraction
+//    of the height), so that the record shows the drop and some travel after it;
 //  - samples are taken every k steps, k chosen to give about `samples` samples over the
 //    compression limit, plus the contact step and the last step.
 //
@@ -64,9 +66,11 @@ struct PressResult {
 
 // Presses until one of the stop conditions. `top` and `bottom` index w.walls; w is initialised.
 // broken_count() is called once per sample for the broken-bond timeline (may be empty).
+// split() (may be empty: always true) is asked only while the force is below the drop level.
 PressResult run_plate_press(engine::World& w, std::size_t top, std::size_t bottom, double gap0,
                             const PressOptions& o,
-                            const std::function<std::uint32_t()>& broken_count = {});
+                            const std::function<std::uint32_t()>& broken_count = {},
+                            const std::function<bool()>& split = {});
 
 // The top plate's prescribed motion for the options (displacement along -z from its start).
 engine::WallMotion press_motion(const PressOptions& o, double gap0);

@@ -159,7 +159,7 @@ void parse_spb_config(const std::string& text, const std::string& file, SpbConfi
   if (const toml::table* t = rd.table(root, "test")) {
     rd.keys(*t, "test.", {"speed", "staircase", "stroke_fraction", "contact_threshold_N", "compression_limit",
                           "stop_force_fraction", "extra_stroke", "gravity", "dt_fraction", "mass_scale",
-                          "local_damping", "overlap_tolerance", "skin_fraction"});
+                          "local_damping", "overlap_tolerance", "skin_fraction", "split_fraction"});
     rd.number(*t, "speed", "test.", o.press.speed);
     rd.boolean(*t, "staircase", "test.", o.press.staircase);
     rd.number(*t, "stroke_fraction", "test.", o.press.stroke_fraction);
@@ -173,6 +173,7 @@ void parse_spb_config(const std::string& text, const std::string& file, SpbConfi
     rd.number(*t, "local_damping", "test.", o.local_damping);
     rd.number(*t, "overlap_tolerance", "test.", o.overlap_tolerance);
     rd.number(*t, "skin_fraction", "test.", o.skin_fraction);
+    rd.number(*t, "split_fraction", "test.", o.split_fraction);
     const std::string msg = validate(o);
     if (!msg.empty()) rd.fail(t, "test", msg);
   }

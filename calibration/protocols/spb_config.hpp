@@ -20,7 +20,8 @@
 //   [rock_steel] friction, restitution, rolling_friction
 //   [test]   speed (m/s), staircase (bool), stroke_fraction, contact_threshold_N,
 //            compression_limit (0-1), stop_force_fraction, extra_stroke, gravity (bool),
-//            dt_fraction, mass_scale, local_damping, overlap_tolerance, skin_fraction
+//            dt_fraction, mass_scale, local_damping, overlap_tolerance, skin_fraction,
+//            split_fraction
 //   [batch]  tests, seed, clusters = ["file.xyzr", ...], heights_mm = [...],
 //            random_orientation (bool)
 //

@@ -27,6 +27,8 @@ std::string validate(const SpbOptions& o) {
     os << "local_damping = " << o.local_damping << ": must be in [0, 1)";
   else if (!(o.overlap_tolerance >= 0.0 && o.overlap_tolerance < 1.0))
     os << "overlap_tolerance = " << o.overlap_tolerance << ": must be in [0, 1)";
+  else if (!(o.split_fraction > 0.0 && o.split_fraction <= 1.0))
+    os << "split_fraction = " << o.split_fraction << ": must be in (0, 1]";
   else if (!(o.skin_fraction > 0.0 && o.skin_fraction <= 2.0))
     os << "skin_fraction = " << o.skin_fraction << ": must be in (0, 2]";
   return os.str();
@@ -154,9 +156,12 @@ SpbResult run_spb_test(const ClusterTemplate& t, const SpbMaterial& m, const Spb
     res.press.stop_reason = "unstable: " + init.message;
   } else {
     const engine::Bonds& bonds = model->bonds;
-    res.press = run_plate_press(w, 1, 0, gap0, o.press, [&bonds]() {
-      return static_cast<std::uint32_t>(bonds.broken_count());
-    });
+    const double split_fraction = o.split_fraction;
+    res.press = run_plate_press(
+        w, 1, 0, gap0, o.press, [&bonds]() { return static_cast<std::uint32_t>(bonds.broken_count()); },
+        [&w, &bonds, split_fraction]() {
+          return engine::analyse_fragments(w.spheres, bonds).largest_mass_fraction < split_fraction;
+        });
   }
   res.record = std::move(res.press.record);
   res.press.record = SpbRecord{};

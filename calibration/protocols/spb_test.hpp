@@ -67,6 +67,9 @@ struct SpbOptions {
   // Verlet skin / smallest radius (-). The moving plate uses up the skin, so a wide one saves
   // neighbour rebuilds; the spheres of a bonded rock hardly move relative to each other.
   double skin_fraction = 0.5;
+  // Broken = split: the largest fragment holds less than this mass fraction (-). A chip off a
+  // corner drops the plate force but leaves the rock whole; the press then reloads it.
+  double split_fraction = 0.8;
 };
 
 // Empty when valid, else one line "field = value: rule".
