@@ -10,8 +10,8 @@ using namespace bpmcal::calib;
 
 TEST_CASE("cylinder test: axial and diametral loading of a bonded bed") {
   CylinderSpec s;
-  s.diameter = 12e-3;
-  s.height = 10e-3;
+  s.diameter = 10e-3;
+  s.height = 8e-3;
   s.unit = 0.6e-3;
   REQUIRE(validate(s).empty());
   const ClusterTemplate bed = cylinder_bed(s);
@@ -26,6 +26,7 @@ TEST_CASE("cylinder test: axial and diametral loading of a bonded bed") {
   m.formation.tau_c = engine::StrengthDistribution::constant_value(2e6);
   SpbOptions o;
   o.press.speed = 0.5;
+  o.press.compression_limit = 0.04;
   const SpbResult ax = run_cylinder_test(s, m, o);
   REQUIRE(ax.press.ok);
   CHECK(ax.press.contact);

@@ -113,15 +113,17 @@ TEST_CASE("spb: the same test twice is bit-identical; another seed changes it") 
   SpbPlacement p;
   p.rotation = uniform_rotation(0.3, 0.6, 0.1);
   p.strength_seed = 11;
-  const SpbResult a = run_spb_test(t, m, fast_options(), p);
-  const SpbResult b = run_spb_test(t, m, fast_options(), p);
+  SpbOptions o = fast_options();
+  o.press.compression_limit = 0.04;
+  const SpbResult a = run_spb_test(t, m, o, p);
+  const SpbResult b = run_spb_test(t, m, o, p);
   REQUIRE(a.record.size() > 10);
   CHECK(a.record.force_N == b.record.force_N);
   CHECK(a.record.displacement_m == b.record.displacement_m);
   CHECK(a.record.time_s == b.record.time_s);
   CHECK(a.broken_bonds == b.broken_bonds);
   p.strength_seed = 12;
-  const SpbResult c = run_spb_test(t, m, fast_options(), p);
+  const SpbResult c = run_spb_test(t, m, o, p);
   CHECK(c.record.force_N != a.record.force_N);
 }
 
@@ -177,6 +179,7 @@ TEST_CASE("spb batch: common random numbers and 1 vs 2 threads give identical re
 
   const SpbMaterial m = weak_bonds();
   SpbOptions o = fast_options();
+  o.press.compression_limit = 0.04;
   const BatchResult one = run_batch(plan, m, o, 1);
   const BatchResult two = run_batch(plan, m, o, 2);
   REQUIRE(one.dataset.records.size() == 4);
