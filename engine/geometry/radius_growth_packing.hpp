@@ -5,7 +5,8 @@
 // The final radii r_i are given (sampled so that their volume is the target fraction of the
 // container). Centres are inserted uniformly at random with radii s * r_i (overlaps allowed);
 // then the harmonic overlap energy E = sum over overlapping pairs of overlap^2 / 2 is minimised
-// with FIRE (Bitzek et al. 2006, PRL 97, 170201), pairs found with a cell grid (O(N) per step),
+// with FIRE (Bitzek et al. 2006, PRL 97, 170201), pairs from a Verlet list built with a cell
+// grid (O(N) per step),
 // each centre projected back into the container after every step. With a dilute start
 // (initial_fraction below the target) the radii grow by `growth` per step whenever the worst
 // overlap is below a loose tolerance (an overlap-removal cousin of Lubachevsky & Stillinger
@@ -44,6 +45,10 @@ struct PackingResult {
   double scale = 1.0;                      // reached radius scale s (1 when reached)
   double solid_fraction = 0.0;             // sum of sphere volumes / container volume (-)
   double target_fraction = 0.0;            // the same for the requested radii (-)
+  // Solid fraction away from the walls: volume of the spheres whose centres lie in the container
+  // shrunk by 2 r_max, over that region's volume (-). Walls loosen the bed next to them, so the
+  // interior (what a carved rock sees) is denser than the container average.
+  double interior_fraction = 0.0;
   double max_overlap = 0.0;                // largest overlap / smaller radius, final check (-)
   long sweeps = 0;                         // FIRE steps done
   long growth_steps = 0;
