@@ -180,14 +180,14 @@ struct BondKernel {
     const double wt = wr.dot(nm);
     const Vec3 wb = wr - wt * nm;
 
-    // 1. carry the stored vectors into the current frame (P&C 2004 sec. 2.3.2): the rotation
+    // 1. carry the stored vectors into the current frame (P&C 2004): the rotation
     //    taking n_prev onto n, then the pair's rigid spin about the normal
     const double phi = 0.5 * (w[i] + w[j]).dot(nm) * dt;
     const Vec3 k0 = n0.cross(n);
     Vec3 fs = spin(carry(bfs[b], c0, k0), n, phi);
     Vec3 mb = spin(carry(bmb[b], c0, k0), n, phi);
 
-    // 2. increments, thesis Eq. 13-16 (P&C 2004 eq. 11-12), laid into the current shear plane
+    // 2. increments, thesis Eq. 13-16 (P&C 2004), laid into the current shear plane
     const Vec3 dfs = (-ks * area * dt) * vs;
     const Vec3 dmb = (-kn * inertia * dt) * wb;
     fs += dfs;
@@ -205,7 +205,7 @@ struct BondKernel {
     bmt[b] = mt;
     bfn[b] = fn;
 
-    // 4. maximum stresses, P&C 2004 eq. 13 (thesis Eq. 17-18): Rb/I = 2 Rb/J = 4/(pi Rb^3)
+    // 4. maximum stresses, thesis Eq. 17-18 (P&C 2004), tension positive: Rb/I = 2 Rb/J = 4/(pi Rb^3)
     const double inv_rb2 = inv_rb * inv_rb;
     const double inv_area = inv_rb2 * (1.0 / kPi);
     const double rb_over_i = 4.0 * inv_area * inv_rb;
@@ -223,8 +223,10 @@ struct BondKernel {
     Vec3 moment_j = mb + mt * n;
     double dissipated = 0.0;
     if (damped) {
-      const double m_red = 1.0 / (inv_m[i] + inv_m[j]);
-      const double i_red = 1.0 / (inv_in[i] + inv_in[j]);
+      // reduced mass and inertia; 0 when both spheres are fixed (nothing to damp)
+      const double im = inv_m[i] + inv_m[j], ii = inv_in[i] + inv_in[j];
+      const double m_red = im > 0.0 ? 1.0 / im : 0.0;
+      const double i_red = ii > 0.0 ? 1.0 / ii : 0.0;
       const double z2 = 2.0 * zeta;
       const double cn = z2 * std::sqrt(kn * area * m_red);
       const double cs = z2 * std::sqrt(ks * area * m_red);
@@ -314,6 +316,18 @@ BondStepStats bond_stage(Spheres& s, Bonds& bonds, const BondParams& p, double d
   for (std::size_t b = 0; b < nb; ++b)
     if (bonds.intact[b]) apply(b, BondLoads{ofj[b], oti[b], otj[b], odis[b], oen[b]});
   return stats;
+}
+
+std::vector<std::size_t> broken_count_at(const Bonds& bonds, const std::vector<double>& times) {
+  // breaks are appended in time order, so each count is an upper bound search
+  std::vector<std::size_t> out;
+  out.reserve(times.size());
+  for (double t : times) {
+    const auto it = std::upper_bound(bonds.breaks.begin(), bonds.breaks.end(), t,
+                                     [](double v, const BondBreak& e) { return v < e.time; });
+    out.push_back(static_cast<std::size_t>(it - bonds.breaks.begin()));
+  }
+  return out;
 }
 
 double bond_energy(const Bonds& bonds, const BondParams& p) {

@@ -156,7 +156,7 @@ TEST_CASE("parallel bond: pure twisting breaks at M = tau_c J / Rb", "[parallel_
 TEST_CASE("parallel bond: combined tension and bending break by the summed stress",
           "[parallel_bond]") {
   // Hold a bending moment at half the bending strength, then pull: sigma = Fn/A + M Rb/I
-  // reaches sigma_c when Fn = sigma_c A / 2 (P&C 2004 eq. 13).
+  // reaches sigma_c when Fn = sigma_c A / 2 (thesis Eq. 17).
   Pair pr = make_pair();
   const BondSection sec = bond_section(kRb);
   const double dt = 1e-7, omega = 20.0;
@@ -211,7 +211,7 @@ TEST_CASE("parallel bond: a rigidly rotating pair builds no load", "[parallel_bo
 TEST_CASE("parallel bond: stored shear force and bending moment turn with the bond frame",
           "[parallel_bond]") {
   // Preload shear and bending, then rotate the pair rigidly a quarter turn about an axis off
-  // the bond normal: the loads must come out as the rotated preload (P&C 2004 sec. 2.3.2).
+  // the bond normal: the loads must come out as the rotated preload (P&C 2004 parallel-bond update).
   Pair pr = make_pair();
   const double dt = 1e-7;
   pr.s.v[1] = Vec3(0, 0.1, 0);
@@ -280,6 +280,12 @@ TEST_CASE("parallel bond: viscous bond damping dissipates relative motion only",
   CHECK(-pr.s.f[1].x() == Approx(spring + c * 0.1).epsilon(1e-9));
   CHECK(st.dissipated == Approx(c * 0.01 * dt).epsilon(1e-9));
   CHECK(spring > fn_before);
+  // two fixed spheres: no dashpot, finite loads
+  pr.s.inv_mass[0] = pr.s.inv_mass[1] = 0.0;
+  pr.s.inv_inertia[0] = pr.s.inv_inertia[1] = 0.0;
+  step(pr, dt, 2 * dt);
+  CHECK(std::isfinite(pr.s.f[1].x()));
+  CHECK(-pr.s.f[1].x() == Approx(pr.bonds.fn[0]).epsilon(1e-12));
 }
 
 TEST_CASE("parallel bond: parameter validation names the field", "[parallel_bond]") {
@@ -290,4 +296,15 @@ TEST_CASE("parallel bond: parameter validation names the field", "[parallel_bond
   p = BondParams{};
   p.damping_ratio = 2.0;
   CHECK(validate(p).find("damping_ratio") == 0);
+}
+
+TEST_CASE("parallel bond: broken bonds counted over time", "[parallel_bond]") {
+  Bonds b;
+  for (double t : {1e-3, 2e-3, 2e-3, 5e-3}) {
+    BondBreak e;
+    e.time = t;
+    b.breaks.push_back(e);
+  }
+  CHECK(broken_count_at(b, {0.0, 1e-3, 1.5e-3, 2e-3, 4e-3, 1.0}) ==
+        std::vector<std::size_t>{0, 1, 1, 3, 3, 4});
 }
