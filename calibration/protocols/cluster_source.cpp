@@ -2,7 +2,12 @@
 
 #include <cmath>
 
-#include "calibration/scene/sphere_file.hpp"
+#include <fstream>
+#include <sstream>
+
+#include "calibration/input_error.hpp"
+#include "engine/geometry/cluster_io.hpp"
+#include "engine/geometry/format_error.hpp"
 #include "engine/geometry/radius_growth_packing.hpp"
 #include "engine/geometry/size_distribution.hpp"
 
@@ -10,14 +15,42 @@ namespace bpmcal::calib {
 
 using engine::Vec3;
 
-ClusterTemplate read_cluster_template(const std::filesystem::path& path) {
-  const auto recs = read_sphere_file(path);
+namespace {
+
+// The thesis format starts (after blank or '#' lines) with a line holding one integer.
+bool looks_like_thesis_cluster(const std::filesystem::path& path) {
+  std::ifstream in(path);
+  std::string line;
+  while (std::getline(in, line)) {
+    const auto b = line.find_first_not_of(" \t\r");
+    if (b == std::string::npos || line[b] == '#') continue;
+    std::istringstream is(line);
+    long n = 0;
+    std::string rest;
+    return static_cast<bool>(is >> n) && !(is >> rest);
+  }
+  return false;
+}
+
+}  // namespace
+
+ClusterTemplate read_cluster_template(const std::filesystem::path& path, double r_nominal) {
+  if (!std::filesystem::is_regular_file(path)) throw InputError(path.string(), 0, "", "cannot open the cluster file");
+  engine::ClusterTemplate c;
+  try {
+    if (path.extension() == ".h5")
+      c = engine::read_cluster_h5(path);
+    else if (looks_like_thesis_cluster(path))
+      c = engine::read_thesis_cluster(path, r_nominal);
+    else
+      c = engine::read_xyzr(path);
+  } catch (const engine::FormatError& e) {
+    throw InputError(e.what());
+  }
   ClusterTemplate t;
   t.name = path.stem().string();
-  for (const auto& s : recs) {
-    t.x.push_back(s.x);
-    t.r.push_back(s.r);
-  }
+  t.x = c.positions;
+  t.r = c.radii;
   return t;
 }
 

@@ -10,8 +10,11 @@
 
 namespace bpmcal::calib {
 
-// Reads a plain sphere file (calibration/scene/sphere_file.hpp); InputError on bad lines.
-ClusterTemplate read_cluster_template(const std::filesystem::path& path);
+// Reads a cluster file with engine/geometry/cluster_io.hpp: HDF5 (.h5), the thesis format (first
+// line the sphere count, then x y z radius-scale with radius = scale x r_nominal), or a plain
+// sphere file (x y z r in metres). InputError naming the file and line on bad input. A bond
+// network stored in an HDF5 cluster is not used: the protocol forms bonds at t_bond itself.
+ClusterTemplate read_cluster_template(const std::filesystem::path& path, double r_nominal = 1e-3);
 
 struct GeneratedRockParams {
   Eigen::Vector3d semi_axes{16e-3, 14.5e-3, 13e-3};  // ellipsoid selection space (m)
