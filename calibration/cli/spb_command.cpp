@@ -323,24 +323,34 @@ void run_bench_spb(const BenchSpbOptions& b) {
     const calib::SpbOptions o = bench_options(b, 0.0);
     calib::SpbOptions half = o;
     half.press.speed *= 0.5;
-    auto mean_fc = [&](const calib::SpbOptions& opt, int& broken) {
+    struct Means {
+      double fc = 0, peak = 0, strength = 0;
+    };
+    auto run = [&](const calib::SpbOptions& opt) {
       const auto r = calib::run_batch(plan, rock_material(b), opt, b.threads);
-      double s = 0;
-      broken = 0;
-      for (const auto& a : r.analysis.records) {
-        if (!a.breakage.contact) continue;
-        s += a.breakage.critical_force_N;  // unbroken: the highest force (censored)
+      Means m;
+      int broken = 0;
+      for (std::size_t k = 0; k < r.results.size(); ++k) {
+        const auto& a = r.analysis.records[k];
+        m.fc += a.breakage.critical_force_N;  // unbroken: the highest force (censored)
+        m.strength += a.strength_Pa;
+        m.peak += r.results[k].press.peak_force_N;
         broken += a.breakage.broken ? 1 : 0;
       }
-      std::printf("  speed %.4g m/s: mean critical force %.1f N over %d tests (%d broken), %.2f s wall\n",
-                  opt.press.speed, s / plan.tests, plan.tests, broken, r.wall_seconds);
-      return s / plan.tests;
+      m.fc /= plan.tests;
+      m.peak /= plan.tests;
+      m.strength /= plan.tests;
+      std::printf("  speed %.4g m/s: mean critical force %.1f N (labdata detection), mean peak force %.1f N, mean "
+                  "strength %.3f MPa over %d tests (%d broken), %.2f s wall\n",
+                  opt.press.speed, m.fc, m.peak, 1e-6 * m.strength, plan.tests, broken, r.wall_seconds);
+      return m;
     };
-    int b1 = 0, b2 = 0;
-    const double f1 = mean_fc(o, b1), f2 = mean_fc(half, b2);
-    const double change = std::abs(f2 - f1) / f1;
-    std::printf("quasi-static check: halving the speed changes the mean critical force by %.2f %% (%s 3 %%)\n",
-                100.0 * change, change < 0.03 ? "below" : "NOT below");
+    const Means m1 = run(o), m2 = run(half);
+    const double change = std::abs(m2.fc - m1.fc) / m1.fc;
+    const double change_peak = std::abs(m2.peak - m1.peak) / m1.peak;
+    std::printf("quasi-static check: halving the speed changes the mean critical force by %.2f %% (%s 3 %%), "
+                "the mean peak force by %.2f %%\n",
+                100.0 * change, change < 0.03 ? "below" : "NOT below", 100.0 * change_peak);
   }
 }
 

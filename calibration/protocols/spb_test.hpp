@@ -20,7 +20,8 @@
 //
 // Time step: dt = dt_fraction x min(Rayleigh step, bond step). The bond step
 // (engine/bond_time_step.hpp) is already the Gershgorin bound sqrt(2) min sqrt(m/k) of velocity
-// Verlet, so a fraction near 0.5 is stable where the usual Rayleigh fraction is 0.2.
+// Verlet, so a fraction of 0.7 is stable where the usual Rayleigh fraction is 0.2 (0.3 and 0.8
+// gave the same peak force within 0.1 % on the 26 mm rock; bench spb --dt-fraction).
 // Mass scaling (mass_scale > 1) multiplies the sphere density: dt grows by sqrt(mass_scale),
 // and inertia effects grow like a plate speed sqrt(mass_scale) times higher; it is reported in
 // every output and must pass the same quasi-static check (bench spb --quasi-static).
@@ -60,7 +61,7 @@ struct SpbMaterial {
 struct SpbOptions {
   PressOptions press;
   bool gravity = false;          // -9.81 m/s^2 along z when true
-  double dt_fraction = 0.5;      // of the critical step (see the note above) (-)
+  double dt_fraction = 0.7;      // of the critical step (see the note above) (-)
   double mass_scale = 1.0;       // density multiplier (-), reported in every output
   double local_damping = 0.0;    // Cundall local damping alpha in [0, 1) (-), 0 = none
   double overlap_tolerance = 0.05;  // largest allowed overlap / smaller radius in a template (-)
