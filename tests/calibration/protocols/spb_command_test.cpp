@@ -96,7 +96,7 @@ TEST_CASE("bpmcal spb: --help shows an example") {
   CHECK_THAT(b.output, Catch::Contains("--quasi-static"));
 }
 
-TEST_CASE("bpmcal spb: bad input is one line, a non-zero exit and no output") {
+TEST_CASE("bpmcal spb: bad input gives one line and a non-zero exit and no output") {
   const fs::path d = scratch("bad");
   const std::string ball = ball_file(d);
   const fs::path out = d / "out";

@@ -77,7 +77,7 @@ TEST_CASE("spb: a bonded pair wedged apart by a third sphere breaks at 2 sigma_c
   CHECK(res.fragments.fragments.size() == 3);
 }
 
-TEST_CASE("spb: unbreakable bonds keep one fragment; weak bonds break the rock into several") {
+TEST_CASE("spb: unbreakable bonds keep one fragment and weak bonds break the rock into several") {
   const ClusterTemplate t = small_ball();
   REQUIRE(t.size() > 40);
   SpbMaterial strong;
@@ -106,7 +106,7 @@ TEST_CASE("spb: unbreakable bonds keep one fragment; weak bonds break the rock i
   CHECK(mass == Approx(b.mass_kg).epsilon(1e-12));  // progeny conserve the rock's mass
 }
 
-TEST_CASE("spb: the same test twice is bit-identical; another seed changes it") {
+TEST_CASE("spb: the same test twice is bit-identical and another seed changes it") {
   const ClusterTemplate t = small_ball();
   SpbMaterial m = weak_bonds();
   m.formation.sigma_c = engine::StrengthDistribution::weibull_dist(3.0, 2.5e6);  // seed matters
