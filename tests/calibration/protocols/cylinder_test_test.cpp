@@ -8,7 +8,7 @@
 using namespace bpmcal;
 using namespace bpmcal::calib;
 
-TEST_CASE("cylinder test: axial and diametral loading of a bonded bed") {
+TEST_CASE("slow: cylinder test: axial and diametral loading of a bonded bed") {
   CylinderSpec s;
   s.diameter = 10e-3;
   s.height = 8e-3;

@@ -158,7 +158,7 @@ TEST_CASE("spb: the record passes labdata's checks and its critical force is the
   CHECK(peak == Approx(r.press.peak_force_N).epsilon(0.05));  // samples vs every step
 }
 
-TEST_CASE("spb batch: common random numbers and 1 vs 2 threads give identical results") {
+TEST_CASE("slow: spb batch: common random numbers and 1 vs 2 threads give identical results") {
   BatchPlan plan;
   plan.templates = {small_ball(), fcc_ball(1e-3, 3.6e-3)};
   plan.tests = 4;
