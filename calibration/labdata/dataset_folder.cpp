@@ -10,6 +10,7 @@
 
 #include "calibration/input_error.hpp"
 #include "calibration/io/atomic_file.hpp"
+#include "calibration/labdata/json_writer.hpp"
 #include "calibration/labdata/number_text.hpp"
 
 namespace bpmcal::calib {
@@ -17,28 +18,9 @@ namespace fs = std::filesystem;
 
 namespace {
 
-std::string toml_string(const std::string& s) {
-  std::string o = "\"";
-  for (unsigned char c : s) {
-    switch (c) {
-      case '"': o += "\\\""; break;
-      case '\\': o += "\\\\"; break;
-      case '\n': o += "\\n"; break;
-      case '\t': o += "\\t"; break;
-      case '\r': o += "\\r"; break;
-      default:
-        if (c < 0x20) {
-          static const char* hex = "0123456789ABCDEF";
-          o += "\\u00";
-          o += hex[c >> 4];
-          o += hex[c & 15];
-        } else {
-          o += static_cast<char>(c);
-        }
-    }
-  }
-  return o + "\"";
-}
+// A TOML basic string takes exactly JSON's escapes (TOML 1.0, "Basic strings"), so the JSON
+// writer's quoting serves both formats.
+std::string toml_string(const std::string& s) { return JsonWriter::quote(s); }
 
 std::string toml_float(double v) {
   if (std::isnan(v)) return "nan";
