@@ -6,6 +6,7 @@
 #include <toml++/toml.h>
 
 #include "calibration/input_error.hpp"
+#include "calibration/io/toml_keys.hpp"
 #include "engine/bond_formation.hpp"
 #include "engine/bond_strength_distribution.hpp"
 
@@ -20,17 +21,9 @@ struct Reader {
   [[noreturn]] void fail(const toml::node* n, const std::string& key, const std::string& what) const {
     throw InputError(file, line(n), key, what);
   }
-  void keys(const toml::table& t, const std::string& where, std::initializer_list<const char*> allowed) const {
-    for (auto&& [k, v] : t) {
-      bool ok = false;
-      for (const char* a : allowed) ok = ok || k.str() == a;
-      if (!ok) {
-        std::string list;
-        for (const char* a : allowed) list += std::string(list.empty() ? "" : ", ") + a;
-        throw InputError(file, static_cast<long>(k.source().begin.line), where + std::string(k.str()),
-                         "unknown key (expected one of: " + list + ")");
-      }
-    }
+  void keys(const toml::table& t, const std::string& where,
+            std::initializer_list<const char*> allowed) const {
+    io::reject_unknown_keys(file, t, where, allowed);
   }
   const toml::table* table(const toml::table& parent, const char* key) const {
     const toml::node* n = parent.get(key);

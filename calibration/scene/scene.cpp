@@ -10,6 +10,7 @@
 #include <unordered_map>
 
 #include "calibration/input_error.hpp"
+#include "calibration/io/toml_keys.hpp"
 #include "calibration/scene/sphere_file.hpp"
 #include "engine/spatial_order.hpp"
 
@@ -31,16 +32,7 @@ struct Reader {
   // Rejects keys not in `allowed`, naming the first unknown one at its line.
   void keys(const toml::table& t, const std::string& where,
             std::initializer_list<const char*> allowed) const {
-    for (auto&& [k, v] : t) {
-      bool ok = false;
-      for (const char* a : allowed) ok = ok || k.str() == a;
-      if (!ok) {
-        std::string list;
-        for (const char* a : allowed) list += std::string(list.empty() ? "" : ", ") + a;
-        throw InputError(file, static_cast<long>(k.source().begin.line), where + std::string(k.str()),
-                         "unknown key (expected one of: " + list + ")");
-      }
-    }
+    io::reject_unknown_keys(file, t, where, allowed);
   }
 
   const toml::table& table(const toml::table& parent, const char* key, const std::string& where) const {
