@@ -2,7 +2,7 @@
 # file can register itself without a central list; everything else is the bpm_calibration library.
 bpmcal_layer(bpm_calibration
   DEPS bpm_engine bpm_doe NLopt::nlopt_cxx Ceres::ceres bpmcal_hdf5 tomlplusplus::tomlplusplus
-       CLI11::CLI11 OpenMP::OpenMP_CXX Threads::Threads
+       CLI11::CLI11 OpenMP::OpenMP_CXX Threads::Threads SQLite::SQLite3 OpenSSL::Crypto MPI::MPI_C
   EXCLUDE "/cli/")
 file(GLOB_RECURSE cli_srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cli/*.cpp)
 add_executable(bpmcal ${cli_srcs})

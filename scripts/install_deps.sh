@@ -11,6 +11,8 @@ packages=(
   libtomlplusplus-dev  # scene / spec / data set description files
   catch2               # unit tests (v2, single header)
   libsqlite3-dev       # crash-safe campaign ledger
+  libssl-dev           # SHA-256 checksums (data sets, material records)
+  libopenmpi-dev openmpi-bin  # campaigns across machines (mpirun -n K bpmcal calibrate)
   chromium             # headless browser: the report test renders the HTML report
   fonts-dejavu-core    # a font for the rendered report
 )
