@@ -1,0 +1,443 @@
+#include "calibration/calibrate/calibration_run.hpp"
+
+#include <unistd.h>
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <ctime>
+#include <iomanip>
+#include <sstream>
+#include <thread>
+
+#include "calibration/calibrate/evaluator.hpp"
+#include "calibration/calibrate/refinement.hpp"
+#include "calibration/calibrate/screening.hpp"
+#include "calibration/calibrate/surrogate_search.hpp"
+#include "calibration/input_error.hpp"
+#include "calibration/io/atomic_file.hpp"
+#include "calibration/io/sha256.hpp"
+#include "calibration/labdata/dataset_checks.hpp"
+#include "calibration/labdata/dataset_folder.hpp"
+#include "calibration/labdata/json_writer.hpp"
+#include "calibration/labdata/number_text.hpp"
+
+namespace bpmcal::calib {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+std::string num(double v) { return std::isfinite(v) ? format_number(v) : std::string("nan"); }
+
+std::string duration_text(double s) {
+  if (!std::isfinite(s) || s < 0) return "?";
+  char buf[32];
+  if (s >= 3600) std::snprintf(buf, sizeof buf, "%dh%02dm", static_cast<int>(s / 3600), static_cast<int>(s / 60) % 60);
+  else std::snprintf(buf, sizeof buf, "%dm%02ds", static_cast<int>(s / 60), static_cast<int>(s) % 60);
+  return buf;
+}
+
+// Display scale of a target value: MPa for strengths, % for the compression ratio.
+struct Shown {
+  double factor;
+  const char* unit;
+};
+Shown shown(TargetKind k) {
+  switch (k) {
+    case TargetKind::mean_strength:
+    case TargetKind::weibull_scale: return {1e-6, "MPa"};
+    case TargetKind::median_compression: return {100.0, "%"};
+    case TargetKind::median_stiffness: return {1e-3, "N/mm"};
+    case TargetKind::strength_distance: return {1.0, "-"};
+    case TargetKind::weibull_modulus: return {1.0, "-"};
+  }
+  return {1.0, ""};
+}
+
+// The parameters as a `bpmcal spb --params` file.
+std::string material_toml(const CalibrationSpec& spec, const MaterialPoint& mp, const std::string& dataset_sha) {
+  const SpbMaterial& m = mp.material;
+  std::ostringstream os;
+  os << "# Calibrated by bpmcal calibrate (" << spec.name << ") against " << spec.dataset.filename().string()
+     << "\n# data set SHA-256 " << dataset_sha << "\n# Run: bpmcal spb --params material.toml --cluster ...\n\n";
+  auto dist = [&](const engine::StrengthDistribution& d) {
+    std::ostringstream s;
+    using K = engine::StrengthDistribution::Kind;
+    if (d.kind == K::constant) s << format_number(d.value);
+    else
+      s << "{ kind = \"truncated_normal\", mean = " << format_number(d.mean) << ", sd = " << format_number(d.sd)
+        << ", low = " << format_number(d.low) << ", high = " << format_number(d.high) << " }";
+    return s.str();
+  };
+  os << "[bond]\nkn = " << format_number(m.bond.kn) << "            # N/m3\nks = " << format_number(m.bond.ks)
+     << "            # N/m3\nsigma_c = " << dist(m.formation.sigma_c) << "   # Pa\ntau_c = " << dist(m.formation.tau_c)
+     << "   # Pa\n";
+  if (m.formation.radius_mode == engine::BondFormationParams::RadiusMode::multiplier)
+    os << "radius_multiplier = " << format_number(m.formation.radius_multiplier) << "   # -\n";
+  else
+    os << "radius = " << format_number(m.formation.radius_absolute) << "   # m\n";
+  os << "contact_radius_factor = " << format_number(m.formation.contact_factor) << "\ndamping_ratio = "
+     << format_number(m.bond.damping_ratio) << "\n\n";
+  auto mat = [&](const char* name, const engine::Material& x) {
+    os << "[" << name << "]\ndensity = " << format_number(x.density) << "   # kg/m3\nshear_modulus = "
+       << format_number(x.shear_modulus) << "   # Pa\npoisson = " << format_number(x.poisson) << "\n\n";
+  };
+  mat("rock", m.rock);
+  mat("steel", m.steel);
+  auto inter = [&](const char* name, const engine::Interaction& x) {
+    os << "[" << name << "]\nfriction = " << format_number(x.friction) << "\nrestitution = "
+       << format_number(x.restitution) << "\nrolling_friction = " << format_number(x.rolling_friction) << "\n\n";
+  };
+  inter("rock_rock", m.rock_rock);
+  inter("rock_steel", m.rock_steel);
+  const SpbOptions& o = mp.options;
+  os << "[test]\nspeed = " << format_number(o.press.speed) << "   # m/s\ncompression_limit = "
+     << format_number(o.press.compression_limit) << "\ncontact_threshold_N = " << format_number(o.press.contact_threshold_N)
+     << "\ndt_fraction = " << format_number(o.dt_fraction) << "\nmass_scale = " << format_number(o.mass_scale)
+     << "   # density multiplier of the calibration's wave-speed rule (see calibration/calibrate/README.md)\n";
+  return os.str();
+}
+
+}  // namespace
+
+int run_calibration(CalibrationSpec spec, const CalibrationRunOptions& o, const MpiContext& mpi, std::ostream& out) {
+  const auto t0 = std::chrono::steady_clock::now();
+  // --- The measured data set: read, check, its targets. ---
+  const Dataset ds = read_dataset_folder(spec.dataset);
+  const DatasetAnalysis an = analyse_dataset(ds, analysis_options_for(ds.info));
+  if (an.errors > 0) {
+    std::string first;
+    for (const auto& p : an.problems)
+      if (p.severity == Severity::error) {
+        first = p.text();
+        break;
+      }
+    throw InputError(spec.file, 0, "dataset",
+                     spec.dataset.string() + " fails its checks (" + std::to_string(an.errors) +
+                         " errors; first: " + first + "); fix it or leave the records out (bpmcal data check)");
+  }
+  const StrengthSample measured = sample_of(an);
+  if (measured.broken < 5)
+    throw InputError(spec.file, 0, "dataset", "the data set has " + std::to_string(measured.broken) +
+                                                  " broken rocks; a calibration needs at least 5");
+  if (spec.heights_from_dataset) {
+    spec.heights_m.clear();
+    for (const auto& r : an.records)
+      if (r.usable && std::isfinite(r.height_m)) spec.heights_m.push_back(r.height_m);
+  }
+  DetectionOptions detection = analysis_options_for(ds.info).detection;
+  detection.compression_limit = spec.base_config.options.press.compression_limit;
+  const std::string dataset_sha = io::sha256_tree(spec.dataset);
+  const std::string spec_sha = io::sha256_hex(spec.text + "\n" + dataset_sha);
+
+  // --- The campaign folder and its store (rank 0). ---
+  const fs::path store_file = o.out / "campaign.sqlite";
+  std::unique_ptr<CampaignStore> store;
+  if (mpi.root()) {
+    if (o.force && !o.resume) {
+      for (const char* f : {"campaign.sqlite", "campaign.sqlite-wal", "campaign.sqlite-shm"}) fs::remove(o.out / f);
+    }
+    fs::create_directories(o.out);
+    store = std::make_unique<CampaignStore>(store_file, spec_sha, o.resume);
+  }
+  if (mpi.any(false)) return 1;
+
+  const int threads = o.threads > 0 ? o.threads : spec.threads;
+  Evaluator ev(spec, measured, detection, store.get(), mpi, threads);
+  const int k = static_cast<int>(spec.free_parameters().size());
+  // Planned: the design, the fitting rounds and the refinement's reserve, within the budget.
+  ev.planned = std::min(spec.budget, planned_design_evaluations(spec) + spec.fitting.max_iterations +
+                                         refinement_evaluations(k, spec.refinement));
+
+  // Progress: stage, evaluations, tests, best objective, ETA from the simulated tests' pace.
+  const bool tty = isatty(2);
+  int tests_at_start = 0;
+  auto last_print = std::chrono::steady_clock::now() - std::chrono::seconds(10);
+  if (!o.quiet && mpi.root()) {
+    ev.progress = [&](const ProgressInfo& p) {
+      const auto now = std::chrono::steady_clock::now();
+      if (!tty && p.tests_done != p.tests_in_evaluation) return;
+      if (tty && now - last_print < std::chrono::milliseconds(250) && p.tests_done != p.tests_in_evaluation) return;
+      last_print = now;
+      const double elapsed = std::chrono::duration<double>(now - t0).count();
+      const int done_tests = ev.simulated_tests() - tests_at_start + p.tests_done;
+      const double per_test = done_tests > 0 ? elapsed / done_tests : NAN;
+      const double left_tests =
+          static_cast<double>(std::max(0, std::max(p.evaluations_planned, p.evaluations_done + 1) - p.evaluations_done) * p.tests_in_evaluation -
+                              p.tests_done);
+      const int planned_now = std::max(p.evaluations_planned, p.evaluations_done + 1);
+      const int width = 24;
+      const double frac = std::min(1.0, (p.evaluations_done + static_cast<double>(p.tests_done) / p.tests_in_evaluation) /
+                                            planned_now);
+      std::string bar(static_cast<std::size_t>(width), ' ');
+      for (int i = 0; i < static_cast<int>(frac * width); ++i) bar[static_cast<std::size_t>(i)] = '#';
+      char line[256];
+      std::snprintf(line, sizeof line, "%s[%s] %-14s run %d/%d  tests %2d/%d  best %s  ETA %s", tty ? "\r" : "",
+                    bar.c_str(), p.stage.c_str(), p.evaluations_done + 1, planned_now, p.tests_done,
+                    p.tests_in_evaluation, std::isfinite(p.best_objective) ? format_number(p.best_objective).c_str() : "-",
+                    duration_text(per_test * left_tests).c_str());
+      std::fprintf(stderr, "%s%s", line, tty ? "\033[K" : "\n");
+      std::fflush(stderr);
+    };
+  }
+  if (mpi.root() && !o.quiet) {
+    out << "bpmcal calibrate: " << spec.name << " against " << spec.dataset.string() << " (" << measured.n
+        << " rocks, " << measured.broken << " broken)\n  " << k << " free parameters, " << spec.tests
+        << " virtual tests per evaluation, budget " << spec.budget << " evaluations, " << mpi.size() << " rank(s) x "
+        << (threads > 0 ? threads : static_cast<int>(std::thread::hardware_concurrency())) << " thread(s)"
+        << (store && store->resumed() ? ", resuming (" + std::to_string(store->test_count()) + " tests in the store)" : "")
+        << "\n";
+    out.flush();
+  }
+
+  // --- The three stages. ---
+  const ScreeningResult screening = run_screening(ev, spec);
+  int active_count = 0;
+  for (bool a : screening.active) active_count += a ? 1 : 0;
+  const int reserve = refinement_evaluations(active_count, spec.refinement);
+  const FittingResult fitting = run_fitting(ev, spec, screening, reserve);
+  const RefinementResult refinement = run_refinement(ev, spec, fitting.active);
+  if (!o.quiet && mpi.root() && tty) std::fprintf(stderr, "\n");
+
+  const EvaluationResult best = *ev.best();
+  const MaterialPoint mp = ev.material_of(best.coded);
+  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  if (!mpi.root()) return 0;
+
+  // --- Outputs. ---
+  const auto free = spec.free_parameters();
+  // history.csv
+  {
+    std::ostringstream cs;
+    cs << "evaluation,stage,objective";
+    for (const auto* p : free) cs << "," << p->name << "_" << (std::string(p->factor.units) == "-" ? "1" : p->factor.units);
+    for (const auto& t : spec.targets) cs << "," << target_name(t.kind) << "_" << (std::string(target_units(t.kind)) == "-" ? "1" : target_units(t.kind));
+    cs << ",mass_scale_1\n";
+    for (const auto& e : ev.history()) {
+      cs << e.seq << "," << e.stage << "," << num(e.objective);
+      for (double v : e.natural) cs << "," << num(v);
+      for (const auto& r : e.targets.rows) cs << "," << num(r.achieved);
+      cs << "," << num(e.mass_scale) << "\n";
+    }
+    io::write_file_atomic(o.out / "history.csv", cs.str());
+  }
+  io::write_file_atomic(o.out / "material.toml", material_toml(spec, mp, dataset_sha));
+
+  // calibration.json
+  JsonWriter w;
+  w.begin_object();
+  w.member("format", "bpmcal calibration 1");
+  w.member("name", spec.name);
+  w.member("description", spec.description);
+  w.key("provenance").begin_object();
+  w.member("dataset", spec.dataset.string());
+  w.member("dataset_name", ds.info.name);
+  w.member("dataset_sha256", dataset_sha);
+  w.member("spec_file", spec.file);
+  w.member("spec_sha256", io::sha256_hex(spec.text));
+  w.member("spec", spec.text);
+  w.member("bpmcal_version", BPMCAL_VERSION);
+  w.member("seed", std::to_string(spec.seed));
+  w.member("tests_per_evaluation", spec.tests);
+  std::string tnames;
+  for (const auto& t : spec.templates) tnames += (tnames.empty() ? "" : ", ") + t.name;
+  w.member("templates", tnames);
+  w.member("evaluations", static_cast<int>(ev.history().size()));
+  w.member("virtual_tests_simulated", ev.simulated_tests());
+  w.member("ranks", mpi.size());
+  {
+    const std::time_t now = std::time(nullptr);
+    char buf[32];
+    std::strftime(buf, sizeof buf, "%Y-%m-%d", std::gmtime(&now));
+    w.member("date", std::string(buf));
+  }
+  w.end_object();
+  w.key("parameters").begin_array();
+  for (std::size_t j = 0; j < free.size(); ++j) {
+    w.begin_object();
+    w.member("name", free[j]->name);
+    w.member("units", free[j]->factor.units);
+    w.member("value", best.natural[j]);
+    w.member("coded", best.coded[j]);
+    w.member("low", free[j]->factor.low);
+    w.member("high", free[j]->factor.high);
+    w.member("scale", doe::scale_name(free[j]->factor.scale));
+    w.member("active", static_cast<bool>(screening.active[j]));
+    w.member("screening", screening.reason[j]);
+    double se = kNaN;
+    bool ident = false;
+    for (std::size_t a = 0; a < refinement.active.size(); ++a)
+      if (refinement.active[a] == static_cast<int>(j) && a < refinement.se_natural.size()) {
+        se = refinement.se_natural[a];
+        ident = refinement.identifiable[a];
+      }
+    w.member("standard_error", se);
+    w.member("identifiable", ident);
+    w.end_object();
+  }
+  w.end_array();
+  w.key("fixed").begin_array();
+  for (const auto& p : spec.parameters)
+    if (p.fixed) {
+      w.begin_object();
+      w.member("name", p.name);
+      w.member("value", p.value);
+      w.end_object();
+    }
+  w.end_array();
+  w.member("mass_scale", mp.mass_scale);
+  w.key("correlation").begin_object();
+  w.key("parameters").begin_array();
+  for (int a : refinement.active) w.value(free[static_cast<std::size_t>(a)]->name);
+  w.end_array();
+  w.key("matrix").begin_array();
+  for (const auto& row : refinement.correlation) {
+    w.begin_array();
+    for (double c : row) w.value(c);
+    w.end_array();
+  }
+  w.end_array();
+  w.member("note", refinement.note);
+  w.end_object();
+  w.key("targets").begin_array();
+  for (const auto& r : best.targets.rows) {
+    w.begin_object();
+    w.member("name", target_name(r.kind));
+    w.member("units", target_units(r.kind));
+    w.member("weight", r.weight);
+    w.member("measured", r.measured);
+    w.member("achieved", r.achieved);
+    w.member("residual", r.residual);
+    w.member("standard_error", r.se);
+    w.end_object();
+  }
+  w.end_array();
+  w.member("objective", best.objective);
+  w.member("best_evaluation", best.seq);
+  w.key("screening").begin_object();
+  w.member("ran", screening.ran);
+  w.member("design", screening.design_label);
+  w.key("responses").begin_array();
+  for (const auto& r : screening.responses) {
+    w.begin_object();
+    w.member("response", r.name);
+    w.member("lenth_margin", r.margin);
+    w.member("substituted_runs", r.substituted);
+    w.key("main_effects").begin_object();
+    for (std::size_t j = 0; j < free.size(); ++j) w.member(free[j]->name, r.main_effect[j]);
+    w.end_object();
+    w.end_object();
+  }
+  w.end_array();
+  w.end_object();
+  w.key("fitting").begin_object();
+  w.member("direct_search", fitting.direct);
+  w.member("note", fitting.note);
+  w.key("active").begin_array();
+  for (int a : fitting.active) w.value(free[static_cast<std::size_t>(a)]->name);
+  w.end_array();
+  w.key("rounds").begin_array();
+  for (const auto& r : fitting.rounds) {
+    w.begin_object();
+    w.member("iteration", r.iteration);
+    w.member("method", r.method);
+    w.member("radius", r.radius);
+    w.member("predicted", r.predicted);
+    w.member("achieved", r.achieved);
+    w.member("evaluation", r.seq);
+    w.member("improved", r.improved);
+    w.end_object();
+  }
+  w.end_array();
+  w.key("surrogates").begin_array();
+  for (const auto& m : fitting.models) {
+    w.begin_object();
+    w.member("target", m.target);
+    w.member("r2", m.r2);
+    w.member("r2_pred", m.r2_pred);
+    w.member("points", m.points);
+    w.key("terms").begin_array();
+    for (std::size_t c = 0; c < m.terms.size(); ++c) {
+      w.begin_object();
+      w.member("term", m.terms[c]);
+      w.member("coef", m.coef[c]);
+      w.end_object();
+    }
+    w.end_array();
+    w.end_object();
+  }
+  w.end_array();
+  w.end_object();
+  w.key("refinement").begin_object();
+  w.member("ran", refinement.ran);
+  w.member("summary", refinement.summary);
+  w.member("start_objective", refinement.start_objective);
+  w.member("end_objective", refinement.end_objective);
+  w.member("covariance", refinement.covariance_ok);
+  w.end_object();
+  w.key("history").begin_array();
+  for (const auto& e : ev.history()) {
+    w.begin_object();
+    w.member("evaluation", e.seq);
+    w.member("stage", e.stage);
+    w.member("objective", e.objective);
+    w.end_object();
+  }
+  w.end_array();
+  w.end_object();
+  io::write_file_atomic(o.out / "calibration.json", w.str());
+
+  // best/: the best set's virtual tests with full records, through the batch runner (the same
+  // tests, so the same outcomes: checked).
+  int mismatched = 0;
+  if (o.write_best) {
+    BatchPlan plan = ev.batch_plan();
+    plan.id_prefix = "v";
+    const BatchResult br = run_batch(plan, mp.material, mp.options, threads);
+    for (std::size_t t = 0; t < br.results.size(); ++t) {
+      const TestOutcome again = outcome_of(br.results[t], detection);
+      const TestOutcome& stored = best.outcomes[t];
+      if (!(again.critical_force_N == stored.critical_force_N ||
+            (std::isnan(again.critical_force_N) && std::isnan(stored.critical_force_N))))
+        ++mismatched;
+    }
+    write_batch(br, plan, mp.material, mp.options, o.out / "best", true);
+  }
+
+  // --- The table. ---
+  out << "\nCalibrated " << spec.name << " in " << duration_text(wall) << " (" << ev.history().size()
+      << " evaluations, " << ev.simulated_tests() << " virtual tests simulated"
+      << (ev.simulated_tests() < static_cast<int>(ev.history().size()) * spec.tests ? ", the rest from the store" : "")
+      << "); best: evaluation " << best.seq << " (" << best.stage << "), objective " << num(best.objective) << "\n\n";
+  out << "  target               measured     achieved   error\n";
+  for (const auto& r : best.targets.rows) {
+    const Shown s = shown(r.kind);
+    char line[160];
+    if (r.kind == TargetKind::strength_distance)
+      std::snprintf(line, sizeof line, "  %-19s %9s %12.4f %7s  (W1 / measured mean)\n", target_name(r.kind), "0",
+                    r.achieved, "");
+    else
+      std::snprintf(line, sizeof line, "  %-19s %9.3f %12.3f %+6.1f %%  %s\n", target_name(r.kind), r.measured * s.factor,
+                    r.achieved * s.factor, 100.0 * r.residual, s.unit);
+    out << line;
+  }
+  out << "\n  parameter            value          std error   screening\n";
+  for (std::size_t j = 0; j < free.size(); ++j) {
+    double se = kNaN;
+    for (std::size_t a = 0; a < refinement.active.size(); ++a)
+      if (refinement.active[a] == static_cast<int>(j) && a < refinement.se_natural.size()) se = refinement.se_natural[a];
+    char line[200];
+    std::snprintf(line, sizeof line, "  %-19s %-13s %-11s %s\n", free[j]->name.c_str(),
+                  (num(best.natural[j]) + " " + free[j]->factor.units).c_str(), std::isfinite(se) ? num(se).c_str() : "-",
+                  screening.active[j] ? "active" : "fixed (no significant effect)");
+    out << line;
+  }
+  out << "  mass scale " << num(mp.mass_scale) << " (wave-speed rule)\n";
+  if (!refinement.note.empty()) out << "  " << refinement.note << "\n";
+  if (mismatched) out << "  WARNING: " << mismatched << " tests of best/ differ from the stored outcomes\n";
+  out << "wrote " << o.out.string() << " (calibration.json, material.toml, history.csv, best/, campaign.sqlite)\n";
+  return 0;
+}
+
+}  // namespace bpmcal::calib

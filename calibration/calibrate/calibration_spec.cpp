@@ -1,0 +1,281 @@
+#include "calibration/calibrate/calibration_spec.hpp"
+
+#include <cmath>
+#include <fstream>
+#include <sstream>
+#include <toml++/toml.h>
+
+#include "calibration/input_error.hpp"
+#include "calibration/io/toml_keys.hpp"
+#include "calibration/protocols/cluster_source.hpp"
+#include "doe/fractional_factorial.hpp"
+#include "doe/plackett_burman.hpp"
+
+namespace bpmcal::calib {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+struct Reader {
+  std::string file;
+  long line(const toml::node* n) const { return n ? static_cast<long>(n->source().begin.line) : 0; }
+  [[noreturn]] void fail(const toml::node* n, const std::string& key, const std::string& what) const {
+    throw InputError(file, line(n), key, what);
+  }
+  const toml::table* table(const toml::table& t, const char* key) const {
+    const toml::node* n = t.get(key);
+    if (!n) return nullptr;
+    if (!n->is_table()) fail(n, key, "expected a table");
+    return n->as_table();
+  }
+  bool number(const toml::table& t, const char* key, const std::string& where, double& out) const {
+    const toml::node* n = t.get(key);
+    if (!n) return false;
+    if (!n->is_number()) fail(n, where + key, "expected a number");
+    out = n->value<double>().value();
+    if (!std::isfinite(out)) fail(n, where + key, "expected a finite number");
+    return true;
+  }
+  void integer(const toml::table& t, const char* key, const std::string& where, int& out, int lo) const {
+    const toml::node* n = t.get(key);
+    if (!n) return;
+    if (!n->is_integer()) fail(n, where + key, "expected an integer");
+    const long long v = n->value<long long>().value();
+    if (v < lo || v > 1000000) fail(n, where + key, "expected an integer >= " + std::to_string(lo));
+    out = static_cast<int>(v);
+  }
+  void boolean(const toml::table& t, const char* key, const std::string& where, bool& out) const {
+    const toml::node* n = t.get(key);
+    if (!n) return;
+    if (!n->is_boolean()) fail(n, where + key, "expected true or false");
+    out = n->value<bool>().value();
+  }
+  void text(const toml::table& t, const char* key, const std::string& where, std::string& out) const {
+    const toml::node* n = t.get(key);
+    if (!n) return;
+    if (!n->is_string()) fail(n, where + key, "expected a string");
+    out = n->value<std::string>().value();
+  }
+};
+
+}  // namespace
+
+std::vector<const CalibParameter*> CalibrationSpec::free_parameters() const {
+  std::vector<const CalibParameter*> f;
+  for (const auto& p : parameters)
+    if (!p.fixed) f.push_back(&p);
+  return f;
+}
+
+int planned_design_evaluations(const CalibrationSpec& s) {
+  const int k = static_cast<int>(s.free_parameters().size());
+  int n = 0;
+  if (s.screening.enabled && k >= 2) {
+    // Resolution IV fraction, or Plackett-Burman above 11 factors (thesis-sized problems stay
+    // well below).
+    n += k <= 11 ? doe::choose_fractional(k, 0, 4).runs : 4 * ((k + 4) / 4);
+    n += s.screening.center_points;
+  }
+  n += s.fitting.lhs_runs;
+  return n;
+}
+
+CalibrationSpec read_calibration_spec(const fs::path& path) {
+  CalibrationSpec s;
+  s.file = path.string();
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw InputError(s.file, 0, "", "cannot read the calibration spec");
+  std::stringstream ss;
+  ss << in.rdbuf();
+  s.text = ss.str();
+  toml::table root;
+  try {
+    root = toml::parse(s.text, s.file);
+  } catch (const toml::parse_error& e) {
+    throw InputError(s.file, static_cast<long>(e.source().begin.line), "", std::string(e.description()));
+  }
+  Reader rd{s.file};
+  const fs::path dir = path.parent_path();
+  auto resolve = [&](const std::string& p) { return fs::path(p).is_absolute() ? fs::path(p) : dir / p; };
+  io::reject_unknown_keys(s.file, root, "",
+                          {"name", "description", "dataset", "base", "seed", "plan", "mass_scaling", "parameters",
+                           "targets", "screening", "fitting", "refinement", "budget"});
+  rd.text(root, "name", "", s.name);
+  if (s.name.empty() || s.name.find_first_of("/\\ \t") != std::string::npos)
+    rd.fail(root.get("name"), "name", "expected a material name without spaces or slashes");
+  rd.text(root, "description", "", s.description);
+  std::string ds;
+  rd.text(root, "dataset", "", ds);
+  if (ds.empty()) rd.fail(nullptr, "dataset", "the lab data set folder is required");
+  s.dataset = resolve(ds);
+  if (!fs::is_directory(s.dataset))
+    rd.fail(root.get("dataset"), "dataset", "no data set folder " + s.dataset.string());
+  std::string base;
+  rd.text(root, "base", "", base);
+  if (!base.empty()) {
+    s.base = resolve(base);
+    if (!fs::is_regular_file(s.base)) rd.fail(root.get("base"), "base", "no parameter file " + s.base.string());
+    read_spb_config(s.base, s.base_config);
+  }
+  if (const toml::node* n = root.get("seed")) {
+    if (!n->is_integer() || n->value<long long>().value() < 0) rd.fail(n, "seed", "expected a non-negative integer");
+    s.seed = static_cast<std::uint64_t>(n->value<long long>().value());
+  }
+
+  if (const toml::table* t = rd.table(root, "plan")) {
+    io::reject_unknown_keys(s.file, *t, "plan.", {"clusters", "tests", "heights", "random_orientation", "threads"});
+    if (const toml::node* n = t->get("clusters")) {
+      if (!n->is_array() || n->as_array()->empty()) rd.fail(n, "plan.clusters", "expected a list of cluster files");
+      for (const auto& e : *n->as_array()) {
+        if (!e.is_string()) rd.fail(&e, "plan.clusters", "expected file names (strings)");
+        const fs::path p = resolve(e.value<std::string>().value());
+        if (!fs::is_regular_file(p)) rd.fail(&e, "plan.clusters", "no cluster file " + p.string());
+        s.clusters.push_back(p);
+        s.templates.push_back(read_cluster_template(p));
+      }
+    }
+    rd.integer(*t, "tests", "plan.", s.tests, 3);
+    rd.integer(*t, "threads", "plan.", s.threads, 0);
+    rd.boolean(*t, "random_orientation", "plan.", s.random_orientation);
+    if (const toml::node* n = t->get("heights")) {
+      if (n->is_string()) {
+        if (n->value<std::string>().value() != "dataset")
+          rd.fail(n, "plan.heights", "expected \"dataset\" or a list of heights in mm");
+      } else if (n->is_array()) {
+        s.heights_from_dataset = false;
+        for (const auto& e : *n->as_array()) {
+          if (!e.is_number() || !(e.value<double>().value() > 0.0))
+            rd.fail(&e, "plan.heights", "expected positive heights in mm");
+          s.heights_m.push_back(1e-3 * e.value<double>().value());
+        }
+        if (s.heights_m.empty()) rd.fail(n, "plan.heights", "expected at least one height");
+      } else {
+        rd.fail(n, "plan.heights", "expected \"dataset\" or a list of heights in mm");
+      }
+    }
+  }
+  if (s.clusters.empty()) rd.fail(root.get("plan"), "plan.clusters", "at least one cluster template is needed");
+
+  if (const toml::table* t = rd.table(root, "mass_scaling")) {
+    io::reject_unknown_keys(s.file, *t, "mass_scaling.", {"enabled", "reference_kn", "reference_shear_modulus"});
+    rd.boolean(*t, "enabled", "mass_scaling.", s.mass_scaling.enabled);
+    if (rd.number(*t, "reference_kn", "mass_scaling.", s.mass_scaling.reference_kn) && !(s.mass_scaling.reference_kn > 0))
+      rd.fail(t->get("reference_kn"), "mass_scaling.reference_kn", "expected a positive stiffness (N/m3)");
+    if (rd.number(*t, "reference_shear_modulus", "mass_scaling.", s.mass_scaling.reference_shear_modulus) &&
+        !(s.mass_scaling.reference_shear_modulus > 0))
+      rd.fail(t->get("reference_shear_modulus"), "mass_scaling.reference_shear_modulus",
+              "expected a positive modulus (Pa)");
+  }
+
+  const toml::table* params = rd.table(root, "parameters");
+  if (!params || params->empty()) rd.fail(nullptr, "parameters", "at least one parameter to calibrate is needed");
+  for (auto&& [k, v] : *params) {
+    const std::string name(k.str());
+    const std::string key = "parameters." + name;
+    const ParameterInfo* info = find_parameter(name);
+    if (!info)
+      throw InputError(s.file, static_cast<long>(k.source().begin.line), key,
+                       "unknown parameter (known: " + known_parameter_names() + ")");
+    if (!v.is_table()) rd.fail(&v, key, "expected { low = , high = , scale = } or { value = }");
+    const toml::table& t = *v.as_table();
+    io::reject_unknown_keys(s.file, t, key + ".", {"low", "high", "scale", "value"});
+    CalibParameter p;
+    p.name = name;
+    auto admissible = [&](double x, const char* which) {
+      if (x < info->min || x > info->max)
+        rd.fail(&v, key + "." + which,
+                "value " + std::to_string(x) + " outside the admissible " + std::to_string(info->min) + " to " +
+                    std::to_string(info->max) + " " + info->units);
+    };
+    if (t.get("value")) {
+      if (t.get("low") || t.get("high")) rd.fail(&v, key, "give either value (fixed) or low and high (free)");
+      p.fixed = true;
+      rd.number(t, "value", key + ".", p.value);
+      admissible(p.value, "value");
+    } else {
+      p.factor.name = name;
+      p.factor.units = info->units;
+      if (!rd.number(t, "low", key + ".", p.factor.low) || !rd.number(t, "high", key + ".", p.factor.high))
+        rd.fail(&v, key, "a free parameter needs low and high");
+      admissible(p.factor.low, "low");
+      admissible(p.factor.high, "high");
+      if (!(p.factor.low < p.factor.high))
+        rd.fail(t.get("low"), key + ".low",
+                "low " + std::to_string(p.factor.low) + " must be below high " + std::to_string(p.factor.high));
+      std::string scale = "linear";
+      rd.text(t, "scale", key + ".", scale);
+      if (scale == "log") {
+        p.factor.scale = doe::Scale::log;
+        if (!(p.factor.low > 0.0)) rd.fail(t.get("low"), key + ".low", "a log scale needs low > 0");
+      } else if (scale != "linear") {
+        rd.fail(t.get("scale"), key + ".scale", "expected \"linear\" or \"log\"");
+      }
+    }
+    for (const auto& q : s.parameters)
+      if (q.name == name) rd.fail(&v, key, "given twice");
+    s.parameters.push_back(p);
+  }
+  if (s.free_parameters().empty()) rd.fail(params, "parameters", "at least one parameter must be free (low, high)");
+
+  if (const toml::table* t = rd.table(root, "targets")) {
+    for (auto&& [k, v] : *t) {
+      TargetKind kind;
+      if (!parse_target(std::string(k.str()), kind))
+        throw InputError(s.file, static_cast<long>(k.source().begin.line), "targets." + std::string(k.str()),
+                         "unknown target (known: " + target_names() + ")");
+      if (!v.is_number() || !(v.value<double>().value() >= 0.0))
+        rd.fail(&v, "targets." + std::string(k.str()), "expected a weight >= 0");
+      if (v.value<double>().value() > 0.0) s.targets.push_back({kind, v.value<double>().value()});
+    }
+  } else {
+    s.targets = {{TargetKind::mean_strength, 1.0},
+                 {TargetKind::weibull_modulus, 1.0},
+                 {TargetKind::median_compression, 1.0},
+                 {TargetKind::strength_distance, 0.5}};
+  }
+  if (s.targets.empty()) rd.fail(root.get("targets"), "targets", "at least one target needs a positive weight");
+
+  if (const toml::table* t = rd.table(root, "screening")) {
+    io::reject_unknown_keys(s.file, *t, "screening.", {"enabled", "center_points", "alpha"});
+    rd.boolean(*t, "enabled", "screening.", s.screening.enabled);
+    rd.integer(*t, "center_points", "screening.", s.screening.center_points, 0);
+    if (rd.number(*t, "alpha", "screening.", s.screening.alpha) &&
+        !(s.screening.alpha > 0.0 && s.screening.alpha < 0.5))
+      rd.fail(t->get("alpha"), "screening.alpha", "expected a level between 0 and 0.5");
+  }
+  if (const toml::table* t = rd.table(root, "fitting")) {
+    io::reject_unknown_keys(s.file, *t, "fitting.", {"lhs_runs", "max_iterations", "trust_shrink", "tolerance", "min_r2"});
+    rd.integer(*t, "lhs_runs", "fitting.", s.fitting.lhs_runs, 0);
+    rd.integer(*t, "max_iterations", "fitting.", s.fitting.max_iterations, 0);
+    if (rd.number(*t, "trust_shrink", "fitting.", s.fitting.trust_shrink) &&
+        !(s.fitting.trust_shrink > 0.0 && s.fitting.trust_shrink < 1.0))
+      rd.fail(t->get("trust_shrink"), "fitting.trust_shrink", "expected a factor between 0 and 1");
+    rd.number(*t, "tolerance", "fitting.", s.fitting.tolerance);
+    rd.number(*t, "min_r2", "fitting.", s.fitting.min_r2);
+  }
+  if (const toml::table* t = rd.table(root, "refinement")) {
+    io::reject_unknown_keys(s.file, *t, "refinement.", {"enabled", "step", "max_iterations"});
+    rd.boolean(*t, "enabled", "refinement.", s.refinement.enabled);
+    if (rd.number(*t, "step", "refinement.", s.refinement.step) && !(s.refinement.step > 0.0 && s.refinement.step < 0.5))
+      rd.fail(t->get("step"), "refinement.step", "expected a coded step between 0 and 0.5");
+    rd.integer(*t, "max_iterations", "refinement.", s.refinement.max_iterations, 0);
+  }
+  if (const toml::table* t = rd.table(root, "budget")) {
+    io::reject_unknown_keys(s.file, *t, "budget.", {"evaluations"});
+    rd.integer(*t, "evaluations", "budget.", s.budget, 1);
+  }
+  const int need = planned_design_evaluations(s);
+  const int k = static_cast<int>(s.free_parameters().size());
+  if (s.budget < need + 1)
+    rd.fail(root.get("budget"), "budget.evaluations",
+            std::to_string(s.budget) + " is too small for the chosen design: screening and the fitting design of " +
+                std::to_string(k) + " free parameters need " + std::to_string(need) +
+                " evaluations, plus at least one verification run");
+  s.base_config.plan.templates = s.templates;
+  s.base_config.plan.tests = s.tests;
+  validate_spb_config(s.base_config, s.base.empty() ? s.file : s.base.string());
+  return s;
+}
+
+}  // namespace bpmcal::calib

@@ -1,0 +1,84 @@
+#pragma once
+// The calibration spec (TOML; documented in data/calibration/README.md, default
+// data/calibration/default.toml). Paths are relative to the spec file.
+//
+//   name = "kallered-granite"          # material name given to the result
+//   dataset = "../spb/kallered-synthetic"
+//   base = "../spb-examples/table6.toml"   # fixed parameters: a `bpmcal spb` parameter file
+//   seed = 2012
+//   [plan]        clusters = [...], tests = 32, heights = "dataset" | [mm, ...],
+//                 random_orientation = true, threads = 0
+//   [mass_scaling] enabled = true, reference_kn = 1670e9, reference_shear_modulus = 5.571e8
+//   [parameters]  NAME = { low = , high = , scale = "log" | "linear" }  or  NAME = { value = }
+//   [targets]     NAME = weight, ...
+//   [screening]   enabled, center_points, alpha
+//   [fitting]     lhs_runs, max_iterations, trust_shrink, tolerance, min_r2
+//   [refinement]  enabled, step, max_iterations
+//   [budget]      evaluations
+#include <cstdint>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "calibration/calibrate/calibration_parameters.hpp"
+#include "calibration/calibrate/calibration_targets.hpp"
+#include "calibration/protocols/spb_config.hpp"
+
+namespace bpmcal::calib {
+
+struct ScreeningOptions {
+  bool enabled = true;
+  int center_points = 2;
+  double alpha = 0.05;    // Lenth's margin of error at this level (Lenth 1989)
+};
+
+struct FittingOptions {
+  int lhs_runs = 8;         // new space-filling runs added to the screening runs (maximin LHS)
+  int max_iterations = 6;   // surrogate -> optimum -> verification rounds
+  double trust_shrink = 0.5;  // trust region half-width factor after a round without progress
+  double tolerance = 0.01;  // relative objective improvement that counts as progress
+  double min_r2 = 0.5;      // surrogate adequacy (predicted R^2 of every target); below: direct search
+};
+
+struct RefinementOptions {
+  bool enabled = true;
+  double step = 0.08;       // central-difference step (coded units)
+  int max_iterations = 2;   // Ceres Levenberg-Marquardt iterations
+};
+
+struct CalibrationSpec {
+  std::string file;                  // the spec file (messages)
+  std::string text;                  // its content (provenance)
+  std::string name = "calibrated-material";
+  std::string description;
+  std::filesystem::path dataset;     // resolved
+  std::filesystem::path base;        // resolved, may be empty
+  std::uint64_t seed = 2012;
+  SpbConfig base_config;             // fixed parameters and protocol options
+  std::vector<std::filesystem::path> clusters;  // resolved
+  std::vector<ClusterTemplate> templates;       // read from `clusters`
+  int tests = 32;
+  bool heights_from_dataset = true;
+  std::vector<double> heights_m;     // when not from the data set
+  bool random_orientation = true;
+  int threads = 0;                   // 0: all hardware threads
+  MassScaling mass_scaling;
+  std::vector<CalibParameter> parameters;  // in spec order
+  std::vector<TargetWeight> targets;
+  ScreeningOptions screening;
+  FittingOptions fitting;
+  RefinementOptions refinement;
+  int budget = 80;                   // evaluations (parameter sets), each `tests` virtual tests
+
+  std::vector<const CalibParameter*> free_parameters() const;
+};
+
+// Reads and validates the spec: parse errors, unknown keys and parameters, ranges outside the
+// admissible values or with low >= high, missing files, an empty target list. InputError.
+CalibrationSpec read_calibration_spec(const std::filesystem::path& file);
+
+// Evaluations the chosen design needs before any fitting (screening runs + centre points +
+// the fitting LHS), for the budget check.
+int planned_design_evaluations(const CalibrationSpec& s);
+
+}  // namespace bpmcal::calib

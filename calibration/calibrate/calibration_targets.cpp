@@ -1,0 +1,196 @@
+#include "calibration/calibrate/calibration_targets.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace bpmcal::calib {
+
+namespace {
+
+struct TargetInfo {
+  TargetKind kind;
+  const char* name;
+  const char* units;
+};
+constexpr TargetInfo kTargets[] = {
+    {TargetKind::mean_strength, "mean_strength", "Pa"},
+    {TargetKind::weibull_modulus, "weibull_modulus", "-"},
+    {TargetKind::weibull_scale, "weibull_scale", "Pa"},
+    {TargetKind::median_compression, "median_compression", "-"},
+    {TargetKind::median_stiffness, "median_stiffness", "N/m"},
+    {TargetKind::strength_distance, "strength_distance", "-"},
+};
+
+double sd_of(const std::vector<double>& v, double mean) {
+  if (v.size() < 2) return kNaN;
+  double s = 0.0;
+  for (double x : v) s += (x - mean) * (x - mean);
+  return std::sqrt(s / static_cast<double>(v.size() - 1));
+}
+
+void fill(StrengthSample& s, const std::vector<double>& comp, const std::vector<double>& stiff) {
+  std::sort(s.strengths_Pa.begin(), s.strengths_Pa.end());
+  s.broken = static_cast<int>(s.strengths_Pa.size());
+  s.censored = static_cast<int>(s.censored_Pa.size());
+  if (s.broken >= 1) {
+    double m = 0.0;
+    for (double x : s.strengths_Pa) m += x;
+    s.mean_strength = m / s.broken;
+    s.sd_strength = sd_of(s.strengths_Pa, s.mean_strength);
+  }
+  if (s.broken >= 3) s.weibull = fit_weibull(s.strengths_Pa, s.censored_Pa);
+  auto med = [](std::vector<double> v, double& median, double& sd, int& n) {
+    n = static_cast<int>(v.size());
+    if (v.empty()) return;
+    std::sort(v.begin(), v.end());
+    median = quantile_sorted(v, 0.5);
+    double m = 0.0;
+    for (double x : v) m += x;
+    sd = sd_of(v, m / static_cast<double>(v.size()));
+  };
+  med(comp, s.median_compression, s.sd_compression, s.n_compression);
+  med(stiff, s.median_stiffness, s.sd_stiffness, s.n_stiffness);
+}
+
+}  // namespace
+
+const char* target_name(TargetKind k) { return kTargets[static_cast<int>(k)].name; }
+const char* target_units(TargetKind k) { return kTargets[static_cast<int>(k)].units; }
+
+bool parse_target(const std::string& s, TargetKind& k) {
+  for (const auto& t : kTargets)
+    if (s == t.name) {
+      k = t.kind;
+      return true;
+    }
+  return false;
+}
+
+std::string target_names() {
+  std::string s;
+  for (const auto& t : kTargets) s += (s.empty() ? "" : ", ") + std::string(t.name);
+  return s;
+}
+
+StrengthSample sample_of(const DatasetAnalysis& an) {
+  StrengthSample s;
+  std::vector<double> comp, stiff;
+  for (const auto& r : an.records) {
+    if (!r.usable) continue;
+    ++s.n;
+    if (r.breakage.broken) {
+      s.strengths_Pa.push_back(r.strength_Pa);
+      if (std::isfinite(r.breakage.compression_at_break)) comp.push_back(r.breakage.compression_at_break);
+      if (std::isfinite(r.breakage.secant_stiffness_N_per_m)) stiff.push_back(r.breakage.secant_stiffness_N_per_m);
+    } else if (std::isfinite(r.strength_Pa)) {
+      s.censored_Pa.push_back(r.strength_Pa);
+    }
+  }
+  fill(s, comp, stiff);
+  return s;
+}
+
+StrengthSample sample_of(const std::vector<TestOutcome>& sim) {
+  StrengthSample s;
+  std::vector<double> comp, stiff;
+  for (const auto& o : sim) {
+    if (!o.valid) continue;
+    ++s.n;
+    if (o.broken) {
+      s.strengths_Pa.push_back(o.strength_Pa);
+      if (std::isfinite(o.compression_at_break)) comp.push_back(o.compression_at_break);
+      if (std::isfinite(o.secant_stiffness_N_per_m)) stiff.push_back(o.secant_stiffness_N_per_m);
+    } else if (std::isfinite(o.strength_Pa)) {
+      s.censored_Pa.push_back(o.strength_Pa);
+    }
+  }
+  fill(s, comp, stiff);
+  return s;
+}
+
+double wasserstein1(const std::vector<double>& a, const std::vector<double>& b) {
+  if (a.empty() || b.empty()) return kNaN;
+  // Merge the breakpoints of both quantile functions (i / na and j / nb) and integrate the
+  // piecewise-constant |Qa - Qb|.
+  const double na = static_cast<double>(a.size()), nb = static_cast<double>(b.size());
+  std::size_t i = 0, j = 0;
+  double p = 0.0, w = 0.0;
+  while (i < a.size() && j < b.size()) {
+    const double pa = static_cast<double>(i + 1) / na, pb = static_cast<double>(j + 1) / nb;
+    const double next = std::min(pa, pb);
+    w += (next - p) * std::abs(a[i] - b[j]);
+    p = next;
+    if (pa <= next) ++i;
+    if (pb <= next) ++j;
+  }
+  return w;
+}
+
+TargetEvaluation evaluate_targets(const StrengthSample& m, const StrengthSample& s,
+                                  const std::vector<TargetWeight>& weights) {
+  TargetEvaluation ev;
+  ev.objective = 0.0;
+  auto se_mean = [](double sd, int n) { return n > 1 && std::isfinite(sd) ? sd / std::sqrt(n) : kNaN; };
+  // Standard error of a median of a roughly normal sample: sqrt(pi / 2) sd / sqrt(n).
+  auto se_median = [](double sd, int n) { return n > 1 && std::isfinite(sd) ? 1.2533 * sd / std::sqrt(n) : kNaN; };
+  for (const auto& w : weights) {
+    TargetRow row{w.kind, w.weight};
+    double mse = kNaN, sse = kNaN;  // standard errors of measured and simulated values
+    switch (w.kind) {
+      case TargetKind::mean_strength:
+        row.measured = m.mean_strength;
+        row.achieved = s.broken >= 3 ? s.mean_strength : kNaN;
+        mse = se_mean(m.sd_strength, m.broken);
+        sse = se_mean(s.sd_strength, s.broken);
+        break;
+      case TargetKind::weibull_modulus:
+        row.measured = m.weibull.ok ? m.weibull.shape : kNaN;
+        row.achieved = s.weibull.ok ? s.weibull.shape : kNaN;
+        mse = m.weibull.shape_se;
+        sse = s.weibull.shape_se;
+        break;
+      case TargetKind::weibull_scale:
+        row.measured = m.weibull.ok ? m.weibull.scale : kNaN;
+        row.achieved = s.weibull.ok ? s.weibull.scale : kNaN;
+        mse = m.weibull.scale_se;
+        sse = s.weibull.scale_se;
+        break;
+      case TargetKind::median_compression:
+        row.measured = m.median_compression;
+        row.achieved = s.n_compression >= 3 ? s.median_compression : kNaN;
+        mse = se_median(m.sd_compression, m.n_compression);
+        sse = se_median(s.sd_compression, s.n_compression);
+        break;
+      case TargetKind::median_stiffness:
+        row.measured = m.median_stiffness;
+        row.achieved = s.n_stiffness >= 3 ? s.median_stiffness : kNaN;
+        mse = se_median(m.sd_stiffness, m.n_stiffness);
+        sse = se_median(s.sd_stiffness, s.n_stiffness);
+        break;
+      case TargetKind::strength_distance:
+        row.measured = 0.0;
+        row.achieved = s.broken >= 3 ? wasserstein1(m.strengths_Pa, s.strengths_Pa) / m.mean_strength : kNaN;
+        // Sampling error of W1 between two samples of one distribution scales as sd / sqrt(n).
+        mse = se_mean(m.sd_strength, m.broken) / m.mean_strength;
+        sse = s.broken > 1 ? se_mean(s.sd_strength, s.broken) / m.mean_strength : kNaN;
+        break;
+    }
+    if (std::isfinite(row.achieved) && std::isfinite(row.measured)) {
+      if (w.kind == TargetKind::strength_distance) {
+        row.residual = row.achieved;
+        row.se = std::hypot(mse, sse);
+      } else {
+        row.residual = (row.achieved - row.measured) / row.measured;
+        row.se = std::hypot(mse, sse) / std::abs(row.measured);
+      }
+      ev.objective += w.weight * row.residual * row.residual;
+    } else {
+      ev.complete = false;
+      ev.objective += w.weight * kFailedResidual * kFailedResidual;
+    }
+    ev.rows.push_back(row);
+  }
+  return ev;
+}
+
+}  // namespace bpmcal::calib

@@ -1,0 +1,78 @@
+#pragma once
+// The targets of an SPB calibration, computed by the lab-data code alike on the measured data set
+// and on the virtual tests of one parameter set (DESIGN.md: "make the two sets of records
+// statistically indistinguishable"):
+//
+//   mean_strength        mean Hiramatsu-Oka strength of the broken rocks (Pa), thesis Eq. 19
+//   weibull_modulus      Weibull shape of the strengths, unbroken rocks right-censored (-)
+//   weibull_scale        Weibull scale (Pa)
+//   median_compression   median compression ratio at breakage (-), thesis 5.2
+//   median_stiffness     median secant stiffness to breakage (N/m)
+//   strength_distance    Wasserstein-1 distance between the measured and simulated strength
+//                        distributions (broken rocks), divided by the measured mean (-)
+//
+// Residuals: relative, r = (simulated - measured) / measured (the distance is its own residual),
+// the objective sum w r^2. For uncertainty, each residual also has a standard error (measured
+// and simulated sampling error combined), so that r / se are the standardised residuals whose
+// least-squares covariance gives the parameters' standard errors (calibration/calibrate/README).
+#include <string>
+#include <vector>
+
+#include "calibration/calibrate/virtual_test_outcome.hpp"
+#include "calibration/labdata/dataset_statistics.hpp"
+
+namespace bpmcal::calib {
+
+enum class TargetKind { mean_strength, weibull_modulus, weibull_scale, median_compression, median_stiffness,
+                        strength_distance };
+inline constexpr int kTargetKinds = 6;
+const char* target_name(TargetKind k);
+const char* target_units(TargetKind k);   // of the value in SI ("Pa", "-", "N/m")
+bool parse_target(const std::string& s, TargetKind& k);
+std::string target_names();
+
+// The statistics of one set of rocks that the targets read.
+struct StrengthSample {
+  int n = 0, broken = 0, censored = 0;
+  std::vector<double> strengths_Pa;    // broken rocks, sorted
+  std::vector<double> censored_Pa;     // unbroken rocks' lower bounds
+  double mean_strength = kNaN, sd_strength = kNaN;
+  WeibullFit weibull;
+  double median_compression = kNaN, sd_compression = kNaN;
+  double median_stiffness = kNaN, sd_stiffness = kNaN;
+  int n_compression = 0, n_stiffness = 0;
+};
+
+StrengthSample sample_of(const DatasetAnalysis& measured);
+StrengthSample sample_of(const std::vector<TestOutcome>& simulated);
+
+// Wasserstein-1 distance between two empirical distributions (sorted samples): the integral of
+// |F1^-1(p) - F2^-1(p)| over p, exact for step quantile functions.
+double wasserstein1(const std::vector<double>& a_sorted, const std::vector<double>& b_sorted);
+
+struct TargetWeight {
+  TargetKind kind;
+  double weight = 1.0;
+};
+
+struct TargetRow {
+  TargetKind kind;
+  double weight = 0.0;
+  double measured = kNaN, achieved = kNaN;
+  double residual = kNaN;  // relative (or the distance itself)
+  double se = kNaN;        // standard error of the residual
+};
+
+struct TargetEvaluation {
+  std::vector<TargetRow> rows;   // in the order of the weights
+  double objective = kNaN;       // sum w r^2; a failed target counts as r = kFailedResidual
+  bool complete = true;          // every target computable
+};
+
+// A target that cannot be computed (fewer than 3 broken rocks) counts as this residual.
+inline constexpr double kFailedResidual = 3.0;
+
+TargetEvaluation evaluate_targets(const StrengthSample& measured, const StrengthSample& simulated,
+                                  const std::vector<TargetWeight>& weights);
+
+}  // namespace bpmcal::calib

@@ -1,0 +1,173 @@
+#include "calibration/calibrate/campaign_store.hpp"
+
+#include <sqlite3.h>
+
+#include <cstdio>
+#include <cstring>
+#include <sstream>
+#include <stdexcept>
+
+#include "calibration/input_error.hpp"
+#include "calibration/io/sha256.hpp"
+
+namespace bpmcal::calib {
+
+namespace {
+
+std::string hex_list(const std::vector<double>& v) {
+  std::string s;
+  char buf[64];
+  for (double x : v) {
+    std::snprintf(buf, sizeof buf, "%a", x);
+    s += (s.empty() ? "" : " ") + std::string(buf);
+  }
+  return s;
+}
+
+std::vector<double> parse_hex_list(const std::string& s) {
+  std::vector<double> v;
+  std::istringstream in(s);
+  std::string tok;
+  while (in >> tok) v.push_back(std::strtod(tok.c_str(), nullptr));
+  return v;
+}
+
+// A prepared statement that finalises itself.
+struct Stmt {
+  sqlite3_stmt* st = nullptr;
+  Stmt(sqlite3* db, const char* sql) {
+    if (sqlite3_prepare_v2(db, sql, -1, &st, nullptr) != SQLITE_OK)
+      throw std::runtime_error(std::string("campaign store: ") + sqlite3_errmsg(db));
+  }
+  ~Stmt() { sqlite3_finalize(st); }
+  void text(int i, const std::string& s) { sqlite3_bind_text(st, i, s.c_str(), -1, SQLITE_TRANSIENT); }
+  std::string col_text(int i) const {
+    const unsigned char* t = sqlite3_column_text(st, i);
+    return t ? reinterpret_cast<const char*>(t) : "";
+  }
+};
+
+}  // namespace
+
+std::string evaluation_key(const std::vector<double>& natural_values) {
+  return io::sha256_hex(hex_list(natural_values));
+}
+
+void CampaignStore::exec(const char* sql) const {
+  char* err = nullptr;
+  if (sqlite3_exec(db_, sql, nullptr, nullptr, &err) != SQLITE_OK) {
+    std::string m = err ? err : "?";
+    sqlite3_free(err);
+    throw std::runtime_error("campaign store: " + m);
+  }
+}
+
+CampaignStore::CampaignStore(const std::filesystem::path& file, const std::string& spec_sha256, bool resume) {
+  const bool exists = std::filesystem::exists(file);
+  if (exists && !resume)
+    throw InputError(file.string(), 0, "", "a campaign already exists here: continue it with --resume, or start over with --force");
+  if (!exists && resume) throw InputError(file.string(), 0, "", "--resume: no campaign store to resume");
+  if (sqlite3_open(file.c_str(), &db_) != SQLITE_OK) {
+    std::string m = db_ ? sqlite3_errmsg(db_) : "cannot open";
+    sqlite3_close(db_);
+    throw InputError(file.string(), 0, "", "campaign store: " + m);
+  }
+  sqlite3_busy_timeout(db_, 10000);
+  exec("PRAGMA journal_mode=WAL; PRAGMA synchronous=FULL;");
+  exec("CREATE TABLE IF NOT EXISTS meta(key TEXT PRIMARY KEY, value TEXT NOT NULL);"
+       "CREATE TABLE IF NOT EXISTS tests(eval_key TEXT NOT NULL, test_index INTEGER NOT NULL, outcome BLOB NOT NULL,"
+       " PRIMARY KEY(eval_key, test_index));"
+       "CREATE TABLE IF NOT EXISTS evaluations(seq INTEGER PRIMARY KEY, eval_key TEXT UNIQUE NOT NULL,"
+       " stage TEXT NOT NULL, coded TEXT NOT NULL, natural TEXT NOT NULL, objective REAL NOT NULL,"
+       " targets TEXT NOT NULL);");
+  Stmt q(db_, "SELECT value FROM meta WHERE key = 'spec_sha256'");
+  if (sqlite3_step(q.st) == SQLITE_ROW) {
+    if (q.col_text(0) != spec_sha256)
+      throw InputError(file.string(), 0, "", "--resume: the campaign was started with another spec (checksum differs)");
+    resumed_ = true;
+  } else {
+    Stmt ins(db_, "INSERT INTO meta(key, value) VALUES('spec_sha256', ?)");
+    ins.text(1, spec_sha256);
+    if (sqlite3_step(ins.st) != SQLITE_DONE) throw std::runtime_error("campaign store: cannot write meta");
+  }
+}
+
+CampaignStore::~CampaignStore() { sqlite3_close(db_); }
+
+std::map<int, OutcomeArray> CampaignStore::tests_of(const std::string& key) const {
+  std::lock_guard<std::mutex> lock(mu_);
+  std::map<int, OutcomeArray> out;
+  Stmt q(db_, "SELECT test_index, outcome FROM tests WHERE eval_key = ?");
+  q.text(1, key);
+  while (sqlite3_step(q.st) == SQLITE_ROW) {
+    OutcomeArray a{};
+    if (sqlite3_column_bytes(q.st, 1) != static_cast<int>(sizeof a)) continue;
+    std::memcpy(a.data(), sqlite3_column_blob(q.st, 1), sizeof a);
+    out[sqlite3_column_int(q.st, 0)] = a;
+  }
+  return out;
+}
+
+void CampaignStore::put_test(const std::string& key, int index, const OutcomeArray& outcome) {
+  std::lock_guard<std::mutex> lock(mu_);
+  Stmt q(db_, "INSERT OR REPLACE INTO tests(eval_key, test_index, outcome) VALUES(?, ?, ?)");
+  q.text(1, key);
+  sqlite3_bind_int(q.st, 2, index);
+  sqlite3_bind_blob(q.st, 3, outcome.data(), static_cast<int>(sizeof outcome), SQLITE_TRANSIENT);
+  if (sqlite3_step(q.st) != SQLITE_DONE) throw std::runtime_error(std::string("campaign store: ") + sqlite3_errmsg(db_));
+}
+
+std::optional<EvaluationRow> CampaignStore::find_evaluation(const std::string& key) const {
+  std::lock_guard<std::mutex> lock(mu_);
+  Stmt q(db_, "SELECT seq, eval_key, stage, coded, natural, objective, targets FROM evaluations WHERE eval_key = ?");
+  q.text(1, key);
+  if (sqlite3_step(q.st) != SQLITE_ROW) return std::nullopt;
+  EvaluationRow r;
+  r.seq = sqlite3_column_int(q.st, 0);
+  r.key = q.col_text(1);
+  r.stage = q.col_text(2);
+  r.coded = parse_hex_list(q.col_text(3));
+  r.natural = parse_hex_list(q.col_text(4));
+  r.objective = sqlite3_column_double(q.st, 5);
+  r.targets_json = q.col_text(6);
+  return r;
+}
+
+void CampaignStore::put_evaluation(const EvaluationRow& row) {
+  std::lock_guard<std::mutex> lock(mu_);
+  Stmt q(db_, "INSERT OR IGNORE INTO evaluations(seq, eval_key, stage, coded, natural, objective, targets) "
+              "VALUES((SELECT COALESCE(MAX(seq), 0) + 1 FROM evaluations), ?, ?, ?, ?, ?, ?)");
+  q.text(1, row.key);
+  q.text(2, row.stage);
+  q.text(3, hex_list(row.coded));
+  q.text(4, hex_list(row.natural));
+  sqlite3_bind_double(q.st, 5, row.objective);
+  q.text(6, row.targets_json);
+  if (sqlite3_step(q.st) != SQLITE_DONE) throw std::runtime_error(std::string("campaign store: ") + sqlite3_errmsg(db_));
+}
+
+std::vector<EvaluationRow> CampaignStore::evaluations() const {
+  std::lock_guard<std::mutex> lock(mu_);
+  std::vector<EvaluationRow> out;
+  Stmt q(db_, "SELECT seq, eval_key, stage, coded, natural, objective, targets FROM evaluations ORDER BY seq");
+  while (sqlite3_step(q.st) == SQLITE_ROW) {
+    EvaluationRow r;
+    r.seq = sqlite3_column_int(q.st, 0);
+    r.key = q.col_text(1);
+    r.stage = q.col_text(2);
+    r.coded = parse_hex_list(q.col_text(3));
+    r.natural = parse_hex_list(q.col_text(4));
+    r.objective = sqlite3_column_double(q.st, 5);
+    r.targets_json = q.col_text(6);
+    out.push_back(r);
+  }
+  return out;
+}
+
+int CampaignStore::test_count() const {
+  std::lock_guard<std::mutex> lock(mu_);
+  Stmt q(db_, "SELECT COUNT(*) FROM tests");
+  return sqlite3_step(q.st) == SQLITE_ROW ? sqlite3_column_int(q.st, 0) : 0;
+}
+
+}  // namespace bpmcal::calib

@@ -1,0 +1,190 @@
+#include "calibration/calibrate/evaluator.hpp"
+
+#include <algorithm>
+#include <atomic>
+#include <cmath>
+#include <mutex>
+#include <sstream>
+#include <stdexcept>
+#include <thread>
+
+#include "calibration/labdata/number_text.hpp"
+
+namespace bpmcal::calib {
+
+namespace {
+
+std::string targets_json(const TargetEvaluation& t) {
+  std::ostringstream os;
+  os << "{";
+  for (std::size_t i = 0; i < t.rows.size(); ++i) {
+    const auto& r = t.rows[i];
+    os << (i ? ", " : "") << "\"" << target_name(r.kind) << "\": "
+       << (std::isfinite(r.achieved) ? format_number(r.achieved) : std::string("null"));
+  }
+  os << "}";
+  return os.str();
+}
+
+}  // namespace
+
+Evaluator::Evaluator(const CalibrationSpec& spec, const StrengthSample& measured, const DetectionOptions& detection,
+                     CampaignStore* store, const MpiContext& mpi, int threads)
+    : spec_(spec), measured_(measured), detection_(detection), store_(store), mpi_(mpi), threads_(threads) {
+  plan_ = spec.base_config.plan;
+  plan_.templates = spec.templates;
+  plan_.tests = spec.tests;
+  plan_.seed = spec.seed;
+  plan_.random_orientation = spec.random_orientation;
+  plan_.heights_m = spec.heights_m;
+  tests_ = plan_tests(plan_);
+  if (threads_ <= 0) threads_ = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+}
+
+std::vector<double> Evaluator::natural_of(const std::vector<double>& coded) const {
+  const auto free = spec_.free_parameters();
+  std::vector<double> v(free.size());
+  for (std::size_t i = 0; i < free.size(); ++i) v[i] = doe::to_natural(free[i]->factor, coded[i]);
+  return v;
+}
+
+MaterialPoint Evaluator::material_of(const std::vector<double>& coded) const {
+  return material_point(spec_.parameters, natural_of(coded), spec_.base_config.material, spec_.base_config.options,
+                        spec_.mass_scaling);
+}
+
+const EvaluationResult* Evaluator::best() const {
+  const EvaluationResult* b = nullptr;
+  for (const auto& e : history_)
+    if (!b || e.objective < b->objective) b = &e;
+  return b;
+}
+
+EvaluationResult Evaluator::evaluate(const std::vector<double>& coded_in, const std::string& stage) {
+  std::vector<double> coded = coded_in;
+  for (double& c : coded) c = std::clamp(c, -1.0, 1.0);
+  EvaluationResult r;
+  r.coded = coded;
+  r.natural = natural_of(coded);
+  r.key = evaluation_key(r.natural);
+  for (const auto& h : history_)
+    if (h.key == r.key) return h;
+  r.stage = stage;
+  const MaterialPoint mp = material_of(coded);
+  r.mass_scale = mp.mass_scale;
+  const int n = static_cast<int>(tests_.size());
+
+  // What the store already holds (rank 0 reads it, every rank learns it).
+  std::vector<double> cached;
+  if (mpi_.root() && store_) {
+    for (const auto& [k, a] : store_->tests_of(r.key)) {
+      cached.push_back(k);
+      cached.insert(cached.end(), a.begin(), a.end());
+    }
+  }
+  mpi_.broadcast(cached);
+  std::vector<OutcomeArray> out(static_cast<std::size_t>(n));
+  std::vector<bool> have(static_cast<std::size_t>(n), false);
+  const std::size_t stride = TestOutcome::kFields + 1;
+  for (std::size_t i = 0; i + stride <= cached.size(); i += stride) {
+    const int k = static_cast<int>(cached[i]);
+    if (k < 0 || k >= n) continue;
+    std::copy(cached.begin() + static_cast<long>(i + 1), cached.begin() + static_cast<long>(i + stride),
+              out[static_cast<std::size_t>(k)].begin());
+    have[static_cast<std::size_t>(k)] = true;
+  }
+  std::vector<int> missing;
+  for (int k = 0; k < n; ++k)
+    if (!have[static_cast<std::size_t>(k)]) missing.push_back(k);
+  r.from_store = missing.empty();
+
+  // This rank's share, on a thread pool.
+  std::vector<int> mine;
+  for (std::size_t j = 0; j < missing.size(); ++j)
+    if (static_cast<int>(j % static_cast<std::size_t>(mpi_.size())) == mpi_.rank()) mine.push_back(missing[j]);
+  std::atomic<std::size_t> next{0};
+  std::atomic<int> done{n - static_cast<int>(missing.size())};
+  std::mutex mu;
+  std::exception_ptr failure;
+  ProgressInfo info;
+  info.stage = stage;
+  info.evaluations_done = static_cast<int>(history_.size());
+  info.evaluations_planned = planned;
+  info.tests_in_evaluation = n;
+  info.best_objective = best() ? best()->objective : kNaN;
+  auto worker = [&]() {
+    for (;;) {
+      const std::size_t j = next.fetch_add(1);
+      if (j >= mine.size()) return;
+      const int k = mine[j];
+      try {
+        const BatchTest& t = tests_[static_cast<std::size_t>(k)];
+        const SpbResult res = run_spb_test(plan_.templates[t.template_index], mp.material, mp.options, t.placement);
+        const OutcomeArray a = outcome_of(res, detection_).to_array();
+        out[static_cast<std::size_t>(k)] = a;
+        if (mpi_.root() && store_) store_->put_test(r.key, k, a);
+        const int d = done.fetch_add(1) + 1;
+        std::lock_guard<std::mutex> lock(mu);
+        if (progress && mpi_.root()) {
+          info.tests_done = d;
+          progress(info);
+        }
+      } catch (...) {
+        std::lock_guard<std::mutex> lock(mu);
+        if (!failure) failure = std::current_exception();
+        next.store(mine.size());
+      }
+    }
+  };
+  const int nt = std::min<int>(threads_, static_cast<int>(mine.size()));
+  if (nt <= 1) {
+    worker();
+  } else {
+    std::vector<std::thread> pool;
+    for (int t = 0; t < nt; ++t) pool.emplace_back(worker);
+    for (auto& th : pool) th.join();
+  }
+  if (mpi_.any(failure != nullptr)) {
+    if (failure) std::rethrow_exception(failure);
+    throw std::runtime_error("a virtual test failed on another MPI rank");
+  }
+  simulated_ += static_cast<int>(mine.size());
+
+  // Every rank gets every outcome.
+  if (mpi_.size() > 1) {
+    std::vector<double> send;
+    for (int k : mine) {
+      send.push_back(k);
+      const auto& a = out[static_cast<std::size_t>(k)];
+      send.insert(send.end(), a.begin(), a.end());
+    }
+    const std::vector<double> all = mpi_.all_gather(send);
+    for (std::size_t i = 0; i + stride <= all.size(); i += stride) {
+      const int k = static_cast<int>(all[i]);
+      std::copy(all.begin() + static_cast<long>(i + 1), all.begin() + static_cast<long>(i + stride),
+                out[static_cast<std::size_t>(k)].begin());
+      if (mpi_.root() && store_ && std::find(mine.begin(), mine.end(), k) == mine.end())
+        store_->put_test(r.key, k, out[static_cast<std::size_t>(k)]);
+    }
+  }
+
+  for (const auto& a : out) r.outcomes.push_back(TestOutcome::from_array(a));
+  r.sample = sample_of(r.outcomes);
+  r.targets = evaluate_targets(measured_, r.sample, spec_.targets);
+  r.objective = r.targets.objective;
+  r.seq = static_cast<int>(history_.size()) + 1;
+  if (mpi_.root() && store_) {
+    EvaluationRow row;
+    row.key = r.key;
+    row.stage = stage;
+    row.coded = r.coded;
+    row.natural = r.natural;
+    row.objective = r.objective;
+    row.targets_json = targets_json(r.targets);
+    store_->put_evaluation(row);
+  }
+  history_.push_back(std::move(r));
+  return history_.back();
+}
+
+}  // namespace bpmcal::calib

@@ -1,0 +1,78 @@
+#pragma once
+// One evaluation of the calibration: a parameter set (coded units of the free parameters) ->
+// its virtual SPB tests -> the targets against the measured data set -> the objective.
+//
+// Common random numbers: the test plan (rock template, size drawn from the data set's heights,
+// orientation, bond-strength seed of test k) is fixed once for the campaign, so every parameter
+// set sees the same rocks and differences between sets are not sampling noise.
+//
+// Execution: the tests missing from the store are dealt round-robin to the MPI ranks (test j of
+// the missing list to rank j mod size), each rank runs its share on a pool of threads, and the
+// outcomes are gathered on every rank, so every rank computes the same objective and takes the
+// same next step. Rank 0 writes each of its tests to the store as it finishes and the others'
+// after the gather. A test depends only on its own inputs, so the result is the same for any
+// number of ranks and threads.
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "calibration/calibrate/calibration_spec.hpp"
+#include "calibration/calibrate/campaign_store.hpp"
+#include "calibration/calibrate/mpi_context.hpp"
+#include "calibration/protocols/spb_batch.hpp"
+
+namespace bpmcal::calib {
+
+struct EvaluationResult {
+  int seq = 0;                    // 1-based evaluation number in the campaign
+  std::string key, stage;
+  std::vector<double> coded, natural;   // free parameters
+  std::vector<TestOutcome> outcomes;    // in test order
+  StrengthSample sample;
+  TargetEvaluation targets;
+  double objective = 0.0;
+  double mass_scale = 1.0;
+  bool from_store = false;        // every test was already in the store
+};
+
+struct ProgressInfo {
+  std::string stage;
+  int evaluations_done = 0, evaluations_planned = 0;
+  int tests_done = 0, tests_in_evaluation = 0;
+  double best_objective = 0.0;
+};
+
+class Evaluator {
+public:
+  Evaluator(const CalibrationSpec& spec, const StrengthSample& measured, const DetectionOptions& detection,
+            CampaignStore* store, const MpiContext& mpi, int threads);
+
+  // Clamps coded values into [-1, 1]. An evaluation already done returns the same result.
+  EvaluationResult evaluate(const std::vector<double>& coded, const std::string& stage);
+
+  std::vector<double> natural_of(const std::vector<double>& coded) const;
+  MaterialPoint material_of(const std::vector<double>& coded) const;
+  const std::vector<EvaluationResult>& history() const { return history_; }
+  const EvaluationResult* best() const;
+  int budget_left() const { return spec_.budget - static_cast<int>(history_.size()); }
+  const std::vector<BatchTest>& plan() const { return tests_; }
+  const BatchPlan& batch_plan() const { return plan_; }
+  int simulated_tests() const { return simulated_; }
+
+  int planned = 0;  // for the progress line, set by the driver
+  std::function<void(const ProgressInfo&)> progress;
+
+private:
+  const CalibrationSpec& spec_;
+  StrengthSample measured_;
+  DetectionOptions detection_;
+  CampaignStore* store_;
+  const MpiContext& mpi_;
+  int threads_;
+  BatchPlan plan_;
+  std::vector<BatchTest> tests_;
+  std::vector<EvaluationResult> history_;
+  int simulated_ = 0;
+};
+
+}  // namespace bpmcal::calib

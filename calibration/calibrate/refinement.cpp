@@ -1,0 +1,163 @@
+#include "calibration/calibrate/refinement.hpp"
+
+#include <ceres/ceres.h>
+#include <ceres/covariance.h>
+
+#include <algorithm>
+#include <cmath>
+
+namespace bpmcal::calib {
+
+namespace {
+
+// Residuals of the active parameters u by virtual tests, Jacobian by central differences
+// (one-sided at a bound).
+class SimulatedResiduals : public ceres::CostFunction {
+public:
+  SimulatedResiduals(Evaluator& ev, const CalibrationSpec& spec, const std::vector<double>& base,
+                     const std::vector<int>& active, bool standardised)
+      : ev_(ev), spec_(spec), base_(base), active_(active), standardised_(standardised) {
+    set_num_residuals(static_cast<int>(spec.targets.size()));
+    mutable_parameter_block_sizes()->push_back(static_cast<int>(active.size()));
+  }
+
+  bool Evaluate(double const* const* parameters, double* residuals, double** jacobians) const override {
+    const int p = static_cast<int>(active_.size());
+    const int m = num_residuals();
+    std::vector<double> u(parameters[0], parameters[0] + p);
+    std::vector<double> r0;
+    if (!residuals_at(u, r0)) return false;
+    std::copy(r0.begin(), r0.end(), residuals);
+    if (jacobians && jacobians[0]) {
+      const double h = spec_.refinement.step;
+      for (int j = 0; j < p; ++j) {
+        std::vector<double> up = u, dn = u;
+        up[static_cast<std::size_t>(j)] = std::min(1.0, u[static_cast<std::size_t>(j)] + h);
+        dn[static_cast<std::size_t>(j)] = std::max(-1.0, u[static_cast<std::size_t>(j)] - h);
+        std::vector<double> rp, rm;
+        if (!residuals_at(up, rp) || !residuals_at(dn, rm)) return false;
+        const double span = up[static_cast<std::size_t>(j)] - dn[static_cast<std::size_t>(j)];
+        for (int i = 0; i < m; ++i)
+          jacobians[0][i * p + j] = (rp[static_cast<std::size_t>(i)] - rm[static_cast<std::size_t>(i)]) / span;
+      }
+    }
+    return true;
+  }
+
+private:
+  bool residuals_at(const std::vector<double>& u, std::vector<double>& r) const {
+    std::vector<double> x = base_;
+    for (std::size_t a = 0; a < active_.size(); ++a) x[static_cast<std::size_t>(active_[a])] = u[a];
+    const std::string key = evaluation_key(ev_.natural_of(x));
+    bool known = false;
+    for (const auto& h : ev_.history()) known = known || h.key == key;
+    if (!known && ev_.budget_left() <= 0) return false;
+    const EvaluationResult e = ev_.evaluate(x, "refinement");
+    r.clear();
+    for (std::size_t t = 0; t < spec_.targets.size(); ++t) {
+      const TargetRow& row = e.targets.rows[t];
+      const double res = std::isfinite(row.residual) ? row.residual : kFailedResidual;
+      if (standardised_) {
+        r.push_back(std::isfinite(row.se) && row.se > 0 ? res / row.se : res / 0.05);
+      } else {
+        r.push_back(std::sqrt(spec_.targets[t].weight) * res);
+      }
+    }
+    return true;
+  }
+
+  Evaluator& ev_;
+  const CalibrationSpec& spec_;
+  std::vector<double> base_;
+  std::vector<int> active_;
+  bool standardised_;
+};
+
+}  // namespace
+
+int refinement_evaluations(int active, const RefinementOptions& o) {
+  if (!o.enabled || active == 0) return 0;
+  // Each accepted LM step needs the residual and a Jacobian (2p), plus the first Jacobian.
+  return (2 * active + 1) * (o.max_iterations + 1);
+}
+
+RefinementResult run_refinement(Evaluator& ev, const CalibrationSpec& spec, const std::vector<int>& active) {
+  RefinementResult rr;
+  rr.active = active;
+  const int p = static_cast<int>(active.size());
+  if (!spec.refinement.enabled || p == 0 || !ev.best()) return rr;
+  const EvaluationResult best = *ev.best();
+  rr.ran = true;
+  rr.start = best.coded;
+  rr.start_objective = best.objective;
+  std::vector<double> u;
+  for (int a : active) u.push_back(best.coded[static_cast<std::size_t>(a)]);
+
+  {
+    ceres::Problem problem;
+    problem.AddResidualBlock(new SimulatedResiduals(ev, spec, best.coded, active, false), nullptr, u.data());
+    for (int j = 0; j < p; ++j) {
+      problem.SetParameterLowerBound(u.data(), j, -1.0);
+      problem.SetParameterUpperBound(u.data(), j, 1.0);
+    }
+    ceres::Solver::Options opt;
+    opt.linear_solver_type = ceres::DENSE_QR;
+    opt.max_num_iterations = spec.refinement.max_iterations;
+    opt.logging_type = ceres::SILENT;
+    opt.minimizer_progress_to_stdout = false;
+    opt.num_threads = 1;
+    opt.function_tolerance = 1e-3;
+    ceres::Solver::Summary summary;
+    if (spec.refinement.max_iterations > 0) ceres::Solve(opt, &problem, &summary);
+    rr.summary = summary.BriefReport();
+    rr.iterations = static_cast<int>(summary.iterations.size());
+  }
+  rr.end = best.coded;
+  for (int a = 0; a < p; ++a) rr.end[static_cast<std::size_t>(active[static_cast<std::size_t>(a)])] = u[static_cast<std::size_t>(a)];
+  // The best point of the whole campaign is what the covariance describes.
+  const EvaluationResult now_best = *ev.best();
+  rr.end = now_best.coded;
+  rr.end_objective = now_best.objective;
+  u.clear();
+  for (int a : active) u.push_back(now_best.coded[static_cast<std::size_t>(a)]);
+
+  // Covariance on the standardised residuals at the best point.
+  ceres::Problem cp;
+  cp.AddResidualBlock(new SimulatedResiduals(ev, spec, now_best.coded, active, true), nullptr, u.data());
+  ceres::Covariance::Options co;
+  co.algorithm_type = ceres::DENSE_SVD;
+  co.null_space_rank = -1;
+  co.min_reciprocal_condition_number = 1e-12;
+  ceres::Covariance cov(co);
+  std::vector<std::pair<const double*, const double*>> blocks = {{u.data(), u.data()}};
+  if (ev.budget_left() >= 0 && cov.Compute(blocks, &cp)) {
+    std::vector<double> c(static_cast<std::size_t>(p * p));
+    cov.GetCovarianceBlock(u.data(), u.data(), c.data());
+    rr.covariance_ok = true;
+    const auto free = spec.free_parameters();
+    rr.correlation.assign(static_cast<std::size_t>(p), std::vector<double>(static_cast<std::size_t>(p), 0.0));
+    for (int i = 0; i < p; ++i) {
+      const double var = c[static_cast<std::size_t>(i * p + i)];
+      const double se = var > 0 ? std::sqrt(var) : 0.0;
+      rr.se_coded.push_back(se);
+      const doe::Factor& f = free[static_cast<std::size_t>(active[static_cast<std::size_t>(i)])]->factor;
+      const double v = doe::to_natural(f, u[static_cast<std::size_t>(i)]);
+      const double dv = f.scale == doe::Scale::log ? v * 0.5 * (std::log(f.high) - std::log(f.low))
+                                                   : 0.5 * (f.high - f.low);
+      rr.se_natural.push_back(se * dv);
+      rr.identifiable.push_back(var > 0 && se < 1.0);
+      for (int j = 0; j < p; ++j) {
+        const double vi = c[static_cast<std::size_t>(i * p + i)], vj = c[static_cast<std::size_t>(j * p + j)];
+        rr.correlation[static_cast<std::size_t>(i)][static_cast<std::size_t>(j)] =
+            vi > 0 && vj > 0 ? c[static_cast<std::size_t>(i * p + j)] / std::sqrt(vi * vj) : 0.0;
+      }
+    }
+  } else {
+    rr.note = "the covariance could not be computed (the Jacobian is rank deficient): the targets do not "
+              "determine every active parameter";
+    rr.identifiable.assign(static_cast<std::size_t>(p), false);
+  }
+  return rr;
+}
+
+}  // namespace bpmcal::calib

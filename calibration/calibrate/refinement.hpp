@@ -1,0 +1,39 @@
+#pragma once
+// Stage 3, refinement and uncertainty (Ceres Solver): Levenberg-Marquardt on the weighted target
+// residuals over the active parameters from the best point so far, with the Jacobian by central
+// differences of real virtual tests (common random numbers make the differences smooth), and
+// the covariance of the parameters from Ceres' Covariance on the standardised residuals
+// r / se (se: the measured and simulated targets' sampling errors combined):
+//     Cov(u) = (J' J)^-1,   J = d(r / se) / du   (coded units)
+// mapped to natural units by the factor coding (log scale: d ln v / du = (ln high - ln low) / 2).
+// A parameter is reported not identifiable when the covariance is rank deficient in its
+// direction or its standard error exceeds the half-width of its range (the data cannot tell
+// its value within the range searched).
+#include <string>
+#include <vector>
+
+#include "calibration/calibrate/evaluator.hpp"
+
+namespace bpmcal::calib {
+
+struct RefinementResult {
+  bool ran = false;
+  std::string summary;              // Ceres' brief report
+  int iterations = 0;
+  std::vector<double> start, end;   // full coded vectors
+  double start_objective = 0.0, end_objective = 0.0;
+  bool covariance_ok = false;
+  std::vector<int> active;          // free-parameter indices the covariance is over
+  std::vector<double> se_coded;     // per active parameter
+  std::vector<double> se_natural;   // per active parameter (SI)
+  std::vector<std::vector<double>> correlation;  // active x active
+  std::vector<bool> identifiable;   // per active parameter
+  std::string note;
+};
+
+// Evaluations the refinement needs at most (for the budget reserve).
+int refinement_evaluations(int active, const RefinementOptions& o);
+
+RefinementResult run_refinement(Evaluator& ev, const CalibrationSpec& spec, const std::vector<int>& active);
+
+}  // namespace bpmcal::calib

@@ -1,0 +1,307 @@
+#include "calibration/calibrate/surrogate_search.hpp"
+
+#include <nlopt.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <numeric>
+
+#include "doe/latin_hypercube.hpp"
+#include "doe/linear_model.hpp"
+#include "doe/model_terms.hpp"
+
+namespace bpmcal::calib {
+
+namespace {
+
+double response_of(const TargetRow& r) {
+  if (!std::isfinite(r.achieved)) return kNaN;
+  if (r.kind == TargetKind::strength_distance) return r.achieved;
+  return r.achieved > 0.0 ? std::log(r.achieved) : kNaN;
+}
+
+double term_value(const doe::Term& t, const std::vector<double>& u) {
+  double v = 1.0;
+  for (std::size_t j = 0; j < t.power.size(); ++j)
+    for (int p = 0; p < t.power[j]; ++p) v *= u[j];
+  return v;
+}
+
+struct FittedTarget {
+  SurrogateModel model;
+  std::vector<doe::Term> terms;  // parallel to coef after the intercept
+  bool ok = false;
+};
+
+// Second-order model (interactions dropped when the points are too few for them).
+FittedTarget fit_target(const std::string& name, const std::vector<std::vector<double>>& u,
+                        const std::vector<double>& y, int p) {
+  FittedTarget f;
+  f.model.target = name;
+  std::vector<std::size_t> rows;
+  for (std::size_t i = 0; i < y.size(); ++i)
+    if (std::isfinite(y[i])) rows.push_back(i);
+  std::vector<doe::Term> terms;
+  for (int j = 0; j < p; ++j) terms.push_back(doe::main_effect(p, j));
+  const std::size_t linear = terms.size();
+  for (int i = 0; i < p; ++i)
+    for (int j = i + 1; j < p; ++j) terms.push_back(doe::interaction(p, i, j));
+  for (int j = 0; j < p; ++j) terms.push_back(doe::square(p, j));
+  if (rows.size() < terms.size() + 3) {
+    std::vector<doe::Term> t(terms.begin(), terms.begin() + static_cast<long>(linear));
+    for (int j = 0; j < p; ++j) t.push_back(doe::square(p, j));
+    terms = t;
+  }
+  if (rows.size() < terms.size() + 2) {
+    terms.resize(linear);
+  }
+  if (rows.size() < terms.size() + 2) return f;
+  doe::FitRequest req;
+  req.coded.resize(static_cast<long>(rows.size()), p);
+  req.y.resize(static_cast<long>(rows.size()));
+  for (std::size_t r = 0; r < rows.size(); ++r) {
+    for (int j = 0; j < p; ++j) req.coded(static_cast<long>(r), j) = u[rows[r]][static_cast<std::size_t>(j)];
+    req.y(static_cast<long>(r)) = y[rows[r]];
+  }
+  req.terms = terms;
+  const doe::LinearFit fit = doe::fit_linear_model(req);
+  for (std::size_t c = 0; c < fit.columns.size(); ++c) {
+    const auto& col = fit.columns[c];
+    if (col.kind == doe::ColumnKind::intercept) {
+      f.model.terms.push_back("1");
+      f.terms.push_back(doe::Term{std::vector<int>(static_cast<std::size_t>(p), 0)});
+      f.model.powers.push_back(f.terms.back().power);
+    } else if (col.kind == doe::ColumnKind::term) {
+      f.model.terms.push_back(col.label);
+      f.terms.push_back(col.term);
+      f.model.powers.push_back(col.term.power);
+    } else {
+      continue;
+    }
+    f.model.coef.push_back(fit.beta(static_cast<long>(c)));
+  }
+  f.model.r2 = fit.r2;
+  f.model.r2_pred = std::isfinite(fit.r2_pred) ? fit.r2_pred : 0.0;
+  f.model.points = static_cast<int>(rows.size());
+  f.ok = true;
+  return f;
+}
+
+double predict(const FittedTarget& f, const std::vector<double>& u) {
+  double v = 0.0;
+  for (std::size_t c = 0; c < f.terms.size(); ++c) v += f.model.coef[c] * term_value(f.terms[c], u);
+  return v;
+}
+
+double objective_from(const std::vector<TargetWeight>& w, const std::vector<double>& measured,
+                      const std::vector<double>& pred) {
+  double obj = 0.0;
+  for (std::size_t t = 0; t < w.size(); ++t) {
+    double r;
+    if (w[t].kind == TargetKind::strength_distance) r = std::max(0.0, pred[t]);
+    else r = (std::exp(pred[t]) - measured[t]) / measured[t];
+    obj += w[t].weight * r * r;
+  }
+  return obj;
+}
+
+std::vector<double> to_full(const std::vector<double>& u, const std::vector<int>& active, int k) {
+  std::vector<double> x(static_cast<std::size_t>(k), 0.0);
+  for (std::size_t a = 0; a < active.size(); ++a) x[static_cast<std::size_t>(active[a])] = u[a];
+  return x;
+}
+
+std::vector<double> to_active(const std::vector<double>& x, const std::vector<int>& active) {
+  std::vector<double> u;
+  for (int a : active) u.push_back(x[static_cast<std::size_t>(a)]);
+  return u;
+}
+
+}  // namespace
+
+double surrogate_objective(const std::vector<SurrogateModel>& models, const std::vector<TargetWeight>& weights,
+                           const std::vector<double>& measured, const std::vector<double>& u) {
+  std::vector<double> pred;
+  for (const auto& m : models) {
+    double v = 0.0;
+    for (std::size_t c = 0; c < m.coef.size(); ++c) v += m.coef[c] * term_value(doe::Term{m.powers[c]}, u);
+    pred.push_back(v);
+  }
+  return objective_from(weights, measured, pred);
+}
+
+FittingResult run_fitting(Evaluator& ev, const CalibrationSpec& spec, const ScreeningResult& screening, int reserve) {
+  FittingResult fr;
+  const int k = static_cast<int>(spec.free_parameters().size());
+  for (int j = 0; j < k; ++j)
+    if (screening.active[static_cast<std::size_t>(j)]) fr.active.push_back(j);
+  const int p = static_cast<int>(fr.active.size());
+  std::vector<double> measured;
+  {
+    // The measured value of each target (the surrogate objective needs them).
+    const EvaluationResult* any = ev.best();
+    for (std::size_t t = 0; t < spec.targets.size(); ++t)
+      measured.push_back(any ? any->targets.rows[t].measured : kNaN);
+  }
+
+  // 1. Space-filling runs over the active parameters.
+  if (!ev.best()) ev.evaluate(std::vector<double>(static_cast<std::size_t>(k), 0.0), "fitting design");
+  if (measured.empty() || !std::isfinite(measured[0])) {
+    measured.clear();
+    for (std::size_t t = 0; t < spec.targets.size(); ++t) measured.push_back(ev.best()->targets.rows[t].measured);
+  }
+  if (spec.fitting.lhs_runs > 0) {
+    doe::LhsOptions lo;
+    lo.runs = spec.fitting.lhs_runs;
+    lo.seed = spec.seed;
+    const doe::Design lhs = doe::latin_hypercube(p, lo);
+    for (int i = 0; i < lhs.runs() && ev.budget_left() > reserve; ++i) {
+      std::vector<double> u(static_cast<std::size_t>(p));
+      for (int j = 0; j < p; ++j) u[static_cast<std::size_t>(j)] = lhs.coded(i, j);
+      fr.design_seq.push_back(ev.evaluate(to_full(u, fr.active, k), "fitting design").seq);
+    }
+  }
+
+  // 2.-3. Trust-region rounds on the surrogate.
+  double radius = 1.0;
+  nlopt::srand(spec.seed);
+  for (int it = 1; it <= spec.fitting.max_iterations && ev.budget_left() > reserve; ++it) {
+    const EvaluationResult best = *ev.best();
+    const std::vector<double> center = to_active(best.coded, fr.active);
+    // Points for the fit: nearest the centre first, at least enough for a full quadratic.
+    std::vector<std::size_t> order(ev.history().size());
+    std::iota(order.begin(), order.end(), 0);
+    auto dist = [&](std::size_t i) {
+      const auto u = to_active(ev.history()[i].coded, fr.active);
+      double d = 0.0;
+      for (int j = 0; j < p; ++j) d = std::max(d, std::abs(u[static_cast<std::size_t>(j)] - center[static_cast<std::size_t>(j)]));
+      return d;
+    };
+    std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return dist(a) < dist(b); });
+    const std::size_t quad_terms = static_cast<std::size_t>(1 + 2 * p + p * (p - 1) / 2);
+    std::vector<std::size_t> use;
+    for (std::size_t i : order)
+      if (dist(i) <= 2.0 * radius || use.size() < quad_terms + 4) use.push_back(i);
+    std::vector<std::vector<double>> us;
+    for (std::size_t i : use) us.push_back(to_active(ev.history()[i].coded, fr.active));
+    std::vector<FittedTarget> fits;
+    bool adequate = true;
+    for (std::size_t t = 0; t < spec.targets.size(); ++t) {
+      std::vector<double> y;
+      for (std::size_t i : use) y.push_back(response_of(ev.history()[i].targets.rows[t]));
+      fits.push_back(fit_target(target_name(spec.targets[t].kind), us, y, p));
+      if (!fits.back().ok || fits.back().model.r2_pred < spec.fitting.min_r2) adequate = false;
+    }
+    fr.models.clear();
+    for (const auto& f : fits) fr.models.push_back(f.model);
+    SearchRound round;
+    round.iteration = it;
+    round.center = best.coded;
+    round.radius = radius;
+    if (!adequate) {
+      fr.direct = true;
+      fr.note = "surrogate inadequate (predicted R^2 below " + std::to_string(spec.fitting.min_r2) +
+                " or too few points) in round " + std::to_string(it) + ": direct BOBYQA on the simulations";
+      break;
+    }
+    auto surrogate = [&](const std::vector<double>& u) {
+      std::vector<double> pred;
+      for (const auto& f : fits) pred.push_back(predict(f, u));
+      return objective_from(spec.targets, measured, pred);
+    };
+    std::vector<double> lo(static_cast<std::size_t>(p)), hi(static_cast<std::size_t>(p));
+    for (int j = 0; j < p; ++j) {
+      lo[static_cast<std::size_t>(j)] = std::max(-1.0, center[static_cast<std::size_t>(j)] - radius);
+      hi[static_cast<std::size_t>(j)] = std::min(1.0, center[static_cast<std::size_t>(j)] + radius);
+    }
+    auto f_c = [](unsigned n, const double* x, double*, void* data) -> double {
+      auto* fn = static_cast<std::function<double(const std::vector<double>&)>*>(data);
+      return (*fn)(std::vector<double>(x, x + n));
+    };
+    std::function<double(const std::vector<double>&)> fn = surrogate;
+    std::vector<double> u = center;
+    double fval = surrogate(u);
+    {
+      nlopt::opt g(nlopt::GN_CRS2_LM, static_cast<unsigned>(p));
+      g.set_lower_bounds(lo);
+      g.set_upper_bounds(hi);
+      g.set_min_objective(f_c, &fn);
+      g.set_maxeval(3000);
+      std::vector<double> x = u;
+      double fx = fval;
+      try {
+        g.optimize(x, fx);
+      } catch (const std::exception&) {
+      }
+      if (fx < fval) u = x, fval = fx;
+      nlopt::opt l(nlopt::LN_BOBYQA, static_cast<unsigned>(p));
+      l.set_lower_bounds(lo);
+      l.set_upper_bounds(hi);
+      l.set_min_objective(f_c, &fn);
+      l.set_maxeval(1000);
+      l.set_xtol_abs(1e-6);
+      x = u;
+      fx = fval;
+      try {
+        l.optimize(x, fx);
+      } catch (const std::exception&) {
+      }
+      if (fx < fval) u = x, fval = fx;
+    }
+    round.method = "surrogate";
+    round.predicted = fval;
+    round.candidate = to_full(u, fr.active, k);
+    // Inactive parameters stay where the best point has them (the centre after screening).
+    for (int j = 0; j < k; ++j)
+      if (!screening.active[static_cast<std::size_t>(j)]) round.candidate[static_cast<std::size_t>(j)] = 0.0;
+    const EvaluationResult e = ev.evaluate(round.candidate, "fitting");
+    round.seq = e.seq;
+    round.achieved = e.objective;
+    round.improved = e.objective < best.objective * (1.0 - spec.fitting.tolerance);
+    fr.rounds.push_back(round);
+    if (!round.improved) radius *= spec.fitting.trust_shrink;
+    if (radius < 0.05) break;
+  }
+
+  // 4. Direct search on the simulations when the surrogate is not to be trusted.
+  if (fr.direct && ev.budget_left() > reserve) {
+    const EvaluationResult best = *ev.best();
+    const int evals = ev.budget_left() - reserve;
+    std::function<double(const std::vector<double>&)> fn = [&](const std::vector<double>& u) {
+      std::vector<double> x = best.coded;
+      for (int a = 0; a < p; ++a) x[static_cast<std::size_t>(fr.active[static_cast<std::size_t>(a)])] = u[static_cast<std::size_t>(a)];
+      if (ev.budget_left() <= reserve) return ev.best()->objective + 1.0;
+      const EvaluationResult e = ev.evaluate(x, "direct search");
+      SearchRound r;
+      r.iteration = static_cast<int>(fr.rounds.size()) + 1;
+      r.method = "direct";
+      r.candidate = e.coded;
+      r.center = best.coded;
+      r.radius = radius;
+      r.achieved = e.objective;
+      r.seq = e.seq;
+      r.improved = e.objective < best.objective;
+      fr.rounds.push_back(r);
+      return e.objective;
+    };
+    auto f_c = [](unsigned n, const double* x, double*, void* data) -> double {
+      auto* f = static_cast<std::function<double(const std::vector<double>&)>*>(data);
+      return (*f)(std::vector<double>(x, x + n));
+    };
+    nlopt::opt l(nlopt::LN_BOBYQA, static_cast<unsigned>(p));
+    l.set_lower_bounds(std::vector<double>(static_cast<std::size_t>(p), -1.0));
+    l.set_upper_bounds(std::vector<double>(static_cast<std::size_t>(p), 1.0));
+    l.set_min_objective(f_c, &fn);
+    l.set_maxeval(evals);
+    l.set_initial_step(std::max(0.05, 0.25 * radius));
+    std::vector<double> x = to_active(best.coded, fr.active);
+    double fx = 0.0;
+    try {
+      l.optimize(x, fx);
+    } catch (const std::exception&) {
+    }
+  }
+  return fr;
+}
+
+}  // namespace bpmcal::calib

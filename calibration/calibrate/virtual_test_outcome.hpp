@@ -1,0 +1,35 @@
+#pragma once
+// What one virtual SPB test contributes to a calibration: the quantities the lab-data code
+// measures on its record (same detection, same Hiramatsu-Oka strength as for the lab's rocks),
+// plus diagnostics. Plain doubles so that an outcome travels between MPI ranks and into the
+// campaign store bit-exactly (to_array / from_array).
+#include <array>
+#include <cstddef>
+
+#include "calibration/labdata/breakage_detection.hpp"
+#include "calibration/protocols/spb_test.hpp"
+
+namespace bpmcal::calib {
+
+struct TestOutcome {
+  bool valid = false;              // contact reached and the simulation stayed stable
+  bool broken = false;             // detection found a main breakage
+  double height_m = kNaN;          // plate gap at the contact threshold (m)
+  double mass_kg = kNaN;           // sphere mass at the unscaled density (kg)
+  double critical_force_N = kNaN;  // broken: main breakage; unbroken: highest force (N)
+  double strength_Pa = kNaN;       // thesis Eq. 19 (a lower bound when unbroken)
+  double compression_at_break = kNaN;  // (-)
+  double secant_stiffness_N_per_m = kNaN;
+  double t10_percent = kNaN;
+  double largest_fragment = kNaN;  // mass fraction (-)
+  double broken_bonds = 0, bonds = 0, steps = 0, mass_scale = 1;
+
+  static constexpr std::size_t kFields = 14;
+  std::array<double, kFields> to_array() const;
+  static TestOutcome from_array(const std::array<double, kFields>& a);
+};
+
+// Detection on the test's record with the options the measured data set is analysed with.
+TestOutcome outcome_of(const SpbResult& r, const DetectionOptions& detection);
+
+}  // namespace bpmcal::calib
