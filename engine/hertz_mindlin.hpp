@@ -63,8 +63,12 @@ struct HertzMindlinResult {
   const double fn_el = (2.0 / 3.0) * sn * dn;          // Eq. 2
   const double root = std::sqrt(m_star * sq);          // sqrt(m*) (R* dn)^(1/4)
   const double cn = pc.damping_n * root;               // = -2 sqrt(5/6) beta sqrt(S_n m*)
-  const double fn = fn_el - cn * vn;                    // Eq. 3
+  double fn = fn_el - cn * vn;                          // Eq. 3
   Eigen::Vector3d fd = (-cn * vn) * n;                  // damping force on i, normal part
+  if (pc.no_tension && fn < 0.0) {                      // non-adhesive: no pull
+    fn = 0.0;
+    fd = -fn_el * n;
+  }
 
   // Rotate the spring into the current tangent plane, keeping its length.
   const double s2 = shear.squaredNorm();

@@ -69,6 +69,7 @@ void MaterialTable::rebuild_pairs() {
       p.damping_t = p.damping * std::sqrt(8.0 * p.g_star);
       p.friction = in.friction;
       p.rolling = in.rolling_friction;
+      p.no_tension = in.no_tension;
     }
   }
 }

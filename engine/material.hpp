@@ -25,6 +25,10 @@ struct Interaction {
   double friction = 0.5;           // coefficient of static friction mu_s (-), Table 6 rock-rock
   double restitution = 0.2;        // coefficient of restitution e, 0 < e <= 1 (-), Table 6
   double rolling_friction = 0.001; // coefficient of rolling friction mu_r (-), Table 6
+  // Non-adhesive contact: the total normal force is clamped at zero, so the viscous damping of
+  // Eq. 3 cannot pull separating surfaces together (as LIGGGHTS's limitForce). Applied to
+  // particle-wall contacts; off by default, which is Eq. 3 as EDEM documents it.
+  bool no_tension = false;
 
   static Interaction rock_rock() { return {}; }
   static Interaction rock_steel() { return {0.7, 0.25, 0.001}; }  // thesis Table 6 rock-steel
@@ -39,6 +43,7 @@ struct PairConstants {
   double damping_t = 0;     // damping sqrt(8 G*) (sqrt(Pa)): c_t = damping_t sqrt(m* sqrt(R* dn))
   double friction = 0;      // mu_s (-)
   double rolling = 0;       // mu_r (-)
+  bool no_tension = false;  // Interaction::no_tension
 };
 
 // Damping ratio beta of thesis Eq. 7 for restitution e in (0, 1]; beta <= 0.

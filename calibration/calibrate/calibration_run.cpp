@@ -129,17 +129,29 @@ int run_calibration(CalibrationSpec spec, const CalibrationRunOptions& o, const 
   DetectionOptions detection = analysis_options_for(ds.info).detection;
   detection.compression_limit = spec.base_config.options.press.compression_limit;
   const std::string dataset_sha = io::sha256_tree(spec.dataset);
-  const std::string spec_sha = io::sha256_hex(spec.text + "\n" + dataset_sha);
+  // A campaign is the spec, the data set, the (pruned) templates and the program version: a
+  // store made under any other is not resumed.
+  std::string campaign_text = spec.text + "\n" + dataset_sha + "\n" + BPMCAL_VERSION + "\n";
+  for (const auto& t : spec.templates) {
+    char buf[96];
+    for (std::size_t i = 0; i < t.size(); ++i) {
+      std::snprintf(buf, sizeof buf, "%a %a %a %a\n", t.x[i].x(), t.x[i].y(), t.x[i].z(), t.r[i]);
+      campaign_text += buf;
+    }
+  }
+  const std::string spec_sha = io::sha256_hex(campaign_text);
 
   // --- The campaign folder and its store (rank 0). ---
   const fs::path store_file = o.out / "campaign.sqlite";
   std::unique_ptr<CampaignStore> store;
+  int tests_at_open = 0;
   if (mpi.root()) {
     if (o.force && !o.resume) {
       for (const char* f : {"campaign.sqlite", "campaign.sqlite-wal", "campaign.sqlite-shm"}) fs::remove(o.out / f);
     }
     fs::create_directories(o.out);
     store = std::make_unique<CampaignStore>(store_file, spec_sha, o.resume);
+    tests_at_open = store->test_count();
   }
   if (mpi.any(false)) return 1;
 
@@ -186,7 +198,7 @@ int run_calibration(CalibrationSpec spec, const CalibrationRunOptions& o, const 
         << " rocks, " << measured.broken << " broken)\n  " << k << " free parameters, " << spec.tests
         << " virtual tests per evaluation, budget " << spec.budget << " evaluations, " << mpi.size() << " rank(s) x "
         << (threads > 0 ? threads : static_cast<int>(std::thread::hardware_concurrency())) << " thread(s)"
-        << (store && store->resumed() ? ", resuming (" + std::to_string(store->test_count()) + " tests in the store)" : "")
+        << (store && store->resumed() ? ", resuming (" + std::to_string(tests_at_open) + " tests in the store)" : "")
         << "\n";
     out.flush();
   }
@@ -245,6 +257,7 @@ int run_calibration(CalibrationSpec spec, const CalibrationRunOptions& o, const 
   w.member("templates", tnames);
   w.member("evaluations", static_cast<int>(ev.history().size()));
   w.member("virtual_tests_simulated", ev.simulated_tests());
+  w.member("tests_in_store_at_start", tests_at_open);
   w.member("ranks", mpi.size());
   {
     const std::time_t now = std::time(nullptr);

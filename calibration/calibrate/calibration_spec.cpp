@@ -7,6 +7,7 @@
 
 #include "calibration/input_error.hpp"
 #include "calibration/io/toml_keys.hpp"
+#include "calibration/calibrate/template_pruning.hpp"
 #include "calibration/protocols/cluster_source.hpp"
 #include "doe/fractional_factorial.hpp"
 #include "doe/plackett_burman.hpp"
@@ -124,7 +125,7 @@ CalibrationSpec read_calibration_spec(const fs::path& path) {
   }
 
   if (const toml::table* t = rd.table(root, "plan")) {
-    io::reject_unknown_keys(s.file, *t, "plan.", {"clusters", "tests", "heights", "random_orientation", "threads"});
+    io::reject_unknown_keys(s.file, *t, "plan.", {"clusters", "tests", "heights", "random_orientation", "threads", "min_coordination"});
     if (const toml::node* n = t->get("clusters")) {
       if (!n->is_array() || n->as_array()->empty()) rd.fail(n, "plan.clusters", "expected a list of cluster files");
       for (const auto& e : *n->as_array()) {
@@ -136,6 +137,7 @@ CalibrationSpec read_calibration_spec(const fs::path& path) {
       }
     }
     rd.integer(*t, "tests", "plan.", s.tests, 3);
+    rd.integer(*t, "min_coordination", "plan.", s.min_coordination, 0);
     rd.integer(*t, "threads", "plan.", s.threads, 0);
     rd.boolean(*t, "random_orientation", "plan.", s.random_orientation);
     if (const toml::node* n = t->get("heights")) {
@@ -272,6 +274,14 @@ CalibrationSpec read_calibration_spec(const fs::path& path) {
             std::to_string(s.budget) + " is too small for the chosen design: screening and the fitting design of " +
                 std::to_string(k) + " free parameters need " + std::to_string(need) +
                 " evaluations, plus at least one verification run");
+  for (auto& t : s.templates) {
+    int removed = 0;
+    t = prune_weakly_bonded(t, s.base_config.material.formation.contact_factor, s.min_coordination, &removed);
+    s.pruned.push_back(removed);
+    if (t.size() < 8)
+      throw InputError(s.file, 0, "plan.min_coordination",
+                       "template " + t.name + " keeps only " + std::to_string(t.size()) + " spheres after pruning");
+  }
   s.base_config.plan.templates = s.templates;
   s.base_config.plan.tests = s.tests;
   validate_spb_config(s.base_config, s.base.empty() ? s.file : s.base.string());

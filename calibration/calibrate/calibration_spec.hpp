@@ -7,7 +7,7 @@
 //   base = "../spb-examples/table6.toml"   # fixed parameters: a `bpmcal spb` parameter file
 //   seed = 2012
 //   [plan]        clusters = [...], tests = 32, heights = "dataset" | [mm, ...],
-//                 random_orientation = true, threads = 0
+//                 random_orientation = true, threads = 0, min_coordination = 3
 //   [mass_scaling] enabled = true, reference_kn = 1670e9, reference_shear_modulus = 5.571e8
 //   [parameters]  NAME = { low = , high = , scale = "log" | "linear" }  or  NAME = { value = }
 //   [targets]     NAME = weight, ...
@@ -58,6 +58,8 @@ struct CalibrationSpec {
   std::vector<std::filesystem::path> clusters;  // resolved
   std::vector<ClusterTemplate> templates;       // read from `clusters`
   int tests = 32;
+  int min_coordination = 3;          // prune template spheres with fewer would-be bonds
+  std::vector<int> pruned;           // spheres pruned per template
   bool heights_from_dataset = true;
   std::vector<double> heights_m;     // when not from the data set
   bool random_orientation = true;

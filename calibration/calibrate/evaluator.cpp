@@ -148,7 +148,7 @@ EvaluationResult Evaluator::evaluate(const std::vector<double>& coded_in, const 
     if (failure) std::rethrow_exception(failure);
     throw std::runtime_error("a virtual test failed on another MPI rank");
   }
-  simulated_ += static_cast<int>(mine.size());
+  simulated_ += static_cast<int>(missing.size());  // by all ranks
 
   // Every rank gets every outcome.
   if (mpi_.size() > 1) {

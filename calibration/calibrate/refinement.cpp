@@ -17,6 +17,8 @@ public:
   SimulatedResiduals(Evaluator& ev, const CalibrationSpec& spec, const std::vector<double>& base,
                      const std::vector<int>& active, bool standardised)
       : ev_(ev), spec_(spec), base_(base), active_(active), standardised_(standardised) {
+    // The covariance's Jacobian at the final point is part of the result: it may run past the
+    // budget (by at most 2 p evaluations); the search itself may not.
     set_num_residuals(static_cast<int>(spec.targets.size()));
     mutable_parameter_block_sizes()->push_back(static_cast<int>(active.size()));
   }
@@ -51,7 +53,7 @@ private:
     const std::string key = evaluation_key(ev_.natural_of(x));
     bool known = false;
     for (const auto& h : ev_.history()) known = known || h.key == key;
-    if (!known && ev_.budget_left() <= 0) return false;
+    if (!known && !standardised_ && ev_.budget_left() <= 0) return false;
     const EvaluationResult e = ev_.evaluate(x, "refinement");
     r.clear();
     for (std::size_t t = 0; t < spec_.targets.size(); ++t) {
@@ -71,6 +73,28 @@ private:
   std::vector<double> base_;
   std::vector<int> active_;
   bool standardised_;
+};
+
+// r = r0 + J (u - u0): the linearisation the covariance is computed from.
+class LinearResiduals : public ceres::CostFunction {
+public:
+  LinearResiduals(std::vector<double> jac, std::vector<double> r0, std::vector<double> u0)
+      : jac_(std::move(jac)), r0_(std::move(r0)), u0_(std::move(u0)) {
+    set_num_residuals(static_cast<int>(r0_.size()));
+    mutable_parameter_block_sizes()->push_back(static_cast<int>(u0_.size()));
+  }
+  bool Evaluate(double const* const* parameters, double* residuals, double** jacobians) const override {
+    const std::size_t m = r0_.size(), p = u0_.size();
+    for (std::size_t i = 0; i < m; ++i) {
+      residuals[i] = r0_[i];
+      for (std::size_t j = 0; j < p; ++j) residuals[i] += jac_[i * p + j] * (parameters[0][j] - u0_[j]);
+    }
+    if (jacobians && jacobians[0]) std::copy(jac_.begin(), jac_.end(), jacobians[0]);
+    return true;
+  }
+
+private:
+  std::vector<double> jac_, r0_, u0_;
 };
 
 }  // namespace
@@ -121,16 +145,28 @@ RefinementResult run_refinement(Evaluator& ev, const CalibrationSpec& spec, cons
   u.clear();
   for (int a : active) u.push_back(now_best.coded[static_cast<std::size_t>(a)]);
 
-  // Covariance on the standardised residuals at the best point.
+  // Covariance on the standardised residuals at the best point: their Jacobian by central
+  // differences (virtual tests), handed to Ceres as a fixed linearisation r0 + J (u - u0), whose
+  // covariance is (J' J)^-1.
+  const int m = static_cast<int>(spec.targets.size());
+  std::vector<double> jac(static_cast<std::size_t>(m * p)), r0(static_cast<std::size_t>(m));
+  {
+    SimulatedResiduals sr(ev, spec, now_best.coded, active, true);
+    const double* params[] = {u.data()};
+    double* jacs[] = {jac.data()};
+    if (!sr.Evaluate(params, r0.data(), jacs)) jac.assign(jac.size(), 0.0);
+  }
+  bool finite = true;
+  for (double x : jac) finite = finite && std::isfinite(x);
   ceres::Problem cp;
-  cp.AddResidualBlock(new SimulatedResiduals(ev, spec, now_best.coded, active, true), nullptr, u.data());
+  cp.AddResidualBlock(new LinearResiduals(jac, r0, u), nullptr, u.data());
   ceres::Covariance::Options co;
   co.algorithm_type = ceres::DENSE_SVD;
   co.null_space_rank = -1;
   co.min_reciprocal_condition_number = 1e-12;
   ceres::Covariance cov(co);
   std::vector<std::pair<const double*, const double*>> blocks = {{u.data(), u.data()}};
-  if (ev.budget_left() >= 0 && cov.Compute(blocks, &cp)) {
+  if (finite && cov.Compute(blocks, &cp)) {
     std::vector<double> c(static_cast<std::size_t>(p * p));
     cov.GetCovarianceBlock(u.data(), u.data(), c.data());
     rr.covariance_ok = true;

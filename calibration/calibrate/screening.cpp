@@ -105,6 +105,17 @@ ScreeningResult run_screening(Evaluator& ev, const CalibrationSpec& spec) {
     }
     s.responses.push_back(std::move(resp));
   }
+  // Lenth's pseudo standard error needs enough effects to tell the inert from the active
+  // (Lenth 1989 studies m >= 7); a smaller design screens nothing: every factor stays.
+  const int effects = s.responses.empty() || !s.responses.front().analysis.lenth ? 0 : s.responses.front().analysis.lenth->m;
+  if (effects < 7) {
+    for (int j = 0; j < k; ++j) {
+      s.active[static_cast<std::size_t>(j)] = true;
+      s.reason[static_cast<std::size_t>(j)] = "active: the " + std::to_string(n) + "-run design estimates " +
+                                              std::to_string(effects) + " effects, too few for Lenth's method (7+)";
+    }
+    return s;
+  }
   for (int j = 0; j < k; ++j) {
     const auto jj = static_cast<std::size_t>(j);
     s.active[jj] = best_ratio[jj] > 1.0;

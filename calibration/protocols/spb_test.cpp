@@ -113,8 +113,12 @@ SpbResult run_spb_test(const ClusterTemplate& t, const SpbMaterial& m, const Spb
   engine::Material rock = m.rock, steel = m.steel;
   rock.density *= o.mass_scale;  // the Rayleigh step sees the scaled density too
   const std::uint32_t mat_rock = w.materials.add(rock, m.rock_rock);
-  const std::uint32_t mat_steel = w.materials.add(steel, m.rock_steel);
-  w.materials.set_interaction(mat_rock, mat_steel, m.rock_steel);
+  // The plates touch a loose rock: the contact cannot pull (the lab's load cell never reads
+  // tension from it), though Eq. 3's damping would when fragments fly off after breakage.
+  engine::Interaction plate = m.rock_steel;
+  plate.no_tension = true;
+  const std::uint32_t mat_steel = w.materials.add(steel, plate);
+  w.materials.set_interaction(mat_rock, mat_steel, plate);
   const auto order = engine::morton_order(x, 2.0 * rmax);  // cache-friendly sphere order
   for (std::uint32_t k : order) {
     w.spheres.add(x[k], r[k], rock.density, mat_rock, k);

@@ -1,0 +1,177 @@
+// Whole campaigns on a tiny rock: kill -9 and --resume, two MPI ranks, and a twin experiment.
+#include <catch2/catch.hpp>
+
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+
+#include "calibration/calibrate/calibration_run.hpp"
+#include "calibration/calibrate/campaign_store.hpp"
+#include "calibration/labdata/dataset_folder.hpp"
+#include "calibration/protocols/cluster_source.hpp"
+#include "calibration/protocols/spb_batch.hpp"
+
+using namespace bpmcal;
+using namespace bpmcal::calib;
+namespace fs = std::filesystem;
+
+namespace {
+
+const std::string kRoot = BPMCAL_SOURCE_DIR;
+
+fs::path work_dir(const std::string& name) {
+  const fs::path d = fs::temp_directory_path() / ("bpmcal_campaign_" + name);
+  fs::remove_all(d);
+  fs::create_directories(d);
+  return d;
+}
+
+// A 19-sphere face-centred cubic ball: every sphere held by at least 3 bonds.
+fs::path write_ball(const fs::path& dir) {
+  const ClusterTemplate t = fcc_ball(2e-3, 4.1e-3);
+  const fs::path f = dir / "ball.xyzr";
+  std::ofstream o(f);
+  o.precision(17);
+  for (std::size_t i = 0; i < t.size(); ++i) o << t.x[i].x() << " " << t.x[i].y() << " " << t.x[i].z() << " " << t.r[i] << "\n";
+  return f;
+}
+
+fs::path write_spec(const fs::path& dir, const fs::path& ball, const std::string& dataset, int tests,
+                    const std::string& tail) {
+  const fs::path f = dir / "spec.toml";
+  std::ofstream o(f);
+  o << "name = \"tiny\"\ndataset = \"" << dataset << "\"\nbase = \"" << kRoot << "/data/calibration/base.toml\"\n"
+    << "seed = 5\n[plan]\nclusters = [\"" << ball.string() << "\"]\ntests = " << tests
+    << "\nheights = [14.0, 16.0, 18.0]\nmin_coordination = 3\n"
+    << "[parameters]\nsigma_c = { low = 2e7, high = 2e8, scale = \"log\" }\n"
+    << "kn = { low = 2e12, high = 2e13, scale = \"log\" }\n"
+    << "shear_modulus = { value = 1e10 }\n"
+    << "[targets]\nmean_strength = 1.0\nmedian_compression = 1.0\n" << tail;
+  return f;
+}
+
+std::string slurp(const fs::path& f) {
+  std::ifstream in(f);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+// The part of calibration.json that must not depend on how the campaign ran: parameter values,
+// targets, objective (provenance has the rank count and the date).
+std::string result_part(const fs::path& out) {
+  const std::string j = slurp(out / "calibration.json");
+  const auto a = j.find("\"parameters\":");
+  const auto b = j.find("\"screening\":");
+  return a == std::string::npos || b == std::string::npos ? std::string("(missing)") : j.substr(a, b - a);
+}
+
+int run(const std::string& cmd) {
+  const int s = std::system(cmd.c_str());
+  return WIFEXITED(s) ? WEXITSTATUS(s) : -1;
+}
+
+const char* kTail = "[screening]\ncenter_points = 1\n[fitting]\nlhs_runs = 2\nmax_iterations = 2\n"
+                    "[refinement]\nenabled = false\n[budget]\nevaluations = 10\n";
+
+}  // namespace
+
+TEST_CASE("slow: a campaign killed with SIGKILL resumes to the same result without repeating a test") {
+  const fs::path dir = work_dir("resume");
+  const fs::path spec = write_spec(dir, write_ball(dir), kRoot + "/data/spb/kallered-synthetic", 6, kTail);
+  const std::string bin = BPMCAL_BINARY;
+  const auto t0 = std::chrono::steady_clock::now();
+  REQUIRE(run(bin + " calibrate --spec " + spec.string() + " --out " + (dir / "a").string() +
+              " --quiet --no-best --threads 2 > " + (dir / "a.log").string() + " 2>&1") == 0);
+  const double full = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  const std::string ref = result_part(dir / "a");
+  REQUIRE(ref != "(missing)");
+
+  // Kill part-way, then resume.
+  char kill_after[32];
+  std::snprintf(kill_after, sizeof kill_after, "%.2f", std::max(0.3, 0.5 * full));
+  const int killed = run("timeout -s KILL " + std::string(kill_after) + " " + bin + " calibrate --spec " +
+                         spec.string() + " --out " + (dir / "b").string() + " --quiet --no-best --threads 2 > /dev/null 2>&1");
+  CHECK(killed != 0);
+  CHECK_FALSE(fs::exists(dir / "b" / "calibration.json"));
+  REQUIRE(run(bin + " calibrate --spec " + spec.string() + " --out " + (dir / "b").string() +
+              " --resume --quiet --no-best --threads 2 > " + (dir / "b.log").string() + " 2>&1") == 0);
+  CHECK(result_part(dir / "b") == ref);
+  // No test simulated twice: the resumed run simulated exactly those the store lacked.
+  const std::string ja = slurp(dir / "a" / "calibration.json"), jb = slurp(dir / "b" / "calibration.json");
+  auto field = [](const std::string& j, const std::string& k) {
+    const auto p = j.find("\"" + k + "\": ");
+    return p == std::string::npos ? -1 : std::atoi(j.c_str() + p + k.size() + 4);
+  };
+  const int total = field(ja, "virtual_tests_simulated");
+  const int resumed = field(jb, "virtual_tests_simulated");
+  CHECK(total == field(ja, "evaluations") * 6);
+  const int at_start = field(jb, "tests_in_store_at_start");
+  CHECK(at_start > 0);
+  CHECK(resumed < total);
+  CHECK(resumed + at_start == total);
+}
+
+TEST_CASE("slow: a two-rank MPI campaign equals the single-process one") {
+  const fs::path dir = work_dir("mpi");
+  const fs::path spec = write_spec(dir, write_ball(dir), kRoot + "/data/spb/kallered-synthetic", 6, kTail);
+  const std::string bin = BPMCAL_BINARY;
+  REQUIRE(run(bin + " calibrate --spec " + spec.string() + " --out " + (dir / "one").string() +
+              " --quiet --no-best --threads 1 > /dev/null 2>&1") == 0);
+  // OpenMPI refuses root unless told; --oversubscribe lets 2 ranks run on any core count.
+  const std::string mpirun = "OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 OMPI_MCA_rmaps_base_oversubscribe=1 "
+                             "mpirun -n 2 --oversubscribe ";
+  REQUIRE(run(mpirun + bin + " calibrate --spec " + spec.string() + " --out " + (dir / "two").string() +
+              " --quiet --no-best --threads 1 > " + (dir / "two.log").string() + " 2>&1") == 0);
+  CHECK(result_part(dir / "two") == result_part(dir / "one"));
+  CHECK(slurp(dir / "two" / "calibration.json").find("\"ranks\": 2") != std::string::npos);
+}
+
+TEST_CASE("slow: twin experiment recovers the bond strength and stiffness of virtual records within 10 percent") {
+  // "Lab" records made by the virtual SPB test at known parameters (other rocks: another seed),
+  // then calibrated back with the same protocol.
+  const fs::path dir = work_dir("twin");
+  const fs::path ball = write_ball(dir);
+  const double sigma_true = 6.1e7, kn_true = 7.5e12;
+  {
+    BatchPlan plan;
+    plan.templates = {read_cluster_template(ball)};
+    plan.tests = 24;
+    plan.seed = 99;
+    plan.heights_m = {14e-3, 16e-3, 18e-3};
+    SpbConfig cfg;
+    read_spb_config(kRoot + "/data/calibration/base.toml", cfg);
+    CalibParameter s, k, g;
+    s.name = "sigma_c", s.fixed = true, s.value = sigma_true;
+    k.name = "kn", k.fixed = true, k.value = kn_true;
+    g.name = "shear_modulus", g.fixed = true, g.value = 1e10;
+    const MaterialPoint mp = material_point({s, k, g}, {}, cfg.material, cfg.options, MassScaling{});
+    const BatchResult br = run_batch(plan, mp.material, mp.options, 2);
+    write_batch(br, plan, mp.material, mp.options, dir / "lab", true);
+  }
+  const fs::path spec = write_spec(dir, ball, (dir / "lab").string(), 12,
+                                   "[screening]\ncenter_points = 1\n[fitting]\nlhs_runs = 4\nmax_iterations = 4\n"
+                                   "tolerance = 0.001\n[refinement]\nenabled = true\nmax_iterations = 1\nstep = 0.05\n"
+                                   "[budget]\nevaluations = 24\n");
+  CalibrationRunOptions o;
+  o.out = dir / "cal";
+  o.quiet = true;
+  o.write_best = false;
+  o.threads = 2;
+  MpiContext mpi;
+  std::ostringstream log;
+  REQUIRE(run_calibration(read_calibration_spec(spec), o, mpi, log) == 0);
+  const std::string j = slurp(dir / "cal" / "calibration.json");
+  auto value_of = [&](const std::string& name) {
+    const auto p = j.find("\"name\": \"" + name + "\"");
+    const auto v = j.find("\"value\": ", p);
+    return std::strtod(j.c_str() + v + 9, nullptr);
+  };
+  INFO(log.str());
+  CHECK(value_of("sigma_c") == Approx(sigma_true).epsilon(0.10));
+  CHECK(value_of("kn") == Approx(kn_true).epsilon(0.10));
+}

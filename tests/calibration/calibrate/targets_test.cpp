@@ -1,0 +1,87 @@
+#include <catch2/catch.hpp>
+
+#include <cmath>
+
+#include "calibration/calibrate/calibration_targets.hpp"
+
+using namespace bpmcal::calib;
+
+TEST_CASE("Wasserstein-1 of shifted and of unequal-size samples matches the closed form") {
+  // A shift by c moves every quantile by c: W1 = c.
+  CHECK(wasserstein1({1, 2, 3, 4}, {3, 4, 5, 6}) == Approx(2.0).epsilon(1e-14));
+  // {0, 1} against {0, 0, 1, 1}: identical empirical distributions.
+  CHECK(wasserstein1({0, 1}, {0, 0, 1, 1}) == Approx(0.0).margin(1e-15));
+  // {0} against {0, 1}: half the mass moves by 1.
+  CHECK(wasserstein1({0}, {0, 1}) == Approx(0.5).epsilon(1e-14));
+  // Uniform grids: {0, 1, 2} against {0, 3}: quantile functions differ by |0-0| on [0,1/3],
+  // |1-0| on [1/3,1/2], |1-3| on [1/2,2/3], |2-3| on [2/3,1] -> 1/6 + 2/6 + 1/3 = 5/6.
+  CHECK(wasserstein1({0, 1, 2}, {0, 3}) == Approx(5.0 / 6.0).epsilon(1e-14));
+}
+
+namespace {
+
+std::vector<TestOutcome> outcomes(const std::vector<double>& strengths, const std::vector<double>& comp) {
+  std::vector<TestOutcome> v;
+  for (std::size_t i = 0; i < strengths.size(); ++i) {
+    TestOutcome o;
+    o.valid = true;
+    o.broken = true;
+    o.height_m = 0.025;
+    o.strength_Pa = strengths[i];
+    o.compression_at_break = comp[i];
+    o.secant_stiffness_N_per_m = 1e7;
+    v.push_back(o);
+  }
+  return v;
+}
+
+}  // namespace
+
+TEST_CASE("targets of identical samples vanish and a scaled sample gives its relative error") {
+  const std::vector<double> s = {8e6, 10e6, 12e6, 15e6, 9e6, 11e6, 14e6, 7e6};
+  const std::vector<double> c = {0.03, 0.04, 0.05, 0.045, 0.035, 0.04, 0.05, 0.03};
+  const StrengthSample m = sample_of(outcomes(s, c));
+  const std::vector<TargetWeight> w = {{TargetKind::mean_strength, 1.0},
+                                       {TargetKind::weibull_modulus, 1.0},
+                                       {TargetKind::median_compression, 1.0},
+                                       {TargetKind::strength_distance, 1.0}};
+  const TargetEvaluation same = evaluate_targets(m, m, w);
+  CHECK(same.objective == Approx(0.0).margin(1e-20));
+  // Every strength x 1.1: mean +10 %, the Weibull modulus unchanged (a scale family), the
+  // distance = 0.1 x measured mean / measured mean = 0.1; compression x 0.8: -20 %.
+  std::vector<double> s2 = s, c2 = c;
+  for (double& x : s2) x *= 1.1;
+  for (double& x : c2) x *= 0.8;
+  const TargetEvaluation e = evaluate_targets(m, sample_of(outcomes(s2, c2)), w);
+  CHECK(e.rows[0].residual == Approx(0.1).epsilon(1e-9));
+  CHECK(e.rows[1].residual == Approx(0.0).margin(1e-6));
+  CHECK(e.rows[2].residual == Approx(-0.2).epsilon(1e-9));
+  CHECK(e.rows[3].residual == Approx(0.1).epsilon(1e-9));
+  CHECK(e.objective == Approx(0.01 + 0.04 + 0.01).epsilon(1e-6));
+}
+
+TEST_CASE("too few broken rocks make a target fail with the fixed penalty") {
+  const std::vector<double> s = {8e6, 10e6, 12e6, 15e6, 9e6};
+  const std::vector<double> c = {0.03, 0.04, 0.05, 0.045, 0.035};
+  const StrengthSample m = sample_of(outcomes(s, c));
+  auto sim = outcomes({9e6, 10e6}, {0.04, 0.04});
+  const TargetEvaluation e = evaluate_targets(m, sample_of(sim), {{TargetKind::mean_strength, 2.0}});
+  CHECK_FALSE(e.complete);
+  CHECK(e.objective == Approx(2.0 * kFailedResidual * kFailedResidual));
+}
+
+TEST_CASE("unbroken virtual rocks enter the Weibull fit as censored values") {
+  std::vector<TestOutcome> v = outcomes({8e6, 10e6, 12e6, 15e6, 9e6}, {0.03, 0.04, 0.05, 0.045, 0.035});
+  TestOutcome u;
+  u.valid = true;
+  u.broken = false;
+  u.strength_Pa = 20e6;
+  v.push_back(u);
+  const StrengthSample s = sample_of(v);
+  CHECK(s.broken == 5);
+  CHECK(s.censored == 1);
+  CHECK(s.n == 6);
+  CHECK(s.mean_strength == Approx(10.8e6));
+  REQUIRE(s.weibull.ok);
+  CHECK(s.weibull.censored == 1);
+}
