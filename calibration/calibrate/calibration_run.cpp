@@ -435,18 +435,21 @@ int run_calibration(CalibrationSpec spec, const CalibrationRunOptions& o, const 
                     r.achieved * s.factor, 100.0 * r.residual, s.unit);
     out << line;
   }
-  out << "\n  parameter            value          std error   screening\n";
+  out << "\n  parameter           value           std error  screening\n";
   for (std::size_t j = 0; j < free.size(); ++j) {
     double se = kNaN;
     for (std::size_t a = 0; a < refinement.active.size(); ++a)
       if (refinement.active[a] == static_cast<int>(j) && a < refinement.se_natural.size()) se = refinement.se_natural[a];
-    char line[200];
-    std::snprintf(line, sizeof line, "  %-19s %-13s %-11s %s\n", free[j]->name.c_str(),
-                  (num(best.natural[j]) + " " + free[j]->factor.units).c_str(), std::isfinite(se) ? num(se).c_str() : "-",
+    char line[200], value[64], error[32];
+    std::snprintf(value, sizeof value, "%.4g %s", best.natural[j], free[j]->factor.units.c_str());
+    std::snprintf(error, sizeof error, std::isfinite(se) ? "%.2g" : "-", se);
+    std::snprintf(line, sizeof line, "  %-19s %-15s %-10s %s\n", free[j]->name.c_str(), value, error,
                   screening.active[j] ? "active" : "fixed (no significant effect)");
     out << line;
   }
-  out << "  mass scale " << num(mp.mass_scale) << " (wave-speed rule)\n";
+  char ms[64];
+  std::snprintf(ms, sizeof ms, "%.4g", mp.mass_scale);
+  out << "  mass scale " << ms << " (wave-speed rule; density x this factor)\n";
   if (!refinement.note.empty()) out << "  " << refinement.note << "\n";
   if (mismatched) out << "  WARNING: " << mismatched << " tests of best/ differ from the stored outcomes\n";
   out << "wrote " << o.out.string() << " (calibration.json, material.toml, history.csv, best/, campaign.sqlite)\n";

@@ -47,6 +47,19 @@ struct Stmt {
   }
 };
 
+// An evaluations row selected as (seq, eval_key, stage, coded, natural, objective, targets).
+EvaluationRow row_of(const Stmt& q) {
+  EvaluationRow r;
+  r.seq = sqlite3_column_int(q.st, 0);
+  r.key = q.col_text(1);
+  r.stage = q.col_text(2);
+  r.coded = parse_hex_list(q.col_text(3));
+  r.natural = parse_hex_list(q.col_text(4));
+  r.objective = sqlite3_column_double(q.st, 5);
+  r.targets_json = q.col_text(6);
+  return r;
+}
+
 }  // namespace
 
 std::string evaluation_key(const std::vector<double>& natural_values) {
@@ -122,15 +135,7 @@ std::optional<EvaluationRow> CampaignStore::find_evaluation(const std::string& k
   Stmt q(db_, "SELECT seq, eval_key, stage, coded, natural, objective, targets FROM evaluations WHERE eval_key = ?");
   q.text(1, key);
   if (sqlite3_step(q.st) != SQLITE_ROW) return std::nullopt;
-  EvaluationRow r;
-  r.seq = sqlite3_column_int(q.st, 0);
-  r.key = q.col_text(1);
-  r.stage = q.col_text(2);
-  r.coded = parse_hex_list(q.col_text(3));
-  r.natural = parse_hex_list(q.col_text(4));
-  r.objective = sqlite3_column_double(q.st, 5);
-  r.targets_json = q.col_text(6);
-  return r;
+  return row_of(q);
 }
 
 void CampaignStore::put_evaluation(const EvaluationRow& row) {
@@ -151,15 +156,7 @@ std::vector<EvaluationRow> CampaignStore::evaluations() const {
   std::vector<EvaluationRow> out;
   Stmt q(db_, "SELECT seq, eval_key, stage, coded, natural, objective, targets FROM evaluations ORDER BY seq");
   while (sqlite3_step(q.st) == SQLITE_ROW) {
-    EvaluationRow r;
-    r.seq = sqlite3_column_int(q.st, 0);
-    r.key = q.col_text(1);
-    r.stage = q.col_text(2);
-    r.coded = parse_hex_list(q.col_text(3));
-    r.natural = parse_hex_list(q.col_text(4));
-    r.objective = sqlite3_column_double(q.st, 5);
-    r.targets_json = q.col_text(6);
-    out.push_back(r);
+    out.push_back(row_of(q));
   }
   return out;
 }
