@@ -125,7 +125,7 @@ CalibrationSpec read_calibration_spec(const fs::path& path) {
   }
 
   if (const toml::table* t = rd.table(root, "plan")) {
-    io::reject_unknown_keys(s.file, *t, "plan.", {"clusters", "tests", "heights", "random_orientation", "threads", "min_coordination"});
+    io::reject_unknown_keys(s.file, *t, "plan.", {"clusters", "tests", "heights", "orientation", "threads", "min_coordination"});
     if (const toml::node* n = t->get("clusters")) {
       if (!n->is_array() || n->as_array()->empty()) rd.fail(n, "plan.clusters", "expected a list of cluster files");
       for (const auto& e : *n->as_array()) {
@@ -139,7 +139,12 @@ CalibrationSpec read_calibration_spec(const fs::path& path) {
     rd.integer(*t, "tests", "plan.", s.tests, 3);
     rd.integer(*t, "min_coordination", "plan.", s.min_coordination, 0);
     rd.integer(*t, "threads", "plan.", s.threads, 0);
-    rd.boolean(*t, "random_orientation", "plan.", s.random_orientation);
+    std::string orient = "resting";
+    rd.text(*t, "orientation", "plan.", orient);
+    if (orient == "uniform") s.resting_orientation = false;
+    else if (orient == "template") s.random_orientation = false;
+    else if (orient != "resting")
+      rd.fail(t->get("orientation"), "plan.orientation", "expected \"resting\", \"uniform\" or \"template\"");
     if (const toml::node* n = t->get("heights")) {
       if (n->is_string()) {
         if (n->value<std::string>().value() != "dataset")

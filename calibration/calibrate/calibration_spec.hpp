@@ -7,7 +7,8 @@
 //   base = "../spb-examples/table6.toml"   # fixed parameters: a `bpmcal spb` parameter file
 //   seed = 2012
 //   [plan]        clusters = [...], tests = 32, heights = "dataset" | [mm, ...],
-//                 random_orientation = true, threads = 0, min_coordination = 3
+//                 orientation = "resting" | "uniform" | "template", threads = 0,
+//                 min_coordination = 3
 //   [mass_scaling] enabled = true, reference_kn = 1670e9, reference_shear_modulus = 5.571e8
 //   [parameters]  NAME = { low = , high = , scale = "log" | "linear" }  or  NAME = { value = }
 //   [targets]     NAME = weight, ...
@@ -63,6 +64,7 @@ struct CalibrationSpec {
   bool heights_from_dataset = true;
   std::vector<double> heights_m;     // when not from the data set
   bool random_orientation = true;
+  bool resting_orientation = true;   // orientation = "resting" (default) or "uniform"
   int threads = 0;                   // 0: all hardware threads
   MassScaling mass_scaling;
   std::vector<CalibParameter> parameters;  // in spec order

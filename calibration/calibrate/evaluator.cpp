@@ -36,6 +36,7 @@ Evaluator::Evaluator(const CalibrationSpec& spec, const StrengthSample& measured
   plan_.tests = spec.tests;
   plan_.seed = spec.seed;
   plan_.random_orientation = spec.random_orientation;
+  plan_.resting_orientation = spec.resting_orientation;
   plan_.heights_m = spec.heights_m;
   tests_ = plan_tests(plan_);
   if (threads_ <= 0) threads_ = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));

@@ -1,5 +1,8 @@
 #include "calibration/protocols/spb_batch.hpp"
 
+#include <Eigen/Eigenvalues>
+#include <numbers>
+
 #include <algorithm>
 #include <atomic>
 #include <chrono>
@@ -90,9 +93,42 @@ std::vector<std::pair<std::string, std::string>> config_pairs(const BatchPlan& p
   std::string hs;
   for (double h : plan.heights_m) hs += (hs.empty() ? "" : ", ") + format_number(1e3 * h);
   c.emplace_back("heights_mm", hs.empty() ? "as the templates" : hs);
-  c.emplace_back("orientation", plan.random_orientation ? "uniform random (Shoemake 1992), seeded" : "template");
+  c.emplace_back("orientation", !plan.random_orientation ? "template"
+                                : plan.resting_orientation
+                                    ? "resting: thinnest axis vertical, random flip and turn about it, seeded"
+                                    : "uniform random (Shoemake 1992), seeded");
   std::sort(c.begin(), c.end());
   return c;
+}
+
+// The rotation laying a template on its thinnest direction: the eigenvector of the smallest
+// eigenvalue of the volume-weighted covariance of the sphere centres goes to z, flipped when
+// u_flip >= 0.5, then turned about z by 2 pi u_turn.
+Eigen::Quaterniond resting_rotation(const ClusterTemplate& t, double u_turn, double u_flip) {
+  Eigen::Vector3d c = Eigen::Vector3d::Zero();
+  double wsum = 0.0;
+  for (std::size_t i = 0; i < t.size(); ++i) {
+    const double w = t.r[i] * t.r[i] * t.r[i];
+    c += w * t.x[i];
+    wsum += w;
+  }
+  c /= wsum;
+  Eigen::Matrix3d cov = Eigen::Matrix3d::Zero();
+  for (std::size_t i = 0; i < t.size(); ++i) {
+    const Eigen::Vector3d d = t.x[i] - c;
+    cov += (t.r[i] * t.r[i] * t.r[i]) * d * d.transpose();
+  }
+  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es(cov);
+  const Eigen::Matrix3d e = es.eigenvectors();  // columns, eigenvalues ascending
+  Eigen::Matrix3d r;
+  r.row(0) = e.col(2).transpose();
+  r.row(1) = e.col(1).transpose();
+  r.row(2) = e.col(0).transpose();
+  if (r.determinant() < 0.0) r.row(0) = -r.row(0);
+  Eigen::Quaterniond q(r);
+  if (u_flip >= 0.5) q = Eigen::Quaterniond(Eigen::AngleAxisd(std::numbers::pi, Eigen::Vector3d::UnitX())) * q;
+  q = Eigen::Quaterniond(Eigen::AngleAxisd(2.0 * std::numbers::pi * u_turn, Eigen::Vector3d::UnitZ())) * q;
+  return q.normalized();
 }
 
 }  // namespace
@@ -122,7 +158,10 @@ std::vector<BatchTest> plan_tests(const BatchPlan& p) {
     t.template_index = static_cast<std::size_t>(k) % p.templates.size();
     std::mt19937_64 rng(splitmix64(p.seed ^ splitmix64(static_cast<std::uint64_t>(k) + 1)));
     const double u1 = engine::uniform01(rng), u2 = engine::uniform01(rng), u3 = engine::uniform01(rng);
-    if (p.random_orientation) t.placement.rotation = uniform_rotation(u1, u2, u3);
+    if (p.random_orientation && p.resting_orientation)
+      t.placement.rotation = resting_rotation(p.templates[t.template_index], u1, u2);
+    else if (p.random_orientation)
+      t.placement.rotation = uniform_rotation(u1, u2, u3);
     const double uh = engine::uniform01(rng);
     if (!p.heights_m.empty()) {
       const auto idx = std::min(p.heights_m.size() - 1, static_cast<std::size_t>(uh * static_cast<double>(p.heights_m.size())));

@@ -32,6 +32,12 @@ struct BatchPlan {
   std::uint64_t seed = 1;
   std::vector<double> heights_m;      // sizes to draw from (m); empty: templates as they are
   bool random_orientation = true;     // false: every rock in its template orientation
+  // With random_orientation: true lays each rock as it comes to rest on a plate — its thinnest
+  // direction (smallest principal axis of the sphere volumes) vertical, face up or down at
+  // random, a uniform random turn about the vertical — as the lab's operator lays a rock on the
+  // bottom plate; false: a uniformly random rotation (Shoemake), a pose a loose rock between
+  // frictional plates first has to roll out of.
+  bool resting_orientation = false;
   std::string id_prefix = "v";        // record ids: prefix + 4-digit test number
 };
 
