@@ -15,6 +15,7 @@
 #include "calibration/cli/command_registry.hpp"
 #include "calibration/input_error.hpp"
 #include "calibration/labdata/dataset_folder.hpp"
+#include "calibration/library/material_library.hpp"
 #include "calibration/protocols/cluster_source.hpp"
 #include "calibration/protocols/cylinder_test.hpp"
 #include "calibration/protocols/spb_batch.hpp"
@@ -44,6 +45,8 @@ double cpu_seconds() {
 
 struct SpbCommandOptions {
   std::string params;                 // TOML parameter file
+  std::string material;               // a library record instead of --params
+  std::string library;                // its library folder ("" : $BPMCAL_LIBRARY or data/materials)
   std::vector<std::string> clusters;  // x y z r (m) sphere files
   bool generated_rock = false;
   std::string cylinder;        // "D,H" in mm: the BPM_coarse cylinder bed (thesis 5.2.2)
@@ -83,7 +86,20 @@ std::vector<double> parse_list_mm(const std::string& s, const char* key) {
 
 calib::SpbConfig effective_config(const SpbCommandOptions& c) {
   calib::SpbConfig cfg;
+  if (!c.params.empty() && !c.material.empty())
+    throw InputError("", 0, "--material", "give either --params or --material, not both");
+  if (!c.library.empty() && c.material.empty())
+    throw InputError("", 0, "--library", "--library names where --material is looked up; no --material given");
   if (!c.params.empty()) calib::read_spb_config(c.params, cfg);
+  if (!c.material.empty()) {
+    // The record's material, protocol, batch and embedded templates; command-line values below
+    // override them, and templates given on the command line replace the record's.
+    std::vector<std::string> notes;
+    const calib::Library lib(calib::Library::resolve_root(c.library));
+    cfg = calib::spb_config_of(calib::load_material(lib, c.material, &notes));
+    for (const auto& n : notes) std::fprintf(stderr, "note: %s\n", n.c_str());
+    if (!c.clusters.empty() || c.generated_rock || !c.cylinder.empty()) cfg.plan.templates.clear();
+  }
   auto& m = cfg.material;
   if (c.kn > 0) m.bond.kn = c.kn;
   if (c.ks > 0) m.bond.ks = c.ks;
@@ -147,8 +163,37 @@ calib::SpbConfig effective_config(const SpbCommandOptions& c) {
   }
   if (cfg.plan.templates.empty())
     throw InputError("", 0, "--cluster", "no cluster given (--cluster FILE, [batch] clusters, --generated-rock or --cylinder)");
-  calib::validate_spb_config(cfg, c.params.empty() ? std::string("command line") : c.params);
+  calib::validate_spb_config(cfg, !c.params.empty() ? c.params : !c.material.empty() ? "material " + c.material : std::string("command line"));
   return cfg;
+}
+
+// A material is trusted within the rock heights and plate speeds it was calibrated for: say so
+// when a run leaves them (a note, not an error: trying it elsewhere is a legitimate question).
+void warn_outside_validity(const SpbCommandOptions& c, const calib::SpbConfig& cfg) {
+  const calib::Library lib(calib::Library::resolve_root(c.library));
+  const calib::CalibratedMaterial m = calib::load_material(lib, c.material);
+  const calib::ValidityRange& v = m.validity;
+  std::vector<double> heights = cfg.plan.heights_m;
+  if (heights.empty())  // the templates as they are: their envelope along the press axis
+    for (const auto& t : cfg.plan.templates) {
+      double lo = HUGE_VAL, hi = -HUGE_VAL;
+      for (std::size_t k = 0; k < t.size(); ++k) {
+        lo = std::min(lo, t.x[k].z() - t.r[k]);
+        hi = std::max(hi, t.x[k].z() + t.r[k]);
+      }
+      if (hi > lo) heights.push_back(hi - lo);
+    }
+  if (v.height_max_m > 0)
+    for (double h : heights)
+      if (h < v.height_min_m * (1 - 1e-9) || h > v.height_max_m * (1 + 1e-9)) {
+        std::fprintf(stderr, "note: height %.4g mm lies outside the %.4g to %.4g mm that material '%s' was calibrated for\n",
+                     1e3 * h, 1e3 * v.height_min_m, 1e3 * v.height_max_m, c.material.c_str());
+        break;
+      }
+  const double speed = cfg.options.press.speed;
+  if (v.plate_speed_max_m_s > 0 && (speed < v.plate_speed_min_m_s * (1 - 1e-9) || speed > v.plate_speed_max_m_s * (1 + 1e-9)))
+    std::fprintf(stderr, "note: plate speed %.4g m/s lies outside the %.4g to %.4g m/s that material '%s' was calibrated for\n",
+                 speed, v.plate_speed_min_m_s, v.plate_speed_max_m_s, c.material.c_str());
 }
 
 void run_spb_command(const SpbCommandOptions& c) {
@@ -156,6 +201,7 @@ void run_spb_command(const SpbCommandOptions& c) {
   if (std::filesystem::exists(c.out) && !c.force)
     throw InputError(c.out, 0, "--out", "exists already (pass --force to replace it)");
   const calib::SpbConfig cfg = effective_config(c);
+  if (!c.material.empty()) warn_outside_validity(c, cfg);
   const int threads = c.threads > 0 ? c.threads : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
   if (!c.quiet)
     std::printf("bpmcal spb: %d virtual test(s) of %zu template(s), plate speed %.4g m/s%s, gravity %s, mass scale %g, "
@@ -163,7 +209,10 @@ void run_spb_command(const SpbCommandOptions& c) {
                 cfg.plan.tests, cfg.plan.templates.size(), cfg.options.press.speed,
                 cfg.options.press.staircase ? " (staircase)" : "", cfg.options.gravity ? "on" : "off",
                 cfg.options.mass_scale, threads);
-  const calib::BatchResult r = calib::run_batch(cfg.plan, cfg.material, cfg.options, threads, {}, c.vtk);
+  calib::BatchResult r = calib::run_batch(cfg.plan, cfg.material, cfg.options, threads, {}, c.vtk);
+  if (!c.material.empty())
+    r.dataset.info.provenance += "; material '" + c.material + "' of library " +
+                                 calib::Library::resolve_root(c.library).string();
   for (const auto& s : r.results)
     if (!s.press.ok) throw InputError("", 0, "", "a virtual test went unstable (" + s.press.stop_reason + "); no output written");
   calib::write_batch(r, cfg.plan, cfg.material, cfg.options, c.out, c.force, c.vtk);
@@ -363,10 +412,13 @@ void setup(CLI::App& app) {
       "             --tests 32 --seed 7 --heights 22,26,30 --out out/spb-table6\n"
       "  bpmcal spb --generated-rock --sigma-c 36e6 --tau-c 24e6 --kn 1670e9 --ks 667e9 --tests 4 --out out/quick\n"
       "  bpmcal spb --cylinder 80,80 --tests 1 --out out/cylinder        (BPM_coarse cylinder, thesis 5.2.2)\n"
+      "  bpmcal spb --material table6-example --tests 8 --out out/table6-material   (bpmcal library list)\n"
       "Writes a lab-format data set (dataset.toml, index.csv, records/<id>.csv) plus summary.json and\n"
       "virtual/<id>.json (fragments, broken bonds over time); `bpmcal data stats OUT` reads it.\n"
       "Command-line values override the parameter file (see calibration/protocols/spb_config.hpp).");
   spb->add_option("--params", c->params, "TOML parameter file ([bond], [rock], [rock_rock], [test], [batch], ...)");
+  spb->add_option("--material", c->material, "a material of the library: its parameters, protocol and templates");
+  spb->add_option("--library", c->library, "library folder for --material (default $BPMCAL_LIBRARY or data/materials)");
   spb->add_option("--cluster", c->clusters, "cluster template, one sphere a line: x y z r (m); repeatable");
   spb->add_flag("--generated-rock", c->generated_rock, "add the generated 26 mm bimodal rock as a template");
   spb->add_option("--cylinder", c->cylinder, "BPM_coarse cylinder test (thesis 5.2.2): bed D,H (mm); orientation fixed");

@@ -1,5 +1,8 @@
 #include "calibration/protocols/spb_config.hpp"
 
+#include <array>
+#include <charconv>
+#include <cmath>
 #include <fstream>
 #include <initializer_list>
 #include <sstream>
@@ -7,6 +10,7 @@
 
 #include "calibration/input_error.hpp"
 #include "calibration/io/toml_keys.hpp"
+#include "calibration/labdata/json_writer.hpp"
 #include "engine/bond_formation.hpp"
 #include "engine/bond_strength_distribution.hpp"
 
@@ -123,6 +127,11 @@ void parse_spb_config(const std::string& text, const std::string& file, SpbConfi
     throw InputError(file, static_cast<long>(e.source().begin.line), "", std::string(e.description()));
   }
   rd.keys(root, "", {"bond", "rock", "steel", "rock_rock", "rock_steel", "test", "batch"});
+  read_spb_tables(root, file, cfg);
+}
+
+void read_spb_tables(const toml::table& root, const std::string& file, SpbConfig& cfg) {
+  Reader rd{file};
   SpbMaterial& m = cfg.material;
   if (const toml::table* b = rd.table(root, "bond")) {
     rd.keys(*b, "bond.", {"kn", "ks", "damping_ratio", "radius_multiplier", "radius", "contact_radius_factor",
@@ -210,6 +219,121 @@ void read_spb_config(const std::filesystem::path& path, SpbConfig& cfg) {
   std::stringstream ss;
   ss << in.rdbuf();
   parse_spb_config(ss.str(), path.string(), cfg);
+}
+
+std::string toml_number(double v) {
+  if (std::isnan(v)) return "nan";
+  if (std::isinf(v)) return v > 0 ? "inf" : "-inf";
+  std::array<char, 64> buf{};
+  auto [end, ec] = std::to_chars(buf.data(), buf.data() + buf.size(), v);
+  (void)ec;
+  std::string s(buf.data(), end);
+  if (s.find_first_of(".e") == std::string::npos) s += ".0";
+  return s;
+}
+
+namespace {
+
+// Millimetre text of a height in metres that the reader's 1e-3 x mm turns back into the same
+// double: the 15-digit text first (what a person typed), else the nearest doubles around it.
+std::string mm_text(double m) {
+  const double mm = 1e3 * m;
+  std::array<char, 64> buf{};
+  auto [end, ec] = std::to_chars(buf.data(), buf.data() + buf.size(), mm, std::chars_format::general, 15);
+  (void)ec;
+  const std::string short_text(buf.data(), end);
+  double back = 0.0;
+  std::from_chars(short_text.data(), short_text.data() + short_text.size(), back);
+  if (1e-3 * back == m) {
+    return short_text.find_first_of(".e") == std::string::npos ? short_text + ".0" : short_text;
+  }
+  double lo = mm, hi = mm;
+  for (int k = 0; k < 8; ++k) {
+    if (1e-3 * lo == m) return toml_number(lo);
+    if (1e-3 * hi == m) return toml_number(hi);
+    lo = std::nextafter(lo, -HUGE_VAL);
+    hi = std::nextafter(hi, HUGE_VAL);
+  }
+  return toml_number(mm);
+}
+
+std::string strength_toml(const engine::StrengthDistribution& d) {
+  using K = engine::StrengthDistribution::Kind;
+  const auto n = toml_number;
+  switch (d.kind) {
+    case K::constant: return n(d.value);
+    case K::uniform: return "{ kind = \"uniform\", low = " + n(d.low) + ", high = " + n(d.high) + " }";
+    case K::truncated_normal:
+      return "{ kind = \"truncated_normal\", mean = " + n(d.mean) + ", sd = " + n(d.sd) + ", low = " + n(d.low) +
+             ", high = " + n(d.high) + " }";
+    case K::weibull: return "{ kind = \"weibull\", modulus = " + n(d.modulus) + ", scale = " + n(d.scale) + " }";
+  }
+  return n(d.value);
+}
+
+}  // namespace
+
+std::string spb_tables_toml(const SpbConfig& cfg) {
+  const SpbMaterial& m = cfg.material;
+  const SpbOptions& o = cfg.options;
+  const auto n = toml_number;
+  auto b = [](bool v) { return std::string(v ? "true" : "false"); };
+  std::string s;
+  s += "[bond]\n";
+  s += "kn = " + n(m.bond.kn) + "  # normal stiffness per unit area (N/m3)\n";
+  s += "ks = " + n(m.bond.ks) + "  # shear stiffness per unit area (N/m3)\n";
+  s += "damping_ratio = " + n(m.bond.damping_ratio) + "  # bond dashpot critical-damping ratio (-)\n";
+  if (m.formation.radius_mode == engine::BondFormationParams::RadiusMode::absolute)
+    s += "radius = " + n(m.formation.radius_absolute) + "  # bond disc radius (m)\n";
+  else
+    s += "radius_multiplier = " + n(m.formation.radius_multiplier) + "  # bond disc radius / smaller sphere radius (-)\n";
+  s += "contact_radius_factor = " + n(m.formation.contact_factor) + "  # contact radius / physical radius (-)\n";
+  s += "sigma_c = " + strength_toml(m.formation.sigma_c) + "  # normal critical stress (Pa)\n";
+  s += "tau_c = " + strength_toml(m.formation.tau_c) + "  # shear critical stress (Pa)\n";
+  auto material = [&](const char* key, const engine::Material& mat) {
+    s += std::string("\n[") + key + "]  # density (kg/m3), shear modulus (Pa), Poisson's ratio (-)\n";
+    s += "density = " + n(mat.density) + "\nshear_modulus = " + n(mat.shear_modulus) + "\npoisson = " +
+         n(mat.poisson) + "\n";
+  };
+  material("rock", m.rock);
+  material("steel", m.steel);
+  auto interaction = [&](const char* key, const engine::Interaction& in) {
+    s += std::string("\n[") + key + "]  # coefficients of static friction, restitution, rolling friction (-)\n";
+    s += "friction = " + n(in.friction) + "\nrestitution = " + n(in.restitution) + "\nrolling_friction = " +
+         n(in.rolling_friction) + "\n";
+  };
+  interaction("rock_rock", m.rock_rock);
+  interaction("rock_steel", m.rock_steel);
+  s += "\n[test]  # the SPB protocol (calibration/protocols/spb_test.hpp, plate_press.hpp)\n";
+  s += "speed = " + n(o.press.speed) + "  # top plate speed (m/s)\n";
+  s += "staircase = " + b(o.press.staircase) + "\n";
+  s += "stroke_fraction = " + n(o.press.stroke_fraction) + "  # staircase stroke / gap0 (-)\n";
+  s += "contact_threshold_N = " + n(o.press.contact_threshold_N) + "  # height = gap at this force (N)\n";
+  s += "compression_limit = " + n(o.press.compression_limit) + "  # of the height (-)\n";
+  s += "stop_force_fraction = " + n(o.press.stop_force_fraction) + "  # broken below this x peak (-)\n";
+  s += "extra_stroke = " + n(o.press.extra_stroke) + "  # travel after the drop / height (-)\n";
+  s += "gravity = " + b(o.gravity) + "\n";
+  s += "dt_fraction = " + n(o.dt_fraction) + "  # of the critical time step (-)\n";
+  s += "mass_scale = " + n(o.mass_scale) + "  # density multiplier (-)\n";
+  s += "local_damping = " + n(o.local_damping) + "  # Cundall local damping (-)\n";
+  s += "overlap_tolerance = " + n(o.overlap_tolerance) + "  # largest template overlap / smaller radius (-)\n";
+  s += "skin_fraction = " + n(o.skin_fraction) + "  # Verlet skin / smallest radius (-)\n";
+  s += "split_fraction = " + n(o.split_fraction) + "  # split: largest fragment below this mass fraction (-)\n";
+  s += "\n[batch]\n";
+  s += "tests = " + std::to_string(cfg.plan.tests) + "\n";
+  s += "seed = " + std::to_string(cfg.plan.seed) + "\n";
+  s += "random_orientation = " + b(cfg.plan.random_orientation) + "\n";
+  s += "heights_mm = [";
+  for (std::size_t k = 0; k < cfg.plan.heights_m.size(); ++k)
+    s += (k ? ", " : "") + mm_text(cfg.plan.heights_m[k]);
+  s += "]\n";
+  if (!cfg.cluster_files.empty()) {
+    s += "clusters = [";
+    for (std::size_t k = 0; k < cfg.cluster_files.size(); ++k)
+      s += (k ? ", " : "") + JsonWriter::quote(cfg.cluster_files[k]);
+    s += "]\n";
+  }
+  return s;
 }
 
 void validate_spb_config(const SpbConfig& cfg, const std::string& source) {

@@ -28,6 +28,7 @@
 // Errors: InputError "file:line: key: what was expected".
 #include <filesystem>
 #include <string>
+#include <toml++/toml.h>
 #include <vector>
 
 #include "calibration/protocols/spb_batch.hpp"
@@ -44,6 +45,18 @@ struct SpbConfig {
 // Parses TOML text into `cfg` (keys present override what cfg holds).
 void parse_spb_config(const std::string& text, const std::string& file, SpbConfig& cfg);
 void read_spb_config(const std::filesystem::path& path, SpbConfig& cfg);
+
+// The SPB tables ([bond], [rock], [steel], [rock_rock], [rock_steel], [test], [batch]) of a
+// document parsed elsewhere (a material record embeds them); other root keys are the caller's.
+void read_spb_tables(const toml::table& root, const std::string& file, SpbConfig& cfg);
+
+// The inverse of read_spb_tables: those tables as TOML text that parses back to the same values
+// bit for bit (shortest round-trip numbers). [batch] clusters only when cluster_files is set.
+std::string spb_tables_toml(const SpbConfig& cfg);
+
+// Shortest text that parses back to the same double (std::to_chars), always with a '.' or an
+// exponent so that TOML reads a float; nan and +-inf as TOML writes them.
+std::string toml_number(double v);
 
 // Validates the whole configuration (material, options, plan), throwing InputError with the
 // given source name (a file or "command line").

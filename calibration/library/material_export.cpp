@@ -1,0 +1,425 @@
+#include "calibration/library/material_export.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <map>
+#include <set>
+#include <tuple>
+
+#include "calibration/input_error.hpp"
+#include "calibration/io/sha256.hpp"
+#include "calibration/labdata/json_writer.hpp"
+#include "calibration/labdata/number_text.hpp"
+
+namespace bpmcal::calib {
+
+namespace {
+
+using Kind = engine::StrengthDistribution::Kind;
+
+std::string kind_name(Kind k) {
+  switch (k) {
+    case Kind::constant: return "constant";
+    case Kind::uniform: return "uniform";
+    case Kind::truncated_normal: return "truncated_normal";
+    case Kind::weibull: return "weibull";
+  }
+  return "constant";
+}
+
+std::string yes_no(bool v) { return v ? "true" : "false"; }
+
+std::string heights_text(const std::vector<double>& h) {
+  std::string s;
+  for (double v : h) s += (s.empty() ? "" : " ") + toml_number(v);
+  return s;
+}
+
+std::string csv_cell(const std::string& s) {
+  if (s.find_first_of(",\"\n\r") == std::string::npos) return s;
+  std::string q = "\"";
+  for (char c : s) q += c == '"' ? std::string("\"\"") : std::string(1, c);
+  return q + "\"";
+}
+
+// Markdown table cells: one line, '|' escaped.
+std::string md(const std::string& s) {
+  std::string out;
+  for (char c : s) {
+    if (c == '|') out += "\\|";
+    else if (c == '\n') out += ' ';
+    else out += c;
+  }
+  return out;
+}
+
+std::string num(double v) { return format_number(v); }
+
+struct Radii {
+  double min = 0.0, max = 0.0;
+};
+Radii template_radii(const CalibratedMaterial& m) {
+  Radii r{HUGE_VAL, 0.0};
+  for (const auto& t : m.templates)
+    for (double x : t.spheres.r) {
+      r.min = std::min(r.min, x);
+      r.max = std::max(r.max, x);
+    }
+  if (r.max == 0.0) r.min = 0.0;
+  return r;
+}
+
+// Single value of a strength distribution for a code that takes one (its mean).
+double strength_value(const engine::StrengthDistribution& d) {
+  return d.kind == Kind::constant ? d.value : engine::distribution_mean(d);
+}
+
+std::string export_json(const CalibratedMaterial& m) {
+  JsonWriter j;
+  j.begin_object();
+  j.member("format", "bpmcal calibrated material " + std::to_string(m.schema_version));
+  j.member("name", m.name).member("status", m.status).member("description", m.description);
+  j.member("rock_description", m.rock_description);
+  j.key("spb_parameters").begin_array();
+  for (const auto& r : record_numbers(m.material, m.options)) {
+    j.begin_object();
+    j.member("key", r.key).member("value", r.value).member("unit", r.unit);
+    j.end_object();
+  }
+  j.end_array();
+  j.key("strength_distributions").begin_object();
+  j.member("sigma_c", kind_name(m.material.formation.sigma_c.kind));
+  j.member("tau_c", kind_name(m.material.formation.tau_c.kind));
+  j.end_object();
+  j.key("protocol").begin_object();
+  j.member("staircase", m.options.press.staircase).member("gravity", m.options.gravity);
+  j.member("tests", m.plan.tests).member("seed", std::to_string(m.plan.seed));
+  j.member("random_orientation", m.plan.random_orientation);
+  j.key("heights_m").begin_array();
+  for (double h : m.plan.heights_m) j.value(h);
+  j.end_array();
+  j.end_object();
+  j.key("validity").begin_object();
+  j.member("height_min_m", m.validity.height_min_m).member("height_max_m", m.validity.height_max_m);
+  j.member("plate_speed_min_m_s", m.validity.plate_speed_min_m_s);
+  j.member("plate_speed_max_m_s", m.validity.plate_speed_max_m_s);
+  j.end_object();
+  j.key("size_distribution").begin_array();
+  for (const auto& c : m.size_distribution) {
+    j.begin_object();
+    j.member("radius_m", c.radius_m).member("mass_fraction", c.mass_fraction);
+    j.end_object();
+  }
+  j.end_array();
+  j.key("packing").begin_object();
+  for (const auto& [k, v] : m.packing) j.member(k, v);
+  j.end_object();
+  j.key("parameters").begin_array();
+  for (const auto& p : m.parameters) {
+    j.begin_object();
+    j.member("name", p.name).member("unit", p.unit).member("value", p.value);
+    j.member("standard_error", p.standard_error);
+    j.end_object();
+  }
+  j.end_array();
+  j.key("correlation").begin_array();
+  for (const auto& row : m.correlation) {
+    j.begin_array();
+    for (double v : row) j.value(v);
+    j.end_array();
+  }
+  j.end_array();
+  j.key("targets").begin_array();
+  for (const auto& t : m.targets) {
+    j.begin_object();
+    j.member("name", t.name).member("unit", t.unit).member("measured", t.measured).member("achieved", t.achieved);
+    j.end_object();
+  }
+  j.end_array();
+  const Provenance& p = m.provenance;
+  j.key("provenance").begin_object();
+  j.member("dataset_name", p.dataset_name).member("dataset_path", p.dataset_path);
+  j.member("dataset_sha256", p.dataset_sha256).member("design_summary", p.design_summary);
+  j.member("bpmcal_version", p.bpmcal_version).member("date", p.date);
+  j.member("calibration_spec", p.calibration_spec);
+  j.key("seeds").begin_object();
+  for (const auto& [k, v] : p.seeds) j.member(k, std::to_string(v));
+  j.end_object();
+  j.key("objective_history").begin_array();
+  for (const auto& r : p.objective_history) {
+    j.begin_object();
+    j.member("evaluation", r.evaluation).member("stage", r.stage).member("objective", r.objective);
+    j.end_object();
+  }
+  j.end_array();
+  j.end_object();
+  j.key("templates").begin_array();
+  for (const auto& t : m.templates) {
+    j.begin_object();
+    j.member("name", t.spheres.name).member("source", t.source).member("source_sha256", t.source_sha256);
+    j.key("spheres_m").begin_array();
+    for (std::size_t k = 0; k < t.spheres.size(); ++k) {
+      j.begin_array();
+      j.value(t.spheres.x[k].x()).value(t.spheres.x[k].y()).value(t.spheres.x[k].z()).value(t.spheres.r[k]);
+      j.end_array();
+    }
+    j.end_array();
+    j.end_object();
+  }
+  j.end_array();
+  j.end_object();
+  return j.str() + "\n";
+}
+
+std::string export_csv(const CalibratedMaterial& m) {
+  std::string s = "key,value,unit\n";
+  for (const auto& e : record_entries(m)) s += csv_cell(e.key) + "," + csv_cell(e.text) + "," + csv_cell(e.unit) + "\n";
+  return s;
+}
+
+std::string export_markdown(const CalibratedMaterial& m) {
+  std::string s = "# Material " + m.name + "\n\n";
+  s += "- status: " + md(m.status) + "\n";
+  if (!m.description.empty()) s += "- description: " + md(m.description) + "\n";
+  if (!m.rock_description.empty()) s += "- rock: " + md(m.rock_description) + "\n";
+  s += "\n## BPM and contact parameters (SI)\n\n| key | value | unit |\n|---|---|---|\n";
+  for (const auto& r : record_numbers(m.material, m.options))
+    s += "| " + r.key + " | " + num(r.value) + " | " + r.unit + " |\n";
+  s += "| bond.sigma_c kind | " + kind_name(m.material.formation.sigma_c.kind) + " | |\n";
+  s += "| bond.tau_c kind | " + kind_name(m.material.formation.tau_c.kind) + " | |\n";
+  s += "| test.staircase | " + yes_no(m.options.press.staircase) + " | |\n";
+  s += "| test.gravity | " + yes_no(m.options.gravity) + " | |\n";
+  s += "| batch.tests | " + std::to_string(m.plan.tests) + " | |\n";
+  s += "| batch.seed | " + std::to_string(m.plan.seed) + " | |\n";
+  std::string hs;
+  for (double h : m.plan.heights_m) hs += (hs.empty() ? "" : ", ") + num(1e3 * h);
+  s += "| batch.heights | " + (hs.empty() ? std::string("as the templates") : hs) + " | mm |\n";
+  if (!m.parameters.empty()) {
+    s += "\n## Calibrated parameters\n\n| parameter | value | standard error | unit |\n|---|---|---|---|\n";
+    for (const auto& p : m.parameters)
+      s += "| " + md(p.name) + " | " + num(p.value) + " | " + (std::isnan(p.standard_error) ? "unknown" : num(p.standard_error)) +
+           " | " + md(p.unit) + " |\n";
+  }
+  if (!m.correlation.empty()) {
+    s += "\n## Correlation of the estimates\n\n|";
+    for (const auto& p : m.parameters) s += " | " + md(p.name);
+    s += " |\n|---|";
+    for (std::size_t k = 0; k < m.parameters.size(); ++k) s += "---|";
+    s += "\n";
+    for (std::size_t i = 0; i < m.correlation.size(); ++i) {
+      s += "| " + md(m.parameters[i].name);
+      for (double v : m.correlation[i]) s += " | " + format_fixed(v, 3);
+      s += " |\n";
+    }
+  }
+  if (!m.targets.empty()) {
+    s += "\n## Targets\n\n| target | unit | measured | achieved | deviation (%) |\n|---|---|---|---|---|\n";
+    for (const auto& t : m.targets)
+      s += "| " + md(t.name) + " | " + md(t.unit) + " | " + num(t.measured) + " | " + num(t.achieved) + " | " +
+           (t.measured != 0.0 ? format_fixed(100.0 * (t.achieved - t.measured) / std::abs(t.measured), 2) : "-") + " |\n";
+  }
+  const ValidityRange& v = m.validity;
+  s += "\n## Validity range\n\n";
+  s += "- rock heights: " + (v.height_max_m > 0 ? num(1e3 * v.height_min_m) + " to " + num(1e3 * v.height_max_m) + " mm"
+                                                 : std::string("not stated")) + "\n";
+  s += "- plate speed: " + (v.plate_speed_max_m_s > 0 ? num(v.plate_speed_min_m_s) + " to " + num(v.plate_speed_max_m_s) + " m/s"
+                                                      : std::string("not stated")) + "\n";
+  if (!m.size_distribution.empty() || !m.packing.empty()) {
+    s += "\n## Fraction size distribution and packing\n\n";
+    for (const auto& c : m.size_distribution)
+      s += "- radius " + num(1e3 * c.radius_m) + " mm: mass fraction " + num(c.mass_fraction) + "\n";
+    for (const auto& [k, val] : m.packing) s += "- " + md(k) + ": " + md(val) + "\n";
+  }
+  s += "\n## Cluster templates (embedded)\n\n| template | spheres | source | source sha256 |\n|---|---|---|---|\n";
+  for (const auto& t : m.templates)
+    s += "| " + md(t.spheres.name) + " | " + std::to_string(t.spheres.size()) + " | " + md(t.source) + " | " +
+         md(t.source_sha256.substr(0, 16)) + " |\n";
+  const Provenance& p = m.provenance;
+  s += "\n## Provenance\n\n";
+  s += "- data set: " + md(p.dataset_name) + (p.dataset_path.empty() ? "" : " (" + md(p.dataset_path) + ")") + "\n";
+  s += "- data set sha256: " + md(p.dataset_sha256) + "\n";
+  s += "- design: " + md(p.design_summary) + "\n";
+  s += "- bpmcal version: " + md(p.bpmcal_version) + ", date: " + md(p.date) + "\n";
+  std::string seeds;
+  for (const auto& [k, val] : p.seeds) seeds += (seeds.empty() ? "" : ", ") + k + " = " + std::to_string(val);
+  s += "- seeds: " + (seeds.empty() ? std::string("none recorded") : md(seeds)) + "\n";
+  if (!p.objective_history.empty()) {
+    double best = HUGE_VAL;
+    for (const auto& r : p.objective_history) best = std::min(best, r.objective);
+    s += "- objective history: " + std::to_string(p.objective_history.size()) + " evaluations, best " + num(best) +
+         ", last " + num(p.objective_history.back().objective) + "\n";
+  }
+  if (!p.calibration_spec.empty()) s += "\n### Calibration spec\n\n```toml\n" + p.calibration_spec + (p.calibration_spec.back() == '\n' ? "" : "\n") + "```\n";
+  return s;
+}
+
+std::string export_edem(const CalibratedMaterial& m) {
+  const SpbMaterial& mat = m.material;
+  const auto& f = mat.formation;
+  std::string s = "# EDEM parameter table: " + m.name + "\n\n";
+  s += "Status: " + md(m.status) + "\n\n";
+  s += "Hertz-Mindlin (no slip) with the Bonding / Bonding V2 model; bonds formed at one fixed time (t = 0 of the\n"
+       "test) between every pair whose contact radii overlap. SI units.\n\n";
+  s += "| EDEM section | EDEM parameter | value | unit | bpmcal key |\n|---|---|---|---|---|\n";
+  auto row = [&](const std::string& sec, const std::string& name, double v, const std::string& unit, const std::string& key) {
+    s += "| " + sec + " | " + name + " | " + num(v) + " | " + unit + " | " + key + " |\n";
+  };
+  for (const auto& [label, key, me] : {std::tuple<const char*, const char*, const engine::Material*>{"Bulk Material: rock", "rock", &mat.rock},
+                                       {"Equipment Material: steel", "steel", &mat.steel}}) {
+    row(label, "Poisson's Ratio", me->poisson, "-", std::string(key) + ".poisson");
+    row(label, "Solid Density", me->density, "kg/m3", std::string(key) + ".density");
+    row(label, "Shear Modulus", me->shear_modulus, "Pa", std::string(key) + ".shear_modulus");
+  }
+  for (const auto& [label, key, in] : {std::tuple<const char*, const char*, const engine::Interaction*>{"Interaction: rock-rock", "rock_rock", &mat.rock_rock},
+                                       {"Interaction: rock-steel", "rock_steel", &mat.rock_steel}}) {
+    row(label, "Coefficient of Restitution", in->restitution, "-", std::string(key) + ".restitution");
+    row(label, "Coefficient of Static Friction", in->friction, "-", std::string(key) + ".friction");
+    row(label, "Coefficient of Rolling Friction", in->rolling_friction, "-", std::string(key) + ".rolling_friction");
+  }
+  const std::string b = "Bonding (rock-rock)";
+  row(b, "Normal Stiffness per unit Area", mat.bond.kn, "N/m3", "bond.kn");
+  row(b, "Shear Stiffness per unit Area", mat.bond.ks, "N/m3", "bond.ks");
+  row(b, "Critical Normal Stress", strength_value(f.sigma_c), "Pa", "bond.sigma_c");
+  row(b, "Critical Shear Stress", strength_value(f.tau_c), "Pa", "bond.tau_c");
+  if (f.radius_mode == engine::BondFormationParams::RadiusMode::absolute) {
+    row(b, "Bonded Disk Radius", f.radius_absolute, "m", "bond.radius");
+  } else {
+    row(b + " V2", "Bonded Disk Scale", f.radius_multiplier, "-", "bond.radius_multiplier");
+  }
+  const std::string p = "Particle";
+  row(p, "Contact Radius / Physical Radius", f.contact_factor, "-", "bond.contact_radius_factor");
+  std::vector<double> radii;
+  for (const auto& c : m.size_distribution) radii.push_back(c.radius_m);
+  if (radii.empty()) {
+    const Radii r = template_radii(m);
+    radii = {r.min};
+    if (r.max > r.min) radii.push_back(r.max);
+  }
+  for (double r : radii) {
+    row(p + " (physical radius " + num(r) + " m)", "Contact Radius", f.contact_factor * r, "m",
+        "bond.contact_radius_factor x radius");
+    if (f.radius_mode == engine::BondFormationParams::RadiusMode::multiplier)
+      row(b + " (smaller sphere radius " + num(r) + " m)", "Bonded Disk Radius", f.radius_multiplier * r, "m",
+          "bond.radius_multiplier x radius");
+  }
+  s += "\nNotes:\n";
+  if (f.sigma_c.kind != Kind::constant || f.tau_c.kind != Kind::constant)
+    s += "- a bond strength here is a distribution (" + kind_name(f.sigma_c.kind) + " / " + kind_name(f.tau_c.kind) +
+         "); EDEM takes one value per interaction: the table gives its mean.\n";
+  if (f.radius_mode == engine::BondFormationParams::RadiusMode::multiplier)
+    s += "- bpmcal's bond disc radius is the multiplier x the smaller sphere radius of the pair, which is Bonding V2's\n"
+         "  Bonded Disk Scale; for the Bonding model (one absolute Bonded Disk Radius) the rows per radius give it.\n";
+  s += "- plate speed of the calibration " + num(m.options.press.speed) + " m/s, mass scale " + num(m.options.mass_scale) +
+       ", gravity " + (m.options.gravity ? "on" : "off") + ".\n";
+  return s;
+}
+
+}  // namespace
+
+std::vector<RecordEntry> record_entries(const CalibratedMaterial& m) {
+  std::vector<RecordEntry> v;
+  auto text = [&](const std::string& k, const std::string& t) { v.push_back({k, t, "", std::nan("")}); };
+  auto number = [&](const std::string& k, double x, const std::string& unit) { v.push_back({k, toml_number(x), unit, x}); };
+  text("schema_version", std::to_string(m.schema_version));
+  text("name", m.name);
+  text("status", m.status);
+  text("description", m.description);
+  text("rock_description", m.rock_description);
+  for (const auto& r : record_numbers(m.material, m.options)) number(r.key, r.value, r.unit);
+  text("bond.sigma_c.kind", kind_name(m.material.formation.sigma_c.kind));
+  text("bond.tau_c.kind", kind_name(m.material.formation.tau_c.kind));
+  text("test.staircase", yes_no(m.options.press.staircase));
+  text("test.gravity", yes_no(m.options.gravity));
+  number("batch.tests", m.plan.tests, "-");
+  text("batch.seed", std::to_string(m.plan.seed));
+  text("batch.random_orientation", yes_no(m.plan.random_orientation));
+  v.push_back({"batch.heights_m", heights_text(m.plan.heights_m), "m", std::nan("")});
+  number("validity.height_min_m", m.validity.height_min_m, "m");
+  number("validity.height_max_m", m.validity.height_max_m, "m");
+  number("validity.plate_speed_min_m_s", m.validity.plate_speed_min_m_s, "m/s");
+  number("validity.plate_speed_max_m_s", m.validity.plate_speed_max_m_s, "m/s");
+  for (const auto& [k, val] : m.packing) text("packing." + k, val);
+  for (std::size_t k = 0; k < m.size_distribution.size(); ++k) {
+    const std::string key = "size_distribution." + std::to_string(k + 1);
+    number(key + ".radius_m", m.size_distribution[k].radius_m, "m");
+    number(key + ".mass_fraction", m.size_distribution[k].mass_fraction, "-");
+  }
+  for (const auto& t : m.templates) {
+    const std::string key = "template." + t.spheres.name;
+    number(key + ".spheres", static_cast<double>(t.spheres.size()), "-");
+    text(key + ".spheres_sha256", io::sha256_hex(template_text(t.spheres)));
+    text(key + ".source", t.source);
+    text(key + ".source_sha256", t.source_sha256);
+  }
+  const Provenance& p = m.provenance;
+  text("provenance.dataset_name", p.dataset_name);
+  text("provenance.dataset_path", p.dataset_path);
+  text("provenance.dataset_sha256", p.dataset_sha256);
+  text("provenance.calibration_spec_sha256", p.calibration_spec.empty() ? "" : io::sha256_hex(p.calibration_spec));
+  text("provenance.design_summary", p.design_summary);
+  text("provenance.bpmcal_version", p.bpmcal_version);
+  text("provenance.date", p.date);
+  for (const auto& [k, val] : p.seeds) text("provenance.seeds." + k, std::to_string(val));
+  number("provenance.objective_history.evaluations", static_cast<double>(p.objective_history.size()), "-");
+  if (!p.objective_history.empty())
+    number("provenance.objective_history.last", p.objective_history.back().objective, "-");
+  for (const auto& c : m.parameters) {
+    number("parameter." + c.name + ".value", c.value, c.unit);
+    number("parameter." + c.name + ".standard_error", c.standard_error, c.unit);
+  }
+  for (std::size_t i = 0; i < m.correlation.size(); ++i)
+    for (std::size_t j = i + 1; j < m.correlation[i].size(); ++j)
+      number("correlation[" + m.parameters[i].name + "|" + m.parameters[j].name + "]", m.correlation[i][j], "-");
+  for (const auto& t : m.targets) {
+    number("target." + t.name + ".measured", t.measured, t.unit);
+    number("target." + t.name + ".achieved", t.achieved, t.unit);
+  }
+  return v;
+}
+
+std::vector<DiffRow> diff_materials(const CalibratedMaterial& a, const CalibratedMaterial& b) {
+  const auto ea = record_entries(a), eb = record_entries(b);
+  std::map<std::string, const RecordEntry*> mb;
+  for (const auto& e : eb) mb[e.key] = &e;
+  std::set<std::string> seen;
+  std::vector<DiffRow> out;
+  for (const auto& e : ea) {
+    seen.insert(e.key);
+    const auto it = mb.find(e.key);
+    if (it == mb.end()) {
+      out.push_back({e.key, e.text, "(absent)", e.unit, std::nan("")});
+      continue;
+    }
+    const RecordEntry& o = *it->second;
+    if (o.text == e.text) continue;
+    DiffRow r{e.key, e.text, o.text, e.unit.empty() ? o.unit : e.unit, std::nan("")};
+    if (std::isfinite(e.number) && std::isfinite(o.number) && e.number != 0.0)
+      r.relative_change = (o.number - e.number) / std::abs(e.number);
+    out.push_back(r);
+  }
+  for (const auto& e : eb)
+    if (!seen.count(e.key)) out.push_back({e.key, "(absent)", e.text, e.unit, std::nan("")});
+  return out;
+}
+
+ExportFormat parse_export_format(const std::string& name) {
+  if (name == "toml") return ExportFormat::toml;
+  if (name == "json") return ExportFormat::json;
+  if (name == "csv") return ExportFormat::csv;
+  if (name == "markdown" || name == "md") return ExportFormat::markdown;
+  if (name == "edem") return ExportFormat::edem;
+  throw InputError("", 0, "--format", "expected toml, json, csv, markdown or edem, found '" + name + "'");
+}
+
+std::string export_material(const CalibratedMaterial& m, ExportFormat f) {
+  switch (f) {
+    case ExportFormat::toml: return material_record_text(m);
+    case ExportFormat::json: return export_json(m);
+    case ExportFormat::csv: return export_csv(m);
+    case ExportFormat::markdown: return export_markdown(m);
+    case ExportFormat::edem: return export_edem(m);
+  }
+  return material_record_text(m);
+}
+
+}  // namespace bpmcal::calib

@@ -1,0 +1,216 @@
+// Material records: exact round trip, checksum on every byte (a flipped digit, a truncated file),
+// schema 0 migration, validation of what a record claims.
+#include <cmath>
+
+#include "calibration/input_error.hpp"
+#include "calibration/io/sha256.hpp"
+#include "library_test_util.hpp"
+
+using namespace libtest;
+using bpmcal::InputError;
+
+namespace {
+
+CalibratedMaterial parse(const std::string& text, const std::string& file = "mem/ball.toml") {
+  return parse_material_record(text, file, {}, nullptr);
+}
+
+std::string error_of(const std::string& text, const std::string& file = "mem/ball.toml") {
+  try {
+    parse(text, file);
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+}  // namespace
+
+TEST_CASE("material record: write then read gives the same material bit for bit") {
+  const CalibratedMaterial m = make_material();
+  REQUIRE(validate(m).empty());
+  const std::string text = material_record_text(m);
+  const CalibratedMaterial r = parse(text);
+  // Byte-identical when written again: the writer is canonical.
+  CHECK(material_record_text(r) == text);
+  // And the values themselves, exactly (== on doubles: shortest round-trip text).
+  CHECK(r.name == m.name);
+  CHECK(r.status == m.status);
+  CHECK(r.description == m.description);
+  CHECK(r.rock_description == m.rock_description);
+  CHECK(r.material.bond.kn == m.material.bond.kn);
+  CHECK(r.material.bond.ks == m.material.bond.ks);
+  CHECK(r.material.formation.sigma_c.kind == engine::StrengthDistribution::Kind::constant);
+  CHECK(r.material.formation.sigma_c.value == m.material.formation.sigma_c.value);
+  CHECK(r.material.formation.tau_c.kind == engine::StrengthDistribution::Kind::weibull);
+  CHECK(r.material.formation.tau_c.modulus == 3.5);
+  CHECK(r.material.formation.tau_c.scale == 2.2e6);
+  CHECK(r.material.formation.contact_factor == 1.01);
+  CHECK(r.material.rock.density == 2650.0);
+  CHECK(r.material.steel.shear_modulus == 7e10);
+  CHECK(r.material.rock_steel.friction == 0.7);
+  CHECK(r.options.press.speed == 0.5);
+  CHECK(r.plan.tests == 2);
+  CHECK(r.plan.seed == 3);
+  REQUIRE(r.plan.heights_m.size() == 2);
+  CHECK(r.plan.heights_m[0] == m.plan.heights_m[0]);
+  CHECK(r.plan.heights_m[1] == m.plan.heights_m[1]);
+  REQUIRE(r.templates.size() == 1);
+  const auto& a = m.templates[0].spheres;
+  const auto& b = r.templates[0].spheres;
+  REQUIRE(b.size() == a.size());
+  for (std::size_t k = 0; k < a.size(); ++k) {
+    CHECK(b.x[k] == a.x[k]);
+    CHECK(b.r[k] == a.r[k]);
+  }
+  CHECK(r.templates[0].spheres.name == "fcc-ball");
+  CHECK(r.packing == m.packing);
+  CHECK(r.provenance.calibration_spec == m.provenance.calibration_spec);
+  CHECK(r.provenance.seeds == m.provenance.seeds);
+  REQUIRE(r.provenance.objective_history.size() == 3);
+  CHECK(r.provenance.objective_history[2].objective == 0.1234567890123457);
+  CHECK(r.provenance.objective_history[2].stage == "refine");
+  REQUIRE(r.parameters.size() == 2);
+  CHECK(r.parameters[0].standard_error == 4.2e10);
+  CHECK(std::isnan(r.parameters[1].standard_error));
+  CHECK(r.correlation == m.correlation);
+  REQUIRE(r.targets.size() == 2);
+  CHECK(r.targets[0].achieved == 799.25);
+  CHECK(r.validity.height_max_m == 0.03);
+  CHECK(r.validity.plate_speed_min_m_s == 0.25);
+  // The SPB inputs of the record are its material and templates.
+  const SpbConfig cfg = spb_config_of(r);
+  CHECK(spb_material_of(r).bond.kn == m.material.bond.kn);
+  CHECK(cfg.plan.templates.size() == 1);
+  CHECK(cfg.plan.templates[0].size() == a.size());
+}
+
+TEST_CASE("material record: the checksum is the SHA-256 of the file without its checksum line") {
+  const std::string text = material_record_text(make_material());
+  const auto at = text.find("checksum = \"sha256:");
+  REQUIRE(at != std::string::npos);
+  const auto eol = text.find('\n', at);
+  const std::string stored = text.substr(at + 19, 64);
+  const std::string rest = text.substr(0, at) + text.substr(eol + 1);
+  CHECK(stored == bpmcal::io::sha256_hex(rest));
+  // It sits near the top, so truncation cannot cut it away.
+  CHECK(at < 400);
+}
+
+TEST_CASE("material record: a flipped byte is reported by name and the record is not loaded") {
+  const std::string text = material_record_text(make_material());
+  // The last digit of kn (1.6701234567890123e12), before its comment.
+  std::string bad = text;
+  const auto at = bad.find("\nkn = ");
+  REQUIRE(at != std::string::npos);
+  const auto digit = bad.find("  #", at) - 1;
+  REQUIRE(bad[digit] >= '0');
+  REQUIRE(bad[digit] <= '9');
+  bad[digit] = bad[digit] == '9' ? '8' : static_cast<char>(bad[digit] + 1);
+  const std::string e = error_of(bad);
+  CHECK_THAT(e, Catch::Contains("record 'ball'"));
+  CHECK_THAT(e, Catch::Contains("corrupted or truncated"));
+  CHECK_THAT(e, Catch::Contains("not loaded"));
+  CHECK_THAT(e, Catch::Contains("mem/ball.toml"));
+  // A byte in a comment counts as well.
+  std::string comment = text;
+  const auto c = comment.find("# normal stiffness");
+  REQUIRE(c != std::string::npos);
+  comment[c + 2] = 'N';
+  CHECK_THAT(error_of(comment), Catch::Contains("corrupted or truncated"));
+  // A flipped bit in the checksum itself.
+  std::string sum = text;
+  const auto s = sum.find("sha256:") + 7;
+  sum[s] = sum[s] == '0' ? '1' : '0';
+  CHECK_THAT(error_of(sum), Catch::Contains("corrupted or truncated"));
+}
+
+TEST_CASE("material record: a truncated file is reported by name and not loaded") {
+  const std::string text = material_record_text(make_material());
+  for (std::size_t keep : {text.size() - 1, text.size() / 2, std::size_t{500}}) {
+    INFO(keep);
+    const std::string e = error_of(text.substr(0, keep));
+    CHECK_THAT(e, Catch::Contains("record 'ball'"));
+    CHECK_THAT(e, Catch::Contains("corrupted or truncated"));
+  }
+  // Cut before the checksum line: no checksum left, so it is not a library record.
+  CHECK_THAT(error_of(text.substr(0, 100)), Catch::Contains("record 'ball'"));
+}
+
+TEST_CASE("material record: a draft without checksum is read only when allowed") {
+  std::string text = material_record_text(make_material());
+  const auto at = text.find("checksum = ");
+  text.erase(at, text.find('\n', at) - at + 1);
+  CHECK_THAT(error_of(text), Catch::Contains("no checksum"));
+  RecordReadOptions opt;
+  opt.allow_draft = true;
+  const CalibratedMaterial m = parse_material_record(text, "draft.toml", opt, nullptr);
+  CHECK(m.material.bond.kn == 1.6701234567890123e12);
+}
+
+TEST_CASE("material record: schema 0 is migrated to schema 1 with a note") {
+  const fs::path fixture = fs::path(BPMCAL_SOURCE_DIR) / "tests/calibration/library/fixtures/granite-v0.toml";
+  std::vector<std::string> notes;
+  RecordReadOptions opt;
+  opt.expected_name = "granite-v0";
+  const CalibratedMaterial m = read_material_record(fixture, opt, &notes);
+  REQUIRE(notes.size() == 1);
+  CHECK_THAT(notes[0], Catch::Contains("schema 0"));
+  CHECK_THAT(notes[0], Catch::Contains("migrated to schema 1"));
+  CHECK(m.schema_version == 1);
+  // Lab units to SI: 1500 GN/m3, 30 MPa, 1.2 mm.
+  CHECK(m.material.bond.kn == 1.5e12);
+  CHECK(m.material.bond.ks == 6e11);
+  CHECK(m.material.formation.sigma_c.value == 30e6);
+  CHECK(m.material.formation.tau_c.value == 20e6);
+  CHECK(m.material.formation.radius_mode == engine::BondFormationParams::RadiusMode::absolute);
+  CHECK(m.material.formation.radius_absolute == Approx(1.2e-3).epsilon(1e-15));
+  CHECK(m.material.formation.contact_factor == 1.02);
+  CHECK(m.material.rock.density == 2700.0);
+  CHECK(m.options.press.speed == 0.1);
+  CHECK(m.rock_description == "granite, test fixture");
+  // What schema 0 did not hold keeps the thesis Table 6 defaults.
+  CHECK(m.material.rock.shear_modulus == 5.571e8);
+  CHECK(m.material.rock_rock.friction == 0.5);
+  REQUIRE(m.templates.size() == 1);
+  REQUIRE(m.templates[0].spheres.size() == 4);
+  CHECK(m.templates[0].spheres.x[1].x() == Approx(3e-3).epsilon(1e-15));
+  CHECK(m.templates[0].spheres.r[0] == Approx(1.5e-3).epsilon(1e-15));
+  // Written again it is a schema 1 record with a checksum that reads without a note.
+  notes.clear();
+  const CalibratedMaterial again = parse_material_record(material_record_text(m), "granite-v0.toml", opt, &notes);
+  CHECK(notes.empty());
+  CHECK(again.material.bond.kn == 1.5e12);
+}
+
+TEST_CASE("material record: malformed and inconsistent records name file line and key") {
+  const std::string text = material_record_text(make_material());
+  RecordReadOptions draft;
+  draft.allow_draft = true;
+  auto draft_error = [&](const std::string& t) {
+    try {
+      parse_material_record(t, "d.toml", draft, nullptr);
+    } catch (const InputError& e) {
+      return std::string(e.what());
+    }
+    return std::string();
+  };
+  CHECK_THAT(draft_error("schema_version = 7\nname = \"x\"\n"), Catch::Contains("schema 7 is not known"));
+  CHECK_THAT(draft_error("schema_version = 1\nname = \"x\"\ncolour = 3\n"), Catch::Contains("d.toml:3: colour: unknown key"));
+  CHECK_THAT(draft_error("schema_version = 1\nname = \"x\"\n"), Catch::Contains("at least one cluster template"));
+  CHECK_THAT(draft_error("schema_version = 1\nname = \"x\"\n[bond]\nkn = \"hard\"\n"), Catch::Contains("d.toml:4: bond.kn"));
+  // A calibrated parameter that names a record key must agree with it.
+  CalibratedMaterial m = make_material();
+  m.parameters[0].value = 1.6e12;
+  CHECK_THAT(validate(m), Catch::Contains("disagrees"));
+  m = make_material();
+  m.correlation[0][1] = 0.5;
+  CHECK_THAT(validate(m), Catch::Contains("symmetric"));
+  m = make_material();
+  m.name = "../evil";
+  CHECK_THAT(validate(m), Catch::Contains("name"));
+  // The name in the file must be the file's name.
+  RecordReadOptions named;
+  named.expected_name = "other";
+  CHECK_THROWS_WITH(parse_material_record(text, "other.toml", named, nullptr), Catch::Contains("named 'ball'"));
+}
