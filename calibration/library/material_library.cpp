@@ -97,6 +97,12 @@ void Library::add(const CalibratedMaterial& m, bool force) const {
   if (std::string msg = validate(m); !msg.empty()) throw InputError("", 0, "", "record '" + m.name + "': " + msg);
   const std::filesystem::path p = path_of(m.name);
   const std::string text = material_record_text(m);
+  {
+    // What is written must read back (text that is not UTF-8 would not, say): check first.
+    RecordReadOptions opt;
+    opt.expected_name = m.name;
+    parse_material_record(text, p.string(), opt, nullptr);
+  }
   std::error_code ec;
   std::filesystem::create_directories(root_, ec);
   if (!std::filesystem::is_directory(root_))

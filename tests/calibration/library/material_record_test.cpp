@@ -214,3 +214,21 @@ TEST_CASE("material record: malformed and inconsistent records name file line an
   named.expected_name = "other";
   CHECK_THROWS_WITH(parse_material_record(text, "other.toml", named, nullptr), Catch::Contains("named 'ball'"));
 }
+
+TEST_CASE("material record: any text survives the round trip") {
+  CalibratedMaterial m = make_material();
+  m.description = "two\nlines with ''' inside";
+  m.rock_description = "tab\there, DEL \x7f, bell \a, quote \" and backslash \\ and UTF-8 gn\xc3\xa9iss";
+  m.status = "ends with a quote'";
+  m.provenance.calibration_spec = "line 1\nline 2 ends with '\n";
+  m.packing = {{"key with spaces = and \"quotes\"", "v"}, {"", "empty key"}};
+  m.provenance.seeds = {{"a.b", 0}};
+  const CalibratedMaterial r = parse(material_record_text(m));
+  CHECK(r.description == m.description);
+  CHECK(r.rock_description == m.rock_description);
+  CHECK(r.status == m.status);
+  CHECK(r.provenance.calibration_spec == m.provenance.calibration_spec);
+  CHECK(r.packing == std::vector<std::pair<std::string, std::string>>{{"", "empty key"}, {"key with spaces = and \"quotes\"", "v"}});
+  CHECK(r.provenance.seeds == m.provenance.seeds);
+  CHECK(material_record_text(r) == material_record_text(m));
+}
