@@ -172,7 +172,7 @@ calib::SpbConfig effective_config(const SpbCommandOptions& c) {
 void warn_outside_validity(const SpbCommandOptions& c, const calib::SpbConfig& cfg) {
   const calib::Library lib(calib::Library::resolve_root(c.library));
   const calib::CalibratedMaterial m = calib::load_material(lib, c.material);
-  const calib::ValidityRange& v = m.validity;
+  const calib::MaterialValidity& v = m.validity;
   std::vector<double> heights = cfg.plan.heights_m;
   if (heights.empty())  // the templates as they are: their envelope along the press axis
     for (const auto& t : cfg.plan.templates) {

@@ -136,7 +136,7 @@ std::string export_json(const CalibratedMaterial& m) {
     j.end_object();
   }
   j.end_array();
-  const Provenance& p = m.provenance;
+  const MaterialProvenance& p = m.provenance;
   j.key("provenance").begin_object();
   j.member("dataset_name", p.dataset_name).member("dataset_path", p.dataset_path);
   j.member("dataset_sha256", p.dataset_sha256).member("design_summary", p.design_summary);
@@ -218,7 +218,7 @@ std::string export_markdown(const CalibratedMaterial& m) {
       s += "| " + md(t.name) + " | " + md(t.unit) + " | " + num(t.measured) + " | " + num(t.achieved) + " | " +
            (t.measured != 0.0 ? format_fixed(100.0 * (t.achieved - t.measured) / std::abs(t.measured), 2) : "-") + " |\n";
   }
-  const ValidityRange& v = m.validity;
+  const MaterialValidity& v = m.validity;
   s += "\n## Validity range\n\n";
   s += "- rock heights: " + (v.height_max_m > 0 ? num(1e3 * v.height_min_m) + " to " + num(1e3 * v.height_max_m) + " mm"
                                                  : std::string("not stated")) + "\n";
@@ -234,8 +234,8 @@ std::string export_markdown(const CalibratedMaterial& m) {
   for (const auto& t : m.templates)
     s += "| " + md(t.spheres.name) + " | " + std::to_string(t.spheres.size()) + " | " + md(t.source) + " | " +
          md(t.source_sha256.substr(0, 16)) + " |\n";
-  const Provenance& p = m.provenance;
-  s += "\n## Provenance\n\n";
+  const MaterialProvenance& p = m.provenance;
+  s += "\n## MaterialProvenance\n\n";
   s += "- data set: " + md(p.dataset_name) + (p.dataset_path.empty() ? "" : " (" + md(p.dataset_path) + ")") + "\n";
   s += "- data set sha256: " + md(p.dataset_sha256) + "\n";
   s += "- design: " + md(p.design_summary) + "\n";
@@ -351,7 +351,7 @@ std::vector<RecordEntry> record_entries(const CalibratedMaterial& m) {
     text(key + ".source", t.source);
     text(key + ".source_sha256", t.source_sha256);
   }
-  const Provenance& p = m.provenance;
+  const MaterialProvenance& p = m.provenance;
   text("provenance.dataset_name", p.dataset_name);
   text("provenance.dataset_path", p.dataset_path);
   text("provenance.dataset_sha256", p.dataset_sha256);

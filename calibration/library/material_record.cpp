@@ -207,7 +207,7 @@ CalibratedMaterial parse_v1(const toml::table& root, const In& in, bool draft, c
     io::reject_unknown_keys(in.file, *p, w,
                             {"dataset_name", "dataset_path", "dataset_sha256", "calibration_spec", "design_summary",
                              "objective_history", "bpmcal_version", "date", "seeds"});
-    Provenance& pr = m.provenance;
+    MaterialProvenance& pr = m.provenance;
     in.text(*p, "dataset_name", w, pr.dataset_name);
     in.text(*p, "dataset_path", w, pr.dataset_path);
     in.text(*p, "dataset_sha256", w, pr.dataset_sha256);
@@ -243,7 +243,7 @@ CalibratedMaterial parse_v1(const toml::table& root, const In& in, bool draft, c
         const std::string key = w + "objective_history";
         const toml::table& row = in.table_of(e, key);
         io::reject_unknown_keys(in.file, row, key + ".", {"evaluation", "stage", "objective"});
-        ObjectiveRow r;
+        MaterialObjectiveRow r;
         long long ev = 0;
         in.integer(row, "evaluation", key + ".", ev);
         r.evaluation = static_cast<int>(ev);
@@ -257,7 +257,7 @@ CalibratedMaterial parse_v1(const toml::table& root, const In& in, bool draft, c
     for (const auto& e : *a) {
       const toml::table& t = in.table_of(e, "size_distribution");
       io::reject_unknown_keys(in.file, t, "size_distribution.", {"radius_m", "mass_fraction"});
-      SizeClass c;
+      MaterialSizeClass c;
       in.number(t, "radius_m", "size_distribution.", c.radius_m, true);
       in.number(t, "mass_fraction", "size_distribution.", c.mass_fraction, true);
       m.size_distribution.push_back(c);
@@ -299,7 +299,7 @@ CalibratedMaterial parse_v1(const toml::table& root, const In& in, bool draft, c
     for (const auto& e : *a) {
       const toml::table& t = in.table_of(e, "target");
       io::reject_unknown_keys(in.file, t, "target.", {"name", "unit", "measured", "achieved"});
-      TargetRow r;
+      MaterialTarget r;
       in.text(t, "name", "target.", r.name, true);
       in.text(t, "unit", "target.", r.unit);
       in.number(t, "measured", "target.", r.measured, true);
@@ -521,7 +521,7 @@ std::string validate(const CalibratedMaterial& m) {
     sum += c.mass_fraction;
   }
   if (!m.size_distribution.empty() && std::abs(sum - 1.0) > 1e-6) return "size_distribution: mass fractions must sum to 1";
-  const ValidityRange& v = m.validity;
+  const MaterialValidity& v = m.validity;
   if (v.height_min_m < 0 || v.height_max_m < v.height_min_m)
     return "validity: expected 0 <= height_min_m <= height_max_m (m)";
   if (v.plate_speed_min_m_s < 0 || v.plate_speed_max_m_s < v.plate_speed_min_m_s)
@@ -547,7 +547,7 @@ std::string material_record_text(const CalibratedMaterial& m) {
   cfg.cluster_files.clear();
   s += spb_tables_toml(cfg);
 
-  const ValidityRange& v = m.validity;
+  const MaterialValidity& v = m.validity;
   s += "\n[validity]  # what it was calibrated for (0: not stated)\n";
   s += "height_min_m = " + n(v.height_min_m) + "\nheight_max_m = " + n(v.height_max_m) + "\n";
   s += "plate_speed_min_m_s = " + n(v.plate_speed_min_m_s) + "\nplate_speed_max_m_s = " + n(v.plate_speed_max_m_s) + "\n";
@@ -559,7 +559,7 @@ std::string material_record_text(const CalibratedMaterial& m) {
     for (const auto& [k, val] : sorted) s += key_text(k) + " = " + toml_string(val) + "\n";
   }
 
-  const Provenance& p = m.provenance;
+  const MaterialProvenance& p = m.provenance;
   s += "\n[provenance]\n";
   s += "dataset_name = " + toml_string(p.dataset_name) + "\n";
   s += "dataset_path = " + toml_string(p.dataset_path) + "\n";

@@ -40,7 +40,7 @@ namespace bpmcal::calib {
 
 inline constexpr int kMaterialSchemaVersion = 1;
 
-struct SizeClass {
+struct MaterialSizeClass {
   double radius_m = 0.0;       // nominal sphere radius of the class (m)
   double mass_fraction = 0.0;  // of the cluster's solid mass (-)
 };
@@ -51,19 +51,19 @@ struct EmbeddedTemplate {
   std::string source_sha256;   // that file's SHA-256 at the time ("" when unknown)
 };
 
-struct ObjectiveRow {
+struct MaterialObjectiveRow {
   int evaluation = 0;          // 1-based evaluation number
   std::string stage;           // e.g. "screening", "response surface", "refine"
   double objective = 0.0;      // the calibration objective (-)
 };
 
-struct Provenance {
+struct MaterialProvenance {
   std::string dataset_name;
   std::string dataset_path;
   std::string dataset_sha256;          // io::sha256_tree of the data set folder (or file digest)
   std::string calibration_spec;        // the spec file's text, verbatim
   std::string design_summary;          // e.g. "2^(6-2) resolution IV, 3 centre points"
-  std::vector<ObjectiveRow> objective_history;
+  std::vector<MaterialObjectiveRow> objective_history;
   std::string bpmcal_version;          // engine/bpmcal version that calibrated it
   std::string date;                    // ISO 8601 UTC, e.g. 2026-12-12T16:00:00Z
   std::vector<std::pair<std::string, std::uint64_t>> seeds;  // name -> seed
@@ -76,14 +76,14 @@ struct CalibratedParameter {
   double standard_error = std::numeric_limits<double>::quiet_NaN();  // same unit; nan: unknown
 };
 
-struct TargetRow {
+struct MaterialTarget {
   std::string name;             // e.g. "mean critical force"
   std::string unit;             // e.g. "N"
   double measured = 0.0;
   double achieved = 0.0;
 };
 
-struct ValidityRange {
+struct MaterialValidity {
   double height_min_m = 0.0;    // smallest rock height (m) it was calibrated on
   double height_max_m = 0.0;    // largest (m)
   double plate_speed_min_m_s = 0.0;  // loading rate range (m/s)
@@ -99,14 +99,14 @@ struct CalibratedMaterial {
   SpbMaterial material;         // SI throughout
   SpbOptions options;           // the SPB protocol it was calibrated under
   BatchPlan plan;               // tests, seed, heights, orientation (templates: see below)
-  std::vector<SizeClass> size_distribution;
+  std::vector<MaterialSizeClass> size_distribution;
   std::vector<std::pair<std::string, std::string>> packing;  // free key -> text
   std::vector<EmbeddedTemplate> templates;
-  Provenance provenance;
+  MaterialProvenance provenance;
   std::vector<CalibratedParameter> parameters;
   std::vector<std::vector<double>> correlation;  // parameters.size() square, or empty
-  std::vector<TargetRow> targets;
-  ValidityRange validity;
+  std::vector<MaterialTarget> targets;
+  MaterialValidity validity;
 };
 
 // Empty when valid, else one line "key: rule" (names, templates, correlation matrix, parameter
