@@ -78,9 +78,12 @@ int run_library_diff(const LibraryCommandOptions& o, std::ostream& out, std::ost
   std::vector<std::string> notes;
   const CalibratedMaterial a = lib.load(o.name, &notes), b = lib.load(o.other, &notes);
   print_notes(notes, err);
-  const auto rows = diff_materials(a, b);
+  std::vector<DiffRow> rows;
+  for (auto& r : diff_materials(a, b))
+    if (r.key != "name") rows.push_back(std::move(r));
   if (rows.empty()) {
-    out << "'" << a.name << "' and '" << b.name << "' differ in name only\n";
+    out << "'" << a.name << "' and '" << b.name << "' " << (a.name == b.name ? "are the same record" : "differ in name only")
+        << "\n";
     return 0;
   }
   std::size_t wk = 3, wa = a.name.size(), wb = b.name.size();
@@ -92,7 +95,6 @@ int run_library_diff(const LibraryCommandOptions& o, std::ostream& out, std::ost
   auto cut = [](const std::string& s) { return s.size() > 40 ? s.substr(0, 37) + "..." : s; };
   out << pad("key", wk) << "  " << pad(a.name, wa) << "  " << pad(b.name, wb) << "  unit     change\n";
   for (const auto& r : rows) {
-    if (r.key == "name") continue;
     out << pad(r.key, wk) << "  " << pad(cut(r.a), wa) << "  " << pad(cut(r.b), wb) << "  " << pad(r.unit, 7) << "  "
         << (std::isfinite(r.relative_change) ? (r.relative_change >= 0 ? "+" : "") + format_fixed(100.0 * r.relative_change, 2) + " %"
                                              : std::string(""))
