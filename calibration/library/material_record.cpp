@@ -472,6 +472,34 @@ SpbConfig spb_config_of(const CalibratedMaterial& m) {
   return cfg;
 }
 
+CalibratedMaterial material_from_config(const std::string& name, const SpbConfig& cfg) {
+  CalibratedMaterial m;
+  m.name = name;
+  m.material = cfg.material;
+  m.options = cfg.options;
+  m.plan = cfg.plan;
+  m.plan.templates.clear();
+  std::vector<ClusterTemplate> templates = cfg.plan.templates;
+  if (templates.empty())
+    for (const auto& f : cfg.cluster_files) templates.push_back(read_cluster_template(f));
+  for (std::size_t k = 0; k < templates.size(); ++k) {
+    EmbeddedTemplate t;
+    t.spheres = templates[k];
+    if (k < cfg.cluster_files.size() && std::filesystem::is_regular_file(cfg.cluster_files[k])) {
+      t.source = cfg.cluster_files[k];
+      t.source_sha256 = io::sha256_file(cfg.cluster_files[k]);
+    }
+    m.templates.push_back(std::move(t));
+  }
+  if (!cfg.plan.heights_m.empty()) {
+    m.validity.height_min_m = *std::min_element(cfg.plan.heights_m.begin(), cfg.plan.heights_m.end());
+    m.validity.height_max_m = *std::max_element(cfg.plan.heights_m.begin(), cfg.plan.heights_m.end());
+  }
+  m.validity.plate_speed_min_m_s = m.validity.plate_speed_max_m_s = cfg.options.press.speed;
+  m.provenance.bpmcal_version = BPMCAL_VERSION;
+  return m;
+}
+
 std::string validate(const CalibratedMaterial& m) {
   std::ostringstream os;
   if (!valid_material_name(m.name)) return "name = '" + m.name + "': expected letters, digits, '.', '_' or '-' (not first)";

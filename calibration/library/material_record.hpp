@@ -135,6 +135,14 @@ CalibratedMaterial read_material_record(const std::filesystem::path& path, const
 SpbMaterial spb_material_of(const CalibratedMaterial& m);
 SpbConfig spb_config_of(const CalibratedMaterial& m);
 
+// A record started from an SPB configuration (a calibration's base, or its result applied to it):
+// material, options and batch as they are; the templates are cfg.plan.templates, or, when none
+// are loaded, read from cfg.cluster_files; where the files line up with the templates (the
+// first cluster_files.size() templates, as `bpmcal spb` loads them) each gets its source path and
+// SHA-256. Validity defaults to the batch's height range and the plate speed; bpmcal_version to
+// this build. Status, description, provenance, parameters and targets are the caller's.
+CalibratedMaterial material_from_config(const std::string& name, const SpbConfig& cfg);
+
 // The text "x y z r" a line (m) of a template, and its SHA-256: identifies the spheres in diffs.
 std::string template_text(const ClusterTemplate& t);
 

@@ -232,3 +232,27 @@ TEST_CASE("material record: any text survives the round trip") {
   CHECK(r.provenance.seeds == m.provenance.seeds);
   CHECK(material_record_text(r) == material_record_text(m));
 }
+
+TEST_CASE("material record: a record started from an SPB parameter file embeds its cluster files") {
+  const fs::path d = scratch("from-config");
+  const fs::path ball = d / "ball.xyzr";
+  write(ball, template_text(fcc_ball(1e-3, 3.6e-3)));
+  write(d / "p.toml", "[bond]\nkn = 1.2e12\n[test]\nspeed = 0.4\n[batch]\nheights_mm = [8.0, 6.5]\nclusters = [\"" +
+                          ball.string() + "\"]\n");
+  SpbConfig cfg;
+  read_spb_config(d / "p.toml", cfg);
+  const CalibratedMaterial m = material_from_config("from-config", cfg);
+  CHECK(validate(m).empty());
+  REQUIRE(m.templates.size() == 1);
+  CHECK(m.templates[0].spheres.size() == fcc_ball(1e-3, 3.6e-3).size());
+  CHECK(m.templates[0].source == ball.string());
+  CHECK(m.templates[0].source_sha256 == bpmcal::io::sha256_file(ball));
+  CHECK(m.material.bond.kn == 1.2e12);
+  CHECK(m.validity.height_min_m == 1e-3 * 6.5);
+  CHECK(m.validity.height_max_m == 1e-3 * 8.0);
+  CHECK(m.validity.plate_speed_max_m_s == 0.4);
+  // Written as a record, the file names are gone: it is self-contained.
+  const std::string text = material_record_text(m);
+  CHECK(text.find("clusters =") == std::string::npos);
+  CHECK(parse(text, "x/from-config.toml").templates[0].spheres.size() == m.templates[0].spheres.size());
+}
