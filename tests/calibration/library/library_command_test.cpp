@@ -127,6 +127,7 @@ TEST_CASE("bpmcal library: bad input gives one line and exit status 2") {
       {"library list --library " + (d / "nowhere").string(), "does not exist"},
       {"spb --material ball --params x.toml --out " + (d / "o").string() + lib, "either --params or --material"},
       {"spb --material nosuch --out " + (d / "o").string() + lib, "no material 'nosuch'"},
+      {"spb --generated-rock --out " + (d / "o").string() + lib, "no --material given"},
   };
   for (const auto& c : cases) {
     const Run r = run_cli(c.args);
