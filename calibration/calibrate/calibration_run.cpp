@@ -2,6 +2,7 @@
 
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -21,6 +22,8 @@
 #include "calibration/labdata/dataset_folder.hpp"
 #include "calibration/labdata/json_writer.hpp"
 #include "calibration/labdata/number_text.hpp"
+#include "calibration/library/material_library.hpp"
+#include "calibration/library/material_record.hpp"
 
 namespace bpmcal::calib {
 
@@ -401,6 +404,66 @@ int run_calibration(CalibrationSpec spec, const CalibrationRunOptions& o, const 
   w.end_object();
   io::write_file_atomic(o.out / "calibration.json", w.str());
 
+  // The library record: the calibrated material, self-contained (templates embedded).
+  {
+    SpbConfig cfg = spec.base_config;
+    cfg.material = mp.material;
+    cfg.options = mp.options;
+    cfg.plan = ev.batch_plan();
+    CalibratedMaterial cm = material_from_config(spec.name, cfg);
+    cm.description = spec.description;
+    cm.rock_description = ds.info.rock;
+    cm.status = "calibrated";
+    cm.provenance.dataset_name = ds.info.name;
+    cm.provenance.dataset_path = spec.dataset.string();
+    cm.provenance.dataset_sha256 = dataset_sha;
+    cm.provenance.calibration_spec = spec.text;
+    cm.provenance.design_summary = screening.design_label;
+    for (const auto& e : ev.history()) cm.provenance.objective_history.push_back({e.seq, e.stage, e.objective});
+    cm.provenance.bpmcal_version = BPMCAL_VERSION;
+    {
+      const std::time_t now = std::time(nullptr);
+      char buf[32];
+      std::strftime(buf, sizeof buf, "%Y-%m-%dT%H:%M:%SZ", std::gmtime(&now));
+      cm.provenance.date = buf;
+    }
+    cm.provenance.seeds = {{"plan", spec.seed}};
+    const std::size_t kf = free.size();
+    std::vector<double> se(kf, kNaN);
+    std::vector<int> slot(kf, -1);
+    for (std::size_t a = 0; a < refinement.active.size(); ++a) {
+      const auto j = static_cast<std::size_t>(refinement.active[a]);
+      slot[j] = static_cast<int>(a);
+      if (a < refinement.se_natural.size()) se[j] = refinement.se_natural[a];
+    }
+    for (std::size_t j = 0; j < kf; ++j)
+      cm.parameters.push_back({free[j]->name, free[j]->factor.units, best.natural[j], se[j]});
+    if (refinement.covariance_ok) {
+      // Parameters fixed by screening carry no uncertainty: zero correlation with the others.
+      cm.correlation.assign(kf, std::vector<double>(kf, 0.0));
+      for (std::size_t i = 0; i < kf; ++i) {
+        cm.correlation[i][i] = 1.0;
+        for (std::size_t j = 0; j < kf; ++j)
+          if (slot[i] >= 0 && slot[j] >= 0)
+            cm.correlation[i][j] = refinement.correlation[static_cast<std::size_t>(slot[i])][static_cast<std::size_t>(slot[j])];
+      }
+    }
+    for (const auto& r : best.targets.rows)
+      cm.targets.push_back({target_name(r.kind), target_units(r.kind), r.measured, r.achieved});
+    double hmin = 0.0, hmax = 0.0;
+    if (!spec.heights_m.empty()) {
+      hmin = *std::min_element(spec.heights_m.begin(), spec.heights_m.end());
+      hmax = *std::max_element(spec.heights_m.begin(), spec.heights_m.end());
+    }
+    cm.validity.height_min_m = hmin;
+    cm.validity.height_max_m = hmax;
+    // The quasi-static check halves the speed: the record holds for that range.
+    cm.validity.plate_speed_min_m_s = 0.5 * mp.options.press.speed;
+    cm.validity.plate_speed_max_m_s = mp.options.press.speed;
+    io::write_file_atomic(o.out / (spec.name + ".toml"), material_record_text(cm));
+    if (!o.library.empty()) add_material(Library(Library::resolve_root(o.library)), cm, true);
+  }
+
   // best/: the best set's virtual tests with full records, through the batch runner (the same
   // tests, so the same outcomes: checked).
   int mismatched = 0;
@@ -452,7 +515,10 @@ int run_calibration(CalibrationSpec spec, const CalibrationRunOptions& o, const 
   out << "  mass scale " << ms << " (wave-speed rule; density x this factor)\n";
   if (!refinement.note.empty()) out << "  " << refinement.note << "\n";
   if (mismatched) out << "  WARNING: " << mismatched << " tests of best/ differ from the stored outcomes\n";
-  out << "wrote " << o.out.string() << " (calibration.json, material.toml, history.csv, best/, campaign.sqlite)\n";
+  out << "wrote " << o.out.string() << " (" << spec.name << ".toml library record, calibration.json, material.toml, "
+      << "history.csv, best/, campaign.sqlite)";
+  if (!o.library.empty()) out << "; added " << spec.name << " to the library " << Library::resolve_root(o.library).string();
+  out << "\n";
   return 0;
 }
 

@@ -12,6 +12,7 @@
 //                      SHA-256, spec, engine version, seeds)
 //   history.csv        one row per evaluation: stage, objective, parameters (SI), targets
 //   material.toml      the calibrated parameters as a `bpmcal spb --params` file
+//   NAME.toml          the material library record (calibration/library/material_record.hpp)
 //   best/              the best parameter set's virtual tests as a lab-format data set
 #include <filesystem>
 #include <ostream>
@@ -28,6 +29,7 @@ struct CalibrationRunOptions {
   bool quiet = false;      // no progress bar
   int threads = 0;         // per rank; 0: the spec's, else all hardware threads
   bool write_best = true;  // re-run the best parameter set with full records into best/
+  std::string library;     // non-empty: also add the material to this library folder (replacing it)
 };
 
 // Returns the exit status (0). InputError for bad input, before any simulation starts.

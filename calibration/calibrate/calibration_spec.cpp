@@ -139,11 +139,11 @@ CalibrationSpec read_calibration_spec(const fs::path& path) {
     rd.integer(*t, "tests", "plan.", s.tests, 3);
     rd.integer(*t, "min_coordination", "plan.", s.min_coordination, 0);
     rd.integer(*t, "threads", "plan.", s.threads, 0);
-    std::string orient = "resting";
+    std::string orient = "uniform";
     rd.text(*t, "orientation", "plan.", orient);
-    if (orient == "uniform") s.resting_orientation = false;
+    if (orient == "resting") s.resting_orientation = true;
     else if (orient == "template") s.random_orientation = false;
-    else if (orient != "resting")
+    else if (orient != "uniform")
       rd.fail(t->get("orientation"), "plan.orientation", "expected \"resting\", \"uniform\" or \"template\"");
     if (const toml::node* n = t->get("heights")) {
       if (n->is_string()) {

@@ -64,7 +64,7 @@ struct CalibrationSpec {
   bool heights_from_dataset = true;
   std::vector<double> heights_m;     // when not from the data set
   bool random_orientation = true;
-  bool resting_orientation = true;   // orientation = "resting" (default) or "uniform"
+  bool resting_orientation = false;  // orientation = "resting" or "uniform" (default)
   int threads = 0;                   // 0: all hardware threads
   MassScaling mass_scaling;
   std::vector<CalibParameter> parameters;  // in spec order

@@ -17,6 +17,7 @@ struct CalibrateOptions {
   std::string out = "out/calibration";
   bool resume = false, force = false, quiet = false, no_best = false;
   int threads = 0;
+  std::string library;
 };
 
 int run_calibrate(const CalibrateOptions& o) {
@@ -38,6 +39,7 @@ int run_calibrate(const CalibrateOptions& o) {
   ro.quiet = o.quiet;
   ro.threads = o.threads;
   ro.write_best = !o.no_best;
+  ro.library = o.library;
   calib::MpiContext mpi;
   return calib::run_calibration(spec, ro, mpi, std::cout);
 }
@@ -53,6 +55,7 @@ void setup(CLI::App& app) {
   c->add_option("--threads", o->threads, "threads per process (default: the spec's, else all cores)");
   c->add_flag("--quiet", o->quiet, "no progress bar");
   c->add_flag("--no-best", o->no_best, "do not re-run the best parameter set into best/");
+  c->add_option("--library", o->library, "also add the calibrated material to this library folder (replacing it)");
   c->footer(
       "Stages: screening (resolution IV fraction, Lenth), fitting (response surfaces + NLopt CRS2/BOBYQA in a\n"
       "trust region, verified by virtual tests), refinement (Ceres, covariance). Every virtual test is recorded\n"
