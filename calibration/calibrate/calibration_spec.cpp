@@ -7,6 +7,7 @@
 
 #include "calibration/input_error.hpp"
 #include "calibration/io/toml_keys.hpp"
+#include "calibration/io/toml_reader.hpp"
 #include "calibration/calibrate/template_pruning.hpp"
 #include "calibration/protocols/cluster_source.hpp"
 #include "doe/fractional_factorial.hpp"
@@ -18,45 +19,13 @@ namespace fs = std::filesystem;
 
 namespace {
 
-struct Reader {
-  std::string file;
-  long line(const toml::node* n) const { return n ? static_cast<long>(n->source().begin.line) : 0; }
-  [[noreturn]] void fail(const toml::node* n, const std::string& key, const std::string& what) const {
-    throw InputError(file, line(n), key, what);
-  }
-  const toml::table* table(const toml::table& t, const char* key) const {
-    const toml::node* n = t.get(key);
-    if (!n) return nullptr;
-    if (!n->is_table()) fail(n, key, "expected a table");
-    return n->as_table();
-  }
-  bool number(const toml::table& t, const char* key, const std::string& where, double& out) const {
-    const toml::node* n = t.get(key);
-    if (!n) return false;
-    if (!n->is_number()) fail(n, where + key, "expected a number");
-    out = n->value<double>().value();
-    if (!std::isfinite(out)) fail(n, where + key, "expected a finite number");
-    return true;
-  }
+// The shared typed reader plus the bounded integers the spec's counts need.
+struct Reader : io::TomlReader {
   void integer(const toml::table& t, const char* key, const std::string& where, int& out, int lo) const {
-    const toml::node* n = t.get(key);
-    if (!n) return;
-    if (!n->is_integer()) fail(n, where + key, "expected an integer");
-    const long long v = n->value<long long>().value();
-    if (v < lo || v > 1000000) fail(n, where + key, "expected an integer >= " + std::to_string(lo));
+    long long v = 0;
+    if (!io::TomlReader::integer(t, key, where, v)) return;
+    if (v < lo || v > 1000000) fail(t.get(key), where + key, "expected an integer >= " + std::to_string(lo));
     out = static_cast<int>(v);
-  }
-  void boolean(const toml::table& t, const char* key, const std::string& where, bool& out) const {
-    const toml::node* n = t.get(key);
-    if (!n) return;
-    if (!n->is_boolean()) fail(n, where + key, "expected true or false");
-    out = n->value<bool>().value();
-  }
-  void text(const toml::table& t, const char* key, const std::string& where, std::string& out) const {
-    const toml::node* n = t.get(key);
-    if (!n) return;
-    if (!n->is_string()) fail(n, where + key, "expected a string");
-    out = n->value<std::string>().value();
   }
 };
 
@@ -96,7 +65,8 @@ CalibrationSpec read_calibration_spec(const fs::path& path) {
   } catch (const toml::parse_error& e) {
     throw InputError(s.file, static_cast<long>(e.source().begin.line), "", std::string(e.description()));
   }
-  Reader rd{s.file};
+  Reader rd;
+  rd.file = s.file;
   const fs::path dir = path.parent_path();
   auto resolve = [&](const std::string& p) { return fs::path(p).is_absolute() ? fs::path(p) : dir / p; };
   io::reject_unknown_keys(s.file, root, "",

@@ -10,6 +10,7 @@
 
 #include "calibration/input_error.hpp"
 #include "calibration/io/toml_keys.hpp"
+#include "calibration/io/toml_reader.hpp"
 #include "calibration/labdata/json_writer.hpp"
 #include "engine/bond_formation.hpp"
 #include "engine/bond_strength_distribution.hpp"
@@ -18,41 +19,7 @@ namespace bpmcal::calib {
 
 namespace {
 
-struct Reader {
-  std::string file;
-
-  long line(const toml::node* n) const { return n ? static_cast<long>(n->source().begin.line) : 0; }
-  [[noreturn]] void fail(const toml::node* n, const std::string& key, const std::string& what) const {
-    throw InputError(file, line(n), key, what);
-  }
-  void keys(const toml::table& t, const std::string& where,
-            std::initializer_list<const char*> allowed) const {
-    io::reject_unknown_keys(file, t, where, allowed);
-  }
-  const toml::table* table(const toml::table& parent, const char* key) const {
-    const toml::node* n = parent.get(key);
-    if (!n) return nullptr;
-    if (!n->is_table()) fail(n, key, "expected a table");
-    return n->as_table();
-  }
-  void number(const toml::table& t, const char* key, const std::string& where, double& out) const {
-    const toml::node* n = t.get(key);
-    if (!n) return;
-    if (!n->is_number()) fail(n, where + key, "expected a number");
-    out = n->value<double>().value();
-  }
-  void boolean(const toml::table& t, const char* key, const std::string& where, bool& out) const {
-    const toml::node* n = t.get(key);
-    if (!n) return;
-    if (!n->is_boolean()) fail(n, where + key, "expected true or false");
-    out = n->value<bool>().value();
-  }
-  void integer(const toml::table& t, const char* key, const std::string& where, long long& out) const {
-    const toml::node* n = t.get(key);
-    if (!n) return;
-    if (!n->is_integer()) fail(n, where + key, "expected an integer");
-    out = n->value<long long>().value();
-  }
+struct Reader : io::TomlReader {
   void strength(const toml::table& t, const char* key, const std::string& where,
                 engine::StrengthDistribution& d) const {
     const toml::node* n = t.get(key);
@@ -119,7 +86,7 @@ struct Reader {
 }  // namespace
 
 void parse_spb_config(const std::string& text, const std::string& file, SpbConfig& cfg) {
-  Reader rd{file};
+  Reader rd{{file}};
   toml::table root;
   try {
     root = toml::parse(text, file);
@@ -131,7 +98,7 @@ void parse_spb_config(const std::string& text, const std::string& file, SpbConfi
 }
 
 void read_spb_tables(const toml::table& root, const std::string& file, SpbConfig& cfg) {
-  Reader rd{file};
+  Reader rd{{file}};
   SpbMaterial& m = cfg.material;
   if (const toml::table* b = rd.table(root, "bond")) {
     rd.keys(*b, "bond.", {"kn", "ks", "damping_ratio", "radius_multiplier", "radius", "contact_radius_factor",
