@@ -35,9 +35,9 @@ std::shared_ptr<BondModel> install_bonds(World& w, Bonds bonds, const BondParams
       const BondSection sec = bond_section(bonds.radius[b]);
       const BondParams& p = m->params;
       released += bonds.fn[b] * bonds.fn[b] / (2.0 * p.kn * sec.area) +
-                  bonds.fs[b].squaredNorm() / (2.0 * p.ks * sec.area) +
+                  bonds.shear_force(b).squaredNorm() / (2.0 * p.ks * sec.area) +
                   bonds.mt[b] * bonds.mt[b] / (2.0 * p.ks * sec.polar) +
-                  bonds.mb[b].squaredNorm() / (2.0 * p.kn * sec.inertia);
+                  bonds.bending_moment(b).squaredNorm() / (2.0 * p.kn * sec.inertia);
     }
     m->released_energy += released;
     m->damping_energy += st.dissipated;

@@ -33,11 +33,24 @@
 //  5. optional viscous bond damping (see BondParams::damping_ratio) adds dashpot loads on the
 //     relative velocities to the output only, never to the stored spring loads or the stresses.
 //
-// Determinism: steps 1-5 touch only the bond's own record, so with several threads every bond
-// is evaluated alone into its output slot (out_*); breakage and the addition of the loads to the
-// spheres then run serially in bond order. With one thread the same additions run fused in the
-// same order, so the result is bit-identical for any thread count. A bond that breaks applies no
-// load in that step; afterwards the pair interacts by Hertz-Mindlin only (thesis 2.2.5).
+// Layout and cost: the bond state is stored as structure of arrays (one array per component),
+// so that the kernel streams it for a contiguous run of bonds; bonds are taken in blocks of
+// kBondBlock (parallel_bond.cpp). For each block a scalar pass stages the spheres' kinematics
+// (gathered by index), one straight-line loop with the branches turned into selects evaluates
+// steps 1-5 for the whole block (compiled for AVX-512, AVX2 and the baseline and picked at run
+// time, floating-point contraction off so every variant gives the same bits), and a scalar pass
+// checks breakage and adds the loads to the spheres. The frame spin uses its Taylor series
+// (exact to rounding for |phi| < 1e-2); a bond of a block that turns faster is evaluated again
+// alone with cos and sin.
+//
+// Determinism: steps 1-5 touch only the bond's own record. One thread: the loads are added to
+// the spheres block by block in bond order. Several threads: blocks are evaluated in parallel
+// into per-bond output slots (out_*), breakage is recorded serially in bond order, and every
+// sphere then sums the slots of its bonds in ascending bond order -- the same additions in the
+// same order as the one-thread path, so the result is bit-identical for any thread count. The
+// energy totals are summed within each block in bond order and over blocks in block order, in
+// both paths. A bond that breaks applies no load in that step; afterwards the pair interacts by
+// Hertz-Mindlin only (thesis 2.2.5).
 #include "engine/spheres.hpp"
 
 #include <Eigen/Geometry>
@@ -79,20 +92,21 @@ struct Bonds {
   std::vector<double> rest_length;    // centre distance at formation d0 (m)
   std::vector<double> sigma_c;        // tensile strength (Pa)
   std::vector<double> tau_c;          // shear strength (Pa)
-  // state
+  // state, one array per component (see the layout note above)
   std::vector<std::uint8_t> intact;   // 1 while the bond holds
-  std::vector<Vec3> n_prev;           // unit normal of the frame the vectors below are in
+  std::vector<double> nx, ny, nz;     // unit normal of the frame the vectors below are in
   std::vector<double> fn;             // normal force on j, tension positive (N)
-  std::vector<Vec3> fs;               // shear force on j (N)
+  std::vector<double> fsx, fsy, fsz;  // shear force on j (N)
   std::vector<double> mt;             // twisting moment on j about n (N m)
-  std::vector<Vec3> mb;               // bending moment on j (N m)
+  std::vector<double> mbx, mby, mbz;  // bending moment on j (N m)
   std::vector<double> sigma, tau;     // stresses of the last evaluation (Pa)
   // per-step output slots of the multi-threaded path (loads including damping)
   std::vector<Vec3> out_force_j;      // force on j; on i it is the opposite (N)
   std::vector<Vec3> out_torque_i;     // torque on i about its centre (N m)
   std::vector<Vec3> out_torque_j;     // torque on j about its centre (N m)
-  std::vector<double> out_dissipated; // energy dissipated by bond damping this step (J)
-  std::vector<double> out_energy;     // energy stored in the bond after this step (J)
+  // per block of the multi-threaded path: energy stored (J), dissipated (J), bonds breaking
+  std::vector<double> block_energy, block_dissipated;
+  std::vector<std::uint32_t> block_breaking;
   // adjacency: the bonds of sphere s are adj[adj_offset[s] .. adj_offset[s+1]), ascending
   // (for queries: bonded(), bond time step, output)
   std::vector<std::uint32_t> adj_offset;
@@ -103,6 +117,9 @@ struct Bonds {
 
   std::size_t size() const { return i.size(); }
   std::size_t broken_count() const { return size() - intact_count; }
+  Vec3 normal(std::size_t b) const { return {nx[b], ny[b], nz[b]}; }
+  Vec3 shear_force(std::size_t b) const { return {fsx[b], fsy[b], fsz[b]}; }
+  Vec3 bending_moment(std::size_t b) const { return {mbx[b], mby[b], mbz[b]}; }
 
   // Appends a stress-free bond between a < b (any order accepted; stored as i < j) at the
   // spheres' current positions. Call rebuild_adjacency() after the last add.

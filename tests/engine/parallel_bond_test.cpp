@@ -219,7 +219,7 @@ TEST_CASE("parallel bond: stored shear force and bending moment turn with the bo
   for (int k = 0; k < 100; ++k) step(pr, dt, k * dt);
   pr.s.v[1].setZero();
   pr.s.w[1].setZero();
-  const Vec3 fs0 = pr.bonds.fs[0], mb0 = pr.bonds.mb[0];
+  const Vec3 fs0 = pr.bonds.shear_force(0), mb0 = pr.bonds.bending_moment(0);
   REQUIRE(fs0.norm() > 1.0);
   REQUIRE(mb0.norm() > 1e-5);
 
@@ -238,8 +238,8 @@ TEST_CASE("parallel bond: stored shear force and bending moment turn with the bo
     bond_stage(pr.s, pr.bonds, pr.p, dt_r, k * dt_r);
   }
   const Eigen::Matrix3d total = Eigen::AngleAxisd(omega * dt_r * steps, axis).toRotationMatrix();
-  CHECK((pr.bonds.fs[0] - total * fs0).norm() < 2e-3 * fs0.norm());
-  CHECK((pr.bonds.mb[0] - total * mb0).norm() < 2e-3 * mb0.norm());
+  CHECK((pr.bonds.shear_force(0) - total * fs0).norm() < 2e-3 * fs0.norm());
+  CHECK((pr.bonds.bending_moment(0) - total * mb0).norm() < 2e-3 * mb0.norm());
 }
 
 TEST_CASE("parallel bond: stored energy equals the work done on a linear path", "[parallel_bond]") {
