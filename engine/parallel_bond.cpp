@@ -43,6 +43,7 @@ std::size_t Bonds::add(const Spheres& s, std::uint32_t a, std::uint32_t b, doubl
   i.push_back(a);
   j.push_back(b);
   radius.push_back(bond_radius);
+  inv_radius.push_back(1.0 / bond_radius);
   rest_length.push_back(len);
   sigma_c.push_back(strength_sigma);
   tau_c.push_back(strength_tau);
@@ -86,48 +87,62 @@ bool Bonds::bonded(std::uint32_t a, std::uint32_t b) const {
 
 namespace {
 
-// One block: the staged kinematics of its bonds (gathered from the spheres by index), the
-// kernel's intermediates and the loads it applies. Components are separate arrays so that the
-// kernel loop vectorises.
+// One block: the staged kinematics of its bonds (gathered from the spheres by index), a copy of
+// their state, and what the kernel computes. Components are separate arrays so that the kernel
+// loop vectorises; the loop reads and writes nothing but this struct, so nothing may alias.
 struct Block {
-  // staged inputs
-  alignas(64) double dx[kBondBlock], dy[kBondBlock], dz[kBondBlock];  // x_j - x_i (m)
+  // staged kinematics
+  alignas(64) double dx[kBondBlock], dy[kBondBlock], dz[kBondBlock];     // x_j - x_i (m)
   alignas(64) double dvx[kBondBlock], dvy[kBondBlock], dvz[kBondBlock];  // v_j - v_i (m/s)
   alignas(64) double wix[kBondBlock], wiy[kBondBlock], wiz[kBondBlock];  // w_i (rad/s)
   alignas(64) double wjx[kBondBlock], wjy[kBondBlock], wjz[kBondBlock];  // w_j (rad/s)
   alignas(64) double dr[kBondBlock];    // R_i - R_j (m)
   alignas(64) double live[kBondBlock];  // 1 for an intact bond, 0 otherwise
   alignas(64) double im[kBondBlock], ii[kBondBlock];  // 1/m_i + 1/m_j, 1/I_i + 1/I_j (damping)
-  // the bonds' state before the step (copied: the loop then reads nothing that may alias)
-  alignas(64) double rb[kBondBlock], rest[kBondBlock];  // bond radius, rest length (m)
-  alignas(64) double n0x[kBondBlock], n0y[kBondBlock], n0z[kBondBlock];
-  alignas(64) double fs0x[kBondBlock], fs0y[kBondBlock], fs0z[kBondBlock];
-  alignas(64) double mb0x[kBondBlock], mb0y[kBondBlock], mb0z[kBondBlock], mt0[kBondBlock];
-  // outputs
+  // loads (zero where not applied: multiplied by the 0/1 flag)
   alignas(64) double fjx[kBondBlock], fjy[kBondBlock], fjz[kBondBlock];  // force on j (N)
   alignas(64) double tix[kBondBlock], tiy[kBondBlock], tiz[kBondBlock];  // torque on i (N m)
   alignas(64) double tjx[kBondBlock], tjy[kBondBlock], tjz[kBondBlock];  // torque on j (N m)
-  alignas(64) double energy[kBondBlock], dissipated[kBondBlock];        // (J)
-  alignas(64) double fast[kBondBlock];  // 1 where the spin angle is too large for the series
-  // the new state, and 1 where it is to be committed (an intact bond evaluated exactly)
-  alignas(64) double nx[kBondBlock], ny[kBondBlock], nz[kBondBlock], fn[kBondBlock];
-  alignas(64) double fsx[kBondBlock], fsy[kBondBlock], fsz[kBondBlock], mt[kBondBlock];
-  alignas(64) double mbx[kBondBlock], mby[kBondBlock], mbz[kBondBlock];
-  alignas(64) double sigma[kBondBlock], tau[kBondBlock], commit[kBondBlock];
+  alignas(64) double energy[kBondBlock], dissipated[kBondBlock];  // (J), zero unless applied
+  // per bond: 1 where the loads apply (intact and holding), 1 where it breaks now, 1 where the
+  // series and the Newton steps do not hold (see bond_law); `ok` below: 1 where the new state
+  // is committed
+  alignas(64) double apply[kBondBlock], breaks[kBondBlock], fast[kBondBlock];
+  // the new normal
+  alignas(64) double nx[kBondBlock], ny[kBondBlock], nz[kBondBlock];
+  // between the two loops of bond_law: the step's kinematics
+  alignas(64) double d[kBondBlock], li[kBondBlock], lj[kBondBlock], vn[kBondBlock];
+  alignas(64) double vsx[kBondBlock], vsy[kBondBlock], vsz[kBondBlock], wt[kBondBlock];
+  alignas(64) double wbx[kBondBlock], wby[kBondBlock], wbz[kBondBlock];
+  alignas(64) double ux[kBondBlock], uy[kBondBlock], uz[kBondBlock];
+  alignas(64) double cs[kBondBlock], sn[kBondBlock], ok[kBondBlock];
 };
 
 struct Constants {
   double kn, ks, inv_kn, inv_ks, zeta, dt;
 };
 
-// Steps 1-5 of the header's design note for bonds [q0, q1) of a block. Every bond is computed;
-// the state of an intact one is committed (selects, so the loop stays straight-line). Exact =
-// false: the frame spin by its Taylor series, and a bond turning by |phi| >= 1e-2 in the step is
-// flagged in `fast` and not committed; Exact = true: such a bond uses cos and sin.
-template <bool Damped, bool Exact>
-__attribute__((always_inline)) inline void bond_law(Block& k, const Constants& c,
-                                                     int q0, int q1) {
-  const double dt = c.dt;
+// Steps 1-5 of the header's design note for bonds [q0, q1) of a block; every bond is computed,
+// the flags say what of it counts. Two loops (the kinematics of the step, then the loads) keep
+// each loop body short enough for the processor to overlap iterations.
+//
+// Exact = false (the vectorised loops): divisions that depend only on the frame's turn in one
+// step are replaced by their expansions, exact to rounding while the turn is small, and a bond
+// outside that range is flagged in `fast` and not committed:
+//  - the spin cos(phi), sin(phi) by Taylor series, exact to rounding for |phi| < 1e-2 (the next
+//    terms are below 1e-16);
+//  - 1/(1 + c0), c0 = n_prev . n, by two Newton steps from 1/2: relative error
+//    ((1 - c0)/2)^4, below 1e-17 for 1 - c0 < 1e-4 (a turn below 0.8 deg per step).
+// Exact = true (a flagged bond, alone): cos, sin and the division.
+// The state arrays are restrict parameters: they alias neither each other nor the block, so the
+// loops read and commit the state in place.
+template <bool Exact>
+__attribute__((always_inline)) inline void bond_kinematics(Block& __restrict k, double* __restrict snx,
+                                                            double* __restrict sny,
+                                                            double* __restrict snz, double dt,
+                                                            int q0, int q1) {
+  // iterations are independent bonds (the pragma spares the run-time alias checks)
+#pragma GCC ivdep
   for (int q = q0; q < q1; ++q) {
     const double d2 = k.dx[q] * k.dx[q] + k.dy[q] * k.dy[q] + k.dz[q] * k.dz[q];
     const double d = std::sqrt(d2);
@@ -135,17 +150,11 @@ __attribute__((always_inline)) inline void bond_law(Block& k, const Constants& c
     const double nx = k.dx[q] * inv_d, ny = k.dy[q] * inv_d, nz = k.dz[q] * inv_d;
     const double li = 0.5 * (d + k.dr[q]);  // centre i -> x_c: R_i + (d - R_i - R_j)/2
     const double lj = d - li;               // x_c <- centre j
-    const double rb = k.rb[q];
-    const double rb2 = rb * rb;
-    const double area = kPi * rb2;             // A = pi Rb^2
-    const double inertia = 0.25 * area * rb2;  // I = pi Rb^4 / 4
-    const double polar = 2.0 * inertia;        // J = pi Rb^4 / 2
-    const double inv_rb = 1.0 / rb;
 
     // Relative motion is measured in the mid-step frame n_mid (halfway between the previous and
     // the current normal): with mid-step velocities this makes a rigid rotation of the pair
     // produce no load to second order in the step's rotation angle.
-    const double n0x = k.n0x[q], n0y = k.n0y[q], n0z = k.n0z[q];
+    const double n0x = snx[q], n0y = sny[q], n0z = snz[q];
     const double c0 = n0x * nx + n0y * ny + n0z * nz;
     // |n0 + n|^2 = 2 (1 + c0); one Newton step of 1/sqrt from 1 normalises the half-sum to
     // O(alpha^4) for a frame turn alpha per step, without a square root or a division
@@ -159,50 +168,98 @@ __attribute__((always_inline)) inline void bond_law(Block& k, const Constants& c
     const double vcy = k.dvy[q] - (az * mx - ax * mz);
     const double vcz = k.dvz[q] - (ax * my - ay * mx);
     const double vn = vcx * mx + vcy * my + vcz * mz;
-    const double vsx = vcx - vn * mx, vsy = vcy - vn * my, vsz = vcz - vn * mz;
     const double wrx = k.wjx[q] - k.wix[q], wry = k.wjy[q] - k.wiy[q], wrz = k.wjz[q] - k.wiz[q];
     const double wt = wrx * mx + wry * my + wrz * mz;
-    const double wbx = wrx - wt * mx, wby = wry - wt * my, wbz = wrz - wt * mz;
-
-    // 1. carry the stored vectors into the current frame (P&C 2004): the rotation taking n_prev
-    //    onto n, v' = c0 v + k x v + k (k . v) / (1 + c0) with k = n_prev x n (Rodrigues without
-    //    normalising the axis; the frame never turns by ~180 deg in one step), then the pair's
-    //    rigid spin about the normal by phi, v'' = cos(phi) v' + sin(phi) n x v'
-    const double kx = n0y * nz - n0z * ny, ky = n0z * nx - n0x * nz, kz = n0x * ny - n0y * nx;
-    const double inv_1c = 1.0 / (1.0 + c0);
+    // the pair's rigid spin about the normal in this step
     const double phi = 0.5 * ((k.wix[q] + k.wjx[q]) * mx + (k.wiy[q] + k.wjy[q]) * my +
                               (k.wiz[q] + k.wjz[q]) * mz) * dt;
-    const bool series = std::abs(phi) < 1e-2;
-    double cs, sn;
+    const double a1 = 1.0 + c0;
+    const bool small = (std::abs(phi) < 1e-2) & (1.0 - c0 < 1e-4);
+    double inv_1c, cs, sn;
     {
-      // Taylor series, exact to rounding below |phi| = 1e-2 (the next terms are below 1e-16)
+      const double x1 = 0.5 * (2.0 - 0.5 * a1);  // Newton steps x' = x (2 - a x) from 1/2
+      inv_1c = x1 * (2.0 - a1 * x1);
       const double p2 = phi * phi;
       cs = 1.0 - 0.5 * p2 * (1.0 - p2 * (1.0 / 12.0) * (1.0 - p2 * (1.0 / 30.0)));
       sn = phi * (1.0 - p2 * (1.0 / 6.0) * (1.0 - p2 * (1.0 / 20.0) * (1.0 - p2 * (1.0 / 42.0))));
     }
     if constexpr (Exact) {
-      if (!series) {
+      if (!small) {
+        inv_1c = 1.0 / a1;
         cs = std::cos(phi);
         sn = std::sin(phi);
       }
     }
+    k.nx[q] = nx;
+    k.ny[q] = ny;
+    k.nz[q] = nz;
+    k.d[q] = d;
+    k.li[q] = li;
+    k.lj[q] = lj;
+    k.vn[q] = vn;
+    k.vsx[q] = vcx - vn * mx;  // shear part of v_c
+    k.vsy[q] = vcy - vn * my;
+    k.vsz[q] = vcz - vn * mz;
+    k.wt[q] = wt;
+    k.wbx[q] = wrx - wt * mx;  // bending part of w_j - w_i
+    k.wby[q] = wry - wt * my;
+    k.wbz[q] = wrz - wt * mz;
+    k.cs[q] = cs;
+    k.sn[q] = sn;
+    k.ux[q] = (n0x + nx) * inv_1c;
+    k.uy[q] = (n0y + ny) * inv_1c;
+    k.uz[q] = (n0z + nz) * inv_1c;
+    const double ok = k.live[q] * ((Exact || small) ? 1.0 : 0.0);
+    k.ok[q] = ok;
+    snx[q] = ok != 0.0 ? nx : n0x;
+    sny[q] = ok != 0.0 ? ny : n0y;
+    snz[q] = ok != 0.0 ? nz : n0z;
+  }
+}
+
+template <bool Damped>
+__attribute__((always_inline)) inline void bond_loads(
+    Block& __restrict k, const Constants& c, const double* __restrict srb, const double* __restrict sinv_rb,
+    const double* __restrict srest, const double* __restrict ssigma_c,
+    const double* __restrict stau_c, double* __restrict sfn, double* __restrict sfsx,
+    double* __restrict sfsy, double* __restrict sfsz, double* __restrict smt,
+    double* __restrict smbx, double* __restrict smby, double* __restrict smbz,
+    double* __restrict ssigma, double* __restrict stau, int q0, int q1) {
+  const double dt = c.dt;
+  // iterations are independent bonds (the pragma spares the run-time alias checks)
+#pragma GCC ivdep
+  for (int q = q0; q < q1; ++q) {
+    const double nx = k.nx[q], ny = k.ny[q], nz = k.nz[q];
+    const double rb = srb[q];
+    const double rb2 = rb * rb;
+    const double area = kPi * rb2;             // A = pi Rb^2
+    const double inertia = 0.25 * area * rb2;  // I = pi Rb^4 / 4
+    const double polar = 2.0 * inertia;        // J = pi Rb^4 / 2
+    const double inv_rb = sinv_rb[q];
+
+    // 1. carry the stored vectors into the current frame (P&C 2004): the rotation taking n_prev
+    //    onto n, which for v perpendicular to n_prev is v' = v - (n . v) (n_prev + n)/(1 + c0)
+    //    (the frame never turns by ~180 deg in one step), then the pair's rigid spin about the
+    //    normal by phi, v'' = cos(phi) v' + sin(phi) n x v'
+    const double ux = k.ux[q], uy = k.uy[q], uz = k.uz[q], cs = k.cs[q], sn = k.sn[q];
     const auto turn = [&](double vx, double vy, double vz, double& ox, double& oy, double& oz) {
-      const double kv = (kx * vx + ky * vy + kz * vz) * inv_1c;
-      const double ux = c0 * vx + (ky * vz - kz * vy) + kx * kv;
-      const double uy = c0 * vy + (kz * vx - kx * vz) + ky * kv;
-      const double uz = c0 * vz + (kx * vy - ky * vx) + kz * kv;
-      ox = cs * ux + sn * (ny * uz - nz * uy);
-      oy = cs * uy + sn * (nz * ux - nx * uz);
-      oz = cs * uz + sn * (nx * uy - ny * ux);
+      const double t = nx * vx + ny * vy + nz * vz;
+      const double px = vx - t * ux, py = vy - t * uy, pz = vz - t * uz;
+      ox = cs * px + sn * (ny * pz - nz * py);
+      oy = cs * py + sn * (nz * px - nx * pz);
+      oz = cs * pz + sn * (nx * py - ny * px);
     };
     double fsx, fsy, fsz, mbx, mby, mbz;
-    const double fs0x = k.fs0x[q], fs0y = k.fs0y[q], fs0z = k.fs0z[q];
-    const double mb0x = k.mb0x[q], mb0y = k.mb0y[q], mb0z = k.mb0z[q];
+    const double fs0x = sfsx[q], fs0y = sfsy[q], fs0z = sfsz[q];
+    const double mb0x = smbx[q], mb0y = smby[q], mb0z = smbz[q];
     turn(fs0x, fs0y, fs0z, fsx, fsy, fsz);
     turn(mb0x, mb0y, mb0z, mbx, mby, mbz);
 
     // 2. increments, thesis Eq. 13-16 (P&C 2004), laid into the current shear plane (the
     //    projection also removes the increments' tilt and the rounding drift)
+    const double vsx = k.vsx[q], vsy = k.vsy[q], vsz = k.vsz[q];
+    const double wbx = k.wbx[q], wby = k.wby[q], wbz = k.wbz[q];
+    const double wt = k.wt[q];
     const double cfs = -c.ks * area * dt, cmb = -c.kn * inertia * dt;
     fsx += cfs * vsx;
     fsy += cfs * vsy;
@@ -218,13 +275,14 @@ __attribute__((always_inline)) inline void bond_law(Block& k, const Constants& c
     mbx -= mb_n * nx;
     mby -= mb_n * ny;
     mbz -= mb_n * nz;
-    const double mt = k.mt0[q] - c.ks * polar * dt * wt;
+    const double mt0 = smt[q];
+    const double mt = mt0 - c.ks * polar * dt * wt;
 
     // 3. normal force in total form (exact integral of thesis Eq. 12), tension positive
-    const double fn = c.kn * area * (d - k.rest[q]);
+    const double fn = c.kn * area * (k.d[q] - srest[q]);
 
     // 4. maximum stresses, thesis Eq. 17-18 (P&C 2004), tension positive: Rb/I = 2 Rb/J =
-    //    4/(pi Rb^3)
+    //    4/(pi Rb^3); the bond breaks when either reaches its strength
     const double inv_rb2 = inv_rb * inv_rb;
     const double inv_area = inv_rb2 * (1.0 / kPi);
     const double rb_over_i = 4.0 * inv_area * inv_rb;
@@ -232,16 +290,21 @@ __attribute__((always_inline)) inline void bond_law(Block& k, const Constants& c
     const double fs2 = fsx * fsx + fsy * fsy + fsz * fsz;
     const double sigma = fn * inv_area + std::sqrt(mb2) * rb_over_i;
     const double tau = std::sqrt(fs2) * inv_area + std::abs(mt) * 0.5 * rb_over_i;
+    // the flags as 0/1 numbers (products, not branches: the loop stays straight-line)
+    const double ok = k.ok[q];
+    const double breaks = ok * (((sigma >= ssigma_c[q]) | (tau >= stau_c[q])) ? 1.0 : 0.0);
+    const double apply = ok - breaks;
     // stored energy fn^2/(2 kn A) + |fs|^2/(2 ks A) + |mb|^2/(2 kn I) + mt^2/(2 ks J), with
     // 1/I = 4/(A Rb^2) and 1/J = 2/(A Rb^2)
-    k.energy[q] = 0.5 * inv_area *
-                  ((fn * fn + 4.0 * mb2 * inv_rb2) * c.inv_kn +
-                   (fs2 + 2.0 * mt * mt * inv_rb2) * c.inv_ks);
+    const double energy = 0.5 * inv_area *
+                          ((fn * fn + 4.0 * mb2 * inv_rb2) * c.inv_kn +
+                           (fs2 + 2.0 * mt * mt * inv_rb2) * c.inv_ks);
 
     // loads on j, then the dashpots (5) on the output only
     double fjx = fsx - fn * nx, fjy = fsy - fn * ny, fjz = fsz - fn * nz;
     double sox = fsx, soy = fsy, soz = fsz;
     double mjx = mbx + mt * nx, mjy = mby + mt * ny, mjz = mbz + mt * nz;
+    double dissipated = 0.0;
     if constexpr (Damped) {
       // reduced mass and inertia; 0 when both spheres are fixed (nothing to damp)
       const double m_red = k.im[q] > 0.0 ? 1.0 / (k.im[q] > 0.0 ? k.im[q] : 1.0) : 0.0;
@@ -251,6 +314,7 @@ __attribute__((always_inline)) inline void bond_law(Block& k, const Constants& c
       const double cv = z2 * std::sqrt(c.ks * area * m_red);
       const double cb = z2 * std::sqrt(c.kn * inertia * i_red);
       const double ct = z2 * std::sqrt(c.ks * polar * i_red);
+      const double vn = k.vn[q];
       fjx += -cn * vn * nx - cv * vsx;
       fjy += -cn * vn * ny - cv * vsy;
       fjz += -cn * vn * nz - cv * vsz;
@@ -260,77 +324,72 @@ __attribute__((always_inline)) inline void bond_law(Block& k, const Constants& c
       mjx += -cb * wbx - ct * wt * nx;
       mjy += -cb * wby - ct * wt * ny;
       mjz += -cb * wbz - ct * wt * nz;
-      k.dissipated[q] = (cn * vn * vn + cv * (vsx * vsx + vsy * vsy + vsz * vsz) +
-                         cb * (wbx * wbx + wby * wby + wbz * wbz) + ct * wt * wt) * dt;
-    } else {
-      k.dissipated[q] = 0.0;
+      dissipated = (cn * vn * vn + cv * (vsx * vsx + vsy * vsy + vsz * vsz) +
+                    cb * (wbx * wbx + wby * wby + wbz * wbz) + ct * wt * wt) * dt;
     }
     // shear acts at x_c: lever -lj n from j, +li n from i; the normal force has no lever
+    const double li = k.li[q], lj = k.lj[q];
     const double nfx = ny * soz - nz * soy, nfy = nz * sox - nx * soz, nfz = nx * soy - ny * sox;
-    k.fjx[q] = fjx;
-    k.fjy[q] = fjy;
-    k.fjz[q] = fjz;
-    k.tix[q] = -li * nfx - mjx;
-    k.tiy[q] = -li * nfy - mjy;
-    k.tiz[q] = -li * nfz - mjz;
-    k.tjx[q] = -lj * nfx + mjx;
-    k.tjy[q] = -lj * nfy + mjy;
-    k.tjz[q] = -lj * nfz + mjz;
-
-    // the new state, committed by commit_state where k.commit is set
-    k.commit[q] = (k.live[q] != 0.0 && (Exact || series)) ? 1.0 : 0.0;
-    k.fast[q] = (Exact || series) ? 0.0 : 1.0;
-    k.nx[q] = nx;
-    k.ny[q] = ny;
-    k.nz[q] = nz;
-    k.fsx[q] = fsx;
-    k.fsy[q] = fsy;
-    k.fsz[q] = fsz;
-    k.mbx[q] = mbx;
-    k.mby[q] = mby;
-    k.mbz[q] = mbz;
-    k.mt[q] = mt;
-    k.fn[q] = fn;
-    k.sigma[q] = sigma;
-    k.tau[q] = tau;
+    k.fjx[q] = apply * fjx;
+    k.fjy[q] = apply * fjy;
+    k.fjz[q] = apply * fjz;
+    k.tix[q] = apply * (-li * nfx - mjx);
+    k.tiy[q] = apply * (-li * nfy - mjy);
+    k.tiz[q] = apply * (-li * nfz - mjz);
+    k.tjx[q] = apply * (-lj * nfx + mjx);
+    k.tjy[q] = apply * (-lj * nfy + mjy);
+    k.tjz[q] = apply * (-lj * nfz + mjz);
+    k.energy[q] = apply * energy;
+    k.dissipated[q] = apply * dissipated;
+    k.apply[q] = apply;
+    k.breaks[q] = breaks;
+    k.fast[q] = k.live[q] - ok;
+    // the new state where it holds (the old one is kept otherwise)
+    const bool keep = ok == 0.0;
+    const double fn0 = sfn[q], sigma0 = ssigma[q], tau0 = stau[q];
+    sfn[q] = keep ? fn0 : fn;
+    sfsx[q] = keep ? fs0x : fsx;
+    sfsy[q] = keep ? fs0y : fsy;
+    sfsz[q] = keep ? fs0z : fsz;
+    smt[q] = keep ? mt0 : mt;
+    smbx[q] = keep ? mb0x : mbx;
+    smby[q] = keep ? mb0y : mby;
+    smbz[q] = keep ? mb0z : mbz;
+    ssigma[q] = keep ? sigma0 : sigma;
+    stau[q] = keep ? tau0 : tau;
   }
 }
 
-// dst[q] = src[q] where keep[q] is set, for q in [0, m).
-__attribute__((always_inline)) inline void blend(double* __restrict dst,
-                                                 const double* __restrict src,
-                                                 const double* __restrict keep, int m) {
-  for (int q = 0; q < m; ++q) dst[q] = keep[q] != 0.0 ? src[q] : dst[q];
+// The state of a block's first bond.
+struct StateRefs {
+  const double *rb, *inv_rb, *rest, *sigma_c, *tau_c;
+  double *nx, *ny, *nz, *fn, *fsx, *fsy, *fsz, *mt, *mbx, *mby, *mbz, *sigma, *tau;
+};
+
+StateRefs state_refs(Bonds& b, std::size_t b0) {
+  return {b.radius.data() + b0, b.inv_radius.data() + b0, b.rest_length.data() + b0,
+          b.sigma_c.data() + b0, b.tau_c.data() + b0, b.nx.data() + b0, b.ny.data() + b0,
+          b.nz.data() + b0, b.fn.data() + b0, b.fsx.data() + b0, b.fsy.data() + b0,
+          b.fsz.data() + b0, b.mt.data() + b0, b.mbx.data() + b0, b.mby.data() + b0,
+          b.mbz.data() + b0, b.sigma.data() + b0, b.tau.data() + b0};
 }
 
-// Copies the new state of bonds [b0, b0 + m) where k.commit is set.
-__attribute__((always_inline)) inline void commit_state(const Block& k, Bonds& bonds,
-                                                        std::size_t b0, int m) {
-  blend(bonds.nx.data() + b0, k.nx, k.commit, m);
-  blend(bonds.ny.data() + b0, k.ny, k.commit, m);
-  blend(bonds.nz.data() + b0, k.nz, k.commit, m);
-  blend(bonds.fn.data() + b0, k.fn, k.commit, m);
-  blend(bonds.fsx.data() + b0, k.fsx, k.commit, m);
-  blend(bonds.fsy.data() + b0, k.fsy, k.commit, m);
-  blend(bonds.fsz.data() + b0, k.fsz, k.commit, m);
-  blend(bonds.mt.data() + b0, k.mt, k.commit, m);
-  blend(bonds.mbx.data() + b0, k.mbx, k.commit, m);
-  blend(bonds.mby.data() + b0, k.mby, k.commit, m);
-  blend(bonds.mbz.data() + b0, k.mbz, k.commit, m);
-  blend(bonds.sigma.data() + b0, k.sigma, k.commit, m);
-  blend(bonds.tau.data() + b0, k.tau, k.commit, m);
+template <bool Damped, bool Exact>
+__attribute__((always_inline)) inline void bond_law(Block& k, const StateRefs& r,
+                                                     const Constants& c, int q0, int q1) {
+  bond_kinematics<Exact>(k, r.nx, r.ny, r.nz, c.dt, q0, q1);
+  bond_loads<Damped>(k, c, r.rb, r.inv_rb, r.rest, r.sigma_c, r.tau_c, r.fn, r.fsx, r.fsy, r.fsz,
+                     r.mt, r.mbx, r.mby, r.mbz, r.sigma, r.tau, q0, q1);
 }
 
 // The block, one instruction-set variant per CPU family (picked at run time).
 __attribute__((target_clones("avx512f", "avx2", "default")))
-void bond_block(Block& k, Bonds& bonds, const Constants& c, std::size_t b0, int m) {
-  bond_law<false, false>(k, c, 0, m);
-  commit_state(k, bonds, b0, m);
+void bond_block(Block& k, const StateRefs& r, const Constants& c, int m) {
+  bond_law<false, false>(k, r, c, 0, m);
 }
 __attribute__((target_clones("avx512f", "avx2", "default")))
-void bond_block_damped(Block& k, Bonds& bonds, const Constants& c, std::size_t b0, int m) {
-  bond_law<true, false>(k, c, 0, m);
-  commit_state(k, bonds, b0, m);
+void bond_block_damped(Block& k, const StateRefs& r, const Constants& c, int m) {
+  bond_law<true, false>(k, r, c, 0, m);
 }
 
 // Evaluates bonds [b0, b0 + m) of `bonds` into `k` and commits their state.
@@ -345,7 +404,7 @@ void evaluate_block(const Spheres& s, Bonds& bonds, const Constants& c, bool dam
   const std::uint8_t* __restrict intact = bonds.intact.data() + b0;
   for (int q = 0; q < m; ++q) {
     if (!intact[q]) {
-      // a broken bond: harmless numbers, nothing is committed
+      // a broken bond: harmless numbers, nothing is committed or applied
       k.dx[q] = 1.0;
       k.dy[q] = k.dz[q] = k.dvx[q] = k.dvy[q] = k.dvz[q] = 0.0;
       k.wix[q] = k.wiy[q] = k.wiz[q] = k.wjx[q] = k.wjy[q] = k.wjz[q] = k.dr[q] = 0.0;
@@ -375,44 +434,31 @@ void evaluate_block(const Spheres& s, Bonds& bonds, const Constants& c, bool dam
       k.ii[q] = s.inv_inertia[i] + s.inv_inertia[j];
     }
   }
-  const auto copy = [&](const std::vector<double>& from, double* to) {
-    std::copy_n(from.data() + b0, m, to);
-  };
-  copy(bonds.radius, k.rb);
-  copy(bonds.rest_length, k.rest);
-  copy(bonds.nx, k.n0x);
-  copy(bonds.ny, k.n0y);
-  copy(bonds.nz, k.n0z);
-  copy(bonds.fsx, k.fs0x);
-  copy(bonds.fsy, k.fs0y);
-  copy(bonds.fsz, k.fs0z);
-  copy(bonds.mbx, k.mb0x);
-  copy(bonds.mby, k.mb0y);
-  copy(bonds.mbz, k.mb0z);
-  copy(bonds.mt, k.mt0);
-  if (damped) bond_block_damped(k, bonds, c, b0, m);
-  else bond_block(k, bonds, c, b0, m);
-  // a bond spinning too fast for the series: again, alone, with cos and sin (rare)
+  const StateRefs r = state_refs(bonds, b0);
+  if (damped) bond_block_damped(k, r, c, m);
+  else bond_block(k, r, c, m);
+  // a bond turning too fast for the expansions: again, alone, exactly (rare)
   for (int q = 0; q < m; ++q) {
     if (k.fast[q] == 0.0) continue;
-    if (damped) bond_law<true, true>(k, c, q, q + 1);
-    else bond_law<false, true>(k, c, q, q + 1);
-    const std::size_t b = b0 + static_cast<std::size_t>(q);
-    if (k.commit[q] == 0.0) continue;
-    bonds.nx[b] = k.nx[q];
-    bonds.ny[b] = k.ny[q];
-    bonds.nz[b] = k.nz[q];
-    bonds.fn[b] = k.fn[q];
-    bonds.fsx[b] = k.fsx[q];
-    bonds.fsy[b] = k.fsy[q];
-    bonds.fsz[b] = k.fsz[q];
-    bonds.mt[b] = k.mt[q];
-    bonds.mbx[b] = k.mbx[q];
-    bonds.mby[b] = k.mby[q];
-    bonds.mbz[b] = k.mbz[q];
-    bonds.sigma[b] = k.sigma[q];
-    bonds.tau[b] = k.tau[q];
+    if (damped) bond_law<true, true>(k, r, c, q, q + 1);
+    else bond_law<false, true>(k, r, c, q, q + 1);
   }
+  // the partial sums below read whole groups of 8
+  for (std::size_t q = static_cast<std::size_t>(m); q < (static_cast<std::size_t>(m) + 7) / 8 * 8; ++q)
+    k.energy[q] = k.dissipated[q] = 0.0;
+}
+
+// Energy and dissipation of a block, summed in a fixed order (8 lanes, then the lanes in
+// order), the same whichever thread runs it.
+void block_sums(const Block& k, int m, double& energy, double& dissipated) {
+  double e[8] = {}, d[8] = {};
+  for (int q = 0; q < m; q += 8)
+    for (int l = 0; l < 8; ++l) {
+      e[l] += k.energy[q + l];
+      d[l] += k.dissipated[q + l];
+    }
+  energy = ((e[0] + e[1]) + (e[2] + e[3])) + ((e[4] + e[5]) + (e[6] + e[7]));
+  dissipated = ((d[0] + d[1]) + (d[2] + d[3])) + ((d[4] + d[5]) + (d[6] + d[7]));
 }
 
 }  // namespace
@@ -426,9 +472,6 @@ BondStepStats bond_stage(Spheres& s, Bonds& bonds, const BondParams& p, double d
   const bool damped = p.damping_ratio > 0.0;
   const std::size_t blocks = (nb + kBondBlock - 1) / kBondBlock;
 
-  const auto breaking = [&](std::size_t b) {
-    return bonds.sigma[b] >= bonds.sigma_c[b] || bonds.tau[b] >= bonds.tau_c[b];
-  };
   const auto record_break = [&](std::size_t b) {
     const std::uint32_t i = bonds.i[b];
     const Vec3 dvec = s.x[bonds.j[b]] - s.x[i];
@@ -454,32 +497,45 @@ BondStepStats bond_stage(Spheres& s, Bonds& bonds, const BondParams& p, double d
   };
 
   if (threads <= 1 || nb < kParallelBonds) {
-    // One thread: evaluate a block, then break and apply its bonds in bond order.
+    // One thread: evaluate a block, then break and apply its bonds in bond order. A run of bonds
+    // of the same sphere i (bonds sorted by i) keeps f[i] and t[i] in registers: the additions
+    // are the same, in the same order, as one at a time through memory.
     Block k;
     Vec3* __restrict f = s.f.data();
     Vec3* __restrict t = s.t.data();
+    const std::uint32_t* __restrict bi = bonds.i.data();
+    const std::uint32_t* __restrict bj = bonds.j.data();
     for (std::size_t blk = 0; blk < blocks; ++blk) {
       std::size_t b0;
       int m;
       block_range(blk, b0, m);
       evaluate_block(s, bonds, c, damped, b0, m, k);
-      double e = 0.0, dis = 0.0;
+      std::uint32_t cur = bi[b0];
+      Vec3 fi = f[cur], ti = t[cur];
       for (int q = 0; q < m; ++q) {
         const std::size_t b = b0 + static_cast<std::size_t>(q);
-        if (!bonds.intact[b]) continue;
-        if (breaking(b)) {
-          record_break(b);  // a bond that breaks applies no load in this step
+        if (k.apply[q] == 0.0) {
+          if (k.breaks[q] != 0.0) record_break(b);  // a bond that breaks applies no load now
           continue;
         }
-        const std::uint32_t i = bonds.i[b], j = bonds.j[b];
+        const std::uint32_t i = bi[b], j = bj[b];
+        if (i != cur) {
+          f[cur] = fi;
+          t[cur] = ti;
+          cur = i;
+          fi = f[i];
+          ti = t[i];
+        }
         const Vec3 fj(k.fjx[q], k.fjy[q], k.fjz[q]);
-        f[i] -= fj;
+        fi -= fj;
         f[j] += fj;
-        t[i] += Vec3(k.tix[q], k.tiy[q], k.tiz[q]);
+        ti += Vec3(k.tix[q], k.tiy[q], k.tiz[q]);
         t[j] += Vec3(k.tjx[q], k.tjy[q], k.tjz[q]);
-        e += k.energy[q];
-        dis += k.dissipated[q];
       }
+      f[cur] = fi;
+      t[cur] = ti;
+      double e, dis;
+      block_sums(k, m, e, dis);
       stats.energy += e;
       stats.dissipated += dis;
     }
@@ -502,27 +558,23 @@ BondStepStats bond_stage(Spheres& s, Bonds& bonds, const BondParams& p, double d
       int m;
       block_range(blk, b0, m);
       evaluate_block(s, bonds, c, damped, b0, m, k);
-      double e = 0.0, dis = 0.0;
       std::uint32_t nbreak = 0;
       for (int q = 0; q < m; ++q) {
         const std::size_t b = b0 + static_cast<std::size_t>(q);
-        if (!bonds.intact[b]) continue;
-        if (breaking(b)) {
-          ++nbreak;
+        if (k.apply[q] == 0.0) {
+          nbreak += k.breaks[q] != 0.0;
           continue;
         }
         bonds.out_force_j[b] = Vec3(k.fjx[q], k.fjy[q], k.fjz[q]);
         bonds.out_torque_i[b] = Vec3(k.tix[q], k.tiy[q], k.tiz[q]);
         bonds.out_torque_j[b] = Vec3(k.tjx[q], k.tjy[q], k.tjz[q]);
-        e += k.energy[q];
-        dis += k.dissipated[q];
       }
-      bonds.block_energy[blk] = e;
-      bonds.block_dissipated[blk] = dis;
+      block_sums(k, m, bonds.block_energy[blk], bonds.block_dissipated[blk]);
       bonds.block_breaking[blk] = nbreak;
     }
   }
-  // Breakage in bond order, and the totals in block order.
+  // Breakage in bond order (the bonds whose new state holds a stress at its strength), and the
+  // totals in block order.
   for (std::size_t blk = 0; blk < blocks; ++blk) {
     stats.energy += bonds.block_energy[blk];
     stats.dissipated += bonds.block_dissipated[blk];
@@ -531,7 +583,9 @@ BondStepStats bond_stage(Spheres& s, Bonds& bonds, const BondParams& p, double d
     int m;
     block_range(blk, b0, m);
     for (std::size_t b = b0; b < b0 + static_cast<std::size_t>(m); ++b)
-      if (bonds.intact[b] && breaking(b)) record_break(b);
+      if (bonds.intact[b] &&
+          (bonds.sigma[b] >= bonds.sigma_c[b] || bonds.tau[b] >= bonds.tau_c[b]))
+        record_break(b);
   }
   // Every sphere adds its intact bonds' loads in ascending bond order.
   const long n = static_cast<long>(s.size());

@@ -89,6 +89,7 @@ struct Bonds {
   // identity and geometry (set at formation)
   std::vector<std::uint32_t> i, j;    // sphere indices, i < j
   std::vector<double> radius;         // bond disc radius R_b (m)
+  std::vector<double> inv_radius;     // 1 / R_b (1/m), kept by add() for the kernel
   std::vector<double> rest_length;    // centre distance at formation d0 (m)
   std::vector<double> sigma_c;        // tensile strength (Pa)
   std::vector<double> tau_c;          // shear strength (Pa)
