@@ -20,8 +20,14 @@ struct PairIndexList {
 };
 
 // Only spheres with index in [0, n) take part (n = x.size() when all do).
+//
+// With `clearance` given, it also receives per sphere i a lower bound on
+// min over the spheres j NOT listed with i of (|x_j - x_i| - factor (r_i + r_j)), which is at
+// least `margin`: how far i is from every sphere outside its list (the neighbour list uses it to
+// let a sphere that flies free move further before a rebuild, world.hpp).
 void find_pairs(const std::vector<Vec3>& x, const std::vector<double>& radius, double factor,
-                double margin, int threads, PairIndexList& out);
+                double margin, int threads, PairIndexList& out,
+                std::vector<double>* clearance = nullptr);
 
 // All touching-or-near pairs of a sphere store: shortcut for bond formation.
 PairIndexList pairs_within(const Spheres& s, double factor, double margin = 0.0, int threads = 1);

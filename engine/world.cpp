@@ -209,17 +209,7 @@ void stage_predict(World& w) {
   Spheres& s = w.spheres;
   const double dt = w.dt, h = 0.5 * w.dt;
   const Vec3 g = w.params.gravity;
-  const long n = static_cast<long>(s.size());
-  double m2 = 0.0;
-#pragma omp parallel for schedule(static) num_threads(w.params.threads) if (par(w, s.size())) reduction(max : m2)
-  for (long k = 0; k < n; ++k) {
-    if (s.inv_mass[k] > 0.0) {
-      s.v[k] += h * (s.f[k] * s.inv_mass[k] + g);
-      s.x[k] += dt * s.v[k];
-    }
-    s.w[k] += h * s.inv_inertia[k] * s.t[k];
-    m2 = std::max(m2, (s.x[k] - w.x_at_build[k]).squaredNorm());
-  }
+  // Walls first: their largest move since the wall lists were built enters the spheres' check.
   double wall_move = 0.0;
   for (std::size_t q = 0; q < w.walls.size(); ++q) {
     Wall& wl = w.walls[q];
@@ -228,18 +218,63 @@ void stage_predict(World& w) {
     wl.displacement = d1;
     wall_move = std::max(wall_move, (d1 - w.wall_disp_at_build[q]).norm());
   }
-  w.max_move = std::sqrt(m2) + wall_move;
+  const long n = static_cast<long>(s.size());
+  const Vec3* __restrict xb = w.x_at_build.data();
+  const Vec3* __restrict xw = w.x_at_wall_build.data();
+  const double* __restrict allow2 = w.move_allowance2.data();
+  const double* __restrict clear = w.wall_clearance.data();
+  const bool walls = !w.walls.empty();
+  // Largest squared move, and the largest excess over the pair and wall allowances (> 0: stale);
+  // maxima do not depend on the order, so neither on the thread count.
+  double m2 = 0.0, pair_excess = -1.0, wall_excess = -1.0;
+#pragma omp parallel for schedule(static) num_threads(w.params.threads) if (par(w, s.size())) reduction(max : m2, pair_excess, wall_excess)
+  for (long k = 0; k < n; ++k) {
+    if (s.inv_mass[k] > 0.0) {
+      s.v[k] += h * (s.f[k] * s.inv_mass[k] + g);
+      s.x[k] += dt * s.v[k];
+    }
+    s.w[k] += h * s.inv_inertia[k] * s.t[k];
+    const double d2 = (s.x[k] - xb[k]).squaredNorm();
+    m2 = std::max(m2, d2);
+    pair_excess = std::max(pair_excess, d2 - allow2[k]);
+    if (walls) {
+      const double slack = clear[k] - wall_move;
+      const double dw2 = (s.x[k] - xw[k]).squaredNorm();
+      wall_excess = std::max(wall_excess, slack > 0.0 ? dw2 - slack * slack : 1.0);
+    }
+  }
+  w.max_move = std::sqrt(m2);
+  w.pairs_stale = pair_excess > 0.0;
+  w.walls_stale = wall_excess > 0.0;
 }
 
 void stage_neighbours(World& w) {
-  if (w.rebuild_requested || w.max_move > 0.5 * w.skin) build_neighbours(w);
+  if (w.rebuild_requested) {
+    build_neighbours(w);
+    return;
+  }
+  if (w.pairs_stale) build_pair_list(w);
+  if (w.walls_stale) build_wall_lists(w);
 }
 
 void build_neighbours(World& w) {
+  build_pair_list(w);
+  build_wall_lists(w);
+  w.rebuild_requested = false;
+}
+
+void build_pair_list(World& w) {
   const Spheres& s = w.spheres;
   PairContacts& p = w.pairs;
   PairIndexList fresh;
-  find_pairs(s.x, s.radius, w.params.search_radius_factor, w.skin, w.params.threads, fresh);
+  std::vector<double> clearance;
+  find_pairs(s.x, s.radius, w.params.search_radius_factor, w.skin, w.params.threads, fresh,
+             &clearance);
+  w.move_allowance2.resize(s.size());
+  for (std::size_t k = 0; k < s.size(); ++k) {
+    const double a = 0.5 * std::max(w.skin, clearance[k]);
+    w.move_allowance2[k] = a * a;
+  }
 
   // Carry history over: both lists are sorted by (i, j).
   const std::size_t np = fresh.size();
@@ -294,10 +329,20 @@ void build_neighbours(World& w) {
       p.ref[fill[p.j[k]]++] = static_cast<std::uint32_t>(2 * k + 1);
     }
   }
+  w.x_at_build = s.x;
+  w.max_move = 0.0;
+  w.pairs_stale = false;
+  ++w.neighbour_builds;
+}
 
-  // Wall lists: spheres within the skin of a wall patch, ascending, history carried over.
+void build_wall_lists(World& w) {
+  const Spheres& s = w.spheres;
+  const std::size_t n = s.size();
+  // Wall lists: spheres within the skin of a wall patch, ascending, history carried over; each
+  // sphere's clearance to the patches it is not listed for.
   w.wall_contacts.resize(w.walls.size());
   w.wall_disp_at_build.resize(w.walls.size());
+  w.wall_clearance.assign(n, std::numeric_limits<double>::infinity());
   for (std::size_t q = 0; q < w.walls.size(); ++q) {
     const Wall& wl = w.walls[q];
     WallContacts& old = w.wall_contacts[q];
@@ -307,7 +352,11 @@ void build_neighbours(World& w) {
     for (std::size_t k = 0; k < n; ++k) {
       for (int pt = 0; pt < patches; ++pt) {
         const WallProximity pr = wall_proximity(wl, pt, s.x[k]);
-        if (!(pr.gap - s.radius[k] < w.skin)) continue;
+        const double gap = pr.gap - s.radius[k];
+        if (!(gap < w.skin)) {
+          w.wall_clearance[k] = std::min(w.wall_clearance[k], gap);
+          continue;
+        }
         nw.sphere.push_back(static_cast<std::uint32_t>(k));
         nw.patch.push_back(static_cast<std::uint8_t>(pt));
         while (a < old.sphere.size() &&
@@ -327,10 +376,9 @@ void build_neighbours(World& w) {
     old = std::move(nw);
     w.wall_disp_at_build[q] = wl.displacement;
   }
-  w.x_at_build = s.x;
-  w.max_move = 0.0;
-  w.rebuild_requested = false;
-  ++w.neighbour_builds;
+  w.x_at_wall_build = s.x;
+  w.walls_stale = false;
+  ++w.wall_builds;
 }
 
 void stage_contacts(World& w) {

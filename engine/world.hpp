@@ -6,8 +6,14 @@
 //
 //   predict     half kick v += dt/2 a, w += dt/2 alpha; drift x += dt v; walls move to t+dt;
 //               the largest displacement since the last neighbour build is tracked.
-//   neighbours  rebuild the Verlet list only when some sphere (or wall) moved more than half
-//               the skin; contact history is carried over by matching ordered pairs (i < j).
+//   neighbours  rebuild the sphere-sphere Verlet list only when some sphere moved further than
+//               its allowance since the last build: half the larger of the skin and its
+//               clearance to every sphere outside its list (a sphere flying free may move
+//               further; any unlisted pair then still has a positive gap, since it started with
+//               at least the sum of the two allowances), and the wall lists only when a sphere's
+//               move plus the largest wall move since their build reaches the sphere's clearance
+//               to the unlisted wall patches (at least the skin). Contact history is carried
+//               over by matching ordered pairs (i < j).
 //   contacts    Hertz–Mindlin forces: each sphere pair writes its own slot (in parallel), then
 //               every sphere sums its slots in a fixed order (pair order), then wall contacts
 //               are added, wall by wall in list order. f and t are overwritten here.
@@ -137,9 +143,15 @@ public:
   Energies energy;
   std::size_t contact_count = 0;  // touching sphere-sphere + sphere-wall contacts
   std::uint64_t neighbour_builds = 0;
-  std::vector<Vec3> x_at_build;   // positions at the last neighbour build
+  std::vector<Vec3> x_at_build;   // positions at the last sphere-sphere list build
+  std::vector<double> move_allowance2;  // per sphere, squared move allowed before it (m^2)
+  std::vector<Vec3> x_at_wall_build;    // positions at the last wall list build
+  std::vector<double> wall_clearance;   // per sphere, gap to the unlisted wall patches (m)
   std::vector<Vec3> wall_disp_at_build;
-  double max_move = 0.0;          // largest sphere + wall move since the build (m)
+  double max_move = 0.0;          // largest sphere move since the sphere-sphere build (m)
+  bool pairs_stale = false;       // set by predict: a sphere moved beyond its allowance
+  bool walls_stale = false;       // set by predict: a wall list may miss a contact
+  std::uint64_t wall_builds = 0;
   bool rebuild_requested = true;
 
   std::vector<Stage> stages;               // the step, in order
@@ -193,8 +205,11 @@ void stage_walls(World& w);
 void stage_integrate(World& w);
 void stage_record(World& w);
 
-// Rebuilds the neighbour list now (carrying contact history over).
+// Rebuilds the neighbour lists now (carrying contact history over): the sphere-sphere list and
+// the wall lists, or each alone.
 void build_neighbours(World& w);
+void build_pair_list(World& w);
+void build_wall_lists(World& w);
 // Forces at the current state without moving anything (contacts + walls + any force stages).
 void compute_forces(World& w);
 // Potential energy of gravity, -sum m g.x (J).
