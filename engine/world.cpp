@@ -412,7 +412,8 @@ void stage_contacts(World& w) {
     for (int q = 0; q < 4; ++q) out[q] = e[q];
   }
 
-  // Gather: every sphere sums its own pairs in pair order.
+  // Gather: every sphere sums its own touching pairs in pair order (the loads of the others are
+  // zero; bonded pairs, the most of a bonded body's list, never touch).
   const long n = static_cast<long>(s.size());
   const std::uint32_t* __restrict off = p.offset.data();
   const std::uint32_t* __restrict refs = p.ref.data();
@@ -423,6 +424,7 @@ void stage_contacts(World& w) {
     Vec3 f = Vec3::Zero(), t = Vec3::Zero();
     for (std::uint32_t r = off[q]; r < off[q + 1]; ++r) {
       const std::uint32_t ref = refs[r];
+      if (!(flags[ref >> 1] & PairContacts::touching)) continue;
       const PairContacts::Load& l = load[ref >> 1];
       if (ref & 1u) {
         f -= l.force;
