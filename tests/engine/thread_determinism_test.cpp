@@ -1,0 +1,74 @@
+// One simulation on several OpenMP threads gives the same bits as on one (issue 8's large case
+// and bond breakage in the parallel bond path), checked on every byte of the final state.
+#include "engine/bond_benchmark.hpp"
+#include "engine/bond_model.hpp"
+
+#include <catch2/catch.hpp>
+#include <fstream>
+#include <random>
+#include <string>
+
+using namespace bpmcal::engine;
+
+namespace {
+
+// A cluster file of data/ (x y z r in metres a line, '#' comments).
+Spheres read_cluster(const std::string& relative) {
+  std::ifstream in(std::string(BPMCAL_SOURCE_DIR) + "/" + relative);
+  REQUIRE(in.good());
+  Spheres s;
+  std::string line;
+  while (std::getline(in, line)) {
+    if (line.empty() || line[0] == '#') continue;
+    double x, y, z, r;
+    if (std::sscanf(line.c_str(), "%lf %lf %lf %lf", &x, &y, &z, &r) == 4)
+      s.add(Vec3(x, y, z), r, 2630.0, 0, s.size());
+  }
+  return s;
+}
+
+double uniform(std::mt19937_64& g) { return static_cast<double>(g() >> 11) * 0x1.0p-53; }
+
+}  // namespace
+
+TEST_CASE("bonded bed of 8 rocks: 1 and 2 threads give bit-identical states", "[determinism][bond_model]") {
+  // 9048 spheres, 17160 bonds: every parallel path of the step is taken (pair search above
+  // 4000 spheres, bond blocks above 2048 bonds, sphere loops above 2000 spheres).
+  const Spheres rock = read_cluster("data/clusters/rock26mm.xyzr");
+  REQUIRE(rock.size() == 1131);
+  const BedBenchmarkResult r = benchmark_bonded_bed(rock, 2, 12, {1, 2});
+  REQUIRE(r.runs.size() == 2);
+  CHECK(r.spheres == 8 * rock.size());
+  CHECK(r.bonds > 2048);
+  CHECK(r.runs[0].digest == r.runs[1].digest);
+}
+
+TEST_CASE("breaking bonds on 2 threads: the same breaks in the same order as on 1", "[determinism][bond_model]") {
+  const auto run = [](int threads) {
+    World w;
+    w.params.gravity = Vec3::Zero();
+    w.spheres = read_cluster("data/bench/spb_ball_40mm.xyzr");
+    w.params.threads = threads;
+    BondFormationParams fp;
+    fp.contact_factor = 1.01;
+    fp.sigma_c = StrengthDistribution::constant_value(2e5);  // weak: many bonds break early
+    fp.tau_c = StrengthDistribution::constant_value(2e5);
+    auto model = install_bonds(w, fp, BondParams{});
+    REQUIRE(model->bonds.size() > 2048);  // the parallel bond path
+    std::mt19937_64 g(11);
+    for (auto& v : w.spheres.v) v = 0.5 * Vec3(uniform(g) - 0.5, uniform(g) - 0.5, uniform(g) - 0.5);
+    REQUIRE(w.initialise().ok);
+    REQUIRE(w.advance(40).ok);
+    return std::make_pair(w.spheres.x, model->bonds.breaks);
+  };
+  const auto [x1, b1] = run(1);
+  const auto [x2, b2] = run(2);
+  REQUIRE(b1.size() > 50);
+  REQUIRE(b1.size() == b2.size());
+  bool same = true;
+  for (std::size_t k = 0; k < b1.size(); ++k)
+    same = same && b1[k].bond == b2[k].bond && b1[k].time == b2[k].time && b1[k].sigma == b2[k].sigma &&
+           b1[k].tau == b2[k].tau;
+  CHECK(same);
+  CHECK(x1 == x2);
+}
