@@ -308,3 +308,30 @@ TEST_CASE("parallel bond: broken bonds counted over time", "[parallel_bond]") {
   CHECK(broken_count_at(b, {0.0, 1e-3, 1.5e-3, 2e-3, 4e-3, 1.0}) ==
         std::vector<std::size_t>{0, 1, 1, 3, 3, 4});
 }
+
+TEST_CASE("parallel bond: a fast spin about the bond axis turns the stored shear exactly", "[parallel_bond]") {
+  // Both spheres spin about the bond axis at 0.5 rad per step, far beyond the kernel's series
+  // range (|phi| < 1e-2), so the bond is evaluated again with cos and sin: the stored shear force
+  // and bending moment must come out rotated by exactly k x 0.5 rad (no increments: the relative
+  // motion is zero).
+  Pair pr = make_pair();
+  const double dt = 1e-7;
+  pr.s.v[1] = Vec3(0, 0.1, 0);
+  pr.s.w[1] = Vec3(0, 5.0, 0);
+  for (int k = 0; k < 100; ++k) step(pr, dt, k * dt);
+  pr.s.v[1].setZero();
+  const Vec3 fs0 = pr.bonds.shear_force(0), mb0 = pr.bonds.bending_moment(0);
+  REQUIRE(fs0.norm() > 1.0);
+  REQUIRE(mb0.norm() > 1e-5);
+  const Vec3 axis = pr.bonds.normal(0);  // the preload tilted it a little off x
+  const double phi = 0.5, omega = phi / dt;
+  pr.s.w[0] = pr.s.w[1] = omega * axis;
+  for (int k = 1; k <= 3; ++k) {
+    clear_loads(pr.s);
+    bond_stage(pr.s, pr.bonds, pr.p, dt, 0.0);
+    const Eigen::Matrix3d rot = Eigen::AngleAxisd(k * phi, axis).toRotationMatrix();
+    INFO("step " << k);
+    CHECK((pr.bonds.shear_force(0) - rot * fs0).norm() < 1e-12 * fs0.norm());
+    CHECK((pr.bonds.bending_moment(0) - rot * mb0).norm() < 1e-12 * mb0.norm());
+  }
+}
