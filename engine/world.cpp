@@ -86,6 +86,7 @@ void World::exclude_pair(std::uint32_t a, std::uint32_t b) {
   excluded_.insert(pair_key(a, b));
   const long k = pairs.find(a, b);
   if (k >= 0) {
+    pairs.refs_stale = true;
     pairs.flags[k] = PairContacts::excluded;
     pairs.shear[k].setZero();
     pairs.damping[k].setZero();
@@ -97,6 +98,7 @@ void World::include_pair(std::uint32_t a, std::uint32_t b) {
   excluded_.erase(pair_key(a, b));
   const long k = pairs.find(a, b);
   if (k >= 0) {
+    pairs.refs_stale = true;
     pairs.flags[k] = 0;
     pairs.shear[k].setZero();
     pairs.damping[k].setZero();
@@ -313,26 +315,31 @@ void build_pair_list(World& w) {
   }
   p.chunk_energy.assign(4 * ((np + kChunk - 1) / kChunk), 0.0);
 
-  // Per-sphere references, in pair order.
-  const std::size_t n = s.size();
-  p.offset.assign(n + 1, 0);
-  for (std::size_t k = 0; k < np; ++k) {
-    ++p.offset[p.i[k] + 1];
-    ++p.offset[p.j[k] + 1];
-  }
-  for (std::size_t k = 0; k < n; ++k) p.offset[k + 1] += p.offset[k];
-  p.ref.resize(2 * np);
-  {
-    std::vector<std::uint32_t> fill(p.offset.begin(), p.offset.end() - 1);
-    for (std::size_t k = 0; k < np; ++k) {
-      p.ref[fill[p.i[k]]++] = static_cast<std::uint32_t>(2 * k);
-      p.ref[fill[p.j[k]]++] = static_cast<std::uint32_t>(2 * k + 1);
-    }
-  }
+  build_pair_refs(w);
   w.x_at_build = s.x;
   w.max_move = 0.0;
   w.pairs_stale = false;
   ++w.neighbour_builds;
+}
+
+void build_pair_refs(World& w) {
+  PairContacts& p = w.pairs;
+  const std::size_t n = w.spheres.size(), np = p.size();
+  p.offset.assign(n + 1, 0);
+  for (std::size_t k = 0; k < np; ++k) {
+    if (p.flags[k] & PairContacts::excluded) continue;
+    ++p.offset[p.i[k] + 1];
+    ++p.offset[p.j[k] + 1];
+  }
+  for (std::size_t k = 0; k < n; ++k) p.offset[k + 1] += p.offset[k];
+  p.ref.resize(p.offset[n]);
+  std::vector<std::uint32_t> fill(p.offset.begin(), p.offset.end() - 1);
+  for (std::size_t k = 0; k < np; ++k) {
+    if (p.flags[k] & PairContacts::excluded) continue;
+    p.ref[fill[p.i[k]]++] = static_cast<std::uint32_t>(2 * k);
+    p.ref[fill[p.j[k]]++] = static_cast<std::uint32_t>(2 * k + 1);
+  }
+  p.refs_stale = false;
 }
 
 void build_wall_lists(World& w) {
@@ -412,6 +419,7 @@ void stage_contacts(World& w) {
     for (int q = 0; q < 4; ++q) out[q] = e[q];
   }
 
+  if (p.refs_stale) build_pair_refs(w);
   // Gather: every sphere sums its own touching pairs in pair order (the loads of the others are
   // zero; bonded pairs, the most of a bonded body's list, never touch).
   const long n = static_cast<long>(s.size());

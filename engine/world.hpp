@@ -86,8 +86,11 @@ struct PairContacts {
   // totals do not depend on the thread count): elastic (J), damping loss (J), friction loss
   // (J), touching count, four numbers a chunk.
   std::vector<double> chunk_energy;
-  // Per sphere, its pair references in pair order: 2 * pair + (1 if the sphere is j).
+  // Per sphere, its pair references in pair order: 2 * pair + (1 if the sphere is j), for the
+  // pairs that are not excluded (a bonded pair never contributes a contact force); rebuilt when
+  // an exclusion changes (refs_stale).
   std::vector<std::uint32_t> offset, ref;
+  bool refs_stale = false;
 
   std::size_t size() const { return i.size(); }
   long find(std::uint32_t a, std::uint32_t b) const;  // pair index, or -1
@@ -209,6 +212,8 @@ void stage_record(World& w);
 // the wall lists, or each alone.
 void build_neighbours(World& w);
 void build_pair_list(World& w);
+// Rebuilds the per-sphere references of the non-excluded pairs (PairContacts::ref).
+void build_pair_refs(World& w);
 void build_wall_lists(World& w);
 // Forces at the current state without moving anything (contacts + walls + any force stages).
 void compute_forces(World& w);
