@@ -15,9 +15,10 @@
 //
 // Per step (`bond_stage`):
 //  1. frame update: fs and mb are carried from the previous frame n_prev into the current one by
-//     the rotation taking n_prev onto n (Rodrigues) followed by the rigid spin of the pair about n,
-//     (w_i + w_j)/2 . n dt -- "the shear force vector is rotated to the new shear plane"
-//     (Potyondy & Cundall 2004, parallel-bond update; as in PFC);
+//     the rotation taking n_prev onto n (for v perpendicular to n_prev: v - (n . v)(n_prev + n) /
+//     (1 + n_prev . n), the same rotation as Rodrigues' formula) followed by the rigid spin of the
+//     pair about n, (w_i + w_j)/2 . n dt -- "the shear force vector is rotated to the new shear
+//     plane" (Potyondy & Cundall 2004, parallel-bond update; as in PFC);
 //  2. increments (thesis Eq. 13-16; P&C 2004 parallel-bond force-displacement law):
 //       dFs = -ks A vs dt,  dMt = -ks J wt dt,  dMb = -kn I wb dt,
 //     with vs the shear part of the velocity of j relative to i at x_c and wt, wb the twist and
@@ -36,15 +37,18 @@
 // Layout and cost: the bond state is stored as structure of arrays (one array per component),
 // so that the kernel streams it for a contiguous run of bonds; bonds are taken in blocks of
 // kBondBlock (parallel_bond.cpp). For each block a scalar pass stages the spheres' kinematics
-// (gathered by index), one straight-line loop with the branches turned into selects evaluates
-// steps 1-5 for the whole block (compiled for AVX-512, AVX2 and the baseline and picked at run
-// time, floating-point contraction off so every variant gives the same bits), and a scalar pass
-// checks breakage and adds the loads to the spheres. The frame spin uses its Taylor series
-// (exact to rounding for |phi| < 1e-2); a bond of a block that turns faster is evaluated again
-// alone with cos and sin.
+// (gathered by index), two straight-line loops (the step's kinematics, then steps 1-5; flags are
+// 0/1 products, not branches) run over the whole block reading and committing the state in
+// place (compiled for AVX-512, AVX2 and the baseline and picked at run time, floating-point
+// contraction off so every variant gives the same bits), and a scalar pass checks breakage and
+// adds the loads to the spheres. The frame spin uses its Taylor series (exact to rounding for
+// |phi| < 1e-2) and 1/(1 + n_prev . n) two Newton steps (exact to rounding for a turn below
+// 0.8 deg per step); a bond of a block outside either range is evaluated again alone with cos,
+// sin and the division.
 //
 // Determinism: steps 1-5 touch only the bond's own record. One thread: the loads are added to
-// the spheres block by block in bond order. Several threads: blocks are evaluated in parallel
+// the spheres block by block in bond order (f and t of the current sphere i held in registers
+// along its run of bonds: the same additions in the same order). Several threads: blocks are evaluated in parallel
 // into per-bond output slots (out_*), breakage is recorded serially in bond order, and every
 // sphere then sums the slots of its bonds in ascending bond order -- the same additions in the
 // same order as the one-thread path, so the result is bit-identical for any thread count. The
