@@ -420,8 +420,8 @@ void stage_contacts(World& w) {
   }
 
   if (p.refs_stale) build_pair_refs(w);
-  // Gather: every sphere sums its own touching pairs in pair order (the loads of the others are
-  // zero; bonded pairs, the most of a bonded body's list, never touch).
+  // Gather: every sphere sums its own pairs in pair order (the loads of pairs not touching are
+  // zero; excluded, bonded, pairs are not referenced: they are most of a bonded body's list).
   const long n = static_cast<long>(s.size());
   const std::uint32_t* __restrict off = p.offset.data();
   const std::uint32_t* __restrict refs = p.ref.data();
@@ -432,7 +432,6 @@ void stage_contacts(World& w) {
     Vec3 f = Vec3::Zero(), t = Vec3::Zero();
     for (std::uint32_t r = off[q]; r < off[q + 1]; ++r) {
       const std::uint32_t ref = refs[r];
-      if (!(flags[ref >> 1] & PairContacts::touching)) continue;
       const PairContacts::Load& l = load[ref >> 1];
       if (ref & 1u) {
         f -= l.force;
