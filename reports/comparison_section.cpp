@@ -103,6 +103,36 @@ Figure comparison_cdf_figure(const DatasetView& m, const DatasetView& s) {
   return f;
 }
 
+Figure comparison_histogram_figure(const DatasetView& m, const DatasetView& s) {
+  Figure f("Strength histograms: measured and simulated", {"Hiramatsu–Oka strength σ (MPa)", ScaleKind::linear},
+           {"Density (1/MPa)", ScaleKind::linear, 0.0, std::nullopt});
+  const std::vector<double> a = broken_strengths(m), b = broken_strengths(s);
+  if (a.empty() && b.empty()) return f;
+  double lo = HUGE_VAL, hi = -HUGE_VAL;
+  for (const auto* v : {&a, &b}) {
+    if (v->empty()) continue;
+    lo = std::min(lo, v->front());
+    hi = std::max(hi, v->back());
+  }
+  // About sqrt(n) bins of the larger sample at nice edges, shared by both.
+  const int target = std::clamp(static_cast<int>(std::lround(std::sqrt(double(std::max(a.size(), b.size()))))), 5, 20);
+  std::vector<double> edges = linear_ticks(lo, hi, target).values;
+  if (edges.size() < 2) edges = {lo - 0.5, hi + 0.5};
+  for (const Side& side : {Side{&m, "measured", kMeasured}, Side{&s, "simulated", kSimulated}}) {
+    const std::vector<double>& v = side.data == &m ? a : b;
+    if (v.empty()) continue;
+    std::vector<double> density(edges.size() - 1, 0.0);
+    for (double x : v) {
+      auto it = std::upper_bound(edges.begin(), edges.end(), x);
+      std::size_t bin = static_cast<std::size_t>(std::max<std::ptrdiff_t>(1, it - edges.begin())) - 1;
+      bin = std::min(bin, density.size() - 1);  // the last edge belongs to the last bin
+      density[bin] += 1.0 / (double(v.size()) * (edges[bin + 1] - edges[bin]));
+    }
+    f.histogram(side.who + " (n = " + std::to_string(v.size()) + ")", edges, density, {.colour = side.colour, .opacity = 0.45});
+  }
+  return f;
+}
+
 Figure comparison_curves_figure(const DatasetView& m, const DatasetView& s, int per_set) {
   Figure f("Force–displacement: measured and simulated",
            {"Displacement δ (mm)", ScaleKind::linear, 0.0, std::nullopt}, {"Force F (N)", ScaleKind::linear, 0.0, std::nullopt});
@@ -162,8 +192,9 @@ void add_comparison_section(HtmlReport& r, const DatasetView& m, const DatasetVi
   r.figures({&wf, &cf}, {"Both strength samples on Weibull paper with their censored maximum-likelihood fits.",
                          "Empirical distribution functions of strength; the two-sample Kolmogorov–Smirnov "
                          "distance is their largest vertical gap."});
-  const Figure cv = comparison_curves_figure(m, s);
-  r.figure(cv, "Force–displacement curves spread over the range of critical forces: measured solid, simulated dashed.");
+  const Figure hf = comparison_histogram_figure(m, s), cv = comparison_curves_figure(m, s);
+  r.figures({&hf, &cv}, {"Strength histograms on common bins, each normalised to unit area.",
+                         "Force–displacement curves spread over the range of critical forces: measured solid, simulated dashed."});
 }
 
 }  // namespace bpmcal::reports

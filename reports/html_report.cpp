@@ -45,6 +45,9 @@ figcaption b { color: var(--ink); }
 dl.provenance { display: grid; grid-template-columns: max-content 1fr; gap: 2px 16px; font-size: 13px; }
 dl.provenance dt { color: var(--muted); }
 dl.provenance dd { margin: 0; font-family: "DejaVu Sans Mono", monospace; word-break: break-all; }
+pre { background: #f7f7f5; border: 1px solid var(--rule); padding: 8px 12px; font-size: 12.5px;
+  font-family: "DejaVu Sans Mono", monospace; overflow-x: auto; max-width: 100%; white-space: pre-wrap; }
+table.heat td.num { min-width: 5.5em; text-align: center; }
 footer { margin-top: 40px; color: var(--muted); font-size: 12.5px; border-top: 1px solid var(--rule);
   padding-top: 8px; }
 @media print { body { background: #fff; } main { padding: 0; } figure { break-inside: avoid; } }
@@ -83,6 +86,11 @@ HtmlReport& HtmlReport::note(std::string text, std::string kind) {
   return *this;
 }
 
+HtmlReport& HtmlReport::preformatted(std::string text) {
+  blocks_.push_back("<pre>" + xml_escape(text) + "</pre>\n");
+  return *this;
+}
+
 HtmlReport& HtmlReport::table(const Table& t) {
   ++tables_;
   // The caption is a paragraph above the table, not a <caption>, so that a narrow table does
@@ -91,7 +99,7 @@ HtmlReport& HtmlReport::table(const Table& t) {
   if (!t.caption.empty()) {
     h += "<p class=\"table-caption\"><b>Table " + std::to_string(tables_) + ".</b> " + xml_escape(t.caption) + "</p>\n";
   }
-  h += "<table>\n";
+  h += t.css_class.empty() ? std::string("<table>\n") : "<table class=\"" + xml_escape(t.css_class) + "\">\n";
   h += "<thead><tr>";
   for (const auto& c : t.columns) {
     h += c.numeric ? "<th class=\"num\">" : "<th>";
@@ -105,7 +113,10 @@ HtmlReport& HtmlReport::table(const Table& t) {
     h += cls ? "<tr class=\"" + xml_escape(t.row_classes[r]) + "\">" : std::string("<tr>");
     for (std::size_t c = 0; c < t.rows[r].size(); ++c) {
       const bool num = c < t.columns.size() && t.columns[c].numeric;
-      h += num ? "<td class=\"num\">" : "<td>";
+      const std::string style = r < t.cell_styles.size() && c < t.cell_styles[r].size() ? t.cell_styles[r][c] : "";
+      h += num ? "<td class=\"num\"" : "<td";
+      if (!style.empty()) h += " style=\"" + xml_escape(style) + "\"";
+      h += ">";
       h += xml_escape(t.rows[r][c]);
       h += "</td>";
     }

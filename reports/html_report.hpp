@@ -23,6 +23,10 @@ struct Table {
   std::vector<std::vector<std::string>> rows;  // cells as already formatted text
   // Optional CSS class per row ("error", "warning", "info"), e.g. for check findings.
   std::vector<std::string> row_classes;
+  // Optional inline CSS per cell (rows x columns, "" for none), e.g. the background of a heat
+  // table cell.
+  std::vector<std::vector<std::string>> cell_styles;
+  std::string css_class;  // e.g. "heat" (centred cells of equal width)
 };
 
 class HtmlReport {
@@ -36,6 +40,8 @@ public:
   // A highlighted note ("warning" or "info"), e.g. to say that an input was not given.
   HtmlReport& note(std::string text, std::string kind = "info");
   HtmlReport& table(const Table& table);
+  // Text shown as is, in a monospaced block (e.g. an input file echoed).
+  HtmlReport& preformatted(std::string text);
   // Figures, each numbered, side by side when the page is wide enough.
   HtmlReport& figure(const Plot& plot, std::string caption);
   HtmlReport& figures(const std::vector<const Plot*>& plots, const std::vector<std::string>& captions);

@@ -5,9 +5,12 @@
 #include "calibration/input_error.hpp"
 #include "calibration/doe/design_csv.hpp"
 #include "calibration/io/atomic_file.hpp"
+#include "calibration/io/sha256.hpp"
 #include "calibration/labdata/dataset_checks.hpp"
 #include "calibration/labdata/dataset_import.hpp"
 #include "calibration/labdata/dataset_statistics.hpp"
+#include "reports/campaign_adapter.hpp"
+#include "reports/campaign_section.hpp"
 #include "reports/dataset_adapter.hpp"
 #include "reports/comparison_section.hpp"
 #include "reports/dataset_section.hpp"
@@ -30,14 +33,28 @@ std::pair<std::string, std::string> split_unit(const std::string& column) {
   return {name, unit};
 }
 
+// Whether the measured data set read for the report is the one the campaign was fitted to
+// (calibrate records io::sha256_tree of the data set folder).
+std::string dataset_check(const CampaignView& c, const std::filesystem::path& measured) {
+  if (!std::filesystem::is_directory(measured) || c.dataset_sha256.empty()) return "";
+  const std::string sha = io::sha256_tree(measured);
+  if (sha == c.dataset_sha256) {
+    return "The measured data set read for this report (" + measured.string() +
+           ") has the SHA-256 checksum the campaign recorded: it is the data the parameters were calibrated against.";
+  }
+  return "The measured data set read for this report (" + measured.string() + ", SHA-256 " + sha +
+         ") differs from the one the campaign was calibrated against (" + c.dataset_sha256 + ").";
+}
+
 }  // namespace
 
 ReportSummary run_report(const ReportOptions& o) {
-  if (o.simulated && !o.dataset) {
+  if (o.simulated && !o.dataset && !o.campaign) {
     throw InputError(o.simulated->string(), 0, "--simulated", "needs --dataset DIR, the measured data set to compare with");
   }
-  if (!o.dataset && !o.design) {
-    throw InputError("", 0, "report", "nothing to report: give --dataset DIR and/or --design FILE.csv --response NAME");
+  if (!o.dataset && !o.design && !o.campaign) {
+    throw InputError("", 0, "report",
+                     "nothing to report: give --campaign DIR, --dataset DIR and/or --design FILE.csv --response NAME");
   }
   if (o.design && o.responses.empty()) {
     throw InputError(o.design->string(), 0, "--response", "a design needs at least one --response column to analyse");
@@ -47,16 +64,53 @@ ReportSummary run_report(const ReportOptions& o) {
     throw InputError(o.out_dir.string(), 0, "OUTDIR", "exists and is not a folder");
   }
 
-  HtmlReport report(o.title);
-  ReportSummary summary;
-  std::string subtitle;
   auto load = [](const std::filesystem::path& dir) {
     const calib::Dataset ds = calib::load_dataset(dir);  // folder, HDF5 bundle or long CSV
     const calib::DatasetAnalysis an = calib::analyse_dataset(ds, calib::analysis_options_for(ds.info));
     const calib::DatasetStatistics st = calib::dataset_statistics(an);
     return dataset_view(ds, an, st, dir.string());
   };
-  if (o.dataset) {
+  std::optional<CampaignView> campaign;
+  if (o.campaign) campaign = read_campaign(*o.campaign);
+  const bool default_title = o.title == ReportOptions{}.title;
+  HtmlReport report(campaign && default_title ? "Calibration report: " + campaign->name : o.title);
+  ReportSummary summary;
+  std::string subtitle;
+  if (campaign) {
+    const std::filesystem::path json = *o.campaign / "calibration.json";
+    // The measured data set: --dataset, else the path the campaign recorded (relative to the
+    // folder calibrate ran in, which is usually the current one).
+    const std::filesystem::path measured_path = o.dataset ? *o.dataset : std::filesystem::path(campaign->dataset);
+    if (!o.dataset && !std::filesystem::exists(measured_path)) {
+      throw InputError(json.string(), 0, "provenance.dataset",
+                       "the measured data set '" + campaign->dataset +
+                           "' is not there (paths are relative to the folder calibrate ran in); give --dataset DIR");
+    }
+    const std::filesystem::path sim_path = o.simulated ? *o.simulated : *o.campaign / "best";
+    const bool have_sim = o.simulated || std::filesystem::exists(sim_path);
+    const DatasetView measured = load(measured_path);
+    std::optional<DatasetView> sim;
+    if (have_sim) sim = load(sim_path);
+    add_campaign_overview(report, *campaign, dataset_check(*campaign, measured_path));
+    if (sim) {
+      sim->name = sim->name + " (best parameter set)";
+      add_comparison_section(report, measured, *sim);
+    } else {
+      report.note("The campaign folder has no best/ (calibrate --no-best?): no virtual tests to compare with the "
+                  "measured data set.", "warning");
+    }
+    add_campaign_search(report, *campaign);
+    add_dataset_sections(report, measured);
+    if (sim) add_dataset_sections(report, *sim);
+    report.provenance("campaign", o.campaign->string());
+    report.provenance("measured data set", measured_path.string());
+    if (sim) report.provenance("simulated data set", sim_path.string());
+    summary.parts.push_back("campaign " + campaign->name);
+    summary.parts.push_back("data set " + measured.name);
+    if (sim) summary.parts.push_back("simulated data set " + sim_path.string());
+    subtitle = "Calibration of " + campaign->name + " against " + measured.name + ", " + campaign->date +
+               ", bpmcal " + campaign->bpmcal_version;
+  } else if (o.dataset) {
     const DatasetView view = load(*o.dataset);
     std::optional<DatasetView> sim;
     if (o.simulated) sim = load(*o.simulated);

@@ -1,6 +1,6 @@
 #pragma once
-// `bpmcal report`: one self-contained HTML report from whatever inputs are given — a lab (or
-// virtual) SPB data set, a DoE design with measured responses — written as OUTDIR/report.html.
+// `bpmcal report`: one self-contained HTML report from whatever inputs are given — a calibration
+// campaign, a lab (or virtual) SPB data set, a DoE design with measured responses — written as OUTDIR/report.html.
 // Everything is computed and rendered in memory first and the file written atomically, so a bad
 // input leaves no half-written report behind.
 #include <filesystem>
@@ -12,6 +12,10 @@ namespace bpmcal::reports {
 
 struct ReportOptions {
   std::filesystem::path out_dir;                 // created if missing; report.html goes inside
+  // The output folder of `bpmcal calibrate` (calibration.json, history.csv, best/). The measured
+  // data set is then `dataset` when given, else the campaign's provenance.dataset; the simulated
+  // one `simulated` when given, else the campaign's best/.
+  std::optional<std::filesystem::path> campaign;
   std::optional<std::filesystem::path> dataset;  // SPB data set: folder, HDF5 bundle or long CSV (data/README.md)
   // A second data set of the same format compared with `dataset` — typically the virtual tests
   // of a calibrated material against the lab tests.

@@ -1,0 +1,424 @@
+#include "reports/campaign_section.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include "reports/colour.hpp"
+#include "reports/marching_squares.hpp"
+#include "reports/number_format.hpp"
+
+namespace bpmcal::reports {
+namespace {
+
+std::string fmt(double v, int sig = 4) { return format_significant(v, sig); }
+
+std::string unit_or_dash(const std::string& u) { return u.empty() || u == "-" ? "–" : u; }
+
+std::string axis_label(const CampaignParameter& p) { return p.name + " (" + unit_or_dash(p.units) + ")"; }
+
+ScaleKind axis_scale(const CampaignParameter& p) {
+  return p.scale == "log" && p.low > 0 && p.high > 0 ? ScaleKind::log10 : ScaleKind::linear;
+}
+
+std::string duration_text(double s) {
+  if (!std::isfinite(s)) return "–";
+  if (s < 120) return format_fixed(s, 1) + " s";
+  if (s < 7200) return format_fixed(s / 60.0, 1) + " min";
+  return format_fixed(s / 3600.0, 2) + " h";
+}
+
+// A diverging white-to-colour scale for correlations: blue for negative, red for positive.
+std::string correlation_style(double r) {
+  if (!std::isfinite(r)) return "";
+  const double a = std::clamp(std::abs(r), 0.0, 1.0);
+  const int to[3] = {r < 0 ? 0x21 : 0xb2, r < 0 ? 0x66 : 0x18, r < 0 ? 0xac : 0x2b};
+  char buf[40];
+  const int c0 = static_cast<int>(std::lround(255 + a * (to[0] - 255)));
+  const int c1 = static_cast<int>(std::lround(255 + a * (to[1] - 255)));
+  const int c2 = static_cast<int>(std::lround(255 + a * (to[2] - 255)));
+  std::snprintf(buf, sizeof buf, "background:#%02x%02x%02x", c0, c1, c2);
+  return std::string(buf) + (a > 0.55 ? ";color:#ffffff" : "");
+}
+
+// The active parameters the surfaces are drawn over, and the coded levels of all active ones
+// at the best point (the others are held there).
+struct SurfaceAxes {
+  const CampaignParameter* x = nullptr;
+  const CampaignParameter* y = nullptr;
+  std::vector<double> held;  // coded, in fitting.active order
+};
+
+std::optional<SurfaceAxes> surface_axes(const CampaignView& c) {
+  if (c.active.size() < 2) return std::nullopt;
+  SurfaceAxes a;
+  a.x = c.parameter(c.active[0]);
+  a.y = c.parameter(c.active[1]);
+  if (!a.x || !a.y) return std::nullopt;
+  for (const auto& n : c.active) a.held.push_back(c.parameter(n)->coded);
+  return a;
+}
+
+// 41 x 41 points evenly spaced in coded units (so geometric on a log-scaled parameter).
+constexpr int kGrid = 41;
+
+template <class F>
+Grid2D surface_grid(const SurfaceAxes& a, F&& field) {
+  Grid2D g;
+  for (int i = 0; i < kGrid; ++i) {
+    const double u = -1.0 + 2.0 * i / (kGrid - 1);
+    g.x.push_back(natural_of(*a.x, u));
+    g.y.push_back(natural_of(*a.y, u));
+  }
+  std::vector<double> u = a.held;
+  for (int j = 0; j < kGrid; ++j) {
+    for (int i = 0; i < kGrid; ++i) {
+      u[0] = -1.0 + 2.0 * i / (kGrid - 1);
+      u[1] = -1.0 + 2.0 * j / (kGrid - 1);
+      g.z.push_back(field(u));
+    }
+  }
+  return g;
+}
+
+void add_evaluated_points(Figure& f, const CampaignView& c, const SurfaceAxes& a) {
+  if (!c.history_has_parameters) return;
+  std::size_t jx = 0, jy = 0;
+  for (std::size_t j = 0; j < c.parameters.size(); ++j) {
+    if (&c.parameters[j] == a.x) jx = j;
+    if (&c.parameters[j] == a.y) jy = j;
+  }
+  std::vector<double> xs, ys;
+  for (const auto& h : c.history) {
+    if (h.parameters.size() != c.parameters.size()) continue;
+    xs.push_back(h.parameters[jx]);
+    ys.push_back(h.parameters[jy]);
+  }
+  f.scatter("evaluations (" + std::to_string(xs.size()) + ")", xs, ys,
+            {.colour = "#ffffff", .marker_size_px = 3.4, .opacity = 0.85, .hollow = true});
+  f.scatter("calibrated", {a.x->value}, {a.y->value}, {.colour = "#ffffff", .marker = Marker::star, .marker_size_px = 7});
+}
+
+const CampaignTarget* target_named(const CampaignView& c, const std::string& n) {
+  for (const auto& t : c.targets) {
+    if (t.name == n) return &t;
+  }
+  return nullptr;
+}
+
+std::string held_text(const CampaignView& c) {
+  if (c.active.size() <= 2) return "";
+  std::string s = "; the other active parameters held at their calibrated values (";
+  for (std::size_t k = 2; k < c.active.size(); ++k) {
+    const CampaignParameter* p = c.parameter(c.active[k]);
+    s += (k > 2 ? ", " : "") + p->name + " = " + fmt(p->value, 4) + " " + p->units;
+  }
+  return s + ")";
+}
+
+}  // namespace
+
+DisplayUnit target_display_unit(const std::string& name, const std::string& units) {
+  if (name == "median_compression") return {100.0, "%"};
+  if (units == "Pa") return {1e-6, "MPa"};
+  if (units == "N/m") return {1e-3, "N/mm"};
+  if (units == "m") return {1e3, "mm"};
+  return {1.0, unit_or_dash(units)};
+}
+
+std::vector<BarChart> screening_charts(const CampaignView& c) {
+  std::vector<BarChart> charts;
+  for (const auto& s : c.screening) {
+    const bool ratio = std::isfinite(s.lenth_margin) && s.lenth_margin > 0;
+    BarChart b("Screening: " + s.response, ratio ? "|main effect on ln " + s.response + "| / Lenth's ME (–)"
+                                                 : "|main effect on ln " + s.response + "| (–)");
+    std::vector<std::pair<std::string, double>> e = s.main_effects;
+    std::stable_sort(e.begin(), e.end(), [](const auto& a, const auto& b) { return std::abs(a.second) > std::abs(b.second); });
+    for (const auto& [name, effect] : e) {
+      const double v = std::isfinite(effect) ? std::abs(effect) / (ratio ? s.lenth_margin : 1.0) : 0.0;
+      b.bar(name + (effect < 0 ? " (−)" : " (+)"), v, ratio && v > 1.0 ? series_colour(1) : series_colour(0));
+    }
+    if (ratio) {
+      b.reference(1.0, "Lenth's ME = " + fmt(s.lenth_margin, 3), {.colour = kReference, .line_width_px = 1.5, .dash = "6 4"});
+    }
+    charts.push_back(b.size(460, 0));
+  }
+  return charts;
+}
+
+Figure convergence_figure(const CampaignView& c) {
+  Figure f("Optimiser convergence", {"Evaluation (–)", ScaleKind::linear, 0.0, std::nullopt},
+           {"Objective Σ w r² (–)", ScaleKind::log10});
+  std::vector<std::string> stages;
+  for (const auto& h : c.history) {
+    if (std::find(stages.begin(), stages.end(), h.stage) == stages.end()) stages.push_back(h.stage);
+  }
+  const Marker markers[] = {Marker::circle, Marker::square, Marker::triangle, Marker::diamond, Marker::cross};
+  for (std::size_t k = 0; k < stages.size(); ++k) {
+    std::vector<double> x, y;
+    for (const auto& h : c.history) {
+      if (h.stage == stages[k] && std::isfinite(h.objective) && h.objective > 0) {
+        x.push_back(h.evaluation);
+        y.push_back(h.objective);
+      }
+    }
+    f.scatter(stages[k] + " (" + std::to_string(x.size()) + ")", x, y,
+              {.colour = series_colour(static_cast<int>(k)), .marker = markers[k % 5], .marker_size_px = 4.2, .opacity = 0.9});
+  }
+  // Best so far: the running minimum, as a staircase.
+  std::vector<double> bx, by;
+  double best = HUGE_VAL;
+  for (const auto& h : c.history) {
+    if (std::isfinite(h.objective) && h.objective > 0 && h.objective < best) {
+      best = h.objective;
+      bx.push_back(h.evaluation);
+      by.push_back(best);
+    }
+  }
+  if (!bx.empty() && !c.history.empty()) {
+    bx.push_back(c.history.back().evaluation);
+    by.push_back(best);
+    f.steps("best so far", bx, by, {.colour = kInk, .line_width_px = 1.6});
+  }
+  if (std::isfinite(c.objective) && c.objective > 0) {
+    f.scatter("best: evaluation " + std::to_string(c.best_evaluation), {static_cast<double>(c.best_evaluation)}, {c.objective},
+              {.colour = "#f0e442", .marker = Marker::star, .marker_size_px = 7});
+  }
+  return f.size(760, 420);
+}
+
+std::optional<Figure> objective_surface_figure(const CampaignView& c) {
+  const auto a = surface_axes(c);
+  if (!a) return std::nullopt;
+  const Grid2D g = surface_grid(*a, [&](const std::vector<double>& u) {
+    return std::log10(std::max(surrogate_objective(c, u), 1e-12));
+  });
+  if (!g.valid()) return std::nullopt;
+  Figure f("Surrogate objective over " + a->x->name + " and " + a->y->name, {axis_label(*a->x), axis_scale(*a->x)},
+           {axis_label(*a->y), axis_scale(*a->y)});
+  f.contour(g, {.levels = 10, .colour_label = "log10 objective (–)"});
+  add_evaluated_points(f, c, *a);
+  return f.size(640, 480);
+}
+
+std::vector<Figure> target_surface_figures(const CampaignView& c) {
+  std::vector<Figure> figs;
+  const auto a = surface_axes(c);
+  if (!a) return figs;
+  for (const auto& s : c.surrogates) {
+    const CampaignTarget* t = target_named(c, s.target);
+    const DisplayUnit du = target_display_unit(s.target, t ? t->units : "-");
+    const bool direct = s.target == "strength_distance";
+    const Grid2D g = surface_grid(*a, [&](const std::vector<double>& u) {
+      const double p = s.predict(u);
+      return direct ? p : std::exp(p) * du.factor;
+    });
+    if (!g.valid()) continue;
+    Figure f("Surrogate of " + s.target, {axis_label(*a->x), axis_scale(*a->x)}, {axis_label(*a->y), axis_scale(*a->y)});
+    f.contour(g, {.levels = 8, .colour_label = s.target + " (" + du.unit + ")"});
+    if (t && !direct && std::isfinite(t->measured)) {
+      // The measured value as an iso-line: where the surrogate hits the target.
+      const double level = t->measured * du.factor;
+      bool first = true;
+      for (const auto& seg : contour_segments(g, level)) {
+        f.line(first ? "measured " + fmt(level, 4) + " " + du.unit : std::string(), {seg.a.x, seg.b.x}, {seg.a.y, seg.b.y},
+               {.colour = "#ff3b30", .line_width_px = 2.4});
+        first = false;
+      }
+    }
+    f.scatter("calibrated", {a->x->value}, {a->y->value}, {.colour = "#ffffff", .marker = Marker::star, .marker_size_px = 7});
+    figs.push_back(f.size(560, 430));
+  }
+  return figs;
+}
+
+void add_campaign_overview(HtmlReport& r, const CampaignView& c, const std::string& dataset_check) {
+  r.section("Calibration summary: " + c.name);
+  std::string intro = "A calibration campaign of bpmcal " + c.bpmcal_version + " fitted " + std::to_string(c.parameters.size()) +
+                      " bonded-particle parameters so that virtual single particle breakage tests reproduce the "
+                      "statistics of the measured data set " + (c.dataset_name.empty() ? c.dataset : c.dataset_name) +
+                      ". It ran " + std::to_string(c.evaluations) + " evaluations of " +
+                      std::to_string(c.tests_per_evaluation) + " virtual tests each; the best was evaluation " +
+                      std::to_string(c.best_evaluation) + " with objective Σ w r² = " + fmt(c.objective, 4) + ".";
+  if (!c.description.empty()) intro += " " + c.description;
+  r.paragraph(intro);
+  Table t;
+  t.caption = "The campaign.";
+  t.columns = {{"Item", "", false}, {"Value", "", false}};
+  auto row = [&](const std::string& k, const std::string& v) { t.rows.push_back({k, v}); };
+  row("Material (campaign name)", c.name);
+  row("Measured data set", (c.dataset_name.empty() ? "" : c.dataset_name + " — ") + c.dataset);
+  row("Data set SHA-256", c.dataset_sha256);
+  if (!c.spec_file.empty()) row("Calibration spec", c.spec_file + (c.spec_sha256.empty() ? "" : " (SHA-256 " + c.spec_sha256 + ")"));
+  row("Engine", "bpmcal " + c.bpmcal_version);
+  row("Date", c.date);
+  row("Seed", c.seed);
+  row("Cluster templates", c.templates);
+  row("Evaluations", std::to_string(c.evaluations));
+  row("Virtual tests per evaluation", std::to_string(c.tests_per_evaluation));
+  row("Virtual tests simulated", std::to_string(c.virtual_tests_simulated) +
+                                     (c.tests_in_store_at_start > 0 ? " (" + std::to_string(c.tests_in_store_at_start) +
+                                                                          " already in the campaign store at the start)" : ""));
+  row("Ranks", std::to_string(c.ranks));
+  if (c.run_time_s) row("Run time", duration_text(*c.run_time_s));
+  row("Best evaluation", std::to_string(c.best_evaluation) + ", objective " + fmt(c.objective, 4));
+  row("Mass scale (wave-speed rule)", fmt(c.mass_scale, 4));
+  row("Campaign folder", c.source);
+  r.table(t);
+  if (!dataset_check.empty()) r.note(dataset_check, dataset_check.find("differs") != std::string::npos ? "warning" : "info");
+
+  r.section("Calibrated parameters");
+  r.paragraph("The parameters the campaign varied, at the best evaluation. Standard errors come from the "
+              "refinement's covariance (Ceres, from the Jacobian of the residuals at the optimum); a parameter is "
+              "identifiable when its variance is positive and its standard error is below half its range "
+              "(one coded unit). The screening decision says why a "
+              "parameter stayed free or was held.");
+  Table p;
+  p.caption = "Calibrated parameters with their standard errors and the screening decision.";
+  p.columns = {{"Parameter", "", false}, {"Value", "", true},       {"Std. error", "", true},
+               {"Rel. error", "%", true}, {"Units", "", false},     {"Range (low – high)", "", false},
+               {"Scale", "", false},      {"Identifiable", "", false}, {"Screening decision", "", false}};
+  for (const auto& q : c.parameters) {
+    const double rel = std::isfinite(q.standard_error) && q.value != 0 ? 100.0 * q.standard_error / std::abs(q.value) : std::nan("");
+    p.rows.push_back({q.name, fmt(q.value, 4), fmt(q.standard_error, 3), fmt(rel, 3), unit_or_dash(q.units),
+                      fmt(q.low, 3) + " – " + fmt(q.high, 3), q.scale, q.identifiable ? "yes" : "no", q.screening});
+    p.row_classes.push_back(q.identifiable ? "" : "warning");
+  }
+  r.table(p);
+  if (!c.fixed.empty()) {
+    Table fx;
+    fx.caption = "Parameters held fixed by the spec.";
+    fx.columns = {{"Parameter", "", false}, {"Value (SI)", "", true}};
+    for (const auto& [n, v] : c.fixed) fx.rows.push_back({n, fmt(v, 4)});
+    r.table(fx);
+  }
+
+  if (!c.correlation_parameters.empty()) {
+    r.subsection("Parameter correlations");
+    Table h;
+    h.caption = "Correlation matrix of the calibrated parameters from the refinement's covariance: strongly "
+                "correlated parameters (|r| near 1) trade off against each other and are only determined together.";
+    h.css_class = "heat";
+    h.columns.push_back({"", "", false});
+    for (const auto& n : c.correlation_parameters) h.columns.push_back({n, "", true});
+    for (std::size_t i = 0; i < c.correlation.size(); ++i) {
+      std::vector<std::string> cells = {c.correlation_parameters[i]}, styles = {""};
+      for (double v : c.correlation[i]) {
+        cells.push_back(std::isfinite(v) ? format_fixed(v, 3) : "–");
+        styles.push_back(correlation_style(v));
+      }
+      h.rows.push_back(cells);
+      h.cell_styles.push_back(styles);
+    }
+    r.table(h);
+  }
+  if (!c.correlation_note.empty()) r.note(c.correlation_note, "warning");
+
+  r.section("Targets: achieved against measured");
+  r.paragraph("The statistics of the measured data set the campaign matched, and what the best parameter set "
+              "achieved in its virtual tests. The residual r is the relative error (the distance itself for "
+              "strength_distance); the objective is Σ w r².");
+  Table tt;
+  tt.caption = "Targets at the best evaluation.";
+  tt.columns = {{"Target", "", false},         {"Units", "", false},   {"Measured", "", true},
+                {"Achieved", "", true},         {"Error", "%", true},   {"Std. error of achieved", "%", true},
+                {"|Error| / std. error", "–", true}, {"Weight", "–", true}};
+  for (const auto& x : c.targets) {
+    const DisplayUnit du = target_display_unit(x.name, x.units);
+    const bool distance = x.name == "strength_distance";
+    const double err = !distance && x.measured != 0 ? 100.0 * (x.achieved - x.measured) / x.measured : std::nan("");
+    const double se = 100.0 * x.standard_error;
+    tt.rows.push_back({x.name, du.unit, distance ? "0" : fmt(x.measured * du.factor, 4), fmt(x.achieved * du.factor, 4),
+                       fmt(err, 3), fmt(se, 3),
+                       std::isfinite(err) && se > 0 ? fmt(std::abs(err) / se, 2) : std::string("–"), fmt(x.weight, 3)});
+  }
+  r.table(tt);
+}
+
+void add_campaign_search(HtmlReport& r, const CampaignView& c) {
+  if (!c.screening.empty()) {
+    r.section("Screening");
+    r.paragraph("A two-level fractional factorial design" + (c.screening_design.empty() ? std::string() : " (" + c.screening_design + ")") +
+                " estimated the main effect of every free parameter on the logarithm of each target and of the "
+                "objective. A parameter whose effect exceeds Lenth's margin of error ME on some response stays "
+                "active; the others are held at their centre values.");
+    const std::vector<BarChart> charts = screening_charts(c);
+    std::vector<const Plot*> ptrs;
+    std::vector<std::string> caps;
+    for (std::size_t k = 0; k < charts.size(); ++k) {
+      ptrs.push_back(&charts[k]);
+      const auto& s = c.screening[k];
+      caps.push_back("Pareto chart of the main effects on ln " + s.response + ", as multiples of Lenth's margin of error ME (line at 1)" +
+                     (s.substituted_runs > 0 ? "; " + std::to_string(s.substituted_runs) + " failed run(s) substituted" : "") + ".");
+    }
+    r.figures(ptrs, caps);
+  }
+
+  r.section("Optimiser convergence");
+  std::string how = c.has_fitting ? (c.direct_search ? "The search ran direct (BOBYQA on the simulations). "
+                                                     : "The search ran in trust regions on quadratic surrogates. ")
+                                  : std::string();
+  r.paragraph(how + "Each marker is one evaluation (" + std::to_string(c.history.size()) +
+              " in all), coloured by the stage that asked for it; the staircase is the best objective so far.");
+  if (!c.fitting_note.empty()) r.note(c.fitting_note, "info");
+  const Figure cf = convergence_figure(c);
+  r.figure(cf, "Objective against evaluation (log scale). Star: the best evaluation, " + std::to_string(c.best_evaluation) +
+                   ", objective " + fmt(c.objective, 4) + ".");
+  if (!c.rounds.empty()) {
+    Table t;
+    t.caption = "Search rounds: predicted (by the surrogate) and achieved objective.";
+    t.columns = {{"Round", "", true},     {"Method", "", false}, {"Radius (coded)", "", true}, {"Predicted", "", true},
+                 {"Achieved", "", true}, {"Evaluation", "", true}, {"Improved", "", false}};
+    for (const auto& x : c.rounds) {
+      t.rows.push_back({std::to_string(x.iteration), x.method, fmt(x.radius, 3), x.method == "direct" ? "–" : fmt(x.predicted, 4),
+                        fmt(x.achieved, 4), std::to_string(x.evaluation), x.improved ? "yes" : "no"});
+    }
+    r.table(t);
+  }
+  if (c.refinement_ran) {
+    r.paragraph("Refinement (Ceres, least squares on the residuals of the simulations): objective " + fmt(c.refinement_start, 4) + " → " +
+                fmt(c.refinement_end, 4) + (c.covariance ? "; covariance computed." : "; no covariance."));
+    if (!c.refinement_summary.empty()) r.note(c.refinement_summary, "info");
+  }
+
+  const auto obj = objective_surface_figure(c);
+  const std::vector<Figure> tf = target_surface_figures(c);
+  if (obj || !tf.empty()) {
+    r.section("Response surfaces");
+    bool weak = false;
+    std::string fits;
+    for (const auto& s : c.surrogates) {
+      weak = weak || !(s.r2_pred >= 0.5);
+      fits += (fits.empty() ? "" : "; ") + s.target + ": R² = " + fmt(s.r2, 3) + ", predicted R² = " + fmt(s.r2_pred, 3) +
+              " (" + std::to_string(s.points) + " points)";
+    }
+    r.paragraph("Quadratic surrogates of the targets (of their logarithms, except strength_distance) fitted by the "
+                "search, over the first two active parameters " + c.active[0] + " and " + c.active[1] + held_text(c) +
+                ". Fits: " + fits + ".");
+    if (weak) {
+      r.note("At least one surrogate predicts poorly (predicted R² below 0.5): read these surfaces as a sketch of the "
+             "trends, not as the model the optimum came from.", "warning");
+    }
+    if (obj) {
+      r.figure(*obj, "The objective Σ w r² predicted by the surrogates (log10), with every evaluation projected onto "
+                     "these two parameters (circles) and the calibrated point (star).");
+    }
+    if (!tf.empty()) {
+      std::vector<const Plot*> ptrs;
+      std::vector<std::string> caps;
+      for (const auto& f : tf) {
+        ptrs.push_back(&f);
+        caps.push_back(f.title() + ": the red line is where the prediction equals the measured value.");
+      }
+      r.figures(ptrs, caps);
+    }
+  }
+
+  if (!c.spec_text.empty()) {
+    r.section("Calibration spec");
+    r.paragraph("The spec the campaign ran, as recorded in calibration.json" +
+                (c.spec_file.empty() ? std::string(".") : " (from " + c.spec_file + ")."));
+    r.preformatted(c.spec_text);
+  }
+}
+
+}  // namespace bpmcal::reports

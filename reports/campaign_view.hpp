@@ -1,0 +1,118 @@
+#pragma once
+// CampaignView: what a report shows of a calibration campaign — the output folder of
+// `bpmcal calibrate` (calibration.json, history.csv; calibration/calibrate/calibration_run.cpp
+// writes them). Values stay in the file's units (SI: Pa, N/m3, ...); the campaign section picks
+// display units. Filled by campaign_adapter.hpp, or by hand in tests.
+#include <optional>
+#include <string>
+#include <utility>
+#include <vector>
+
+namespace bpmcal::reports {
+
+struct CampaignParameter {
+  std::string name, units;  // units as in the spec ("Pa", "N/m3", "-")
+  double value = 0;         // calibrated value
+  double coded = 0;         // its coded level in [-1, 1] over [low, high]
+  double low = 0, high = 0;
+  std::string scale;        // "linear" or "log" (coding of the range)
+  bool active = false;      // kept free by the screening
+  std::string screening;    // the screening decision, as text
+  double standard_error = 0;  // NaN when the refinement gave none
+  bool identifiable = false;
+};
+
+struct CampaignTarget {
+  std::string name, units;
+  double weight = 1, measured = 0, achieved = 0;
+  double residual = 0;        // (achieved - measured) / measured; strength_distance: achieved
+  double standard_error = 0;  // of the simulated statistic (relative), NaN when not given
+};
+
+struct ScreeningResponseView {
+  std::string response;       // a target name or "objective"
+  double lenth_margin = 0;    // Lenth's margin of error ME of the main effects (NaN: not given)
+  int substituted_runs = 0;   // failed runs replaced before the analysis
+  std::vector<std::pair<std::string, double>> main_effects;  // parameter, effect
+};
+
+struct FittingRoundView {
+  int iteration = 0;
+  std::string method;
+  double radius = 0, predicted = 0, achieved = 0;
+  int evaluation = 0;
+  bool improved = false;
+};
+
+// A polynomial surrogate in the coded active parameters u (A = u[0], B = u[1], ... in
+// fitting.active order). It predicts ln(target), except strength_distance, predicted directly.
+struct SurrogateTermView {
+  std::string label;        // "1", "A", "AB", "A^2"
+  std::vector<int> powers;  // per active parameter
+  double coef = 0;
+};
+
+struct SurrogateView {
+  std::string target;
+  double r2 = 0, r2_pred = 0;
+  int points = 0;
+  std::vector<SurrogateTermView> terms;
+  double predict(const std::vector<double>& u) const;  // sum of coef * prod u_j^p_j
+};
+
+struct HistoryEntry {
+  int evaluation = 0;
+  std::string stage;
+  double objective = 0;             // NaN when the evaluation failed (null in the file)
+  std::vector<double> parameters;   // natural values in CampaignView::parameters order (history.csv); empty when not read
+};
+
+struct CampaignView {
+  std::string source;  // the campaign folder
+  std::string name, description;
+  // provenance
+  std::string dataset, dataset_name, dataset_sha256, spec_file, spec_sha256, spec_text;
+  std::string bpmcal_version, seed, templates, date;
+  int tests_per_evaluation = 0, evaluations = 0, virtual_tests_simulated = 0, tests_in_store_at_start = 0, ranks = 1;
+  std::optional<double> run_time_s;  // wall time of the campaign, when the file records it
+
+  std::vector<CampaignParameter> parameters;
+  std::vector<std::pair<std::string, double>> fixed;
+  double mass_scale = 1;
+  std::vector<std::string> correlation_parameters;
+  std::vector<std::vector<double>> correlation;
+  std::string correlation_note;
+  std::vector<CampaignTarget> targets;
+  double objective = 0;
+  int best_evaluation = 0;
+
+  bool screening_ran = false;
+  std::string screening_design;
+  std::vector<ScreeningResponseView> screening;
+
+  bool has_fitting = false, direct_search = false;
+  std::string fitting_note;
+  std::vector<std::string> active;  // names, in surrogate-letter order
+  std::vector<FittingRoundView> rounds;
+  std::vector<SurrogateView> surrogates;
+
+  bool refinement_ran = false, covariance = false;
+  std::string refinement_summary;
+  double refinement_start = 0, refinement_end = 0;
+
+  std::vector<HistoryEntry> history;
+  bool history_has_parameters = false;  // history.csv was read
+
+  const CampaignParameter* parameter(const std::string& name) const;
+};
+
+// Coded level c in [-1, 1] to the natural value, and back, by the parameter's scale (log: c is
+// linear in ln value).
+double natural_of(const CampaignParameter& p, double coded);
+double coded_of(const CampaignParameter& p, double natural);
+
+// The objective the calibration minimises, sum of w r^2, predicted by the surrogates at the coded
+// active levels u; NaN when a target has no surrogate.
+double surrogate_objective(const CampaignView& c, const std::vector<double>& u);
+
+}  // namespace bpmcal::reports

@@ -1,0 +1,275 @@
+// The campaign reader and figures against the fixture tests/reports/data/campaign (the output of
+// a real `bpmcal calibrate` twin run, best/ cut to six records) and hand-made views.
+#include <catch2/catch.hpp>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <regex>
+#include <string>
+
+#include "calibration/input_error.hpp"
+#include "reports/campaign_adapter.hpp"
+#include "reports/campaign_section.hpp"
+#include "tests/reports/chromium.hpp"
+#include "tests/reports/xml_check.hpp"
+
+namespace fs = std::filesystem;
+using namespace bpmcal::reports;
+namespace test = bpmcal::reports::test;
+
+namespace {
+
+const fs::path kFixture = fs::path(BPMCAL_SOURCE_DIR) / "tests/reports/data/campaign";
+
+std::string error_of(const fs::path& folder) {
+  try {
+    read_campaign(folder);
+  } catch (const bpmcal::InputError& e) {
+    return e.what();
+  }
+  return "no error";
+}
+
+// A copy of the fixture's calibration.json and history.csv with `from` replaced by `to` in the JSON.
+fs::path mutated(const fs::path& dir, const std::string& from, const std::string& to) {
+  fs::create_directories(dir);
+  std::string text = test::read_all(kFixture / "calibration.json");
+  const auto at = text.find(from);
+  REQUIRE(at != std::string::npos);
+  text.replace(at, from.size(), to);
+  std::ofstream(dir / "calibration.json") << text;
+  fs::copy_file(kFixture / "history.csv", dir / "history.csv", fs::copy_options::overwrite_existing);
+  return dir;
+}
+
+long line_of(const std::string& text, const std::string& what) {
+  const auto at = text.find(what);
+  return at == std::string::npos ? -1 : 1 + static_cast<long>(std::count(text.begin(), text.begin() + static_cast<long>(at), '\n'));
+}
+
+double attr(const std::string& element, const std::string& name) {
+  const std::regex re(" " + name + "=\"([-0-9.e]+)\"");
+  std::smatch m;
+  if (!std::regex_search(element, m, re)) return std::nan("");
+  return std::stod(m[1]);
+}
+
+}  // namespace
+
+TEST_CASE("campaign reader: the fixture's values are read as written") {
+  const CampaignView c = read_campaign(kFixture);
+  CHECK(c.name == "tiny");
+  CHECK(c.dataset == "lab");
+  CHECK(c.dataset_sha256 == "dc6fd3a56db4bc2adf8c7ca2f2277e08ac3ee87771378efe4f9182d0ba1ad0d4");
+  CHECK(c.bpmcal_version == "0.1.0");
+  CHECK(c.evaluations == 27);
+  CHECK(c.virtual_tests_simulated == 324);
+  CHECK(c.tests_per_evaluation == 12);
+  REQUIRE(c.parameters.size() == 2);
+  CHECK(c.parameters[0].name == "kn");
+  CHECK(c.parameters[0].units == "N/m3");
+  CHECK(c.parameters[0].value == 6931770233228.77);
+  CHECK(c.parameters[0].standard_error == 1244835874070.87);
+  CHECK(c.parameters[1].standard_error == 11593738.363547);
+  CHECK(c.parameters[1].identifiable);
+  CHECK(c.parameters[0].screening.rfind("active: the 5-run design", 0) == 0);
+  REQUIRE(c.fixed.size() == 1);
+  CHECK(c.fixed[0].second == 1e10);
+  REQUIRE(c.correlation.size() == 2);
+  CHECK(c.correlation[0][1] == -0.720958514775955);
+  REQUIRE(c.targets.size() == 2);
+  CHECK(c.targets[0].measured == 36490778.3801341);
+  // The recorded residual is the relative error of achieved against measured.
+  for (const auto& t : c.targets) CHECK(t.residual == Approx((t.achieved - t.measured) / t.measured).epsilon(1e-12));
+  // ... and the objective their weighted sum of squares.
+  double obj = 0;
+  for (const auto& t : c.targets) obj += t.weight * t.residual * t.residual;
+  CHECK(c.objective == Approx(obj).epsilon(1e-9));
+  // The calibrated value is the coded level mapped through the range on its scale.
+  for (const auto& p : c.parameters) {
+    CHECK(natural_of(p, p.coded) == Approx(p.value).epsilon(1e-9));
+    CHECK(coded_of(p, p.value) == Approx(p.coded).margin(1e-9));
+  }
+  REQUIRE(c.screening.size() == 3);
+  CHECK(c.screening[2].response == "objective");
+  CHECK(c.screening[2].main_effects[1] == std::pair<std::string, double>{"sigma_c", 2.05617820471497});
+  REQUIRE(c.surrogates.size() == 2);
+  REQUIRE(c.surrogates[0].terms.size() == 6);
+  CHECK(c.surrogates[0].terms[3].label == "AB");
+  CHECK(c.surrogates[0].terms[3].powers == std::vector<int>{1, 1});
+  CHECK(c.surrogates[0].terms[5].powers == std::vector<int>{0, 2});
+  // history.csv joined on the evaluation number: one entry per row of the file.
+  std::ifstream csv(kFixture / "history.csv");
+  std::size_t rows = 0;
+  for (std::string line; std::getline(csv, line);) rows += line.empty() ? 0 : 1;
+  REQUIRE(c.history.size() == rows - 1);
+  REQUIRE(c.history_has_parameters);
+  CHECK(c.history[0].parameters == std::vector<double>{2e12, 2e7});
+  CHECK(c.history[2].objective == 18.0);
+  CHECK(c.history.back().stage == "refinement");
+}
+
+TEST_CASE("campaign surrogates: polynomial in the coded letters and the objective from the targets") {
+  const CampaignView c = read_campaign(kFixture);
+  const double A = 0.5, B = -0.3;
+  // mean_strength: 1, A, B, AB, A^2, B^2 with the fixture's coefficients, written out by hand.
+  const double ln_ms = 17.4812456798745 + 0.00479707117152728 * A + 0.838213853298591 * B + 0.224175500267791 * A * B +
+                       0.0147608562311774 * A * A - 0.40465763297405 * B * B;
+  CHECK(c.surrogates[0].predict({A, B}) == Approx(ln_ms).epsilon(1e-14));
+  // A hand-made campaign: one target measured 2, surrogate ln y = ln 3 + A: r = (3 e^A - 2) / 2.
+  CampaignView h;
+  h.targets = {{"mean_strength", "Pa", 4.0, 2.0, 0, 0, 0}};
+  h.active = {"a"};
+  h.surrogates = {{"mean_strength", 1, 1, 5, {{"1", {0}, std::log(3.0)}, {"A", {1}, 1.0}}}};
+  const double r = (3 * std::exp(0.2) - 2) / 2;
+  CHECK(surrogate_objective(h, {0.2}) == Approx(4 * r * r).epsilon(1e-12));
+  // strength_distance is predicted directly, never below 0.
+  h.targets = {{"strength_distance", "-", 1.0, 0.0, 0, 0, 0}};
+  h.surrogates = {{"strength_distance", 1, 1, 5, {{"1", {0}, -0.5}, {"A", {1}, 1.0}}}};
+  CHECK(surrogate_objective(h, {0.8}) == Approx(0.09).epsilon(1e-12));
+  CHECK(surrogate_objective(h, {0.1}) == 0.0);
+  h.surrogates.clear();
+  CHECK(std::isnan(surrogate_objective(h, {0.1})));
+}
+
+TEST_CASE("campaign reader: errors name file and line and key") {
+  test::TempDir dir("campaign-errors");
+  CHECK(error_of(dir.path / "nope").find("not a folder") != std::string::npos);
+  CHECK(error_of(dir.path).find("calibration.json: --campaign: missing") != std::string::npos);
+  {
+    const fs::path d = mutated(dir.path / "type", "\"value\": 63083562.9166167", "\"value\": \"big\"");
+    const std::string text = test::read_all(d / "calibration.json");
+    const std::string e = error_of(d);
+    CHECK(e == (d / "calibration.json").string() + ":" + std::to_string(line_of(text, "\"big\"")) +
+                   ": parameters[1].value: expected a number, found a string");
+  }
+  CHECK(error_of(mutated(dir.path / "missing", "\"best_evaluation\"", "\"best_eval\"")).find(": best_evaluation: missing") !=
+        std::string::npos);
+  CHECK(error_of(mutated(dir.path / "syntax", "\"mass_scale\": 17.950098725543,", "\"mass_scale\": 17.95,,"))
+            .find(": json: expected a quoted member name") != std::string::npos);
+  CHECK(error_of(mutated(dir.path / "term", "\"term\": \"AB\"", "\"term\": \"AC\"")).find("names no active parameter") !=
+        std::string::npos);
+  CHECK(error_of(mutated(dir.path / "format", "bpmcal calibration 1", "something else")).find("format: expected") !=
+        std::string::npos);
+  // history.csv from another run (fewer rows) is refused, not silently joined.
+  {
+    const fs::path d = mutated(dir.path / "history", "\"name\": \"tiny\"", "\"name\": \"tiny\"");
+    std::string h = test::read_all(d / "history.csv");
+    h.erase(h.rfind('\n', h.size() - 2) + 1);
+    std::ofstream(d / "history.csv") << h;
+    CHECK(error_of(d).find("26 of the 27 evaluations") != std::string::npos);
+  }
+}
+
+TEST_CASE("campaign convergence plot: one marker per evaluation where its numbers say") {
+  const CampaignView c = read_campaign(kFixture);
+  const Figure f = convergence_figure(c);
+  const std::string svg = f.svg("t");
+  REQUIRE_FALSE(test::check_xml(svg, false).error);
+  const PlotFrame fr = f.frame();
+  // Scatter groups in order: one per stage (in order of first appearance), then the best star.
+  std::vector<std::string> stages;
+  for (const auto& h : c.history) {
+    if (std::find(stages.begin(), stages.end(), h.stage) == stages.end()) stages.push_back(h.stage);
+  }
+  REQUIRE(stages.size() == 4);
+  std::vector<std::vector<std::string>> groups;
+  for (auto at = svg.find("<g class=\"scatter\">"); at != std::string::npos; at = svg.find("<g class=\"scatter\">", at + 1)) {
+    const auto end = svg.find("</g>", at);
+    const std::string body = svg.substr(at, end - at);
+    std::vector<std::string> marks;
+    const std::regex el("<(circle|rect|path)[^>]*>");
+    for (auto it = std::sregex_iterator(body.begin(), body.end(), el); it != std::sregex_iterator(); ++it) marks.push_back(it->str());
+    groups.push_back(marks);
+  }
+  REQUIRE(groups.size() == stages.size() + 1);
+  std::size_t total = 0;
+  for (std::size_t k = 0; k < stages.size(); ++k) {
+    std::vector<const HistoryEntry*> rows;
+    for (const auto& h : c.history) {
+      if (h.stage == stages[k]) rows.push_back(&h);
+    }
+    REQUIRE(groups[k].size() == rows.size());
+    total += rows.size();
+    for (std::size_t i = 0; i < rows.size(); ++i) {
+      const std::string& m = groups[k][i];
+      const double px = fr.x(rows[i]->evaluation), py = fr.y(rows[i]->objective);
+      if (m.rfind("<circle", 0) == 0) {
+        CHECK(attr(m, "cx") == Approx(px).margin(0.01));
+        CHECK(attr(m, "cy") == Approx(py).margin(0.01));
+      } else if (m.rfind("<rect", 0) == 0) {
+        CHECK(attr(m, "x") + attr(m, "width") / 2 == Approx(px).margin(0.02));
+        CHECK(attr(m, "y") + attr(m, "height") / 2 == Approx(py).margin(0.02));
+      } else {
+        // Triangles and diamonds start at their top vertex, straight above the point.
+        std::smatch mm;
+        REQUIRE(std::regex_search(m, mm, std::regex("d=\"M([-0-9.]+),")));
+        CHECK(std::stod(mm[1]) == Approx(px).margin(0.01));
+      }
+    }
+  }
+  CHECK(total == c.history.size());
+  REQUIRE(groups.back().size() == 1);  // the best point
+  // The y axis is logarithmic: a decade is the same height wherever it is.
+  CHECK(fr.y(1e-3) - fr.y(1e-2) == Approx(fr.y(1e-1) - fr.y(1.0)).margin(1e-6));
+}
+
+TEST_CASE("campaign screening charts: bars are |effect| over Lenth's margin with a line at 1") {
+  const CampaignView c = read_campaign(kFixture);
+  const std::vector<BarChart> charts = screening_charts(c);
+  REQUIRE(charts.size() == c.screening.size());
+  for (std::size_t k = 0; k < charts.size(); ++k) {
+    const std::string svg = charts[k].svg("b");
+    REQUIRE_FALSE(test::check_xml(svg, false).error);
+    const auto& s = c.screening[k];
+    // Largest ratio first: the first bar's width.
+    double top = 0;
+    for (const auto& [n, e] : s.main_effects) top = std::max(top, std::abs(e) / s.lenth_margin);
+    const double want = charts[k].value_px(top) - charts[k].value_px(0);
+    bool found = false;
+    const std::regex el("<rect[^>]*>");
+    for (auto it = std::sregex_iterator(svg.begin(), svg.end(), el); it != std::sregex_iterator(); ++it) {
+      if (std::abs(attr(it->str(), "width") - want) < 0.02) found = true;
+    }
+    CHECK(found);
+    CHECK(svg.find("Lenth&#39;s ME = ") != std::string::npos);
+  }
+}
+
+TEST_CASE("campaign surfaces: the measured line lies where the surrogate equals the target") {
+  const CampaignView c = read_campaign(kFixture);
+  const auto obj = objective_surface_figure(c);
+  REQUIRE(obj);
+  REQUIRE_FALSE(test::check_xml(obj->svg("o"), false).error);
+  const std::vector<Figure> tf = target_surface_figures(c);
+  REQUIRE(tf.size() == c.surrogates.size());
+  // Axes in natural units: the log-scaled kn axis spans its range.
+  const PlotFrame fr = tf[0].frame();
+  CHECK(fr.x(c.parameters[0].low) == Approx(fr.left).margin(0.01));
+  CHECK(fr.x(c.parameters[0].high) == Approx(fr.left + fr.width).margin(0.01));
+  CHECK(fr.y(c.parameters[1].high) == Approx(fr.top).margin(0.01));
+  // The red measured-value line of mean_strength: map its pixels back to (kn, sigma_c), code
+  // them, and the surrogate there must give the measured strength.
+  const std::string svg = tf[0].svg("m");
+  const auto from = svg.find("<g class=\"data\""), to = svg.find("<g class=\"scatter\">");
+  REQUIRE(from != std::string::npos);
+  const std::string data = svg.substr(from, to - from);
+  auto inverse = [](const AxisMap& m, double px) {
+    const double t0 = scale_transform(m.kind, m.lo), t1 = scale_transform(m.kind, m.hi);
+    return scale_inverse(m.kind, t0 + (px - m.pixel_lo) / (m.pixel_hi - m.pixel_lo) * (t1 - t0));
+  };
+  const double measured_MPa = c.targets[0].measured * 1e-6;
+  int points = 0;
+  const std::regex red("<path[^>]*stroke=\"#ff3b30\"[^>]*d=\"M([-0-9.]+),([-0-9.]+)L([-0-9.]+),([-0-9.]+)\"");
+  for (auto it = std::sregex_iterator(data.begin(), data.end(), red); it != std::sregex_iterator(); ++it) {
+    for (int k : {1, 3}) {
+      const double kn = inverse(fr.x, std::stod((*it)[k])), sc = inverse(fr.y, std::stod((*it)[k + 1]));
+      const std::vector<double> u = {coded_of(c.parameters[0], kn), coded_of(c.parameters[1], sc)};
+      CHECK(std::exp(c.surrogates[0].predict(u)) * 1e-6 == Approx(measured_MPa).epsilon(0.005));
+      ++points;
+    }
+  }
+  CHECK(points >= 10);
+  CHECK(target_display_unit("mean_strength", "Pa").factor == 1e-6);
+  CHECK(target_display_unit("median_compression", "-").unit == "%");
+}
