@@ -12,6 +12,9 @@ namespace {
 
 std::string fmt(double v, int sig = 4) { return format_significant(v, sig); }
 
+// The calibrated point in every figure: a yellow star (Okabe–Ito yellow) outlined in black.
+constexpr const char* kBest = "#f0e442";
+
 std::string unit_or_dash(const std::string& u) { return u.empty() || u == "-" ? "–" : u; }
 
 std::string axis_label(const CampaignParameter& p) { return p.name + " (" + unit_or_dash(p.units) + ")"; }
@@ -94,8 +97,8 @@ void add_evaluated_points(Figure& f, const CampaignView& c, const SurfaceAxes& a
     ys.push_back(h.parameters[jy]);
   }
   f.scatter("evaluations (" + std::to_string(xs.size()) + ")", xs, ys,
-            {.colour = "#ffffff", .marker_size_px = 3.4, .opacity = 0.85, .hollow = true});
-  f.scatter("calibrated", {a.x->value}, {a.y->value}, {.colour = "#ffffff", .marker = Marker::star, .marker_size_px = 7});
+            {.colour = kInk, .marker_size_px = 3.4, .opacity = 0.9, .hollow = true});
+  f.scatter("calibrated", {a.x->value}, {a.y->value}, {.colour = kBest, .marker = Marker::star, .marker_size_px = 8});
 }
 
 const CampaignTarget* target_named(const CampaignView& c, const std::string& n) {
@@ -129,7 +132,7 @@ std::vector<BarChart> screening_charts(const CampaignView& c) {
   std::vector<BarChart> charts;
   for (const auto& s : c.screening) {
     const bool ratio = std::isfinite(s.lenth_margin) && s.lenth_margin > 0;
-    BarChart b("Screening: " + s.response, ratio ? "|main effect on ln " + s.response + "| / Lenth's ME (–)"
+    BarChart b("Screening: " + s.response + (ratio ? " (ME = " + fmt(s.lenth_margin, 3) + ")" : ""), ratio ? "|main effect on ln " + s.response + "| / Lenth's ME (–)"
                                                  : "|main effect on ln " + s.response + "| (–)");
     std::vector<std::pair<std::string, double>> e = s.main_effects;
     std::stable_sort(e.begin(), e.end(), [](const auto& a, const auto& b) { return std::abs(a.second) > std::abs(b.second); });
@@ -138,7 +141,7 @@ std::vector<BarChart> screening_charts(const CampaignView& c) {
       b.bar(name + (effect < 0 ? " (−)" : " (+)"), v, ratio && v > 1.0 ? series_colour(1) : series_colour(0));
     }
     if (ratio) {
-      b.reference(1.0, "Lenth's ME = " + fmt(s.lenth_margin, 3), {.colour = kReference, .line_width_px = 1.5, .dash = "6 4"});
+      b.reference(1.0, "Lenth's ME", {.colour = kReference, .line_width_px = 1.5, .dash = "6 4"});
     }
     charts.push_back(b.size(460, 0));
   }
@@ -181,7 +184,7 @@ Figure convergence_figure(const CampaignView& c) {
   }
   if (std::isfinite(c.objective) && c.objective > 0) {
     f.scatter("best: evaluation " + std::to_string(c.best_evaluation), {static_cast<double>(c.best_evaluation)}, {c.objective},
-              {.colour = "#f0e442", .marker = Marker::star, .marker_size_px = 7});
+              {.colour = kBest, .marker = Marker::star, .marker_size_px = 7});
   }
   return f.size(760, 420);
 }
@@ -225,7 +228,7 @@ std::vector<Figure> target_surface_figures(const CampaignView& c) {
         first = false;
       }
     }
-    f.scatter("calibrated", {a->x->value}, {a->y->value}, {.colour = "#ffffff", .marker = Marker::star, .marker_size_px = 7});
+    f.scatter("calibrated", {a->x->value}, {a->y->value}, {.colour = kBest, .marker = Marker::star, .marker_size_px = 8});
     figs.push_back(f.size(560, 430));
   }
   return figs;
