@@ -1,6 +1,7 @@
 // The campaign reader and figures against the fixture tests/reports/data/campaign (the output of
 // a real `bpmcal calibrate` twin run, best/ cut to six records) and hand-made views.
 #include <catch2/catch.hpp>
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -272,4 +273,42 @@ TEST_CASE("campaign surfaces: the measured line lies where the surrogate equals 
   CHECK(points >= 10);
   CHECK(target_display_unit("mean_strength", "Pa").factor == 1e-6);
   CHECK(target_display_unit("median_compression", "-").unit == "%");
+}
+
+TEST_CASE("campaign sections: a bare campaign (one parameter and no screening or surrogates) still reports") {
+  CampaignView c;
+  c.name = "bare";
+  c.bpmcal_version = "0.1.0";
+  c.evaluations = 3;
+  c.parameters = {{"sigma_c", "Pa", 5e7, 0.0, 1e7, 1e8, "log", true, "active: the only free parameter", std::nan(""), false}};
+  c.targets = {{"strength_distance", "-", 1.0, 0.0, 0.05, 0.05, std::nan("")}};
+  c.objective = 0.0025;
+  c.best_evaluation = 3;
+  c.history = {{1, "fitting design", 0.01, {}}, {2, "fitting design", std::nan(""), {}}, {3, "direct search", 0.0025, {}}};
+  HtmlReport r("t");
+  add_campaign_overview(r, c, "");
+  add_campaign_search(r, c);
+  const std::string html = r.html();
+  const auto check = test::check_xml(html, true);
+  INFO(check.error.value_or(""));
+  REQUIRE_FALSE(check.error);
+  CHECK(r.figure_count() == 1);  // convergence only: no screening, no surfaces with one parameter
+  // No standard error: a dash, and the row flagged as not identifiable.
+  CHECK(html.find("<tr class=\"warning\"><td>sigma_c</td><td class=\"num\">5e+07</td><td class=\"num\">\xE2\x80\x93</td>") !=
+        std::string::npos);
+  // strength_distance is measured as 0: no relative error.
+  CHECK(html.find("<td>strength_distance</td><td>–</td><td class=\"num\">0</td><td class=\"num\">0.05</td><td class=\"num\">–</td>") !=
+        std::string::npos);
+  // The failed evaluation (no objective) has no marker: 2 evaluations + the best star.
+  const std::string svg = convergence_figure(c).svg("c");
+  std::size_t marks = 0;
+  for (auto at = svg.find("<g class=\"scatter\">"); at != std::string::npos; at = svg.find("<g class=\"scatter\">", at + 1)) {
+    const std::string g = svg.substr(at, svg.find("</g>", at) - at);
+    for (const char* el : {"<circle", "<rect", "<path"}) {
+      for (auto k = g.find(el); k != std::string::npos; k = g.find(el, k + 1)) ++marks;
+    }
+  }
+  CHECK(marks == 3);
+  CHECK_FALSE(objective_surface_figure(c));
+  CHECK(target_surface_figures(c).empty());
 }
