@@ -337,4 +337,9 @@ TEST_CASE("bpmcal report --campaign --dataset: the data set given and its checks
   CHECK(html.find("<title>Campaign T</title>") != std::string::npos);
   CHECK(html.find("has the SHA-256 checksum the campaign recorded") != std::string::npos);
   CHECK(html.find("Measured against simulated: measured / virtual-spb (best parameter set)") != std::string::npos);
+  // Same inputs, same bytes.
+  const Run again = bpmcal_cli("report " + out.string() + " --campaign " + camp.string() + " --dataset " + lab.string() +
+                               " --title 'Campaign T'");
+  REQUIRE(again.status == 0);
+  CHECK(test::read_all(out / "report.html") == html);
 }
