@@ -37,5 +37,11 @@ TEST_CASE("the comparison section renders both data sets in well-formed figures"
   const auto check = test::check_xml(r.html(), true);
   INFO(check.error.value_or(""));
   REQUIRE_FALSE(check.error);
-  CHECK(r.figure_count() == 3);
+  // Weibull, distribution functions, histograms, curves.
+  CHECK(r.figure_count() == 4);
+  const std::string h = comparison_histogram_figure(a, b).svg("h");
+  REQUIRE_FALSE(test::check_xml(h, false).error);
+  CHECK(h.find("measured (n = ") != std::string::npos);
+  CHECK(h.find("simulated (n = ") != std::string::npos);
+  CHECK(h.find("Density (1/MPa)") != std::string::npos);
 }
