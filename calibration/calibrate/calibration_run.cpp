@@ -262,6 +262,7 @@ int run_calibration(CalibrationSpec spec, const CalibrationRunOptions& o, const 
   w.member("virtual_tests_simulated", ev.simulated_tests());
   w.member("tests_in_store_at_start", tests_at_open);
   w.member("ranks", mpi.size());
+  w.member("run_time_s", wall);
   {
     const std::time_t now = std::time(nullptr);
     char buf[32];
