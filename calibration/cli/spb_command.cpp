@@ -19,6 +19,7 @@
 #include "calibration/protocols/cluster_source.hpp"
 #include "calibration/protocols/cylinder_test.hpp"
 #include "calibration/protocols/spb_batch.hpp"
+#include "calibration/protocols/quasi_static_check.hpp"
 #include "calibration/protocols/spb_config.hpp"
 #include "calibration/protocols/spb_test.hpp"
 
@@ -68,6 +69,7 @@ struct SpbCommandOptions {
   bool force = false;
   bool vtk = false;
   bool quiet = false;
+  bool quasi_static = false;
 };
 
 std::vector<double> parse_list_mm(const std::string& s, const char* key) {
@@ -196,7 +198,34 @@ void warn_outside_validity(const SpbCommandOptions& c, const calib::SpbConfig& c
                  speed, v.plate_speed_min_m_s, v.plate_speed_max_m_s, c.material.c_str());
 }
 
+void print_quasi_static(const calib::QuasiStaticCheck& q) {
+  for (const calib::QuasiStaticBatch* b : {&q.full, &q.half})
+    std::printf("  speed %.4g m/s: mean critical force %.1f N (labdata detection), mean peak force %.1f N, mean "
+                "strength %.3f MPa over %d tests (%d broken), %.2f s wall\n",
+                b->speed_m_s, b->mean_critical_force_N, b->mean_peak_force_N, 1e-6 * b->mean_strength_Pa, b->tests,
+                b->broken, b->wall_seconds);
+  std::printf("quasi-static check: halving the speed changes the mean critical force by %.2f %% (%s %.3g %%), "
+              "the mean peak force by %.2f %%\n",
+              100.0 * q.change(), q.passed() ? "below" : "NOT below", 100.0 * q.tolerance, 100.0 * q.peak_change());
+}
+
 void run_spb_command(const SpbCommandOptions& c) {
+  if (c.quasi_static) {
+    // A check, not a data set: both batches are printed, nothing is written, and the exit
+    // status says whether the speed (with the record's mass scale) is quasi-static.
+    if (!c.out.empty()) throw InputError("", 0, "--out", "--quasi-static writes nothing; drop --out");
+    const calib::SpbConfig cfg = effective_config(c);
+    if (!c.material.empty()) warn_outside_validity(c, cfg);
+    const int threads = c.threads > 0 ? c.threads : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+    std::printf("bpmcal spb --quasi-static: %d virtual test(s) of %zu template(s) at %.4g and %.4g m/s, mass scale %g, "
+                "%d thread(s)\n",
+                cfg.plan.tests, cfg.plan.templates.size(), cfg.options.press.speed, 0.5 * cfg.options.press.speed,
+                cfg.options.mass_scale, threads);
+    const calib::QuasiStaticCheck q = calib::run_quasi_static_check(cfg.plan, cfg.material, cfg.options, threads);
+    print_quasi_static(q);
+    command_exit_status() = q.passed() ? 0 : 1;
+    return;
+  }
   if (c.out.empty()) throw InputError("", 0, "--out", "an output folder is required");
   if (std::filesystem::exists(c.out) && !c.force)
     throw InputError(c.out, 0, "--out", "exists already (pass --force to replace it)");
@@ -372,34 +401,8 @@ void run_bench_spb(const BenchSpbOptions& b) {
     const calib::SpbOptions o = bench_options(b, 0.0);
     calib::SpbOptions half = o;
     half.press.speed *= 0.5;
-    struct Means {
-      double fc = 0, peak = 0, strength = 0;
-    };
-    auto run = [&](const calib::SpbOptions& opt) {
-      const auto r = calib::run_batch(plan, rock_material(b), opt, b.threads);
-      Means m;
-      int broken = 0;
-      for (std::size_t k = 0; k < r.results.size(); ++k) {
-        const auto& a = r.analysis.records[k];
-        m.fc += a.breakage.critical_force_N;  // unbroken: the highest force (censored)
-        m.strength += a.strength_Pa;
-        m.peak += r.results[k].press.peak_force_N;
-        broken += a.breakage.broken ? 1 : 0;
-      }
-      m.fc /= plan.tests;
-      m.peak /= plan.tests;
-      m.strength /= plan.tests;
-      std::printf("  speed %.4g m/s: mean critical force %.1f N (labdata detection), mean peak force %.1f N, mean "
-                  "strength %.3f MPa over %d tests (%d broken), %.2f s wall\n",
-                  opt.press.speed, m.fc, m.peak, 1e-6 * m.strength, plan.tests, broken, r.wall_seconds);
-      return m;
-    };
-    const Means m1 = run(o), m2 = run(half);
-    const double change = std::abs(m2.fc - m1.fc) / m1.fc;
-    const double change_peak = std::abs(m2.peak - m1.peak) / m1.peak;
-    std::printf("quasi-static check: halving the speed changes the mean critical force by %.2f %% (%s 3 %%), "
-                "the mean peak force by %.2f %%\n",
-                100.0 * change, change < 0.03 ? "below" : "NOT below", 100.0 * change_peak);
+    const calib::QuasiStaticCheck q = calib::run_quasi_static_check(plan, rock_material(b), o, b.threads);
+    print_quasi_static(q);
   }
 }
 
@@ -413,6 +416,7 @@ void setup(CLI::App& app) {
       "  bpmcal spb --generated-rock --sigma-c 36e6 --tau-c 24e6 --kn 1670e9 --ks 667e9 --tests 4 --out out/quick\n"
       "  bpmcal spb --cylinder 80,80 --tests 1 --out out/cylinder        (BPM_coarse cylinder, thesis 5.2.2)\n"
       "  bpmcal spb --material table6-example --tests 8 --out out/table6-material   (bpmcal library list)\n"
+      "  bpmcal spb --material table6-example --tests 32 --quasi-static   (is its plate speed quasi-static?)\n"
       "Writes a lab-format data set (dataset.toml, index.csv, records/<id>.csv) plus summary.json and\n"
       "virtual/<id>.json (fragments, broken bonds over time); `bpmcal data stats OUT` reads it.\n"
       "Command-line values override the parameter file (see calibration/protocols/spb_config.hpp).");
@@ -446,6 +450,9 @@ void setup(CLI::App& app) {
   spb->add_flag("--force", c->force, "replace an existing output folder");
   spb->add_flag("--vtk", c->vtk, "also write ParaView files of the final states (virtual/<id>_*.vtk)");
   spb->add_flag("--quiet", c->quiet, "print nothing on success");
+  spb->add_flag("--quasi-static", c->quasi_static,
+                "check instead of writing: the batch at --speed and at half of it; exit 1 if the mean critical "
+                "force changes by 3 % or more");
   spb->callback([c] { run_spb_command(*c); });
 
   CLI::App* bench = app.get_subcommand("bench");

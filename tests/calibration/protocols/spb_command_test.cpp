@@ -138,3 +138,24 @@ TEST_CASE("bpmcal spb: bad input gives one line and a non-zero exit and no outpu
   CHECK_THAT(r.output, Catch::Contains("q.toml:2: bond.tau_c"));
   CHECK_FALSE(fs::exists(out));
 }
+
+// Unbreakable bonds make the rock an elastic body: squeezed to 10 % slowly, the force is the
+// elastic one whatever the speed; at 20 m/s (a plate crossing 10 % of a 30 mm rock in 0.15 ms,
+// a few elastic wave transits) inertia adds to it. The check must see both.
+TEST_CASE("bpmcal spb --quasi-static: an elastic rock passes at 1 m/s and fails at 20 m/s") {
+  const fs::path root = fs::path(BPMCAL_SOURCE_DIR);
+  const std::string base = "spb --cluster " + (root / "data/clusters/coarse_rock_1.xyzr").string() + " --params " +
+                           (root / "data/calibration/base.toml").string() +
+                           " --sigma-c 1e12 --tau-c 1e12 --tests 2 --threads 2 --quasi-static --speed ";
+  const Run slow = run_cli(base + "1");
+  INFO(slow.output);
+  CHECK(slow.status == 0);
+  CHECK(slow.output.find("(below 3 %)") != std::string::npos);
+  CHECK(slow.output.find("(0 broken)") != std::string::npos);
+  const Run fast = run_cli(base + "20");
+  INFO(fast.output);
+  CHECK(fast.status == 1);
+  CHECK(fast.output.find("NOT below 3 %") != std::string::npos);
+  const Run bad = run_cli(base + "1 --out " + scratch("qs").string() + "/o");
+  CHECK(bad.status == 2);
+}
