@@ -49,9 +49,10 @@ std::string vec(const engine::Vec3& v) {
   return s;
 }
 
-std::string series_header(const engine::World& w) {
+std::string series_header(const engine::World& w, const engine::BondModel* bonds) {
   std::string h = "time_s,step,kinetic_J,rotational_J,gravity_potential_J,elastic_J,damping_loss_J,"
                   "friction_loss_J,wall_work_J,total_energy_J,contacts";
+  if (bonds) h += ",intact_bonds";
   for (const engine::Wall& wl : w.walls)
     for (const char* c : {"x", "y", "z"}) h.append(",").append(wl.name).append("_force_").append(c).append("_N");
   for (const engine::Wall& wl : w.walls)
@@ -60,7 +61,7 @@ std::string series_header(const engine::World& w) {
   return h + "\n";
 }
 
-void series_row(std::string& out, const engine::World& w) {
+void series_row(std::string& out, const engine::World& w, const engine::BondModel* bonds) {
   char b[64];
   auto add = [&](double v) {
     std::snprintf(b, sizeof b, ",%.10g", v);
@@ -73,6 +74,7 @@ void series_row(std::string& out, const engine::World& w) {
                    e.damping_loss, e.friction_loss + e.bond_loss, e.wall_work, e.total()})
     add(v);
   out.append(",").append(std::to_string(w.contact_count));
+  if (bonds) out.append(",").append(std::to_string(bonds->bonds.intact_count));
   for (const engine::Wall& wl : w.walls)
     for (int c = 0; c < 3; ++c) add(wl.force[c]);
   for (const engine::Wall& wl : w.walls)
@@ -99,8 +101,9 @@ SimResult run_scene(const SimOptions& o) {
   const std::uint64_t snap_every = steps_for(sc.output.snapshot_interval, w.dt, 0);
 
   engine::SnapshotWriter snaps(dir.path(), "snapshots");
-  std::string series = series_header(w);
-  series_row(series, w);
+  const engine::BondModel* bonds = sc.bonds.get();
+  std::string series = series_header(w, bonds);
+  series_row(series, w, bonds);
   snaps.write(w.spheres, w.time);
 
   SimResult res;
@@ -118,7 +121,7 @@ SimResult run_scene(const SimOptions& o) {
       stop = true;
       res.stop_reason = std::string("kinetic energy below ").append(num(sc.stop.kinetic_below)).append(" J");
     }
-    if (w.step_count % series_every == 0 || last || stop) series_row(series, w);
+    if (w.step_count % series_every == 0 || last || stop) series_row(series, w, bonds);
     if ((snap_every > 0 && w.step_count % snap_every == 0) || last || stop) snaps.write(w.spheres, w.time);
     if (o.progress && !o.quiet) {
       const auto now = std::chrono::steady_clock::now();
@@ -174,7 +177,15 @@ SimResult run_scene(const SimOptions& o) {
     << ", \"gravity_potential\": " << num(e.gravity_potential) << ", \"elastic\": " << num(e.elastic)
     << ", \"damping_loss\": " << num(e.damping_loss) << ", \"friction_loss\": " << num(e.friction_loss)
     << ", \"wall_work\": " << num(e.wall_work) << ", \"total\": " << num(e.total()) << "},\n"
-    << "  \"contacts\": " << w.contact_count << ",\n  \"walls\": [";
+    << "  \"contacts\": " << w.contact_count << ",\n";
+  if (bonds) {
+    std::size_t tension = 0;
+    for (const auto& b : bonds->bonds.breaks) tension += b.mode == engine::BreakMode::tension ? 1 : 0;
+    j << "  \"rocks\": {\"material\": " << json_string(sc.rock_material) << ", \"bonds_formed\": " << bonds->bonds.size()
+      << ", \"bonds_broken\": " << bonds->bonds.broken_count() << ", \"broken_in_tension\": " << tension
+      << ", \"broken_in_shear\": " << bonds->bonds.breaks.size() - tension << "},\n";
+  }
+  j << "  \"walls\": [";
   for (std::size_t k = 0; k < w.walls.size(); ++k) {
     const engine::Wall& wl = w.walls[k];
     j << (k ? ", " : "") << "{\"name\": " << json_string(wl.name) << ", \"force_N\": " << vec(wl.force)

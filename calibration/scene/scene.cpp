@@ -11,7 +11,10 @@
 
 #include "calibration/input_error.hpp"
 #include "calibration/io/toml_keys.hpp"
+#include "calibration/library/material_library.hpp"
+#include "calibration/library/material_record.hpp"
 #include "calibration/scene/sphere_file.hpp"
+#include "engine/bond_model.hpp"
 #include "engine/spatial_order.hpp"
 
 namespace bpmcal::calib {
@@ -291,7 +294,7 @@ Scene load_scene(const std::filesystem::path& file) {
     throw InputError(file.string(), static_cast<long>(e.source().begin.line), "",
                      "TOML syntax: " + std::string(e.description()));
   }
-  rd.keys(root, "", {"simulation", "output", "material", "interaction", "particles", "wall"});
+  rd.keys(root, "", {"simulation", "output", "material", "interaction", "particles", "rocks", "wall"});
   engine::World& w = sc.world;
 
   // [simulation]
@@ -387,9 +390,12 @@ Scene load_scene(const std::filesystem::path& file) {
   std::vector<SphereRecord> all;
   std::vector<std::uint32_t> mat_of;
   std::vector<Vec3> vel_of, spin_of;
+  std::vector<long> instance_of;  // per entry of `all`: the rock it belongs to, -1 for a loose sphere
   const toml::node* pn = root.get("particles");
-  if (!pn || !pn->is_array_of_tables()) rd.fail(pn ? pn : &root, "particles", "expected at least one [[particles]] table");
-  {
+  if (pn && !pn->is_array_of_tables()) rd.fail(pn, "particles", "expected [[particles]] tables");
+  if (!pn && !root.get("rocks"))
+    rd.fail(&root, "particles", "expected at least one [[particles]] or [[rocks]] table");
+  if (pn) {
     std::size_t k = 0;
     for (const toml::node& e : *pn->as_array()) {
       const toml::table& t = *e.as_table();
@@ -429,6 +435,109 @@ Scene load_scene(const std::filesystem::path& file) {
         mat_of.push_back(mat);
         vel_of.push_back(vel);
         spin_of.push_back(spin);
+        instance_of.push_back(-1);
+      }
+    }
+  }
+
+  // [[rocks]]: bonded meta-particles of a calibrated material from the library, the record's
+  // cluster templates placed (particle replacement, thesis 3.2.3) and bonded inside each rock
+  // with the record's parallel-bond parameters.
+  std::string rock_name;
+  SpbMaterial rock_material;
+  std::uint64_t bond_seed = 1;
+  long rocks = 0;
+  if (const toml::node* rn = root.get("rocks")) {
+    if (!rn->is_array_of_tables()) rd.fail(rn, "rocks", "expected [[rocks]] tables");
+    std::size_t k = 0;
+    for (const toml::node& e : *rn->as_array()) {
+      const toml::table& t = *e.as_table();
+      const std::string where = "rocks[" + std::to_string(k++) + "].";
+      rd.keys(t, where, {"material", "library", "positions", "height", "template", "orientation", "seed", "velocity",
+                         "angular_velocity"});
+      const std::string name = rd.string(t, "material", where, "", true);
+      if (!rock_name.empty() && name != rock_name)
+        rd.fail(t.get("material"), where + "material",
+                "one library material per scene (the bond model has one parameter set); found '" + name +
+                    "' after '" + rock_name + "'");
+      std::string lib_dir = rd.string(t, "library", where, "");
+      if (!lib_dir.empty() && std::filesystem::path(lib_dir).is_relative())
+        lib_dir = (file.parent_path() / lib_dir).string();
+      SpbConfig cfg;
+      try {
+        const Library lib(Library::resolve_root(lib_dir));
+        cfg = spb_config_of(load_material(lib, name));
+      } catch (const std::exception& ex) {
+        rd.fail(t.get("material"), where + "material", ex.what());
+      }
+      const long seed = rd.integer(t, "seed", where, 1);
+      if (rock_name.empty()) {
+        rock_name = name;
+        rock_material = cfg.material;
+        bond_seed = static_cast<std::uint64_t>(seed);
+        // The record's own density, not its mass-scaled one: mass scaling is a choice of the SPB
+        // protocol that made it quasi-static, not a property of the rock.
+        if (w.materials.find(name) >= 0)
+          rd.fail(t.get("material"), where + "material", "a [[material]] is already named '" + name + "'");
+        engine::Material m = cfg.material.rock;
+        m.name = name;
+        w.materials.add(m, cfg.material.rock_rock);
+        const long steel = w.materials.find("steel");
+        if (steel >= 0)
+          w.materials.set_interaction(static_cast<std::uint32_t>(w.materials.find(name)),
+                                      static_cast<std::uint32_t>(steel), cfg.material.rock_steel);
+      }
+      const std::uint32_t mat = static_cast<std::uint32_t>(w.materials.find(name));
+      const auto& templates = cfg.plan.templates;
+      const long tcount = static_cast<long>(templates.size());
+      const long tfixed = rd.integer(t, "template", where, -1);
+      if (t.get("template") && (tfixed < 0 || tfixed >= tcount))
+        rd.fail(t.get("template"), where + "template",
+                "expected a template index 0.." + std::to_string(tcount - 1) + " of material '" + name + "'");
+      const double height = rd.positive(t, "height", where, 0.0);
+      const std::string orient = rd.string(t, "orientation", where, "random");
+      if (orient != "random" && orient != "template")
+        rd.fail(t.get("orientation"), where + "orientation", "expected \"random\" or \"template\"");
+      const Vec3 vel = rd.vec3(t, "velocity", where, Vec3::Zero());
+      const Vec3 spin = rd.vec3(t, "angular_velocity", where, Vec3::Zero());
+      const toml::node* ps = t.get("positions");
+      if (!ps || !ps->is_array() || ps->as_array()->empty())
+        rd.fail(ps ? ps : &t, where + "positions", "expected an array of rock centres [[x, y, z], ...] (m)");
+      Random rng(static_cast<std::uint64_t>(seed));
+      long q = 0;
+      for (const toml::node& pe : *ps->as_array()) {
+        const Vec3 at = rd.vec3(&pe, where + "positions");
+        const ClusterTemplate& tp = templates[static_cast<std::size_t>(tfixed >= 0 ? tfixed : q % tcount)];
+        ++q;
+        // Pivot on the volume centre of the spheres; scale so the rotated envelope's extent
+        // along z is `height` (the SPB height convention).
+        Vec3 c = Vec3::Zero();
+        double vol = 0.0;
+        for (std::size_t i = 0; i < tp.size(); ++i) {
+          const double v = tp.r[i] * tp.r[i] * tp.r[i];
+          c += v * tp.x[i];
+          vol += v;
+        }
+        c /= vol;
+        const double u1 = rng.uniform(), u2 = rng.uniform(), u3 = rng.uniform();
+        const Eigen::Quaterniond rot =
+            orient == "random" ? uniform_rotation(u1, u2, u3) : Eigen::Quaterniond::Identity();
+        double zlo = HUGE_VAL, zhi = -HUGE_VAL;
+        for (std::size_t i = 0; i < tp.size(); ++i) {
+          const double z = (rot * (tp.x[i] - c)).z();
+          zlo = std::min(zlo, z - tp.r[i]);
+          zhi = std::max(zhi, z + tp.r[i]);
+        }
+        const double scale = height > 0.0 ? height / (zhi - zlo) : 1.0;
+        const long line = rd.line(&pe);
+        for (std::size_t i = 0; i < tp.size(); ++i) {
+          all.push_back({at + scale * (rot * (tp.x[i] - c)), scale * tp.r[i], line});
+          mat_of.push_back(mat);
+          vel_of.push_back(vel);
+          spin_of.push_back(spin);
+          instance_of.push_back(rocks);
+        }
+        ++rocks;
       }
     }
   }
@@ -508,11 +617,47 @@ Scene load_scene(const std::filesystem::path& file) {
     pos[k] = all[k].x;
     rmin = std::min(rmin, all[k].r);
   }
+  std::vector<long> rock_of_sphere;  // by World index
   for (std::uint32_t k : engine::morton_order(pos, 4.0 * rmin)) {
     const std::size_t i = w.spheres.add(all[k].x, all[k].r, w.materials.material(mat_of[k]).density,
                                         mat_of[k], static_cast<std::uint64_t>(k));
     w.spheres.v[i] = vel_of[k];
     w.spheres.w[i] = spin_of[k];
+    rock_of_sphere.push_back(instance_of[k]);
+  }
+  // Rocks may touch at the start (bonds form inside each rock only) but not interpenetrate:
+  // sphere pairs of two rocks are compared only where the rocks' bounding spheres meet.
+  if (rocks > 1) {
+    std::vector<std::vector<std::size_t>> members(static_cast<std::size_t>(rocks));
+    for (std::size_t k = 0; k < all.size(); ++k)
+      if (instance_of[k] >= 0) members[static_cast<std::size_t>(instance_of[k])].push_back(k);
+    std::vector<Vec3> centre(members.size(), Vec3::Zero());
+    std::vector<double> reach(members.size(), 0.0);
+    for (std::size_t a = 0; a < members.size(); ++a) {
+      for (std::size_t k : members[a]) centre[a] += all[k].x;
+      centre[a] /= static_cast<double>(members[a].size());
+      for (std::size_t k : members[a]) reach[a] = std::max(reach[a], (all[k].x - centre[a]).norm() + all[k].r);
+    }
+    for (std::size_t a = 0; a < members.size(); ++a)
+      for (std::size_t b = a + 1; b < members.size(); ++b) {
+        if ((centre[a] - centre[b]).norm() >= reach[a] + reach[b]) continue;
+        for (std::size_t k : members[a])
+          for (std::size_t l : members[b]) {
+            const double d = all[k].r + all[l].r;
+            if ((all[k].x - all[l].x).squaredNorm() < 0.81 * d * d)  // deeper than 10 % of the radii sum
+              throw InputError(file.string(), all[l].line, "rocks",
+                               "rock " + std::to_string(a) + " and rock " + std::to_string(b) +
+                                   " overlap; move their positions apart");
+          }
+      }
+  }
+  if (rocks > 0) {
+    sc.rock_material = rock_name;
+    engine::BondFormationParams f = rock_material.formation;
+    f.seed = bond_seed;
+    sc.bonds = engine::install_bonds(w, f, rock_material.bond, [&rock_of_sphere](std::uint32_t a, std::uint32_t b) {
+      return rock_of_sphere[a] >= 0 && rock_of_sphere[a] == rock_of_sphere[b];
+    });
   }
   // A sphere may touch a wall but not start deep inside it (more than 5 % of its radius).
   for (std::size_t q = 0; q < w.walls.size(); ++q) {

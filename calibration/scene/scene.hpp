@@ -4,8 +4,10 @@
 // data/scenes/README.md. Every error is one line "FILE:LINE: KEY: what was expected" (an
 // InputError), raised before anything runs or is written.
 #include <filesystem>
+#include <memory>
 #include <string>
 
+#include "engine/bond_model.hpp"
 #include "engine/world.hpp"
 
 namespace bpmcal::calib {
@@ -27,6 +29,9 @@ struct Scene {
   SceneStop stop;
   SceneOutput output;
   std::string source_text;  // the scene file as read, echoed into the output folder
+  // [[rocks]]: the library material they are made of and their bonds (null without rocks).
+  std::string rock_material;
+  std::shared_ptr<engine::BondModel> bonds;
 };
 
 // Parses, validates and initialises. Throws InputError.

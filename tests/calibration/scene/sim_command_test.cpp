@@ -2,6 +2,7 @@
 // file:line:key errors, a non-zero exit, and no output folder.
 #include <catch2/catch.hpp>
 
+#include <algorithm>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -141,4 +142,35 @@ TEST_CASE("bad scenes: one-line file:line:key errors, exit 2, nothing written", 
     CHECK(std::count(r.output.begin(), r.output.end(), '\n') == 1);
     CHECK_FALSE(fs::exists(out));
   }
+}
+
+// Two bonded rocks of a library material thrown at a plate: bonds break only at the impact,
+// the intact count never rises, and the summary's bond tally adds up to the series.
+TEST_CASE("bpmcal sim runs the shipped rocks example: library rocks break on impact", "[sim][rocks]") {
+  const fs::path out = scratch("rocks");
+  const Run r = bpmcal(std::string(BPMCAL_SOURCE_DIR) + "/data/scenes/example_rocks.toml --quiet --out " + out.string());
+  INFO(r.output);
+  REQUIRE(r.status == 0);
+  std::vector<std::string> h;
+  const auto rows = csv_rows(slurp(out / "series.csv"), h);
+  const auto col = [&](const std::string& name) {
+    const auto it = std::find(h.begin(), h.end(), name);
+    REQUIRE(it != h.end());
+    return static_cast<std::size_t>(it - h.begin());
+  };
+  const std::size_t intact = col("intact_bonds"), fz = col("plate_force_z_N");
+  REQUIRE(rows.size() > 10);
+  double first_hit = -1.0;
+  for (std::size_t k = 1; k < rows.size(); ++k) {
+    CHECK(rows[k][intact] <= rows[k - 1][intact]);
+    if (first_hit < 0 && rows[k][fz] != 0.0) first_hit = rows[k][0];
+    if (rows[k][intact] < rows[0][intact]) CHECK(first_hit >= 0.0);  // no bond breaks in free flight
+  }
+  const double broken = rows[0][intact] - rows.back()[intact];
+  CHECK(broken > 0);
+  const std::string summary = slurp(out / "summary.json");
+  char expect[200];
+  std::snprintf(expect, sizeof expect, "\"bonds_formed\": %.0f, \"bonds_broken\": %.0f", rows[0][intact], broken);
+  CHECK(summary.find(expect) != std::string::npos);
+  CHECK(summary.find("\"material\": \"table6-example\"") != std::string::npos);
 }
