@@ -105,14 +105,7 @@ std::vector<std::pair<std::string, std::string>> config_pairs(const BatchPlan& p
 // eigenvalue of the volume-weighted covariance of the sphere centres goes to z, flipped when
 // u_flip >= 0.5, then turned about z by 2 pi u_turn.
 Eigen::Quaterniond resting_rotation(const ClusterTemplate& t, double u_turn, double u_flip) {
-  Eigen::Vector3d c = Eigen::Vector3d::Zero();
-  double wsum = 0.0;
-  for (std::size_t i = 0; i < t.size(); ++i) {
-    const double w = t.r[i] * t.r[i] * t.r[i];
-    c += w * t.x[i];
-    wsum += w;
-  }
-  c /= wsum;
+  const Eigen::Vector3d c = volume_centre(t);
   Eigen::Matrix3d cov = Eigen::Matrix3d::Zero();
   for (std::size_t i = 0; i < t.size(); ++i) {
     const Eigen::Vector3d d = t.x[i] - c;

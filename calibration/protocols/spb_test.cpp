@@ -14,6 +14,17 @@
 
 namespace bpmcal::calib {
 
+engine::Vec3 volume_centre(const ClusterTemplate& t) {
+  engine::Vec3 c = engine::Vec3::Zero();
+  double vol = 0.0;
+  for (std::size_t i = 0; i < t.size(); ++i) {
+    const double v = t.r[i] * t.r[i] * t.r[i];
+    c += v * t.x[i];
+    vol += v;
+  }
+  return c / vol;
+}
+
 using engine::Vec3;
 
 std::string validate(const SpbOptions& o) {

@@ -47,6 +47,9 @@ struct ClusterTemplate {
   std::size_t size() const { return x.size(); }
 };
 
+// The volume-weighted centre of a template's spheres (m): the pivot of its rotations.
+engine::Vec3 volume_centre(const ClusterTemplate& t);
+
 // The material a calibration varies: contact law (thesis Table 6) and bonds.
 struct SpbMaterial {
   engine::Material rock = engine::Material::rock();

@@ -511,14 +511,7 @@ Scene load_scene(const std::filesystem::path& file) {
         ++q;
         // Pivot on the volume centre of the spheres; scale so the rotated envelope's extent
         // along z is `height` (the SPB height convention).
-        Vec3 c = Vec3::Zero();
-        double vol = 0.0;
-        for (std::size_t i = 0; i < tp.size(); ++i) {
-          const double v = tp.r[i] * tp.r[i] * tp.r[i];
-          c += v * tp.x[i];
-          vol += v;
-        }
-        c /= vol;
+        const Vec3 c = volume_centre(tp);
         const double u1 = rng.uniform(), u2 = rng.uniform(), u3 = rng.uniform();
         const Eigen::Quaterniond rot =
             orient == "random" ? uniform_rotation(u1, u2, u3) : Eigen::Quaterniond::Identity();
