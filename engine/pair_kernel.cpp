@@ -130,14 +130,12 @@ std::array<double, 4> pair_forces(const PairKernelArgs& a, long begin, long end)
     batch_law(b, m, a.dt);
     for (int q = 0; q < m; ++q) {
       const long k = b.idx[q];
-      PairContacts::Load& l = load[k];
-      l.force = Vec3(b.fx[q], b.fy[q], b.fz[q]);
-      l.torque_i = Vec3(b.tix[q], b.tiy[q], b.tiz[q]);
-      l.torque_j = Vec3(b.tjx[q], b.tjy[q], b.tjz[q]);
+      const std::uint32_t i = a.pi[k], j = a.pj[k];
+      PairContacts::Load l{Vec3(b.fx[q], b.fy[q], b.fz[q]), Vec3(b.tix[q], b.tiy[q], b.tiz[q]),
+                           Vec3(b.tjx[q], b.tjy[q], b.tjz[q])};
       double loss_fric = b.efr[q];
       if (a.rolling) {
         // Rolling resistance (hertz_mindlin.hpp), rare enough to stay scalar.
-        const std::uint32_t i = a.pi[k], j = a.pj[k];
         const PairConstants& pc = a.table[geom[k].pc];
         const double fn = b.fnv[q];
         if (pc.rolling > 0.0 && fn > 0.0) {
@@ -154,6 +152,14 @@ std::array<double, 4> pair_forces(const PairKernelArgs& a, long begin, long end)
             loss_fric += pc.rolling * fn * b.ljb[q] * wn * a.dt;
           }
         }
+      }
+      if (a.f) {
+        a.f[i] += l.force;
+        a.t[i] += l.torque_i;
+        a.f[j] -= l.force;
+        a.t[j] += l.torque_j;
+      } else {
+        load[k] = l;
       }
       a.shear[k] = Vec3(b.sx[q], b.sy[q], b.sz[q]);
       a.damping[k] = Vec3(b.pdx[q], b.pdy[q], b.pdz[q]);

@@ -30,6 +30,14 @@ struct PairKernelArgs {
   void* load;  // PairContacts::Load*
   double dt;
   bool rolling;  // any material pair with rolling friction
+  // When set (one thread), each touching pair adds its loads straight to the spheres' f and t,
+  // which the caller has zeroed, instead of writing its load slot for the per-sphere gather:
+  // the contributions reach every sphere in pair order, so the sums are the gather's bit for
+  // bit (the gather also adds the zero loads of pairs not touching, but a round-to-nearest sum
+  // that starts at +0.0 is never -0.0, so adding +0.0 changes nothing), and the load slots and
+  // the gather's second pass over memory are saved.
+  Vec3* f;
+  Vec3* t;
 };
 
 // Forces of pairs [begin, end); returns elastic energy (J), damping loss (J), friction loss (J)

@@ -388,6 +388,42 @@ void build_wall_lists(World& w) {
   ++w.wall_builds;
 }
 
+namespace {
+
+// Several threads: every sphere sums the load slots of its own pairs in pair order (the loads
+// of pairs not touching are zero; excluded, bonded, pairs are not referenced: they are most of a
+// bonded body's list).
+void gather_pair_loads(World& w) {
+  Spheres& s = w.spheres;
+  PairContacts& p = w.pairs;
+  if (p.refs_stale) build_pair_refs(w);
+  const long n = static_cast<long>(s.size());
+  const std::uint32_t* __restrict off = p.offset.data();
+  const std::uint32_t* __restrict refs = p.ref.data();
+  const PairContacts::Load* __restrict load = p.load.data();
+  Vec3* __restrict fo = s.f.data();
+  Vec3* __restrict to = s.t.data();
+#pragma omp parallel for schedule(static) num_threads(w.params.threads) if (par(w, s.size()))
+  for (long q = 0; q < n; ++q) {
+    Vec3 f = Vec3::Zero(), t = Vec3::Zero();
+    for (std::uint32_t r = off[q]; r < off[q + 1]; ++r) {
+      const std::uint32_t ref = refs[r];
+      const PairContacts::Load& l = load[ref >> 1];
+      if (ref & 1u) {
+        f -= l.force;
+        t += l.torque_j;
+      } else {
+        f += l.force;
+        t += l.torque_i;
+      }
+    }
+    fo[q] = f;
+    to[q] = t;
+  }
+}
+
+}  // namespace
+
 void stage_contacts(World& w) {
   Spheres& s = w.spheres;
   PairContacts& p = w.pairs;
@@ -408,10 +444,21 @@ void stage_contacts(World& w) {
   Vec3* __restrict damping = p.damping.data();
   PairContacts::Load* __restrict load = p.load.data();
 
-  PairKernelArgs args{x, v, om, radius, pi, pj, geom, table, flags, shear, damping, load, dt, false};
+  PairKernelArgs args{x, v, om, radius, pi, pj, geom, table, flags, shear, damping, load, dt, false,
+                    nullptr, nullptr};
   for (const PairConstants& pc : w.materials.pair_table()) args.rolling = args.rolling || pc.rolling > 0.0;
   const long chunks = static_cast<long>((p.size() + kChunk - 1) / kChunk);
-#pragma omp parallel for schedule(static) num_threads(w.params.threads) if (par(w, p.size()))
+  Vec3* __restrict fo = s.f.data();
+  Vec3* __restrict to = s.t.data();
+  const bool gather = par(w, p.size());
+  if (!gather) {
+    // One thread: the pairs add their loads to the spheres as they go (pair_kernel.hpp).
+    std::fill(s.f.begin(), s.f.end(), Vec3::Zero());
+    std::fill(s.t.begin(), s.t.end(), Vec3::Zero());
+    args.f = fo;
+    args.t = to;
+  }
+#pragma omp parallel for schedule(static) num_threads(w.params.threads) if (gather)
   for (long c = 0; c < chunks; ++c) {
     const long kend = std::min(np, (c + 1) * static_cast<long>(kChunk));
     const std::array<double, 4> e = pair_forces(args, c * static_cast<long>(kChunk), kend);
@@ -419,31 +466,7 @@ void stage_contacts(World& w) {
     for (int q = 0; q < 4; ++q) out[q] = e[q];
   }
 
-  if (p.refs_stale) build_pair_refs(w);
-  // Gather: every sphere sums its own pairs in pair order (the loads of pairs not touching are
-  // zero; excluded, bonded, pairs are not referenced: they are most of a bonded body's list).
-  const long n = static_cast<long>(s.size());
-  const std::uint32_t* __restrict off = p.offset.data();
-  const std::uint32_t* __restrict refs = p.ref.data();
-  Vec3* __restrict fo = s.f.data();
-  Vec3* __restrict to = s.t.data();
-#pragma omp parallel for schedule(static) num_threads(w.params.threads) if (par(w, s.size()))
-  for (long q = 0; q < n; ++q) {
-    Vec3 f = Vec3::Zero(), t = Vec3::Zero();
-    for (std::uint32_t r = off[q]; r < off[q + 1]; ++r) {
-      const std::uint32_t ref = refs[r];
-      const PairContacts::Load& l = load[ref >> 1];
-      if (ref & 1u) {
-        f -= l.force;
-        t += l.torque_j;
-      } else {
-        f += l.force;
-        t += l.torque_i;
-      }
-    }
-    fo[q] = f;
-    to[q] = t;
-  }
+  if (gather) gather_pair_loads(w);
 
   // Sphere-wall contacts (walls have infinite mass and radius), wall by wall.
   for (std::size_t wq = 0; wq < w.walls.size(); ++wq) {

@@ -40,7 +40,7 @@ TEST_CASE("batched pair kernel matches the scalar Hertz-Mindlin law", "[contact]
   const double dt = 1e-7;
   PairKernelArgs args{s.x.data(), s.v.data(), s.w.data(), s.radius.data(), p.i.data(), p.j.data(),
                       p.geometry.data(), mt.pair_table().data(), p.flags.data(), p.shear.data(),
-                      p.damping.data(), p.load.data(), dt, true};
+                      p.damping.data(), p.load.data(), dt, true, nullptr, nullptr};
   const auto sums = pair_forces(args, 0, n);
 
   double el = 0, dmp = 0, fr = 0;
