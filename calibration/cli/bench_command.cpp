@@ -178,23 +178,36 @@ void run_bench(const BenchOptions& o) {
     }
     std::printf("scaling (%lu steps, %d thread(s), median of %d): time per particle-step\n",
                 o.scaling_steps, o.threads, o.repeat);
-    std::printf("  %10s %7s %16s %16s %9s\n", "spheres", "copies", "CPU ns", "wall ns x thr", "CPU vs 1st");
+    // contacts/sphere and the contacts stage's share say whether two sizes do the same work per
+    // sphere (a central column has more of its spheres at the wall than the whole bed).
+    std::printf("  %10s %7s %16s %16s %9s %16s %10s\n", "spheres", "copies", "CPU ns", "wall ns x thr",
+                "CPU vs 1st", "contacts/sphere", "contacts %");
     double first = 0.0;
     for (std::size_t target : sizes) {
       int copies = 1;
       double radius = kCylinderRadius;
       const auto recs = sized_bed(bed, target, copies, radius);
-      std::vector<double> t, c;
+      std::vector<double> t, c, share;
+      std::size_t contacts = 0;
       for (int k = 0; k < o.repeat; ++k) {
         const RunResult r = run_once(recs, copies, o.threads, o.scaling_steps, radius);
         t.push_back(r.seconds);
         c.push_back(r.cpu);
+        double all = 0.0, in_contacts = 0.0;
+        for (const auto& [name, sec] : r.stages) {
+          all += sec;
+          if (name == "contacts") in_contacts = sec;
+        }
+        share.push_back(100.0 * in_contacts / all);
+        contacts = r.contacts;
       }
       const double ps = static_cast<double>(recs.size()) * static_cast<double>(o.scaling_steps);
       const double cpu_ns = 1e9 * median(c) / ps;
       const double wall_ns = 1e9 * median(t) / ps * o.threads;
       if (first == 0.0) first = cpu_ns;
-      std::printf("  %10zu %7d %16.1f %16.1f %8.2fx\n", recs.size(), copies, cpu_ns, wall_ns, cpu_ns / first);
+      std::printf("  %10zu %7d %16.1f %16.1f %8.2fx %16.2f %9.1f%%\n", recs.size(), copies, cpu_ns,
+                  wall_ns, cpu_ns / first,
+                  static_cast<double>(contacts) / static_cast<double>(recs.size()), median(share));
     }
   }
 }
