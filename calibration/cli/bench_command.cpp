@@ -2,8 +2,12 @@
 // spheres read from a plain `x y z r` file settles under gravity in a cylinder 0.12 m across
 // with a floor; rock of thesis Table 6 with restitution 0.5, friction 0.5, no rolling friction,
 // dt = 1e-6 s. Prints particle-steps per second per core (median of --repeat runs) and where
-// the time goes per stage. --scaling N1,N2,... tiles/trims the bed to N spheres and prints the
-// time per particle-step for each size (the linear-cost check).
+// the time goes per stage. --scaling N1,N2,... prints the time per particle-step for each size
+// (the linear-cost check): every size is copies of one unit, the central column of the smallest
+// size, in cylinders side by side, so each sphere does the same work at every size and only the
+// memory footprint grows (a column cut from the bed relaxes once its outer ring is gone and
+// keeps fewer contacts per sphere than the whole bed, so trimming the bed to each size would
+// compare unlike work).
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -37,10 +41,16 @@ struct BenchOptions {
 };
 
 constexpr double kCylinderRadius = 0.06;  // (m): 0.12 m across
-constexpr double kTile = 0.13;            // (m) spacing of tiled copies for --scaling
+constexpr double kTileGap = 0.002;        // (m) between neighbouring cylinders for --scaling
 
-// Builds the settle World from sphere records (already in the order to use), with `copies`
-// cylinders side by side (copy c offset by c * kTile along x and y on a grid).
+// Offset of copy c of `copies` on a square grid of pitch `pitch` (m) in x and y.
+Vec3 tile_offset(int c, int copies, double pitch) {
+  const int side = static_cast<int>(std::ceil(std::sqrt(static_cast<double>(copies))));
+  return {(c % side) * pitch, (c / side) * pitch, 0.0};
+}
+
+// Builds the settle World from sphere records, Morton-ordered as a whole, with `copies`
+// cylinders of `cylinder_radius` side by side (tile_offset, pitch 2 radius + kTileGap).
 engine::World settle_world(const std::vector<calib::SphereRecord>& recs, int copies, int threads,
                            double cylinder_radius = kCylinderRadius) {
   engine::World w;
@@ -53,9 +63,8 @@ engine::World settle_world(const std::vector<calib::SphereRecord>& recs, int cop
   const auto order = engine::morton_order(pos, 0.004);
   for (std::uint32_t k : order)
     w.spheres.add(recs[k].x, recs[k].r, 2630.0, 0, static_cast<std::uint64_t>(recs[k].line));
-  const int side = static_cast<int>(std::ceil(std::sqrt(static_cast<double>(copies))));
   for (int c = 0; c < copies; ++c) {
-    const Vec3 o((c % side) * kTile, (c / side) * kTile, 0.0);
+    const Vec3 o = tile_offset(c, copies, 2.0 * cylinder_radius + kTileGap);
     auto cyl = engine::Wall::cylinder_inner(o, Vec3::UnitZ(), cylinder_radius,
                                             std::numeric_limits<double>::infinity(), true, false);
     cyl.material = 0;
@@ -68,27 +77,30 @@ engine::World settle_world(const std::vector<calib::SphereRecord>& recs, int cop
   return w;
 }
 
-// The bed cut or tiled to about n spheres, keeping its depth and packing: below the file's
-// count, the central column of spheres lying wholly within some radius (the cylinder wall then
-// at that radius); above it, copies of the whole bed in neighbouring cylinders.
-std::vector<calib::SphereRecord> sized_bed(const std::vector<calib::SphereRecord>& bed,
-                                           std::size_t n, int& copies, double& radius) {
-  copies = static_cast<int>((n + bed.size() - 1) / bed.size());
+// The unit of the scaling table: the central column of the bed's `n` spheres lying wholly
+// within the smallest radius (the cylinder wall then at that radius), or the whole bed when n
+// is at least its count.
+std::vector<calib::SphereRecord> bed_column(const std::vector<calib::SphereRecord>& bed,
+                                            std::size_t n, double& radius) {
   radius = kCylinderRadius;
   std::vector<calib::SphereRecord> core = bed;
-  if (copies == 1 && n < bed.size()) {
-    auto reach = [](const calib::SphereRecord& s) { return std::hypot(s.x.x(), s.x.y()) + s.r; };
-    std::stable_sort(core.begin(), core.end(), [&](const calib::SphereRecord& a, const calib::SphereRecord& b) {
-      return reach(a) < reach(b);
-    });
-    core.resize(n);
-    radius = reach(core.back());
-  }
+  if (n >= bed.size()) return core;
+  auto reach = [](const calib::SphereRecord& s) { return std::hypot(s.x.x(), s.x.y()) + s.r; };
+  std::stable_sort(core.begin(), core.end(), [&](const calib::SphereRecord& a, const calib::SphereRecord& b) {
+    return reach(a) < reach(b);
+  });
+  core.resize(n);
+  radius = reach(core.back());
+  return core;
+}
+
+// `copies` copies of `unit` in cylinders of `radius` side by side (settle_world's grid).
+std::vector<calib::SphereRecord> tiled(const std::vector<calib::SphereRecord>& unit, int copies,
+                                       double radius) {
   std::vector<calib::SphereRecord> out;
-  const int side = static_cast<int>(std::ceil(std::sqrt(static_cast<double>(copies))));
   for (int c = 0; c < copies; ++c) {
-    const Vec3 o((c % side) * kTile, (c / side) * kTile, 0.0);
-    for (const auto& r : core) out.push_back({r.x + o, r.r, r.line + 100000L * c});
+    const Vec3 o = tile_offset(c, copies, 2.0 * radius + kTileGap);
+    for (const auto& r : unit) out.push_back({r.x + o, r.r, r.line + 100000L * c});
   }
   return out;
 }
@@ -176,17 +188,20 @@ void run_bench(const BenchOptions& o) {
         throw InputError("", 0, "--scaling", "expected comma-separated sphere counts >= 100, found '" + item + "'");
       sizes.push_back(v);
     }
-    std::printf("scaling (%lu steps, %d thread(s), median of %d): time per particle-step\n",
-                o.scaling_steps, o.threads, o.repeat);
+    double radius = kCylinderRadius;
+    const auto unit = bed_column(bed, *std::min_element(sizes.begin(), sizes.end()), radius);
+    std::printf("scaling (%lu steps, %d thread(s), median of %d): time per particle-step; every size "
+                "is copies of the bed's central %zu spheres in cylinders of radius %.4g m\n",
+                o.scaling_steps, o.threads, o.repeat, unit.size(), radius);
     // contacts/sphere and the contacts stage's share say whether two sizes do the same work per
     // sphere (a central column has more of its spheres at the wall than the whole bed).
     std::printf("  %10s %7s %16s %16s %9s %16s %10s\n", "spheres", "copies", "CPU ns", "wall ns x thr",
                 "CPU vs 1st", "contacts/sphere", "contacts %");
     double first = 0.0;
     for (std::size_t target : sizes) {
-      int copies = 1;
-      double radius = kCylinderRadius;
-      const auto recs = sized_bed(bed, target, copies, radius);
+      const int copies = std::max(1, static_cast<int>(std::lround(static_cast<double>(target) /
+                                                                   static_cast<double>(unit.size()))));
+      const auto recs = tiled(unit, copies, radius);
       std::vector<double> t, c, share;
       std::size_t contacts = 0;
       for (int k = 0; k < o.repeat; ++k) {
