@@ -116,6 +116,7 @@ struct RunResult {
   double cpu;  // process CPU time (s): all threads, insensitive to other load on the machine
   std::vector<std::pair<std::string, double>> stages;
   std::uint64_t builds;
+  std::uint64_t wall_builds;
   std::size_t contacts;
   double ke;
   std::size_t listed;
@@ -127,14 +128,14 @@ RunResult run_once(const std::vector<calib::SphereRecord>& recs, int copies, int
   const engine::StepStatus st = w.initialise();
   if (!st.ok) throw InputError("bench settle: " + st.message);
   w.reset_stage_timers();
-  const std::uint64_t b0 = w.neighbour_builds;
+  const std::uint64_t b0 = w.neighbour_builds, wb0 = w.wall_builds;
   const double c0 = cpu_seconds();
   const auto t0 = std::chrono::steady_clock::now();
   const engine::StepStatus s = w.advance(steps);
   const double sec = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   const double cpu = cpu_seconds() - c0;
   if (!s.ok) throw InputError("bench settle: " + s.message);
-  RunResult r{sec, cpu, {}, w.neighbour_builds - b0, w.contact_count, w.energy.kinetic, w.pairs.size()};
+  RunResult r{sec, cpu, {}, w.neighbour_builds - b0, w.wall_builds - wb0, w.contact_count, w.energy.kinetic, w.pairs.size()};
   for (const auto& stg : w.stages) r.stages.emplace_back(stg.name, stg.seconds);
   return r;
 }
@@ -190,39 +191,44 @@ void run_bench(const BenchOptions& o) {
     }
     double radius = kCylinderRadius;
     const auto unit = bed_column(bed, *std::min_element(sizes.begin(), sizes.end()), radius);
-    std::printf("scaling (%lu steps, %d thread(s), median of %d): time per particle-step; every size "
-                "is copies of the bed's central %zu spheres in cylinders of radius %.4g m\n",
+    std::printf("scaling (%lu steps, %d thread(s), median of %d): time per particle-step (contacts per "
+                "sphere and list builds of the last run); every size is copies of the bed's central %zu spheres in cylinders of radius %.4g m\n",
                 o.scaling_steps, o.threads, o.repeat, unit.size(), radius);
-    // contacts/sphere and the contacts stage's share say whether two sizes do the same work per
-    // sphere (a central column has more of its spheres at the wall than the whole bed).
-    std::printf("  %10s %7s %16s %16s %9s %16s %10s\n", "spheres", "copies", "CPU ns", "wall ns x thr",
-                "CPU vs 1st", "contacts/sphere", "contacts %");
+    // contacts/sphere says whether two sizes do the same work per sphere; the list builds and
+    // the stages' shares say where a size's extra time goes.
+    std::printf("  %10s %7s %10s %14s %10s %10s %14s %12s %11s\n", "spheres", "copies", "CPU ns",
+                "wall ns x thr", "CPU vs 1st", "contacts", "builds (walls)", "neighbours %",
+                "contacts %");
     double first = 0.0;
     for (std::size_t target : sizes) {
       const int copies = std::max(1, static_cast<int>(std::lround(static_cast<double>(target) /
                                                                    static_cast<double>(unit.size()))));
       const auto recs = tiled(unit, copies, radius);
-      std::vector<double> t, c, share;
-      std::size_t contacts = 0;
+      std::vector<double> t, c, share, nshare;
+      RunResult last_run{};
       for (int k = 0; k < o.repeat; ++k) {
         const RunResult r = run_once(recs, copies, o.threads, o.scaling_steps, radius);
         t.push_back(r.seconds);
         c.push_back(r.cpu);
-        double all = 0.0, in_contacts = 0.0;
+        double all = 0.0, in_contacts = 0.0, in_neighbours = 0.0;
         for (const auto& [name, sec] : r.stages) {
           all += sec;
           if (name == "contacts") in_contacts = sec;
+          if (name == "neighbours") in_neighbours = sec;
         }
         share.push_back(100.0 * in_contacts / all);
-        contacts = r.contacts;
+        nshare.push_back(100.0 * in_neighbours / all);
+        last_run = r;
       }
       const double ps = static_cast<double>(recs.size()) * static_cast<double>(o.scaling_steps);
       const double cpu_ns = 1e9 * median(c) / ps;
       const double wall_ns = 1e9 * median(t) / ps * o.threads;
       if (first == 0.0) first = cpu_ns;
-      std::printf("  %10zu %7d %16.1f %16.1f %8.2fx %16.2f %9.1f%%\n", recs.size(), copies, cpu_ns,
-                  wall_ns, cpu_ns / first,
-                  static_cast<double>(contacts) / static_cast<double>(recs.size()), median(share));
+      std::printf("  %10zu %7d %10.1f %14.1f %9.2fx %10.2f %8lu (%3lu) %11.1f%% %10.1f%%\n",
+                  recs.size(), copies, cpu_ns, wall_ns, cpu_ns / first,
+                  static_cast<double>(last_run.contacts) / static_cast<double>(recs.size()),
+                  static_cast<unsigned long>(last_run.builds),
+                  static_cast<unsigned long>(last_run.wall_builds), median(nshare), median(share));
     }
   }
 }
