@@ -1,0 +1,96 @@
+#include "calibration/bed/bed_deposition.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <numbers>
+#include <sstream>
+
+namespace bpmcal::calib {
+
+namespace {
+
+struct Placed {
+  double x, y, z, r;
+};
+
+class ColumnGrid {
+public:
+  ColumnGrid(double half_width, double cell) : lo_(-half_width), cell_(cell) {
+    n_ = std::max<long>(1, static_cast<long>(std::ceil(2.0 * half_width / cell)));
+    cols_.resize(static_cast<std::size_t>(n_ * n_));
+  }
+  long index(double v) const {
+    return std::clamp(static_cast<long>(std::floor((v - lo_) / cell_)), 0L, n_ - 1);
+  }
+  void add(const Placed& p) { cols_[static_cast<std::size_t>(index(p.y) * n_ + index(p.x))].push_back(p); }
+  template <class F>
+  void around(double x, double y, F&& f) const {
+    const long ix = index(x), iy = index(y);
+    for (long b = std::max(0L, iy - 1); b <= std::min(n_ - 1, iy + 1); ++b)
+      for (long a = std::max(0L, ix - 1); a <= std::min(n_ - 1, ix + 1); ++a)
+        for (const Placed& p : cols_[static_cast<std::size_t>(b * n_ + a)]) f(p);
+  }
+
+private:
+  double lo_, cell_;
+  long n_;
+  std::vector<std::vector<Placed>> cols_;
+};
+
+}  // namespace
+
+Deposit deposit_bodies(const std::vector<DepositBody>& bodies, const DepositionParams& p, engine::Rng& rng) {
+  Deposit out;
+  double rmax = 0.0;
+  for (const auto& b : bodies)
+    for (double r : b.r) rmax = std::max(rmax, r);
+  ColumnGrid grid(p.die_radius, std::max(2.0 * rmax + p.clearance, 1e-9));
+  out.top_z = p.floor_z;
+  for (std::size_t k = 0; k < bodies.size(); ++k) {
+    const DepositBody& b = bodies[k];
+    double extent = 0.0;  // horizontal reach of the body from its reference point
+    for (std::size_t i = 0; i < b.x.size(); ++i)
+      extent = std::max(extent, std::hypot(b.x[i].x(), b.x[i].y()) + b.r[i]);
+    const double room = p.die_radius - extent;
+    if (!(room >= 0.0)) {
+      std::ostringstream os;
+      os << "particle " << k + 1 << " reaches " << extent << " m from its centre: wider than the die radius "
+         << p.die_radius << " m";
+      out.error = os.str();
+      return out;
+    }
+    double best_z = std::numeric_limits<double>::infinity(), best_x = 0.0, best_y = 0.0;
+    for (int c = 0; c < std::max(1, p.candidates); ++c) {
+      // Uniform in the disc of radius `room`.
+      const double rad = room * std::sqrt(rng.uniform01());
+      const double phi = 2.0 * std::numbers::pi * rng.uniform01();
+      const double X = rad * std::cos(phi), Y = rad * std::sin(phi);
+      double z = -std::numeric_limits<double>::infinity();
+      for (std::size_t i = 0; i < b.x.size(); ++i) {
+        const double xa = X + b.x[i].x(), ya = Y + b.x[i].y(), ra = b.r[i], za = b.x[i].z();
+        z = std::max(z, p.floor_z + ra + p.clearance - za);
+        grid.around(xa, ya, [&](const Placed& q) {
+          const double reach = ra + q.r + p.clearance;
+          const double h2 = (xa - q.x) * (xa - q.x) + (ya - q.y) * (ya - q.y);
+          if (h2 < reach * reach) z = std::max(z, q.z + std::sqrt(reach * reach - h2) - za);
+        });
+      }
+      if (z < best_z) {
+        best_z = z;
+        best_x = X;
+        best_y = Y;
+      }
+    }
+    const engine::Vec3 o(best_x, best_y, best_z);
+    out.offset.push_back(o);
+    for (std::size_t i = 0; i < b.x.size(); ++i) {
+      const engine::Vec3 xs = o + b.x[i];
+      grid.add({xs.x(), xs.y(), xs.z(), b.r[i]});
+      out.top_z = std::max(out.top_z, xs.z() + b.r[i]);
+    }
+  }
+  return out;
+}
+
+}  // namespace bpmcal::calib

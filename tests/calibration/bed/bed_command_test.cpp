@@ -1,0 +1,152 @@
+// `bpmcal bed` through the executable: a small run writes a bed data set that --check reads;
+// bad input gives one line, exit 2 and no output folder.
+#include <catch2/catch.hpp>
+
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <unistd.h>
+
+#include "calibration/protocols/cluster_source.hpp"
+
+namespace fs = std::filesystem;
+
+namespace {
+
+struct Run {
+  int status;
+  std::string output;
+};
+
+Run run_cli(const std::string& args) {
+  const std::string cmd = std::string(BPMCAL_BINARY) + " " + args + " 2>&1";
+  FILE* p = popen(cmd.c_str(), "r");
+  REQUIRE(p);
+  std::string out;
+  char buf[4096];
+  while (std::fgets(buf, sizeof buf, p)) out += buf;
+  const int rc = pclose(p);
+  return {WIFEXITED(rc) ? WEXITSTATUS(rc) : -1, out};
+}
+
+fs::path scratch(const std::string& name) {
+  const fs::path d = fs::temp_directory_path() / ("bpmcal_bed_cli_test_" + std::to_string(::getpid())) / name;
+  fs::remove_all(d);
+  fs::create_directories(d);
+  return d;
+}
+
+int lines(const std::string& s) {
+  int n = 0;
+  for (char c : s) n += c == '\n';
+  return n;
+}
+
+// A tiny bed: six FCC balls of ~19 spheres in a 30 mm die.
+fs::path tiny_spec(const fs::path& dir, const std::string& extra_feed = "", const std::string& extra = "") {
+  const auto ball = bpmcal::calib::fcc_ball(1e-3, 3.1e-3);
+  {
+    std::ofstream c(dir / "ball.xyzr");
+    c.precision(17);
+    for (std::size_t k = 0; k < ball.size(); ++k)
+      c << ball.x[k].x() << ' ' << ball.x[k].y() << ' ' << ball.x[k].z() << ' ' << ball.r[k] << '\n';
+  }
+  const fs::path spec = dir / "spec.toml";
+  std::ofstream s(spec);
+  s << "name = \"tiny\"\n"
+       "[die]\ndiameter_mm = 30\n"
+       "[feed]\nparticles = 6\nseed = 3\nclusters = [\"ball.xyzr\"]\nsieves_mm = [9, 7, 5.6]\nretained_percent = [0, 60, 40]\n"
+    << extra_feed
+    << "[settle]\nmin_time_s = 5e-4\nmax_time_s = 3e-3\n"
+       "[piston]\nspeed_m_s = 0.5\ntarget_strain = 0.03\ncontact_threshold_N = 5\nanalysis_points = 4\n"
+       "[output]\nsnapshots = 1\n"
+    << extra;
+  return spec;
+}
+
+}  // namespace
+
+TEST_CASE("bed cli: a small run writes a bed data set that --check reads", "[bed][cli]") {
+  const fs::path d = scratch("ok");
+  const fs::path spec = tiny_spec(d);
+  const Run r = run_cli("bed " + spec.string() + " --out " + (d / "out").string());
+  INFO(r.output);
+  REQUIRE(r.status == 0);
+  for (const char* f : {"bedtests.toml", "index.csv", "curves/sim.csv", "products/sim.csv", "feeds/sim.csv", "series.csv",
+                        "t10_energy.csv", "product_table.csv", "feed_table.csv", "bond_breaks.csv", "particles.csv",
+                        "summary.json", "spec.toml", "vtk/final_spheres.vtk", "vtk/final_bonds.vtk"})
+    CHECK(fs::exists(d / "out" / f));
+  const Run c = run_cli("bed --check " + (d / "out").string());
+  INFO(c.output);
+  CHECK(c.status == 0);
+  CHECK(c.output.find("1 record(s): 0 error(s)") != std::string::npos);
+  // Same spec again: byte-identical tables.
+  const Run again = run_cli("bed " + spec.string() + " --out " + (d / "out2").string() + " --quiet --threads 2");
+  REQUIRE(again.status == 0);
+  CHECK(again.output.empty());
+  for (const char* f : {"series.csv", "products/sim.csv", "t10_energy.csv", "summary.json"}) {
+    std::ifstream a(d / "out" / f), b(d / "out2" / f);
+    std::stringstream sa, sb;
+    sa << a.rdbuf();
+    sb << b.rdbuf();
+    CHECK(sa.str() == sb.str());
+  }
+}
+
+TEST_CASE("bed cli: bad input is one line and exit 2 with no output", "[bed][cli]") {
+  const fs::path d = scratch("bad");
+  {
+    const fs::path spec = tiny_spec(d, "colour = \"red\"\n");
+    const Run r = run_cli("bed " + spec.string() + " --out " + (d / "out").string());
+    CHECK(r.status == 2);
+    CHECK(lines(r.output) == 1);
+    CHECK(r.output.find("spec.toml:10: feed.colour: unknown key") != std::string::npos);
+    CHECK_FALSE(fs::exists(d / "out"));
+  }
+  {
+    const fs::path spec = tiny_spec(d, "", "[simulation]\nmass_scale = 0.5\n");
+    const Run r = run_cli("bed " + spec.string() + " --out " + (d / "out").string());
+    CHECK(r.status == 2);
+    CHECK(r.output.find("mass_scale = 0.5: must be at least 1") != std::string::npos);
+    CHECK_FALSE(fs::exists(d / "out"));
+  }
+  {
+    std::ofstream(d / "percent.toml") << "[feed]\nclusters = [\"ball.xyzr\"]\nsieves_mm = [9, 7]\nretained_percent = [0, 90]\n";
+    const Run r = run_cli("bed " + (d / "percent.toml").string() + " --out " + (d / "out").string());
+    CHECK(r.status == 2);
+    CHECK(r.output.find("percent.toml:4: feed.retained_percent: the percentages must sum to 100") != std::string::npos);
+  }
+  {
+    const Run r = run_cli("bed " + (d / "missing.toml").string() + " --out " + (d / "out").string());
+    CHECK(r.status == 2);
+    CHECK(r.output.find("missing.toml: no such spec file") != std::string::npos);
+  }
+  {
+    fs::create_directories(d / "exists");
+    const Run r = run_cli("bed " + tiny_spec(d).string() + " --out " + (d / "exists").string());
+    CHECK(r.status == 2);
+    CHECK(r.output.find("exists already") != std::string::npos);
+  }
+  {
+    const Run r = run_cli("bed " + tiny_spec(d).string());
+    CHECK(r.status == 2);
+    CHECK(r.output.find("--out: an output folder is required") != std::string::npos);
+  }
+  {
+    const Run r = run_cli("bed --check " + (d / "nothing").string());
+    CHECK(r.status == 2);
+    CHECK(lines(r.output) == 1);
+  }
+  CHECK_FALSE(fs::exists(d / "out"));
+}
+
+TEST_CASE("bed cli: --help shows an example", "[bed][cli]") {
+  const Run r = run_cli("bed --help");
+  CHECK(r.status == 0);
+  CHECK(r.output.find("bpmcal bed data/bed/example.toml --out out/bed") != std::string::npos);
+  const Run b = run_cli("bench bed --help");
+  CHECK(b.status == 0);
+  CHECK(b.output.find("particle-steps") != std::string::npos);
+}
