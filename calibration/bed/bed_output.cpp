@@ -103,6 +103,7 @@ std::string bed_summary_json(const BedSpec& spec, const BedResult& r) {
   j.member("settle_min_time_s", o.settle.min_time);
   j.member("settle_max_time_s", o.settle.max_time);
   j.member("drop_candidates", o.settle.candidates);
+  j.member("drop_orientations", o.settle.orientations);
   j.member("piston_speed_m_s", o.piston.speed);
   j.member(target_key(o.piston.target), o.piston.target_value);
   j.member("contact_threshold_N", o.piston.contact_threshold_N);

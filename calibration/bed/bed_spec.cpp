@@ -8,6 +8,7 @@
 #include "calibration/labdata/csv_table.hpp"
 #include "calibration/protocols/cluster_source.hpp"
 #include "calibration/protocols/spb_config.hpp"
+#include "engine/bond_formation.hpp"
 
 namespace bpmcal::calib {
 
@@ -89,8 +90,22 @@ BedSpec parse_bed_spec(const std::string& text, const std::string& file) {
     if (!fs::exists(s.material_file)) rd.fail(n, "material", "no such file: " + s.material_file);
     SpbConfig cfg;
     read_spb_config(s.material_file, cfg);
-    validate_spb_config(cfg, s.material_file);
     s.material = cfg.material;
+    // The material parts of the SPB file (its [test] and [batch] are not used here).
+    const SpbMaterial& m = s.material;
+    auto check = [&](const std::string& msg, const char* key) {
+      if (!msg.empty()) throw InputError(s.material_file, 0, key, msg);
+    };
+    check(engine::validate(m.bond), "bond");
+    check(engine::validate(m.formation), "bond");
+    for (const engine::Material* mm : {&m.rock, &m.steel})
+      if (!(mm->density > 0.0) || !(mm->shear_modulus > 0.0) || !(mm->poisson > -1.0 && mm->poisson < 0.5))
+        throw InputError(s.material_file, 0, mm == &m.rock ? "rock" : "steel",
+                         "density and shear_modulus must be positive, poisson in (-1, 0.5)");
+    for (const engine::Interaction* in : {&m.rock_rock, &m.rock_steel})
+      if (!(in->restitution > 0.0 && in->restitution <= 1.0) || !(in->friction >= 0.0) || !(in->rolling_friction >= 0.0))
+        throw InputError(s.material_file, 0, in == &m.rock_rock ? "rock_rock" : "rock_steel",
+                         "restitution must be in (0, 1], friction coefficients non-negative");
   }
 
   if (const toml::table* d = rd.table(root, "die")) {
@@ -141,7 +156,7 @@ BedSpec parse_bed_spec(const std::string& text, const std::string& file) {
   BedOptions& o = s.options;
   if (const toml::table* t = rd.table(root, "settle")) {
     io::reject_unknown_keys(file, *t, "settle.",
-                            {"gravity_factor", "local_damping", "kinetic_per_mass_J_kg", "min_time_s", "max_time_s", "candidates"});
+                            {"gravity_factor", "local_damping", "kinetic_per_mass_J_kg", "min_time_s", "max_time_s", "candidates", "orientations"});
     rd.number(*t, "gravity_factor", "settle.", o.settle.gravity_factor);
     rd.number(*t, "local_damping", "settle.", o.settle.local_damping);
     rd.number(*t, "kinetic_per_mass_J_kg", "settle.", o.settle.kinetic_per_mass);
@@ -150,6 +165,9 @@ BedSpec parse_bed_spec(const std::string& text, const std::string& file) {
     long long c = o.settle.candidates;
     rd.integer(*t, "candidates", "settle.", c, 1, 10000);
     o.settle.candidates = static_cast<int>(c);
+    long long turns = o.settle.orientations;
+    rd.integer(*t, "orientations", "settle.", turns, 1, 1000);
+    o.settle.orientations = static_cast<int>(turns);
   }
   if (const toml::table* t = rd.table(root, "piston")) {
     io::reject_unknown_keys(file, *t, "piston.",

@@ -10,7 +10,7 @@
 //   [feed]       particles, seed, clusters = ["file.xyzr", ...], generated_rock (bool),
 //                sieves_mm = [...], retained_percent = [...]  (one per sieve; the top sieve's 0)
 //   [settle]     gravity_factor, local_damping, kinetic_per_mass_J_kg, min_time_s, max_time_s,
-//                candidates
+//                candidates, orientations
 //   [piston]     speed_m_s, one of target_strain | target_force_kN | target_pressure_MPa,
 //                contact_threshold_N, max_strain, sample_spacing_mm, analysis_points,
 //                start_clearance_mm, local_damping

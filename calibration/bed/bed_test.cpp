@@ -74,6 +74,8 @@ std::string validate(const BedOptions& o) {
     os << "settle.max_time = " << s.max_time << ": must be finite and at least min_time = " << s.min_time;
   else if (s.candidates < 1 || s.candidates > 10000)
     os << "settle.candidates = " << s.candidates << ": must be 1 to 10000";
+  else if (s.orientations < 1 || s.orientations > 1000)
+    os << "settle.orientations = " << s.orientations << ": must be 1 to 1000";
   else if (!(p.speed > 0.0) || !std::isfinite(p.speed))
     os << "piston.speed = " << p.speed << ": must be a positive speed (m/s)";
   else if (!(p.target_value > 0.0) || !std::isfinite(p.target_value))
@@ -272,6 +274,7 @@ BedResult run_bed_test(const std::vector<ClusterTemplate>& templates, const SpbM
   DepositionParams dp;
   dp.die_radius = die_r;
   dp.candidates = o.settle.candidates;
+  dp.orientations = o.settle.orientations;
   dp.clearance = 1e-3 * rmin;  // nothing overlaps at t = 0
   const Deposit dep = deposit_bodies(bodies, dp, rng_drop);
   if (!dep.error.empty()) {
@@ -293,7 +296,7 @@ BedResult run_bed_test(const std::vector<ClusterTemplate>& templates, const SpbM
   std::vector<std::uint32_t> all_inst;
   for (std::size_t k = 0; k < bodies.size(); ++k)
     for (std::size_t i = 0; i < bodies[k].x.size(); ++i) {
-      all_x.push_back(dep.offset[k] + bodies[k].x[i]);
+      all_x.push_back(dep.offset[k] + dep.rotation[k] * bodies[k].x[i]);
       all_r.push_back(bodies[k].r[i]);
       all_inst.push_back(static_cast<std::uint32_t>(k));
     }

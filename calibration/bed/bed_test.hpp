@@ -9,7 +9,8 @@
 //     (Shoemake 1992) and scaled so that its equivalent diameter (6 V / pi)^(1/3) of solid
 //     sphere volume equals its size, the same measure the product analysis sieves fragments by
 //     (an unbroken particle stays in its feed class);
-//  2. pour: the particles are dropped one by one into the die (bed_deposition.hpp), then bonds
+//  2. pour: the particles are dropped one by one into the die (bed_deposition.hpp; each keeps
+//     the lowest rest over `candidates` positions x `orientations` turns), then bonds
 //     form inside each particle only (never between particles) at t_bond = 0;
 //  3. settle under gravity: `gravity_factor` x g and Cundall local damping shorten the settle
 //     (the bed's weight is a few newtons against kilonewtons of piston load, so the settled
@@ -58,12 +59,14 @@ struct BedFeed {
 };
 
 struct SettleOptions {
-  double gravity_factor = 10.0;     // settling gravity / 9.81 m/s^2 (-)
-  double local_damping = 0.7;       // Cundall local damping while settling (-), in [0, 1)
+  double gravity_factor = 50.0;     // settling gravity / 9.81 m/s^2 (-)
+  double local_damping = 0.2;       // Cundall local damping while settling (-), in [0, 1); it
+                                    // also slows the fall (by 1 - alpha), so keep it small
   double kinetic_per_mass = 1e-3;   // settled below this kinetic energy per mass (J/kg)
-  double min_time = 1e-3;           // (s)
-  double max_time = 0.02;           // (s)
-  int candidates = 16;              // drop positions tried per particle (-)
+  double min_time = 2e-3;           // (s)
+  double max_time = 0.01;           // (s)
+  int candidates = 16;              // drop positions tried per orientation (-)
+  int orientations = 8;             // orientations tried per particle, lowest centre kept (-)
 };
 
 enum class BedTarget { force, pressure, strain };

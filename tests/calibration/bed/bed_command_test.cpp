@@ -59,7 +59,7 @@ fs::path tiny_spec(const fs::path& dir, const std::string& extra_feed = "", cons
        "[die]\ndiameter_mm = 30\n"
        "[feed]\nparticles = 6\nseed = 3\nclusters = [\"ball.xyzr\"]\nsieves_mm = [9, 7, 5.6]\nretained_percent = [0, 60, 40]\n"
     << extra_feed
-    << "[settle]\nmin_time_s = 5e-4\nmax_time_s = 3e-3\n"
+    << "[settle]\nmin_time_s = 5e-4\nmax_time_s = 1.5e-3\n"
        "[piston]\nspeed_m_s = 0.5\ntarget_strain = 0.03\ncontact_threshold_N = 5\nanalysis_points = 4\n"
        "[output]\nsnapshots = 1\n"
     << extra;

@@ -22,6 +22,7 @@ TEST_CASE("bed deposition: no overlap and every body resting", "[bed][deposition
   p.die_radius = 15e-3;
   p.clearance = 1e-5;
   p.candidates = 8;
+  p.orientations = 4;
   engine::Rng rng(5);
   const calib::Deposit d = calib::deposit_bodies(bodies, p, rng);
   REQUIRE(d.error.empty());
@@ -33,7 +34,8 @@ TEST_CASE("bed deposition: no overlap and every body resting", "[bed][deposition
   };
   std::vector<S> all;
   for (std::size_t k = 0; k < bodies.size(); ++k)
-    for (std::size_t i = 0; i < bodies[k].x.size(); ++i) all.push_back({d.offset[k] + bodies[k].x[i], bodies[k].r[i], k});
+    for (std::size_t i = 0; i < bodies[k].x.size(); ++i)
+      all.push_back({d.offset[k] + d.rotation[k] * bodies[k].x[i], bodies[k].r[i], k});
   std::vector<double> rest(bodies.size(), 1.0);  // smallest gap of each body to floor / earlier bodies
   for (std::size_t a = 0; a < all.size(); ++a) {
     CHECK(std::hypot(all[a].x.x(), all[a].x.y()) + all[a].r <= p.die_radius + 1e-12);

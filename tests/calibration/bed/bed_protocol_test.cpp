@@ -64,7 +64,7 @@ calib::BedFeed small_feed(std::size_t particles = 6) {
 calib::BedOptions small_options() {
   calib::BedOptions o;
   o.settle.min_time = 5e-4;
-  o.settle.max_time = 3e-3;
+  o.settle.max_time = 1.5e-3;
   o.settle.kinetic_per_mass = 1e-3;
   o.piston.speed = 0.5;
   o.piston.target = calib::BedTarget::strain;
