@@ -151,6 +151,10 @@ int run_bed_bench(const BedBenchOptions& o, std::ostream& out) {
     spec.options.piston.target_value = o.strain;
   }
   if (o.particles > 0) spec.feed.particles = static_cast<std::size_t>(o.particles);
+  if (o.settle_max_time > 0.0) {
+    spec.options.settle.max_time = o.settle_max_time;
+    spec.options.settle.min_time = std::min(spec.options.settle.min_time, o.settle_max_time);
+  }
   spec.options.snapshots = 0;
   out << "bench bed: " << spec.file << ", " << spec.feed.particles << " meta-particles; load average before: "
       << load_average() << std::endl;

@@ -31,6 +31,7 @@ struct BedBenchOptions {
   int repeat = 1;               // runs per thread count (the median is printed)
   double strain = 0.0;          // > 0: override the target (a target strain)
   long long particles = 0;      // > 0: override the particle count
+  double settle_max_time = 0.0; // > 0: override [settle] max_time_s (s), for short scaling runs
 };
 
 // Prints wall time, CPU time, particle-steps/s/core per thread count and whether the results

@@ -154,6 +154,11 @@ BedSpec parse_bed_spec(const std::string& text, const std::string& file) {
             "the percentages must sum to 100, found " + std::to_string(total));
 
   BedOptions& o = s.options;
+  // After each table: the defaults are valid, so the first table that makes the options
+  // invalid is the one to name.
+  auto check_options = [&](const toml::table* t, const char* where) {
+    if (std::string m = validate(o); !m.empty()) rd.fail(t, where, m);
+  };
   if (const toml::table* t = rd.table(root, "settle")) {
     io::reject_unknown_keys(file, *t, "settle.",
                             {"gravity_factor", "local_damping", "kinetic_per_mass_J_kg", "min_time_s", "max_time_s", "candidates", "orientations"});
@@ -168,6 +173,7 @@ BedSpec parse_bed_spec(const std::string& text, const std::string& file) {
     long long turns = o.settle.orientations;
     rd.integer(*t, "orientations", "settle.", turns, 1, 1000);
     o.settle.orientations = static_cast<int>(turns);
+    check_options(t, "settle");
   }
   if (const toml::table* t = rd.table(root, "piston")) {
     io::reject_unknown_keys(file, *t, "piston.",
@@ -193,6 +199,7 @@ BedSpec parse_bed_spec(const std::string& text, const std::string& file) {
     o.piston.analysis_points = static_cast<std::size_t>(ap);
     rd.number(*t, "start_clearance_mm", "piston.", o.piston.start_clearance, 1e-3);
     rd.number(*t, "local_damping", "piston.", o.piston.local_damping);
+    check_options(t, "piston");
   }
   if (const toml::table* t = rd.table(root, "simulation")) {
     io::reject_unknown_keys(file, *t, "simulation.", {"dt_fraction", "mass_scale", "skin_fraction", "threads"});
@@ -202,6 +209,7 @@ BedSpec parse_bed_spec(const std::string& text, const std::string& file) {
     long long th = o.threads;
     rd.integer(*t, "threads", "simulation.", th, 1, 1024);
     o.threads = static_cast<int>(th);
+    check_options(t, "simulation");
   }
   if (const toml::table* t = rd.table(root, "output")) {
     io::reject_unknown_keys(file, *t, "output.", {"product_sieves_mm", "t10_reference_mm", "snapshots"});
@@ -210,8 +218,8 @@ BedSpec parse_bed_spec(const std::string& text, const std::string& file) {
     long long sn = static_cast<long long>(o.snapshots);
     rd.integer(*t, "snapshots", "output.", sn, 0, 1000);
     o.snapshots = static_cast<std::size_t>(sn);
+    check_options(t, "output");
   }
-  if (std::string m = validate(o); !m.empty()) throw InputError(file, 0, "", m);
 
   for (const std::string& p : s.cluster_files) s.templates.push_back(read_cluster_template(p));
   if (s.generated_rock) s.templates.push_back(generated_rock({}));

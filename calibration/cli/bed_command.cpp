@@ -45,6 +45,7 @@ void setup(CLI::App& app) {
   bb->add_option("--repeat", b->repeat, "runs per thread count (the median is printed)");
   bb->add_option("--strain", b->strain, "override the target: compress to this bed strain (-)");
   bb->add_option("--particles", b->particles, "override the number of meta-particles");
+  bb->add_option("--settle-max-time", b->settle_max_time, "override the longest settle (s), for short scaling runs");
   bb->callback([b] { command_exit_status() = calib::run_bed_bench(*b, std::cout); });
 }
 

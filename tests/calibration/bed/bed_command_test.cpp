@@ -109,7 +109,7 @@ TEST_CASE("bed cli: bad input is one line and exit 2 with no output", "[bed][cli
     const fs::path spec = tiny_spec(d, "", "[simulation]\nmass_scale = 0.5\n");
     const Run r = run_cli("bed " + spec.string() + " --out " + (d / "out").string());
     CHECK(r.status == 2);
-    CHECK(r.output.find("mass_scale = 0.5: must be at least 1") != std::string::npos);
+    CHECK(r.output.find("spec.toml:20: simulation: mass_scale = 0.5: must be at least 1") != std::string::npos);
     CHECK_FALSE(fs::exists(d / "out"));
   }
   {
