@@ -114,7 +114,8 @@ int run_bed_command(const BedCommandOptions& o, std::ostream& out) {
       << r.settle_broken_bonds << " while settling), bed mass " << fmt("%.4g", r.bed_mass_kg) << " kg, dt "
       << fmt("%.3g", r.dt) << " s, " << r.settle_steps << " + " << r.compress_steps << " steps\n";
   out << "  settled in " << fmt("%.4g", 1e3 * r.settle_time_s) << " ms; bed height "
-      << fmt("%.4g", 1e3 * r.bed_height_m) << " mm at " << spec.options.piston.contact_threshold_N << " N\n";
+      << fmt("%.4g", 1e3 * r.bed_height_m) << " mm at " << spec.options.piston.contact_threshold_N
+      << " N (solid fraction " << fmt("%.3f", r.bed_solid_fraction) << ")\n";
   out << "  stop: " << r.stop_reason << "; force " << fmt("%.4g", 1e-3 * s.force_N) << " kN, pressure "
       << fmt("%.4g", 1e-6 * s.pressure_Pa) << " MPa, strain " << fmt("%.4g", s.strain) << "\n";
   out << "  specific energy " << fmt("%.4g", r.specific_energy_J_kg) << " J/kg, t10 " << fmt("%.4g", r.t10_percent)

@@ -132,6 +132,8 @@ std::string bed_summary_json(const BedSpec& spec, const BedResult& r) {
   j.member("settled_top_m", r.settled_top_m);
   j.member("bed_height_m", r.bed_height_m);
   j.member("die_area_m2", r.die_area_m2);
+  j.member("solid_volume_m3", r.solid_volume_m3);
+  j.member("bed_solid_fraction", r.bed_solid_fraction);
   if (!r.samples.empty()) {
     const BedSample& s = r.samples.back();
     j.member("final_force_N", s.force_N);

@@ -312,6 +312,7 @@ BedResult run_bed_test(const std::vector<ClusterTemplate>& templates, const SpbM
   }
   res.spheres = w.spheres.size();
   res.radii = w.spheres.radius;
+  for (double rk : res.radii) res.solid_volume_m3 += 4.0 / 3.0 * std::numbers::pi * rk * rk * rk;
   const Vec3 g1(0.0, 0.0, -9.81);
   w.params.gravity = o.settle.gravity_factor * g1;
   w.params.dt = 0.0;
@@ -417,6 +418,7 @@ BedResult run_bed_test(const std::vector<ClusterTemplate>& templates, const SpbM
       between, [&](std::size_t k) { keep_snapshot("step-" + std::to_string(k + 1)); });
   res.samples = cr.samples;
   res.bed_height_m = cr.height_m;
+  if (cr.height_m > 0.0) res.bed_solid_fraction = res.solid_volume_m3 / (res.die_area_m2 * cr.height_m);
   res.compress_steps = cr.steps;
   if (!res.samples.empty()) res.specific_energy_J_kg = res.samples.back().work_J / bed_mass;
 

@@ -150,6 +150,9 @@ struct BedResult {
   double specific_energy_J_kg = 0.0;     // final
   double bed_mass_kg = 0.0;              // unscaled
   double bed_height_m = 0.0;             // piston-floor gap at the contact threshold
+  double solid_volume_m3 = 0.0;          // of all spheres
+  double bed_solid_fraction = 0.0;       // solid volume / (die area x bed height) (-), the
+                                         // packing a lab bed's bulk density / solid density gives
   double die_area_m2 = 0.0;
   double deposit_top_m = 0.0;            // highest sphere surface after pouring
   double settled_top_m = 0.0;            // after settling

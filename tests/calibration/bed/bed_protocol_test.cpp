@@ -171,6 +171,10 @@ TEST_CASE("bed test: a small bonded bed balances mass and sieves", "[bed][protoc
   CHECK(r.samples.back().strain >= 0.04);
   CHECK(r.bed_height_m > 0.0);
   CHECK(r.bed_height_m < r.deposit_top_m + 1e-3);
+  // Packing of the bed at the contact threshold: solid volume over the die volume below the piston.
+  CHECK(r.bed_solid_fraction == Approx(r.solid_volume_m3 / (r.die_area_m2 * r.bed_height_m)).epsilon(1e-12));
+  CHECK(r.bed_solid_fraction > 0.1);
+  CHECK(r.bed_solid_fraction < 0.74);
   // Mass: particles = fragments = product = feed.
   double pm = 0.0;
   for (const auto& p : r.particles) pm += p.mass_kg;

@@ -2,7 +2,12 @@
 // asks for; spec errors name file, line and key.
 #include <catch2/catch.hpp>
 
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
 #include <string>
+#include <unistd.h>
 
 #include "calibration/bed/bed_spec.hpp"
 #include "calibration/input_error.hpp"
@@ -23,7 +28,7 @@ std::string error_of(const std::string& text) {
 TEST_CASE("bed spec: the shipped example and benchmark parse", "[bed][spec]") {
   const std::string dir = std::string(BPMCAL_SOURCE_DIR) + "/data/bed/";
   const calib::BedSpec ex = calib::read_bed_spec(dir + "example.toml");
-  CHECK(ex.feed.particles == 8);
+  CHECK(ex.feed.particles == 30);
   CHECK(ex.templates.size() == 1);
   CHECK(ex.options.piston.target == calib::BedTarget::strain);
   const calib::BedSpec b = calib::read_bed_spec(dir + "benchmark.toml");
@@ -54,4 +59,21 @@ TEST_CASE("bed spec: errors name the file line and key", "[bed][spec]") {
             .find("test.toml:2: feed.clusters: no such file") != std::string::npos);
   CHECK(error_of("[die]\ndiameter_mm = -5\n" + feed).find("test.toml:2: die.diameter_mm") != std::string::npos);
   CHECK(error_of("").find("feed: missing") != std::string::npos);
+}
+
+TEST_CASE("slow: bed coarse rock regenerates bit-identically", "[bed][spec][slow]") {
+  const std::string src = BPMCAL_SOURCE_DIR;
+  const std::string out = "/tmp/bpmcal_bed_coarse_" + std::to_string(::getpid());
+  const std::string cmd = "cd " + src + " && bash data/bed/regenerate_coarse.sh " + BPMCAL_BINARY + " " + out + " > /dev/null 2>&1";
+  REQUIRE(std::system(cmd.c_str()) == 0);
+  auto slurp = [](const std::string& p) {
+    std::ifstream in(p, std::ios::binary);
+    std::stringstream ss;
+    ss << in.rdbuf();
+    return ss.str();
+  };
+  const std::string fresh = slurp(out + "/rock26mm_coarse.xyzr");
+  CHECK(!fresh.empty());
+  CHECK(fresh == slurp(src + "/data/bed/rock26mm_coarse.xyzr"));
+  std::filesystem::remove_all(out);
 }
