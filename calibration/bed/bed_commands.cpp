@@ -162,7 +162,7 @@ int run_bed_bench(const BedBenchOptions& o, std::ostream& out) {
   std::vector<std::uint64_t> hashes;
   for (int th : threads) {
     spec.options.threads = th;
-    std::vector<double> walls, cpus, rates;
+    std::vector<double> walls, cpus, rates, cpu_rates;
     std::uint64_t h = 0;
     for (int k = 0; k < o.repeat; ++k) {
       const double c0 = cpu_seconds();
@@ -174,11 +174,13 @@ int run_bed_bench(const BedBenchOptions& o, std::ostream& out) {
       walls.push_back(wall);
       cpus.push_back(cpu);
       rates.push_back(ps / (wall * th));
+      cpu_rates.push_back(ps / cpu);
       h = bed_result_hash(r);
       out << "  threads " << th << " run " << k + 1 << ": " << fmt("%.2f", wall) << " s wall, " << fmt("%.2f", cpu)
           << " s CPU; " << r.spheres << " spheres, " << r.bonds << " bonds (" << r.broken_bonds << " broken); "
           << r.settle_steps << " settle + " << r.compress_steps << " compression steps of " << fmt("%.3g", r.dt)
-          << " s; " << fmt("%.4g", ps / (wall * th)) << " particle-steps/s/core (wall); stop: " << r.stop_reason
+          << " s; " << fmt("%.4g", ps / (wall * th)) << " particle-steps/s/core (wall x threads), "
+          << fmt("%.4g", ps / cpu) << " per CPU-second; stop: " << r.stop_reason
           << "; strain " << fmt("%.4g", r.samples.empty() ? 0.0 : r.samples.back().strain) << ", t10 "
           << fmt("%.4g", r.t10_percent) << " %, E " << fmt("%.4g", r.specific_energy_J_kg) << " J/kg; hash "
           << std::hex << h << std::dec << "\n";
@@ -192,7 +194,8 @@ int run_bed_bench(const BedBenchOptions& o, std::ostream& out) {
       return v.size() % 2 ? v[v.size() / 2] : 0.5 * (v[v.size() / 2 - 1] + v[v.size() / 2]);
     };
     out << "threads " << th << " median of " << o.repeat << ": " << fmt("%.2f", median(walls)) << " s wall, "
-        << fmt("%.2f", median(cpus)) << " s CPU, " << fmt("%.4g", median(rates)) << " particle-steps/s/core"
+        << fmt("%.2f", median(cpus)) << " s CPU, " << fmt("%.4g", median(rates)) << " particle-steps/s/core (wall), "
+        << fmt("%.4g", median(cpu_rates)) << " per CPU-second"
         << std::endl;
     hashes.push_back(h);
   }

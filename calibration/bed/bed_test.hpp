@@ -65,7 +65,7 @@ struct SettleOptions {
   double kinetic_per_mass = 1e-3;   // settled below this kinetic energy per mass (J/kg)
   double min_time = 2e-3;           // (s)
   double max_time = 0.01;           // (s)
-  int candidates = 16;              // drop positions tried per orientation (-)
+  int candidates = 32;              // drop positions tried per orientation (-)
   int orientations = 8;             // orientations tried per particle, lowest centre kept (-)
 };
 
