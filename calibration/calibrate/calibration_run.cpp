@@ -16,6 +16,7 @@
 #include "calibration/calibrate/screening.hpp"
 #include "calibration/calibrate/surrogate_search.hpp"
 #include "calibration/input_error.hpp"
+#include "calibration/bed/bed_output.hpp"
 #include "calibration/io/atomic_file.hpp"
 #include "calibration/io/sha256.hpp"
 #include "calibration/labdata/dataset_checks.hpp"
@@ -54,6 +55,9 @@ Shown shown(TargetKind k) {
     case TargetKind::median_stiffness: return {1e-3, "N/mm"};
     case TargetKind::strength_distance: return {1.0, "-"};
     case TargetKind::weibull_modulus: return {1.0, "-"};
+    case TargetKind::bed_force_curve:
+    case TargetKind::bed_product_curve: return {1.0, "-"};
+    case TargetKind::bed_t10: return {1.0, "%"};
   }
   return {1.0, ""};
 }
@@ -142,6 +146,8 @@ int run_calibration(CalibrationSpec spec, const CalibrationRunOptions& o, const 
       campaign_text += buf;
     }
   }
+  // The bed spec and its lab data set are part of the campaign too.
+  if (spec.bed.enabled) campaign_text += spec.bed.spec.source_text + "\n" + spec.bed.dataset_sha256 + "\n";
   const std::string spec_sha = io::sha256_hex(campaign_text);
 
   // --- The campaign folder and its store (rank 0). ---
@@ -239,6 +245,30 @@ int run_calibration(CalibrationSpec spec, const CalibrationRunOptions& o, const 
   }
   io::write_file_atomic(o.out / "material.toml", material_toml(spec, mp, dataset_sha));
 
+  // best_bed/: the best set's bed test again with its full record, in the `bpmcal bed` output
+  // layout (the report draws it against the lab record); its comparison must equal the stored one.
+  int mismatched = 0;
+  BedComparison best_bed = best.bed;
+  bool wrote_bed = false;
+  if (spec.bed.enabled && o.write_best) {
+    const BedTargetResult b = run_calibration_bed(spec.bed, mp, threads);
+    best_bed = compare_bed(spec.bed.measured, b);
+    auto same = [](double a, double c) { return a == c || (std::isnan(a) && std::isnan(c)); };
+    if (!same(best_bed.force_distance, best.bed.force_distance) || !same(best_bed.product_distance, best.bed.product_distance) ||
+        !same(best_bed.t10_percent, best.bed.t10_percent))
+      ++mismatched;
+    BedSpec bs = spec.bed.spec;
+    bs.material = mp.material;
+    bs.material_file = (o.out / "material.toml").string();
+    bs.options = spec.bed.setup().options;
+    bs.options.mass_scale = mp.options.mass_scale;
+    bs.options.snapshots = 0;
+    io::StagingDir stage(o.out / "best_bed");
+    write_bed_output(bs, b.run, stage.path());
+    stage.commit();
+    wrote_bed = true;
+  }
+
   // calibration.json
   JsonWriter w;
   w.begin_object();
@@ -260,6 +290,7 @@ int run_calibration(CalibrationSpec spec, const CalibrationRunOptions& o, const 
   w.member("templates", tnames);
   w.member("evaluations", static_cast<int>(ev.history().size()));
   w.member("virtual_tests_simulated", ev.simulated_tests());
+  w.member("bed_tests_simulated", ev.simulated_beds());
   w.member("tests_in_store_at_start", tests_at_open);
   w.member("ranks", mpi.size());
   w.member("run_time_s", wall);
@@ -332,6 +363,38 @@ int run_calibration(CalibrationSpec spec, const CalibrationRunOptions& o, const 
   w.end_array();
   w.member("objective", best.objective);
   w.member("best_evaluation", best.seq);
+  if (spec.bed.enabled) {
+    // The bed targets' measured and simulated curves at the best set (the report's figures).
+    const BedMeasured& bm = spec.bed.measured;
+    auto array = [&](const char* name, const std::vector<double>& v, double scale) {
+      w.key(name).begin_array();
+      for (double x : v) w.value(x * scale);
+      w.end_array();
+    };
+    w.key("bed").begin_object();
+    w.member("spec", spec.bed.spec_file.string());
+    w.member("dataset", spec.bed.dataset.string());
+    w.member("dataset_sha256", spec.bed.dataset_sha256);
+    w.member("record", bm.record);
+    w.member("best_dir", wrote_bed ? std::string("best_bed") : std::string());
+    w.member("energy_J_kg", bm.energy_J_kg);
+    w.member("measured_t10_percent", bm.t10_percent);
+    w.member("simulated_t10_percent", best_bed.t10_percent);
+    w.member("energy_reached", best_bed.energy_reached);
+    w.member("simulated_energy_J_kg", best_bed.specific_energy_J_kg);
+    w.member("t10_reference_mm", 1e3 * bm.t10_reference_m);
+    w.member("force_distance", best_bed.force_distance);
+    w.member("product_distance", best_bed.product_distance);
+    w.member("broken_bonds", best_bed.broken_bonds);
+    w.member("bonds", best_bed.bonds);
+    array("strains", bm.strains, 1.0);
+    array("measured_force_N", bm.force_N, 1.0);
+    array("simulated_force_N", best_bed.force_N, 1.0);
+    array("sieves_mm", bm.sieve_m, 1e3);
+    array("measured_passing_percent", bm.passing_percent, 1.0);
+    array("simulated_passing_percent", best_bed.passing_percent, 1.0);
+    w.end_object();
+  }
   w.key("screening").begin_object();
   w.member("ran", screening.ran);
   w.member("design", screening.design_label);
@@ -467,7 +530,6 @@ int run_calibration(CalibrationSpec spec, const CalibrationRunOptions& o, const 
 
   // best/: the best set's virtual tests with full records, through the batch runner (the same
   // tests, so the same outcomes: checked).
-  int mismatched = 0;
   if (o.write_best) {
     BatchPlan plan = ev.batch_plan();
     plan.id_prefix = "v";
@@ -484,16 +546,19 @@ int run_calibration(CalibrationSpec spec, const CalibrationRunOptions& o, const 
 
   // --- The table. ---
   out << "\nCalibrated " << spec.name << " in " << duration_text(wall) << " (" << ev.history().size()
-      << " evaluations, " << ev.simulated_tests() << " virtual tests simulated"
+      << " evaluations, " << ev.simulated_tests() << " virtual tests"
+      << (spec.bed.enabled ? " and " + std::to_string(ev.simulated_beds()) + " bed tests" : std::string()) << " simulated"
       << (ev.simulated_tests() < static_cast<int>(ev.history().size()) * spec.tests ? ", the rest from the store" : "")
       << "); best: evaluation " << best.seq << " (" << best.stage << "), objective " << num(best.objective) << "\n\n";
   out << "  target               measured     achieved   error\n";
   for (const auto& r : best.targets.rows) {
     const Shown s = shown(r.kind);
     char line[160];
-    if (r.kind == TargetKind::strength_distance)
-      std::snprintf(line, sizeof line, "  %-19s %9s %12.4f %7s  (W1 / measured mean)\n", target_name(r.kind), "0",
-                    r.achieved, "");
+    if (target_is_distance(r.kind))
+      std::snprintf(line, sizeof line, "  %-19s %9s %12.4f %7s  (%s)\n", target_name(r.kind), "0", r.achieved, "",
+                    r.kind == TargetKind::strength_distance ? "W1 / measured mean"
+                    : r.kind == TargetKind::bed_force_curve ? "RMS relative force at fixed strains"
+                                                            : "RMS passing fraction at the lab sieves");
     else
       std::snprintf(line, sizeof line, "  %-19s %9.3f %12.3f %+6.1f %%  %s\n", target_name(r.kind), r.measured * s.factor,
                     r.achieved * s.factor, 100.0 * r.residual, s.unit);
@@ -515,9 +580,12 @@ int run_calibration(CalibrationSpec spec, const CalibrationRunOptions& o, const 
   std::snprintf(ms, sizeof ms, "%.4g", mp.mass_scale);
   out << "  mass scale " << ms << " (wave-speed rule; density x this factor)\n";
   if (!refinement.note.empty()) out << "  " << refinement.note << "\n";
-  if (mismatched) out << "  WARNING: " << mismatched << " tests of best/ differ from the stored outcomes\n";
+  if (spec.bed.enabled && !best.bed.energy_reached)
+    out << "  note: the best set's bed test ended at " << num(best.bed.specific_energy_J_kg) << " J/kg, below the lab energy "
+        << num(spec.bed.measured.energy_J_kg) << " J/kg: bed_t10 is its final t10 (a lower bound)\n";
+  if (mismatched) out << "  WARNING: " << mismatched << " tests of best/ or best_bed/ differ from the stored outcomes\n";
   out << "wrote " << o.out.string() << " (" << spec.name << ".toml library record, calibration.json, material.toml, "
-      << "history.csv, best/, campaign.sqlite)";
+      << "history.csv, best/, " << (wrote_bed ? "best_bed/, " : "") << "campaign.sqlite)";
   if (!o.library.empty()) out << "; added " << spec.name << " to the library " << Library::resolve_root(o.library).string();
   out << "\n";
   return 0;

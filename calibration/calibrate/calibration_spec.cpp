@@ -7,6 +7,7 @@
 
 #include "calibration/input_error.hpp"
 #include "calibration/io/toml_keys.hpp"
+#include "calibration/io/sha256.hpp"
 #include "calibration/io/toml_reader.hpp"
 #include "calibration/calibrate/template_pruning.hpp"
 #include "calibration/protocols/cluster_source.hpp"
@@ -30,6 +31,13 @@ struct Reader : io::TomlReader {
 };
 
 }  // namespace
+
+BedTargetSetup BedCalibration::setup() const {
+  BedTargetSetup t{spec.templates, spec.geometry, spec.feed, spec.options, measured.sieve_m};
+  // t10 at the lab record's reference size, so both sides measure the same fraction.
+  if (std::isfinite(measured.t10_reference_m)) t.options.t10_reference_m = measured.t10_reference_m;
+  return t;
+}
 
 std::vector<const CalibParameter*> CalibrationSpec::free_parameters() const {
   std::vector<const CalibParameter*> f;
@@ -71,7 +79,7 @@ CalibrationSpec read_calibration_spec(const fs::path& path) {
   auto resolve = [&](const std::string& p) { return fs::path(p).is_absolute() ? fs::path(p) : dir / p; };
   io::reject_unknown_keys(s.file, root, "",
                           {"name", "description", "dataset", "base", "seed", "plan", "mass_scaling", "parameters",
-                           "targets", "screening", "fitting", "refinement", "budget"});
+                           "targets", "screening", "fitting", "refinement", "budget", "bed"});
   rd.text(root, "name", "", s.name);
   if (s.name.empty() || s.name.find_first_of("/\\ \t") != std::string::npos)
     rd.fail(root.get("name"), "name", "expected a material name without spaces or slashes");
@@ -212,6 +220,87 @@ CalibrationSpec read_calibration_spec(const fs::path& path) {
                  {TargetKind::strength_distance, 0.5}};
   }
   if (s.targets.empty()) rd.fail(root.get("targets"), "targets", "at least one target needs a positive weight");
+
+  // [bed]: a virtual bed test against one lab bed record, for the bed_* targets.
+  bool bed_target = false;
+  for (const auto& t : s.targets) bed_target = bed_target || target_is_bed(t.kind);
+  if (const toml::table* t = rd.table(root, "bed")) {
+    io::reject_unknown_keys(s.file, *t, "bed.", {"spec", "dataset", "record", "strains", "energy_J_kg"});
+    if (!bed_target)
+      rd.fail(t, "bed", "a [bed] table needs a bed target with a weight (bed_force_curve, bed_product_curve, bed_t10)");
+    BedCalibration& b = s.bed;
+    b.enabled = true;
+    std::string f;
+    rd.text(*t, "spec", "bed.", f);
+    if (f.empty()) rd.fail(t, "bed.spec", "expected the bpmcal bed spec file (data/bed/README.md)");
+    b.spec_file = resolve(f);
+    if (!fs::is_regular_file(b.spec_file)) rd.fail(t->get("spec"), "bed.spec", "no bed spec " + b.spec_file.string());
+    b.spec = read_bed_spec(b.spec_file);  // its own file:line: key errors
+    std::string d;
+    rd.text(*t, "dataset", "bed.", d);
+    if (d.empty()) rd.fail(t, "bed.dataset", "expected the lab bed data set folder (data/bed/README.md)");
+    b.dataset = resolve(d);
+    if (!fs::is_directory(b.dataset)) rd.fail(t->get("dataset"), "bed.dataset", "no bed data set folder " + b.dataset.string());
+    const BedDataset lab = read_bed_dataset(b.dataset);
+    const BedDatasetAnalysis an = analyse_bed_dataset(lab);
+    if (an.errors > 0) {
+      std::string first;
+      for (const auto& p : an.problems)
+        if (p.severity == Severity::error) {
+          first = p.text();
+          break;
+        }
+      rd.fail(t->get("dataset"), "bed.dataset",
+              "the bed data set fails its checks (" + std::to_string(an.errors) + " errors; first: " + first +
+                  "; bpmcal bed --check)");
+    }
+    if (lab.records.empty()) rd.fail(t->get("dataset"), "bed.dataset", "the bed data set has no records");
+    std::size_t rec = 0;
+    rd.text(*t, "record", "bed.", b.record);
+    if (!b.record.empty()) {
+      rec = lab.records.size();
+      for (std::size_t k = 0; k < lab.records.size(); ++k)
+        if (lab.records[k].id == b.record) rec = k;
+      if (rec == lab.records.size()) rd.fail(t->get("record"), "bed.record", "no record '" + b.record + "' in " + b.dataset.string());
+    }
+    b.record = lab.records[rec].id;
+    std::vector<double> strains;
+    if (const toml::node* n = t->get("strains")) {
+      if (!n->is_array() || n->as_array()->empty()) rd.fail(n, "bed.strains", "expected a list of bed strains (-)");
+      for (const auto& e : *n->as_array()) {
+        if (!e.is_number() || !(e.value<double>().value() > 0.0) || !(e.value<double>().value() < 1.0))
+          rd.fail(&e, "bed.strains", "expected strains between 0 and 1, ascending");
+        if (!strains.empty() && !(e.value<double>().value() > strains.back()))
+          rd.fail(&e, "bed.strains", "expected strains between 0 and 1, ascending");
+        strains.push_back(e.value<double>().value());
+      }
+    }
+    double energy = kNaN;
+    if (rd.number(*t, "energy_J_kg", "bed.", energy) && !(energy > 0.0))
+      rd.fail(t->get("energy_J_kg"), "bed.energy_J_kg", "expected a positive specific energy (J/kg)");
+    const std::string why = measure_bed_record(lab.records[rec], an.records[rec], strains, energy, b.measured);
+    if (!why.empty()) {
+      // A given strain the record cannot answer is the strains' fault, anything else the record's.
+      const bool strain_fault = t->get("strains") && (why.rfind("strain ", 0) == 0 || why.rfind("the record's force", 0) == 0);
+      rd.fail(t->get(strain_fault ? "strains" : "dataset"), strain_fault ? "bed.strains" : "bed.dataset", why);
+    }
+    for (const auto& w : s.targets)
+      if (w.kind == TargetKind::bed_t10 && !(b.measured.t10_percent > 0.0))
+        rd.fail(t->get("dataset"), "bed.dataset", "record " + b.record + " has t10 0 %: bed_t10 needs a relative error");
+    // The run must reach the largest compared strain when the piston stops at a strain.
+    const PistonOptions& po = b.spec.options.piston;
+    if (po.target == BedTarget::strain && !b.measured.strains.empty() &&
+        po.target_value < b.measured.strains.back() * (1.0 - 1e-9))
+      rd.fail(t->get("strains") ? t->get("strains") : t->get("spec"), t->get("strains") ? "bed.strains" : "bed.spec",
+              "the bed spec stops at strain " + std::to_string(po.target_value) + ", below the compared strain " +
+                  std::to_string(b.measured.strains.back()));
+    b.dataset_sha256 = io::sha256_tree(b.dataset);
+  } else if (bed_target) {
+    for (const auto& w : s.targets)
+      if (target_is_bed(w.kind))
+        rd.fail(root.get("targets"), std::string("targets.") + target_name(w.kind),
+                "a bed target needs a [bed] table (spec, dataset)");
+  }
 
   if (const toml::table* t = rd.table(root, "screening")) {
     io::reject_unknown_keys(s.file, *t, "screening.", {"enabled", "center_points", "alpha"});

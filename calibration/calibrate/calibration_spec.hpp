@@ -16,11 +16,15 @@
 //   [fitting]     lhs_runs, max_iterations, trust_shrink, tolerance, min_r2
 //   [refinement]  enabled, step, max_iterations
 //   [budget]      evaluations
+//   [bed]         spec = "bed.toml", dataset = "lab-bed-folder", record = "id", strains = [...],
+//                 energy_J_kg = ...   (only with a bed_* target; see BedCalibration)
 #include <cstdint>
 #include <filesystem>
 #include <string>
 #include <vector>
 
+#include "calibration/bed/bed_spec.hpp"
+#include "calibration/bed/bed_target.hpp"
 #include "calibration/calibrate/calibration_parameters.hpp"
 #include "calibration/calibrate/calibration_targets.hpp"
 #include "calibration/protocols/spb_config.hpp"
@@ -45,6 +49,21 @@ struct RefinementOptions {
   bool enabled = true;
   double step = 0.08;       // central-difference step (coded units)
   int max_iterations = 2;   // Ceres Levenberg-Marquardt iterations
+};
+
+// Bed-test targets (issue 8): one virtual bed test per evaluation, run from a `bpmcal bed` spec
+// with the evaluation's material in place of the spec's own (feed, seed, die, piston and
+// settling unchanged: the same particles for every parameter set, common random numbers), and
+// compared with one record of a lab bed data set (calibration/bed/bed_dataset.hpp).
+struct BedCalibration {
+  bool enabled = false;
+  std::filesystem::path spec_file;   // resolved
+  std::filesystem::path dataset;     // resolved
+  std::string record;                // the lab record compared with (default: the first)
+  BedSpec spec;                      // as read; its material is replaced per evaluation
+  BedMeasured measured;              // the record's targets
+  std::string dataset_sha256;        // io::sha256_tree of the lab folder (provenance, store key)
+  BedTargetSetup setup() const;      // the spec's test, sieved and t10-referenced as the lab record
 };
 
 struct CalibrationSpec {
@@ -73,6 +92,7 @@ struct CalibrationSpec {
   FittingOptions fitting;
   RefinementOptions refinement;
   int budget = 80;                   // evaluations (parameter sets), each `tests` virtual tests
+  BedCalibration bed;                // [bed]: enabled with a bed_* target
 
   std::vector<const CalibParameter*> free_parameters() const;
 };

@@ -19,6 +19,9 @@ constexpr TargetInfo kTargets[] = {
     {TargetKind::median_compression, "median_compression", "-"},
     {TargetKind::median_stiffness, "median_stiffness", "N/m"},
     {TargetKind::strength_distance, "strength_distance", "-"},
+    {TargetKind::bed_force_curve, "bed_force_curve", "-"},
+    {TargetKind::bed_product_curve, "bed_product_curve", "-"},
+    {TargetKind::bed_t10, "bed_t10", "%"},
 };
 
 double sd_of(const std::vector<double>& v, double mean) {
@@ -64,6 +67,14 @@ bool parse_target(const std::string& s, TargetKind& k) {
       return true;
     }
   return false;
+}
+
+bool target_is_distance(TargetKind k) {
+  return k == TargetKind::strength_distance || k == TargetKind::bed_force_curve || k == TargetKind::bed_product_curve;
+}
+
+bool target_is_bed(TargetKind k) {
+  return k == TargetKind::bed_force_curve || k == TargetKind::bed_product_curve || k == TargetKind::bed_t10;
 }
 
 std::string target_names() {
@@ -127,7 +138,7 @@ double wasserstein1(const std::vector<double>& a, const std::vector<double>& b) 
 }
 
 TargetEvaluation evaluate_targets(const StrengthSample& m, const StrengthSample& s,
-                                  const std::vector<TargetWeight>& weights) {
+                                  const std::vector<TargetWeight>& weights, const BedAchieved* bed) {
   TargetEvaluation ev;
   ev.objective = 0.0;
   auto se_mean = [](double sd, int n) { return n > 1 && std::isfinite(sd) ? sd / std::sqrt(n) : kNaN; };
@@ -174,9 +185,23 @@ TargetEvaluation evaluate_targets(const StrengthSample& m, const StrengthSample&
         mse = se_mean(m.sd_strength, m.broken) / m.mean_strength;
         sse = s.broken > 1 ? se_mean(s.sd_strength, s.broken) / m.mean_strength : kNaN;
         break;
+      // One bed test per evaluation gives no sampling error of its own: se stays NaN and the
+      // refinement's standardisation falls back to its fixed 5 % (refinement.cpp).
+      case TargetKind::bed_force_curve:
+        row.measured = 0.0;
+        row.achieved = bed ? bed->force_distance : kNaN;
+        break;
+      case TargetKind::bed_product_curve:
+        row.measured = 0.0;
+        row.achieved = bed ? bed->product_distance : kNaN;
+        break;
+      case TargetKind::bed_t10:
+        row.measured = bed ? bed->measured_t10_percent : kNaN;
+        row.achieved = bed ? bed->t10_percent : kNaN;
+        break;
     }
     if (std::isfinite(row.achieved) && std::isfinite(row.measured)) {
-      if (w.kind == TargetKind::strength_distance) {
+      if (target_is_distance(w.kind)) {
         row.residual = row.achieved;
         row.se = std::hypot(mse, sse);
       } else {

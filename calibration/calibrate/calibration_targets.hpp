@@ -10,6 +10,11 @@
 //   median_stiffness     median secant stiffness to breakage (N/m)
 //   strength_distance    Wasserstein-1 distance between the measured and simulated strength
 //                        distributions (broken rocks), divided by the measured mean (-)
+//   bed_force_curve      RMS relative piston-force error at fixed bed strains (-), a distance
+//   bed_product_curve    RMS error of the product's passing fraction at the lab sieves (-), a distance
+//   bed_t10              t10 (%) at the lab bed record's specific energy
+// The bed targets compare one virtual bed test (the spec's [bed] table, calibration/bed/
+// bed_target.hpp) with one lab bed record; the evaluator supplies them as a BedAchieved.
 //
 // Residuals: relative, r = (simulated - measured) / measured (the distance is its own residual),
 // the objective sum w r^2. For uncertainty, each residual also has a standard error (measured
@@ -24,12 +29,17 @@
 namespace bpmcal::calib {
 
 enum class TargetKind { mean_strength, weibull_modulus, weibull_scale, median_compression, median_stiffness,
-                        strength_distance };
-inline constexpr int kTargetKinds = 6;
+                        strength_distance, bed_force_curve, bed_product_curve, bed_t10 };
+inline constexpr int kTargetKinds = 9;
 const char* target_name(TargetKind k);
 const char* target_units(TargetKind k);   // of the value in SI ("Pa", "-", "N/m")
 bool parse_target(const std::string& s, TargetKind& k);
 std::string target_names();
+// A distance is zero at a perfect fit: its residual is its value (measured 0), and surrogates
+// model it as it is (not its log).
+bool target_is_distance(TargetKind k);
+// Needs the spec's [bed] table (a virtual bed test per evaluation).
+bool target_is_bed(TargetKind k);
 
 // The statistics of one set of rocks that the targets read.
 struct StrengthSample {
@@ -72,7 +82,15 @@ struct TargetEvaluation {
 // A target that cannot be computed (fewer than 3 broken rocks) counts as this residual.
 inline constexpr double kFailedResidual = 3.0;
 
+// The bed test's share of one evaluation (calibration/bed/bed_target.hpp's BedComparison).
+struct BedAchieved {
+  double force_distance = kNaN, product_distance = kNaN;
+  double t10_percent = kNaN;           // simulated, at the lab energy
+  double measured_t10_percent = kNaN;  // the lab record's
+};
+
+// `bed` may be null when no bed target is weighted; a bed target without it fails.
 TargetEvaluation evaluate_targets(const StrengthSample& measured, const StrengthSample& simulated,
-                                  const std::vector<TargetWeight>& weights);
+                                  const std::vector<TargetWeight>& weights, const BedAchieved* bed = nullptr);
 
 }  // namespace bpmcal::calib

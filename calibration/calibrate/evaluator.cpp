@@ -28,6 +28,57 @@ std::string targets_json(const TargetEvaluation& t) {
 
 }  // namespace
 
+BedTargetResult run_calibration_bed(const BedCalibration& bed, const MaterialPoint& mp, int threads) {
+  BedTargetSetup setup = bed.setup();
+  setup.options.mass_scale = mp.options.mass_scale;  // the SPB tests' wave-speed rule (calibrate/README.md)
+  setup.options.threads = std::max(1, threads);
+  setup.options.snapshots = 0;
+  return run_bed_target(mp.material, setup, bed.measured.energy_J_kg);
+}
+
+OutcomeArray bed_row(const BedComparison& c) {
+  OutcomeArray a{};
+  a.fill(0.0);
+  a[0] = c.ok ? 1.0 : 0.0;
+  a[1] = c.force_distance;
+  a[2] = c.product_distance;
+  a[3] = c.t10_percent;
+  a[4] = c.energy_reached ? 1.0 : 0.0;
+  a[5] = c.specific_energy_J_kg;
+  a[6] = c.t10_final;
+  a[7] = c.broken_bonds;
+  a[8] = c.bonds;
+  a[9] = c.spheres;
+  a[10] = c.steps;
+  return a;
+}
+
+BedComparison bed_from_row(const OutcomeArray& a) {
+  BedComparison c;
+  c.ok = a[0] != 0.0;
+  c.force_distance = a[1];
+  c.product_distance = a[2];
+  c.t10_percent = a[3];
+  c.energy_reached = a[4] != 0.0;
+  c.specific_energy_J_kg = a[5];
+  c.t10_final = a[6];
+  c.broken_bonds = a[7];
+  c.bonds = a[8];
+  c.spheres = a[9];
+  c.steps = a[10];
+  return c;
+}
+
+BedAchieved bed_achieved(const BedComparison& c, const BedMeasured& m) {
+  BedAchieved b;
+  b.measured_t10_percent = m.t10_percent;
+  if (!c.ok) return b;  // a failed bed run fails its targets (kFailedResidual)
+  b.force_distance = c.force_distance;
+  b.product_distance = c.product_distance;
+  b.t10_percent = c.t10_percent;
+  return b;
+}
+
 Evaluator::Evaluator(const CalibrationSpec& spec, const StrengthSample& measured, const DetectionOptions& detection,
                      CampaignStore* store, const MpiContext& mpi, int threads)
     : spec_(spec), measured_(measured), detection_(detection), store_(store), mpi_(mpi), threads_(threads) {
@@ -171,7 +222,40 @@ EvaluationResult Evaluator::evaluate(const std::vector<double>& coded_in, const 
 
   for (const auto& a : out) r.outcomes.push_back(TestOutcome::from_array(a));
   r.sample = sample_of(r.outcomes);
-  r.targets = evaluate_targets(measured_, r.sample, spec_.targets);
+  BedAchieved bed;
+  if (spec_.bed.enabled) {
+    // Test number n of the evaluation is its bed test (the SPB tests are 0 .. n-1).
+    std::vector<double> row;
+    for (std::size_t i = 0; i + stride <= cached.size(); i += stride)
+      if (static_cast<int>(cached[i]) == n) row.assign(cached.begin() + static_cast<long>(i + 1), cached.begin() + static_cast<long>(i + stride));
+    const bool stored = !row.empty();
+    r.from_store = r.from_store && stored;
+    if (!stored) {
+      std::string failure_text;
+      if (mpi_.root()) {
+        try {
+          const BedTargetResult b = run_calibration_bed(spec_.bed, mp, threads_);
+          const OutcomeArray a = bed_row(compare_bed(spec_.bed.measured, b));
+          row.assign(a.begin(), a.end());
+          if (store_) store_->put_test(r.key, n, a);
+        } catch (const std::exception& e) {
+          failure_text = e.what();
+        }
+      }
+      if (mpi_.any(!failure_text.empty())) {
+        if (!failure_text.empty()) throw std::runtime_error("bed test: " + failure_text);
+        throw std::runtime_error("the bed test failed on rank 0");
+      }
+      mpi_.broadcast(row);
+      ++simulated_beds_;
+    }
+    OutcomeArray a{};
+    std::copy(row.begin(), row.end(), a.begin());
+    r.has_bed = true;
+    r.bed = bed_from_row(a);
+    bed = bed_achieved(r.bed, spec_.bed.measured);
+  }
+  r.targets = evaluate_targets(measured_, r.sample, spec_.targets, spec_.bed.enabled ? &bed : nullptr);
   r.objective = r.targets.objective;
   r.seq = static_cast<int>(history_.size()) + 1;
   if (mpi_.root() && store_) {

@@ -12,6 +12,11 @@
 // same next step. Rank 0 writes each of its tests to the store as it finishes and the others'
 // after the gather. A test depends only on its own inputs, so the result is the same for any
 // number of ranks and threads.
+//
+// Bed targets ([bed] in the spec): after the SPB tests, rank 0 runs the one bed test of the
+// parameter set (OpenMP over this rank's threads; the result does not depend on their number),
+// stores its comparison with the lab record as test number `tests` of the evaluation (the
+// BedComparison's scalars packed into an outcome row, see bed_row) and broadcasts it.
 #include <functional>
 #include <string>
 #include <vector>
@@ -28,6 +33,8 @@ struct EvaluationResult {
   std::string key, stage;
   std::vector<double> coded, natural;   // free parameters
   std::vector<TestOutcome> outcomes;    // in test order
+  bool has_bed = false;
+  BedComparison bed;                    // scalars only (the curves are not stored)
   StrengthSample sample;
   TargetEvaluation targets;
   double objective = 0.0;
@@ -58,6 +65,7 @@ public:
   const std::vector<BatchTest>& plan() const { return tests_; }
   const BatchPlan& batch_plan() const { return plan_; }
   int simulated_tests() const { return simulated_; }
+  int simulated_beds() const { return simulated_beds_; }
 
   int planned = 0;  // for the progress line, set by the driver
   std::function<void(const ProgressInfo&)> progress;
@@ -73,6 +81,15 @@ private:
   std::vector<BatchTest> tests_;
   std::vector<EvaluationResult> history_;
   int simulated_ = 0;
+  int simulated_beds_ = 0;
 };
+
+// The bed test of material `mp` against the lab record, with the spec's setup (the CLI and the
+// campaign's best_bed/ use the full result).
+BedTargetResult run_calibration_bed(const BedCalibration& bed, const MaterialPoint& mp, int threads);
+// A BedComparison's scalars as a store row and back.
+OutcomeArray bed_row(const BedComparison& c);
+BedComparison bed_from_row(const OutcomeArray& a);
+BedAchieved bed_achieved(const BedComparison& c, const BedMeasured& m);
 
 }  // namespace bpmcal::calib

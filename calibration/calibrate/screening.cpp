@@ -17,7 +17,7 @@ namespace {
 // used as it is: it is near zero where the fit is good).
 double response_value(const TargetRow& r) {
   if (!std::isfinite(r.achieved)) return kNaN;
-  if (r.kind == TargetKind::strength_distance) return r.achieved;
+  if (target_is_distance(r.kind)) return r.achieved;
   return r.achieved > 0.0 ? std::log(r.achieved) : kNaN;
 }
 

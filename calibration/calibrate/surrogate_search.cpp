@@ -16,7 +16,7 @@ namespace {
 
 double response_of(const TargetRow& r) {
   if (!std::isfinite(r.achieved)) return kNaN;
-  if (r.kind == TargetKind::strength_distance) return r.achieved;
+  if (target_is_distance(r.kind)) return r.achieved;
   return r.achieved > 0.0 ? std::log(r.achieved) : kNaN;
 }
 
@@ -98,7 +98,7 @@ double objective_from(const std::vector<TargetWeight>& w, const std::vector<doub
   double obj = 0.0;
   for (std::size_t t = 0; t < w.size(); ++t) {
     double r;
-    if (w[t].kind == TargetKind::strength_distance) r = std::max(0.0, pred[t]);
+    if (target_is_distance(w[t].kind)) r = std::max(0.0, pred[t]);
     else r = (std::exp(pred[t]) - measured[t]) / measured[t];
     obj += w[t].weight * r * r;
   }
