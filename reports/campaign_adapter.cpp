@@ -209,7 +209,7 @@ double coded_of(const CampaignParameter& p, double v) {
 
 double surrogate_objective(const CampaignView& c, const std::vector<double>& u) {
   // calibration/calibrate: r = (exp(ln-prediction) - measured) / measured, or the distance itself
-  // (never below 0) for strength_distance; objective = sum of w r^2.
+  // (never below 0) for the distances (strength_distance, bed_force_curve, bed_product_curve); objective = sum of w r^2.
   double obj = 0;
   for (const auto& t : c.targets) {
     const SurrogateView* s = nullptr;
@@ -218,7 +218,7 @@ double surrogate_objective(const CampaignView& c, const std::vector<double>& u) 
     }
     if (!s) return std::nan("");
     const double pred = s->predict(u);
-    const double r = t.name == "strength_distance" ? std::max(0.0, pred) : (std::exp(pred) - t.measured) / t.measured;
+    const double r = is_distance_target(t.name) ? std::max(0.0, pred) : (std::exp(pred) - t.measured) / t.measured;
     obj += t.weight * r * r;
   }
   return obj;

@@ -210,7 +210,7 @@ std::vector<Figure> target_surface_figures(const CampaignView& c) {
   for (const auto& s : c.surrogates) {
     const CampaignTarget* t = target_named(c, s.target);
     const DisplayUnit du = target_display_unit(s.target, t ? t->units : "-");
-    const bool direct = s.target == "strength_distance";
+    const bool direct = is_distance_target(s.target);
     const Grid2D g = surface_grid(*a, [&](const std::vector<double>& u) {
       const double p = s.predict(u);
       return direct ? p : std::exp(p) * du.factor;
@@ -319,7 +319,7 @@ void add_campaign_overview(HtmlReport& r, const CampaignView& c, const std::stri
   r.section("Targets: achieved against measured");
   r.paragraph("The statistics of the measured data set the campaign matched, and what the best parameter set "
               "achieved in its virtual tests. The residual r is the relative error (the distance itself for "
-              "strength_distance); the objective is Σ w r².");
+              "the distances strength_distance, bed_force_curve and bed_product_curve); the objective is Σ w r².");
   Table tt;
   tt.caption = "Targets at the best evaluation.";
   tt.columns = {{"Target", "", false},         {"Units", "", false},   {"Measured", "", true},
@@ -327,7 +327,7 @@ void add_campaign_overview(HtmlReport& r, const CampaignView& c, const std::stri
                 {"|Error| / std. error", "–", true}, {"Weight", "–", true}};
   for (const auto& x : c.targets) {
     const DisplayUnit du = target_display_unit(x.name, x.units);
-    const bool distance = x.name == "strength_distance";
+    const bool distance = is_distance_target(x.name);
     const double err = !distance && x.measured != 0 ? 100.0 * (x.achieved - x.measured) / x.measured : std::nan("");
     const double se = 100.0 * x.standard_error;
     tt.rows.push_back({x.name, du.unit, distance ? "0" : fmt(x.measured * du.factor, 4), fmt(x.achieved * du.factor, 4),
@@ -394,7 +394,7 @@ void add_campaign_search(HtmlReport& r, const CampaignView& c) {
       fits += (fits.empty() ? "" : "; ") + s.target + ": R² = " + fmt(s.r2, 3) + ", predicted R² = " + fmt(s.r2_pred, 3) +
               " (" + std::to_string(s.points) + " points)";
     }
-    r.paragraph("Quadratic surrogates of the targets (of their logarithms, except strength_distance) fitted by the "
+    r.paragraph("Quadratic surrogates of the targets (of their logarithms, except the distances) fitted by the "
                 "search, over the first two active parameters " + c.active[0] + " and " + c.active[1] + held_text(c) +
                 ". Fits: " + fits + ".");
     if (weak) {

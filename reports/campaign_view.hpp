@@ -10,6 +10,12 @@
 
 namespace bpmcal::reports {
 
+// Targets whose value is a distance (zero at a perfect fit): the residual is the value itself and
+// the surrogate models it directly (calibration/calibrate/calibration_targets.hpp).
+inline bool is_distance_target(const std::string& name) {
+  return name == "strength_distance" || name == "bed_force_curve" || name == "bed_product_curve";
+}
+
 struct CampaignParameter {
   std::string name, units;  // units as in the spec ("Pa", "N/m3", "-")
   double value = 0;         // calibrated value

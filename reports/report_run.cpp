@@ -1,6 +1,8 @@
 #include "reports/report_run.hpp"
 
 #include <algorithm>
+#include <fstream>
+#include <sstream>
 
 #include "calibration/input_error.hpp"
 #include "calibration/doe/design_csv.hpp"
@@ -9,6 +11,7 @@
 #include "calibration/labdata/dataset_checks.hpp"
 #include "calibration/labdata/dataset_import.hpp"
 #include "calibration/labdata/dataset_statistics.hpp"
+#include "reports/bed_section.hpp"
 #include "reports/campaign_adapter.hpp"
 #include "reports/campaign_section.hpp"
 #include "reports/dataset_adapter.hpp"
@@ -19,9 +22,18 @@
 #include "doe/analysis.hpp"
 #include "doe/design_error.hpp"
 #include "reports/html_report.hpp"
+#include "reports/json_value.hpp"
 
 namespace bpmcal::reports {
 namespace {
+
+std::string read_text(const std::filesystem::path& f) {
+  std::ifstream in(f, std::ios::binary);
+  if (!in) throw InputError(f.string(), 0, "", "cannot read");
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
 
 // "mean_strength_MPa" -> {"mean strength", "MPa"}: the unit is the part after the last '_' when
 // the file follows the units-in-headers rule; a name without '_' has no unit.
@@ -52,9 +64,12 @@ ReportSummary run_report(const ReportOptions& o) {
   if (o.simulated && !o.dataset && !o.campaign) {
     throw InputError(o.simulated->string(), 0, "--simulated", "needs --dataset DIR, the measured data set to compare with");
   }
-  if (!o.dataset && !o.design && !o.campaign) {
+  if (!o.dataset && !o.design && !o.campaign && !o.bed) {
     throw InputError("", 0, "report",
-                     "nothing to report: give --campaign DIR, --dataset DIR and/or --design FILE.csv --response NAME");
+                     "nothing to report: give --campaign DIR, --dataset DIR, --bed DIR and/or --design FILE.csv --response NAME");
+  }
+  if ((o.bed_lab || !o.bed_record.empty()) && !o.bed) {
+    throw InputError(o.bed_lab ? o.bed_lab->string() : "", 0, "--bed-lab", "needs --bed DIR, the bpmcal bed output folder to compare with");
   }
   if (o.design && o.responses.empty()) {
     throw InputError(o.design->string(), 0, "--response", "a design needs at least one --response column to analyse");
@@ -99,6 +114,33 @@ ReportSummary run_report(const ReportOptions& o) {
       report.note("The campaign folder has no best/ (calibrate --no-best?): no virtual tests to compare with the "
                   "measured data set.", "warning");
     }
+    // Bed targets: the best set's bed test (best_bed/) against the lab record it was fitted to.
+    std::optional<std::filesystem::path> campaign_bed, campaign_bed_lab;
+    std::string campaign_bed_record;
+    {
+      const JsonValue root = parse_json(read_text(json), json.string());
+      if (const JsonValue* b = root.find("bed"); b && b->type == JsonValue::Type::object) {
+        const JsonValue* dir = b->find("best_dir");
+        const JsonValue* lab = b->find("dataset");
+        const JsonValue* rec = b->find("record");
+        if (dir && dir->type == JsonValue::Type::string && !dir->text.empty()) campaign_bed = *o.campaign / dir->text;
+        if (lab && lab->type == JsonValue::Type::string) campaign_bed_lab = std::filesystem::path(lab->text);
+        if (rec && rec->type == JsonValue::Type::string) campaign_bed_record = rec->text;
+        if (campaign_bed_lab && !std::filesystem::exists(*campaign_bed_lab)) {
+          report.note("The campaign's lab bed data set '" + campaign_bed_lab->string() +
+                          "' is not there (paths are relative to the folder calibrate ran in): the bed figures show the "
+                          "simulation alone.", "warning");
+          campaign_bed_lab.reset();
+        }
+      }
+    }
+    if (campaign_bed) {
+      const BedView bv = read_bed_view(*campaign_bed, campaign_bed_lab, campaign_bed_record);
+      add_bed_section(report, bv, "Bed test of the best parameter set");
+      report.provenance("bed test of the best set", campaign_bed->string());
+      if (campaign_bed_lab) report.provenance("lab bed data set", campaign_bed_lab->string());
+      summary.parts.push_back("bed test " + campaign_bed->string());
+    }
     add_campaign_search(report, *campaign);
     add_dataset_sections(report, measured);
     if (sim) add_dataset_sections(report, *sim);
@@ -125,6 +167,15 @@ ReportSummary run_report(const ReportOptions& o) {
       summary.parts.push_back("simulated data set " + sim->name);
       subtitle += " against " + sim->name;
     }
+  }
+  if (o.bed) {
+    const BedView bv = read_bed_view(*o.bed, o.bed_lab, o.bed_record);
+    add_bed_section(report, bv);
+    report.provenance("bed test", o.bed->string());
+    if (o.bed_lab) report.provenance("lab bed data set", o.bed_lab->string());
+    summary.parts.push_back("bed test " + bv.name);
+    const std::string what = "Particle bed test " + bv.name + (bv.has_lab ? " against " + bv.lab_name : "");
+    subtitle = subtitle.empty() ? what : subtitle + "; " + what;
   }
   if (o.design) {
     const calib::DesignFile file = calib::read_design_csv(o.design->string());

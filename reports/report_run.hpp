@@ -22,6 +22,12 @@ struct ReportOptions {
   std::optional<std::filesystem::path> simulated;
   std::optional<std::filesystem::path> design;   // DoE design CSV with response columns
   std::vector<std::string> responses;            // response columns of the design to analyse
+  // A `bpmcal bed` output folder (issue 8): force/pressure-strain, product curve, t10-energy and
+  // broken-bond figures; against record `bed_record` (empty: the first) of the lab bed data set
+  // `bed_lab` when given. A campaign with bed targets adds its best_bed/ against its lab record.
+  std::optional<std::filesystem::path> bed;
+  std::optional<std::filesystem::path> bed_lab;
+  std::string bed_record;
   std::string title = "bpmcal report";
 };
 

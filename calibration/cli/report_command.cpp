@@ -1,4 +1,4 @@
-// `bpmcal report OUTDIR [--campaign DIR] [--dataset DIR [--simulated DIR]] [--design FILE.csv --response NAME ...] [--title T]`:
+// `bpmcal report OUTDIR [--campaign DIR] [--dataset DIR [--simulated DIR]] [--bed DIR [--bed-lab DIR]] [--design FILE.csv --response NAME ...] [--title T]`:
 // a self-contained HTML report (reports/report_run.hpp does the work).
 #include <iostream>
 
@@ -22,6 +22,9 @@ void setup_report(CLI::App& app) {
                   "Second SPB data set (e.g. virtual tests) compared with --dataset (with --campaign: instead of best/)");
   cmd->add_option("--design", opt->design, "DoE design CSV with measured response columns");
   cmd->add_option("--response", opt->responses, "Response column of --design to analyse (repeatable)");
+  cmd->add_option("--bed", opt->bed, "Output folder of bpmcal bed: force/pressure-strain, product curve, t10-energy, broken bonds");
+  cmd->add_option("--bed-lab", opt->bed_lab, "Lab bed data set (data/bed/README.md) drawn against --bed");
+  cmd->add_option("--bed-record", opt->bed_record, "Record of --bed-lab (default: the first)");
   cmd->add_option("--title", opt->title, "Report title")->capture_default_str();
   cmd->callback([opt]() {
     const reports::ReportSummary s = reports::run_report(*opt);

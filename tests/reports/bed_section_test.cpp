@@ -1,0 +1,231 @@
+// The bed part of a report: a hand-made `bpmcal bed` output folder and a lab record with known
+// numbers; the figures must carry exactly those numbers (at the pixels the axes map them to) and
+// the table the values derived by hand.
+#include <catch2/catch.hpp>
+
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <unistd.h>
+
+#include "calibration/bed/bed_dataset.hpp"
+#include "calibration/input_error.hpp"
+#include "reports/bed_section.hpp"
+#include "reports/number_format.hpp"
+#include "reports/report_run.hpp"
+#include "tests/reports/xml_check.hpp"
+
+using namespace bpmcal;
+using namespace bpmcal::reports;
+namespace fs = std::filesystem;
+
+namespace {
+
+fs::path scratch(const std::string& name) {
+  const fs::path d = fs::temp_directory_path() / ("bpmcal_bed_report_" + std::to_string(::getpid())) / name;
+  fs::remove_all(d);
+  fs::create_directories(d);
+  return d;
+}
+
+void put(const fs::path& f, const std::string& text) {
+  std::ofstream o(f);
+  o << text;
+}
+
+// A record: bed height 40 mm, 200 g, die 100 mm, a linear force ramp to F_end over 4 mm
+// (10 % strain), product 50 % passing 8 mm, 20 % passing 4 mm, 10 % passing 2 mm (pan).
+calib::BedRecord record(const std::string& id, double f_end_N) {
+  calib::BedRecord r;
+  r.id = id;
+  r.mass_kg = 0.2;
+  r.bed_height_m = 0.04;
+  r.die_diameter_m = 0.1;
+  r.t10_reference_m = 0.02;  // t10 = passing 2 mm
+  for (int k = 0; k <= 4; ++k) {
+    r.time_s.push_back(1e-3 * k);
+    r.displacement_m.push_back(1e-3 * k);
+    r.force_N.push_back(f_end_N * k / 4.0);
+  }
+  r.has_product = true;
+  r.product.sieve_m = {16e-3, 8e-3, 4e-3, 2e-3};
+  r.product.retained_kg = {0.0, 0.1, 0.06, 0.02, 0.02};  // passing 8: 50 %, 4: 20 %, 2: 10 %
+  return r;
+}
+
+void write_set(const fs::path& dir, const std::string& name, const calib::BedRecord& r) {
+  calib::BedDataset ds;
+  ds.info.name = name;
+  ds.info.die_diameter_m = 0.1;
+  ds.records.push_back(r);
+  calib::write_bed_dataset(ds, dir);
+}
+
+// A simulated folder: the record with F_end = 4 kN, plus series.csv and t10_energy.csv.
+fs::path sim_folder(const fs::path& root) {
+  const fs::path d = root / "sim";
+  fs::create_directories(d);
+  calib::BedRecord r = record("sim", 4000.0);
+  write_set(d, "tiny-sim", r);
+  put(d / "series.csv",
+      "time_s,travel_mm,force_N,pressure_MPa,strain,work_J,specific_energy_J_kg,broken_bonds\n"
+      "0.001,0,0,0,0,0,0,3\n0.002,1,1000,0.1273,0.025,0.5,2.5,5\n0.003,2,2000,0.2546,0.05,2,10,9\n"
+      "0.004,3,3000,0.382,0.075,4.5,22.5,12\n0.005,4,4000,0.509,0.1,8,40,20\n");
+  put(d / "t10_energy.csv",
+      "specific_energy_J_kg,t10_percent,strain,force_N,broken_bonds,fragments,largest_mass_fraction\n"
+      "10,2,0.05,2000,9,10,0.3\n40,10,0.1,4000,20,25,0.2\n");
+  return d;
+}
+
+std::string px(double v) { return format_px(v); }
+
+}  // namespace
+
+TEST_CASE("bed report: the figures carry the folder's numbers at their pixels") {
+  const fs::path root = scratch("figures");
+  const fs::path sim = sim_folder(root);
+  const fs::path lab = root / "lab";
+  fs::create_directories(lab);
+  write_set(lab, "tiny-lab", record("L1", 2000.0));
+  const BedView v = read_bed_view(sim, lab, "L1");
+  REQUIRE(v.has_lab);
+  // Strain = displacement / 40 mm; pressure = F / (pi 0.1^2 / 4) = F / 7.853982e-3 m2.
+  REQUIRE(v.sim.strain.size() == 5);
+  CHECK(v.sim.strain.back() == Approx(0.1));
+  CHECK(v.sim.force_kN.back() == Approx(4.0));
+  CHECK(v.sim.pressure_MPa.back() == Approx(4000.0 / 7.853981634e-3 * 1e-6));
+  CHECK(v.lab.force_kN.back() == Approx(2.0));
+  // The lab record's energy: trapezoid of a ramp to 2 kN over 4 mm = 4 J over 0.2 kg = 20 J/kg;
+  // t10 = passing at 2 mm = 10 %.
+  CHECK(v.lab_energy_J_kg == Approx(20.0));
+  CHECK(v.lab_t10_percent == Approx(10.0));
+  CHECK(v.final_t10_percent == Approx(10.0));
+  CHECK(v.broken_bonds.back() == 20.0);
+
+  // Force: the simulated end point (10 %, 4 kN) and the measured one (10 %, 2 kN) as path points.
+  {
+    const Figure f = bed_force_figure(v);
+    const std::string svg = f.svg("f");
+    REQUIRE_FALSE(test::check_xml(svg, false).error);
+    const PlotFrame fr = f.frame();
+    CHECK(svg.find("L" + px(fr.x(10.0)) + "," + px(fr.y(4.0))) != std::string::npos);
+    CHECK(svg.find("L" + px(fr.x(10.0)) + "," + px(fr.y(2.0))) != std::string::npos);
+    CHECK(svg.find("measured (L1)") != std::string::npos);
+  }
+  // Product: 50 % passing 8 mm for both (the same product), on a log size axis.
+  {
+    const Figure f = bed_product_figure(v);
+    const std::string svg = f.svg("p");
+    const PlotFrame fr = f.frame();
+    CHECK(svg.find(px(fr.x(8.0)) + "," + px(fr.y(50.0))) != std::string::npos);
+    CHECK(svg.find(px(fr.x(2.0)) + "," + px(fr.y(10.0))) != std::string::npos);
+    // log axis: 8 mm is halfway between 4 and 16 mm.
+    CHECK(fr.x(8.0) == Approx(0.5 * (fr.x(4.0) + fr.x(16.0))));
+  }
+  // t10 against energy: the simulated points and the lab's single point (20 J/kg, 10 %).
+  {
+    const Figure f = bed_t10_figure(v);
+    const std::string svg = f.svg("t");
+    const PlotFrame fr = f.frame();
+    CHECK(svg.find("M" + px(fr.x(10.0)) + "," + px(fr.y(2.0)) + "L" + px(fr.x(40.0)) + "," + px(fr.y(10.0))) !=
+          std::string::npos);
+    CHECK(svg.find(px(fr.x(20.0))) != std::string::npos);
+  }
+  // Broken bonds: a staircase 3 -> 5 at 2 ms (time in ms).
+  {
+    const Figure f = bed_bonds_figure(v);
+    const std::string svg = f.svg("b");
+    const PlotFrame fr = f.frame();
+    CHECK(svg.find("M" + px(fr.x(1.0)) + "," + px(fr.y(3.0)) + "L" + px(fr.x(2.0)) + "," + px(fr.y(3.0)) + "L" +
+                   px(fr.x(2.0)) + "," + px(fr.y(5.0))) != std::string::npos);
+  }
+}
+
+TEST_CASE("bed report: bpmcal report --bed writes a well-formed page with the table") {
+  const fs::path root = scratch("page");
+  const fs::path sim = sim_folder(root);
+  const fs::path lab = root / "lab";
+  fs::create_directories(lab);
+  write_set(lab, "tiny-lab", record("L1", 2000.0));
+  ReportOptions o;
+  o.out_dir = root / "report";
+  o.bed = sim;
+  o.bed_lab = lab;
+  const ReportSummary s = run_report(o);
+  CHECK(s.figures == 5);
+  std::ifstream in(s.file);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  const std::string html = ss.str();
+  const auto check = test::check_xml(html, true);
+  INFO(check.error.value_or(""));
+  REQUIRE_FALSE(check.error);
+  // Table: bed height 40 mm, mass 200 g, max force 4 vs 2 kN, strain 10 %, energy 40 vs 20 J/kg,
+  // t10 10 vs 10 %, 20 broken bonds.
+  auto row = [&](const std::string& q, const std::string& sim_v, const std::string& lab_v) {
+    const std::string r = "<td>" + q + "</td><td class=\"num\">" + sim_v + "</td><td class=\"num\">" + lab_v + "</td>";
+    INFO(r);
+    CHECK(html.find(r) != std::string::npos);
+  };
+  row("Bed height at the contact threshold", "40", "");
+  row("Bed mass", "200", "");
+  row("Maximum piston force", "4", "2");
+  row("Maximum bed strain", "10", "10");
+  row("Specific energy", "40", "20");
+  row("t10", "10", "10");
+  row("Broken bonds", "20", "");
+  CHECK(html.find("Product size distribution") != std::string::npos);
+  CHECK(html.find("t10 against specific energy") != std::string::npos);
+  // Without the simulation's tables: one error naming the file, and no report.
+  fs::remove(sim / "t10_energy.csv");
+  o.out_dir = root / "report2";
+  CHECK_THROWS_WITH(run_report(o), Catch::Contains("t10_energy.csv"));
+  CHECK_FALSE(fs::exists(root / "report2" / "report.html"));
+  // A lab folder without --bed is refused.
+  ReportOptions bad;
+  bad.out_dir = root / "report3";
+  bad.bed_lab = lab;
+  CHECK_THROWS_WITH(run_report(bad), Catch::Contains("--bed"));
+}
+
+TEST_CASE("bed report: a campaign with bed targets adds its best bed against the lab record") {
+  const fs::path root = scratch("campaign");
+  const fs::path lab = root / "lab";
+  fs::create_directories(lab);
+  write_set(lab, "tiny-lab", record("L1", 2000.0));
+  const fs::path plain = root / "plain", with_bed = root / "with-bed";
+  const fs::path fixture = fs::path(BPMCAL_SOURCE_DIR) / "tests/reports/data/campaign";
+  fs::copy(fixture, plain, fs::copy_options::recursive);
+  fs::copy(fixture, with_bed, fs::copy_options::recursive);
+  {
+    std::ifstream in(with_bed / "calibration.json");
+    std::stringstream ss;
+    ss << in.rdbuf();
+    std::string j = ss.str();
+    const std::string at = "\"objective\": 0.000647972357248394,";
+    const auto p = j.find(at);
+    REQUIRE(p != std::string::npos);
+    j.insert(p + at.size(), "\n  \"bed\": {\"best_dir\": \"best_bed\", \"dataset\": \"" + lab.string() +
+                                "\", \"record\": \"L1\"},");
+    put(with_bed / "calibration.json", j);
+  }
+  const fs::path sim = sim_folder(root);
+  fs::copy(sim, with_bed / "best_bed", fs::copy_options::recursive);
+  ReportOptions o;
+  o.dataset = fs::path(BPMCAL_SOURCE_DIR) / "data/spb/kallered-synthetic";
+  o.campaign = plain;
+  o.out_dir = root / "r-plain";
+  const ReportSummary a = run_report(o);
+  o.campaign = with_bed;
+  o.out_dir = root / "r-bed";
+  const ReportSummary b = run_report(o);
+  CHECK(b.figures == a.figures + 5);
+  std::ifstream in(b.file);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  const std::string html = ss.str();
+  REQUIRE_FALSE(test::check_xml(html, true).error);
+  CHECK(html.find("Bed test of the best parameter set") != std::string::npos);
+  CHECK(html.find("against record L1 of the lab bed data set tiny-lab") != std::string::npos);
+  CHECK(html.find("<td>Maximum piston force</td><td class=\"num\">4</td><td class=\"num\">2</td>") != std::string::npos);
+}
