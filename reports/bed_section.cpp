@@ -109,6 +109,14 @@ BedView read_bed_view(const fs::path& sim_dir, const std::optional<fs::path>& la
   auto t10 = read_columns(sim_dir / "t10_energy.csv", {"specific_energy_J_kg", "t10_percent"});
   v.energy_J_kg = t10["specific_energy_J_kg"];
   v.t10_percent = t10["t10_percent"];
+  {
+    // Folders written before the column existed have no sieved t10.
+    std::ifstream in(sim_dir / "t10_energy.csv");
+    std::string header;
+    std::getline(in, header);
+    if (header.find("t10_sieved_percent") != std::string::npos)
+      v.t10_sieved_percent = read_columns(sim_dir / "t10_energy.csv", {"t10_sieved_percent"})["t10_sieved_percent"];
+  }
   v.final_energy_J_kg = v.energy_J_kg.empty() ? std::nan("") : v.energy_J_kg.back();
   v.final_t10_percent = v.t10_percent.empty() ? std::nan("") : v.t10_percent.back();
   if (lab_dir) {
@@ -178,8 +186,10 @@ Figure bed_product_figure(const BedView& v) {
 Figure bed_t10_figure(const BedView& v) {
   Figure f("t10 against specific energy", {"Specific energy E (J/kg)", ScaleKind::linear, {}, {}, true},
            {"t10 (%)", ScaleKind::linear, {}, {}, true});
-  f.line("simulated", v.energy_J_kg, v.t10_percent, {.colour = kSim});
+  f.line("simulated (fragments)", v.energy_J_kg, v.t10_percent, {.colour = kSim});
   f.scatter("", v.energy_J_kg, v.t10_percent, {.colour = kSim, .marker_size_px = 3.0});
+  if (!v.t10_sieved_percent.empty())
+    f.line("simulated (sieved, as the lab)", v.energy_J_kg, v.t10_sieved_percent, {.colour = kSim, .dash = "3 3"});
   if (v.has_lab && std::isfinite(v.lab_energy_J_kg) && std::isfinite(v.lab_t10_percent))
     f.scatter("measured (" + v.lab_record + ")", {v.lab_energy_J_kg}, {v.lab_t10_percent},
               {.colour = kLab, .marker = Marker::diamond, .marker_size_px = 6.0});
@@ -218,8 +228,9 @@ void add_bed_section(HtmlReport& r, const BedView& v, const std::string& heading
              "Piston pressure (force / die area) against bed strain."});
   r.figures({&product, &t10},
             {"Cumulative passing of the product (fragments sieved by equivalent diameter) and of the feed.",
-             "t10 (percent passing reference / 10) at each fragment analysis against the specific energy (piston work "
-             "/ bed mass); the lab gives one point, its final product."});
+             "t10 (percent finer than reference / 10) at each fragment analysis against the specific energy (piston "
+             "work / bed mass): from the fragments' masses, and read from them sieved on the product sieves as a lab "
+             "reads its product (the calibration compares that one); the lab gives one point, its final product."});
   r.figure(bonds, "Bonds broken since formation (settling included) against time, from the contact threshold on.");
 }
 

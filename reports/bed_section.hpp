@@ -29,7 +29,8 @@ struct BedView {
   std::string source;      // its path
   BedCurve sim;
   std::vector<double> time_ms, broken_bonds;           // series.csv
-  std::vector<double> energy_J_kg, t10_percent;        // t10_energy.csv
+  std::vector<double> energy_J_kg, t10_percent;        // t10_energy.csv (fragments' exact masses)
+  std::vector<double> t10_sieved_percent;              // read from the sieved fragments (empty in older folders)
   std::vector<double> sieve_mm, passing_percent;       // product (pan left out)
   std::vector<double> feed_sieve_mm, feed_passing_percent;
   double bed_height_mm = 0, mass_g = 0, final_energy_J_kg = 0, final_t10_percent = 0;

@@ -64,10 +64,12 @@ std::string bed_series_csv(const BedResult& r) {
 }
 
 std::string bed_t10_csv(const BedResult& r) {
-  std::string o = "specific_energy_J_kg,t10_percent,strain,force_N,broken_bonds,fragments,largest_mass_fraction\n";
+  std::string o =
+      "specific_energy_J_kg,t10_percent,strain,force_N,broken_bonds,fragments,largest_mass_fraction,t10_sieved_percent\n";
   for (const BedEnergyPoint& p : r.t10_curve)
     o += n(p.specific_energy_J_kg) + ',' + n(p.t10_percent) + ',' + n(p.strain) + ',' + n(p.force_N) + ',' +
-         std::to_string(p.broken_bonds) + ',' + std::to_string(p.fragments) + ',' + n(p.largest_mass_fraction) + '\n';
+         std::to_string(p.broken_bonds) + ',' + std::to_string(p.fragments) + ',' + n(p.largest_mass_fraction) + ',' +
+         n(p.t10_sieved_percent) + '\n';
   return o;
 }
 

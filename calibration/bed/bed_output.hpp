@@ -4,7 +4,8 @@
 // feeds/sim.csv), so `bpmcal bed --check OUT` and every comparison read the simulation exactly
 // as a measured test, plus the simulation's own tables:
 //   series.csv        time_s,travel_mm,force_N,pressure_MPa,strain,work_J,specific_energy_J_kg,broken_bonds
-//   t10_energy.csv    specific_energy_J_kg,t10_percent,strain,force_N,broken_bonds,fragments,largest_mass_fraction
+//   t10_energy.csv    specific_energy_J_kg,t10_percent,strain,force_N,broken_bonds,fragments,largest_mass_fraction,
+//                     t10_sieved_percent (t10 read from the fragments sieved on the product sieves)
 //   product_table.csv, feed_table.csv   sieve_mm,retained_g,retained_percent,passing_percent (pan: sieve 0)
 //   bond_breaks.csv   time_s,mode,x_mm,y_mm,z_mm,sigma_MPa,tau_MPa (every break, settling included)
 //   particles.csv     particle,template,size_mm,mass_g,spheres

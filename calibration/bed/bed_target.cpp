@@ -5,20 +5,21 @@
 
 namespace bpmcal::calib {
 
-double t10_at_energy(const std::vector<BedEnergyPoint>& c, double e, bool* reached) {
+double t10_at_energy(const std::vector<BedEnergyPoint>& c, double e, bool* reached, bool sieved) {
   if (reached) *reached = !c.empty() && c.back().specific_energy_J_kg >= e;
   if (c.empty()) return 0.0;
-  if (e <= c.front().specific_energy_J_kg) return c.front().t10_percent;
+  auto t10 = [sieved](const BedEnergyPoint& p) { return sieved ? p.t10_sieved_percent : p.t10_percent; };
+  if (e <= c.front().specific_energy_J_kg) return t10(c.front());
   for (std::size_t k = 1; k < c.size(); ++k) {
     const BedEnergyPoint& a = c[k - 1];
     const BedEnergyPoint& b = c[k];
     if (e <= b.specific_energy_J_kg) {
       const double span = b.specific_energy_J_kg - a.specific_energy_J_kg;
-      if (!(span > 0.0)) return b.t10_percent;
-      return a.t10_percent + (e - a.specific_energy_J_kg) / span * (b.t10_percent - a.t10_percent);
+      if (!(span > 0.0)) return t10(b);
+      return t10(a) + (e - a.specific_energy_J_kg) / span * (t10(b) - t10(a));
     }
   }
-  return c.back().t10_percent;
+  return t10(c.back());
 }
 
 BedTargetResult run_bed_target(const SpbMaterial& m, const BedTargetSetup& setup, double energy_J_kg) {
@@ -155,7 +156,7 @@ BedComparison compare_bed(const BedMeasured& m, const BedTargetResult& sim) {
     sum += std::pow((p - m.passing_percent[k]) / 100.0, 2);
   }
   if (!m.sieve_m.empty() && product.total_kg() > 0.0) c.product_distance = std::sqrt(sum / static_cast<double>(m.sieve_m.size()));
-  c.t10_percent = t10_at_energy(sim.run.t10_curve, m.energy_J_kg, &c.energy_reached);
+  c.t10_percent = t10_at_energy(sim.run.t10_curve, m.energy_J_kg, &c.energy_reached, true);
   return c;
 }
 

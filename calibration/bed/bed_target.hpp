@@ -42,7 +42,9 @@ struct BedTargetResult {
 
 // t10 (%) at specific energy `e` (J/kg) from the analysis points, linear interpolation; below the
 // first point its value, above the last point the last value (reached = false).
-double t10_at_energy(const std::vector<BedEnergyPoint>& curve, double e, bool* reached = nullptr);
+// sieved: read BedEnergyPoint::t10_sieved_percent (as a lab measures t10) instead of the
+// fragments' exact t10.
+double t10_at_energy(const std::vector<BedEnergyPoint>& curve, double e, bool* reached = nullptr, bool sieved = false);
 
 // Runs the setup with material `m` (setup and material must be validated).
 BedTargetResult run_bed_target(const SpbMaterial& m, const BedTargetSetup& setup, double energy_J_kg);
@@ -82,7 +84,8 @@ std::string measure_bed_record(const BedRecord& r, const BedRecordSummary& s, co
 //                      force error at the fixed strains (NaN when the run ends before the largest);
 //   product_distance = sqrt(mean_k ((P_sim(d_k) - P_lab(d_k)) / 100)^2), RMS of the passing
 //                      fraction at the lab sieves (P_sim by SieveAnalysis::passing_at);
-//   t10_percent      = simulated t10 at the lab energy (t10_at_energy; below it the run's last).
+//   t10_percent      = simulated t10 at the lab energy (t10_at_energy of the sieved t10, the
+//                      lab's way of reading it; below that energy the run's last).
 struct BedComparison {
   bool ok = false;
   double force_distance = kNaN;

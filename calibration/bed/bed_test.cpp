@@ -400,6 +400,8 @@ BedResult run_bed_test(const std::vector<ClusterTemplate>& templates, const SpbM
   const double ref = o.t10_reference_m > 0.0 ? o.t10_reference_m : feed_reference_size(feed.sieves);
   res.t10_reference_m = ref;
   const double bed_mass = res.bed_mass_kg;
+  const std::vector<double> sieves =
+      o.product_sieves_m.empty() ? default_product_sieves(feed.sieves, 2.0 * rmin) : o.product_sieves_m;
   const std::size_t between = o.snapshots > 2 ? o.snapshots - 2 : 0;
   const CompressionResult cr = compress_bed(
       w, 1, 0, res.die_area_m2, o.piston, top, [&bonds]() { return static_cast<std::uint32_t>(bonds.broken_count()); },
@@ -410,6 +412,7 @@ BedResult run_bed_test(const std::vector<ClusterTemplate>& templates, const SpbM
         p.force_N = s.force_N;
         p.specific_energy_J_kg = s.work_J / bed_mass;
         p.t10_percent = fa.t10(ref);
+        p.t10_sieved_percent = sieve_fragments(fa, sieves).passing_at(ref / 10.0);
         p.largest_mass_fraction = fa.largest_mass_fraction;
         p.fragments = fa.fragments.size();
         p.broken_bonds = s.broken_bonds;
@@ -427,8 +430,6 @@ BedResult run_bed_test(const std::vector<ClusterTemplate>& templates, const SpbM
   for (auto& fr : res.fragments.fragments) fr.mass /= o.mass_scale;
   res.fragments.total_mass /= o.mass_scale;
   res.t10_percent = res.fragments.t10(ref);
-  const std::vector<double> sieves =
-      o.product_sieves_m.empty() ? default_product_sieves(feed.sieves, 2.0 * rmin) : o.product_sieves_m;
   res.product = sieve_fragments(res.fragments, sieves);
   std::vector<double> fd, fm;
   for (const BedParticle& p : res.particles) {

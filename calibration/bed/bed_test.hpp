@@ -118,6 +118,10 @@ struct BedEnergyPoint {
   double largest_mass_fraction = 0.0;
   std::size_t fragments = 0;
   std::uint32_t broken_bonds = 0;
+  // t10 as a lab reads it: the fragments sieved on the product sieves, percent passing at
+  // reference / 10 by SieveAnalysis::passing_at (log-linear between sieves). The calibration
+  // compares this one with a lab record, so both sides are measured the same way.
+  double t10_sieved_percent = 0.0;
 };
 
 struct BedParticle {

@@ -72,8 +72,8 @@ fs::path sim_folder(const fs::path& root) {
       "0.001,0,0,0,0,0,0,3\n0.002,1,1000,0.1273,0.025,0.5,2.5,5\n0.003,2,2000,0.2546,0.05,2,10,9\n"
       "0.004,3,3000,0.382,0.075,4.5,22.5,12\n0.005,4,4000,0.509,0.1,8,40,20\n");
   put(d / "t10_energy.csv",
-      "specific_energy_J_kg,t10_percent,strain,force_N,broken_bonds,fragments,largest_mass_fraction\n"
-      "10,2,0.05,2000,9,10,0.3\n40,10,0.1,4000,20,25,0.2\n");
+      "specific_energy_J_kg,t10_percent,strain,force_N,broken_bonds,fragments,largest_mass_fraction,t10_sieved_percent\n"
+      "10,2,0.05,2000,9,10,0.3,3\n40,10,0.1,4000,20,25,0.2,12\n");
   return d;
 }
 
@@ -130,6 +130,9 @@ TEST_CASE("bed report: the figures carry the folder's numbers at their pixels") 
     CHECK(svg.find("M" + px(fr.x(10.0)) + "," + px(fr.y(2.0)) + "L" + px(fr.x(40.0)) + "," + px(fr.y(10.0))) !=
           std::string::npos);
     CHECK(svg.find(px(fr.x(20.0))) != std::string::npos);
+    // The sieved t10 line: (10, 3) to (40, 12).
+    CHECK(svg.find("M" + px(fr.x(10.0)) + "," + px(fr.y(3.0)) + "L" + px(fr.x(40.0)) + "," + px(fr.y(12.0))) !=
+          std::string::npos);
   }
   // Broken bonds: a staircase 3 -> 5 at 2 ms (time in ms).
   {

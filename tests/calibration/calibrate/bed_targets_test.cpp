@@ -104,7 +104,8 @@ TEST_CASE("bed targets: a lab record and a simulated bed give the hand-computed 
   }
   sim.run.product.sieve_m = {16e-3, 8e-3, 4e-3, 2e-3};
   sim.run.product.retained_kg = {0.0, 0.08, 0.06, 0.02, 0.04};  // passing 100, 60, 30, 20 %
-  sim.run.t10_curve = {{0.05, 0, 10.0, 2.0, 0, 0, 0}, {0.1, 0, 70.0, 10.0, 0, 0, 0}};
+  // (exact t10 of the fragments differs; the comparison reads the sieved one, as the lab's)
+  sim.run.t10_curve = {{0.05, 0, 10.0, 99.0, 0, 0, 0, 2.0}, {0.1, 0, 70.0, 99.0, 0, 0, 0, 10.0}};
   const BedComparison c = compare_bed(m, sim);
   CHECK(c.force_distance == Approx(0.1));
   // sqrt((0 + 0.1^2 + 0.1^2 + 0.1^2) / 4)
@@ -268,15 +269,23 @@ TEST_CASE("slow: a campaign with a bed target reports bed residuals that vanish 
   const EvaluationResult truth = ev.evaluate({0.0}, "test");
   REQUIRE(truth.has_bed);
   REQUIRE(truth.targets.rows.size() == 4);
-  CHECK(truth.targets.rows[1].kind == TargetKind::bed_force_curve);
-  CHECK(truth.targets.rows[1].achieved < 1e-9);
-  CHECK(truth.targets.rows[2].achieved < 1e-9);
-  // t10: fragments (simulation) against the lab's sieve curve read at reference / 10: finite,
-  // not equal (the curve is log-linear between sieves, the fragments are discrete).
-  CHECK(std::isfinite(truth.targets.rows[3].residual));
+  // Rows follow the spec's [targets] in toml++'s (sorted) key order.
+  auto row = [](const EvaluationResult& e, TargetKind k) {
+    for (const auto& r : e.targets.rows)
+      if (r.kind == k) return r;
+    FAIL("no row for " << target_name(k));
+    return TargetRow{};
+  };
+  CHECK(row(truth, TargetKind::bed_force_curve).achieved < 1e-9);
+  CHECK(row(truth, TargetKind::bed_product_curve).achieved < 1e-9);
+  CHECK(row(truth, TargetKind::bed_t10).measured == Approx(spec.bed.measured.t10_percent));
+  // t10 read from the sieved product on both sides; the lab's energy is the trapezoid of its
+  // samples, the run's the per-step wall work, so t10 at that energy is interpolated a hair
+  // away from the last analysis point.
+  CHECK(std::abs(row(truth, TargetKind::bed_t10).residual) < 0.02);
   // Bonds 3.2 times stronger (the top of the range): the bed breaks less, its force and t10 change.
   const EvaluationResult strong = ev.evaluate({1.0}, "test");
-  CHECK(strong.targets.rows[1].achieved > 1e-3);
+  CHECK(row(strong, TargetKind::bed_force_curve).achieved > 1e-3);
   CHECK(strong.bed.broken_bonds < truth.bed.broken_bonds);
   CHECK(strong.bed.t10_percent <= truth.bed.t10_percent);
 
