@@ -1,5 +1,7 @@
 #include "engine/pair_search.hpp"
 
+#include "engine/parallel_for.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -119,8 +121,7 @@ void find_pairs(const std::vector<Vec3>& x, const std::vector<double>& radius, d
     // spheres are looked at one by one (all j != i, unlisted ones only).
     const double cell = 1.0 / grid.inv_cell;
     const long nn = static_cast<long>(n);
-#pragma omp parallel for schedule(dynamic, 256) num_threads(threads)
-    for (long il = 0; il < nn; ++il) {
+    parallel_for_dynamic(nn, threads, [&](long il) {
       const std::size_t i = static_cast<std::size_t>(il);
       long cx, cy, cz;
       grid.cell_of(x[i], cx, cy, cz);
@@ -144,7 +145,7 @@ void find_pairs(const std::vector<Vec3>& x, const std::vector<double>& radius, d
             }
           }
       (*clearance)[i] = std::max(best, margin);
-    }
+    });
   }
 
   // Visits each j > i within reach of i, in cell order.
@@ -168,17 +169,15 @@ void find_pairs(const std::vector<Vec3>& x, const std::vector<double>& radius, d
 
   std::vector<std::uint32_t> count(n + 1, 0);
   const long nn = static_cast<long>(n);
-#pragma omp parallel for schedule(dynamic, 256) num_threads(threads)
-  for (long i = 0; i < nn; ++i) {
+  parallel_for_dynamic(nn, threads, [&](long i) {
     std::uint32_t c = 0;
     visit(static_cast<std::size_t>(i), [&](std::uint32_t) { ++c; });
     count[static_cast<std::size_t>(i) + 1] = c;
-  }
+  });
   for (std::size_t k = 0; k < n; ++k) count[k + 1] += count[k];
   out.i.resize(count[n]);
   out.j.resize(count[n]);
-#pragma omp parallel for schedule(dynamic, 256) num_threads(threads)
-  for (long i = 0; i < nn; ++i) {
+  parallel_for_dynamic(nn, threads, [&](long i) {
     const std::size_t b = count[static_cast<std::size_t>(i)];
     std::size_t e = b;
     visit(static_cast<std::size_t>(i), [&](std::uint32_t j) {
@@ -186,7 +185,7 @@ void find_pairs(const std::vector<Vec3>& x, const std::vector<double>& radius, d
       out.j[e++] = j;
     });
     std::sort(out.j.begin() + static_cast<long>(b), out.j.begin() + static_cast<long>(e));
-  }
+  });
 }
 
 PairIndexList pairs_within(const Spheres& s, double factor, double margin, int threads) {

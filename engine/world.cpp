@@ -8,6 +8,7 @@
 
 #include "engine/hertz_mindlin.hpp"
 #include "engine/pair_kernel.hpp"
+#include "engine/parallel_for.hpp"
 #include "engine/time_step.hpp"
 
 namespace bpmcal::engine {
@@ -23,14 +24,13 @@ std::array<double, K> chunked_sum(std::size_t n, int threads, std::vector<double
   const std::size_t chunks = (n + kChunk - 1) / kChunk;
   if (scratch.size() < chunks * K) scratch.resize(chunks * K);
   const long nc = static_cast<long>(chunks);
-#pragma omp parallel for schedule(static) num_threads(threads) if (threads > 1 && chunks > 1)
-  for (long c = 0; c < nc; ++c) {
+  parallel_for(nc, threads > 1 && chunks > 1 ? threads : 1, [&](long c) {
     std::array<double, K> acc{};
     const std::size_t b = static_cast<std::size_t>(c) * kChunk;
     const std::size_t e = std::min(n, b + kChunk);
     for (std::size_t k = b; k < e; ++k) f(k, acc);
     for (int q = 0; q < K; ++q) scratch[static_cast<std::size_t>(c) * K + q] = acc[q];
-  }
+  });
   std::array<double, K> total{};
   for (std::size_t c = 0; c < chunks; ++c)
     for (int q = 0; q < K; ++q) total[q] += scratch[c * K + q];
@@ -229,21 +229,27 @@ void stage_predict(World& w) {
   // Largest squared move, and the largest excess over the pair and wall allowances (> 0: stale);
   // maxima do not depend on the order, so neither on the thread count.
   double m2 = 0.0, pair_excess = -1.0, wall_excess = -1.0;
-#pragma omp parallel for schedule(static) num_threads(w.params.threads) if (par(w, s.size())) reduction(max : m2, pair_excess, wall_excess)
-  for (long k = 0; k < n; ++k) {
+  auto drift = [&](long k, double& mm, double& pe, double& we) {
     if (s.inv_mass[k] > 0.0) {
       s.v[k] += h * (s.f[k] * s.inv_mass[k] + g);
       s.x[k] += dt * s.v[k];
     }
     s.w[k] += h * s.inv_inertia[k] * s.t[k];
     const double d2 = (s.x[k] - xb[k]).squaredNorm();
-    m2 = std::max(m2, d2);
-    pair_excess = std::max(pair_excess, d2 - allow2[k]);
+    mm = std::max(mm, d2);
+    pe = std::max(pe, d2 - allow2[k]);
     if (walls) {
       const double slack = clear[k] - wall_move;
       const double dw2 = (s.x[k] - xw[k]).squaredNorm();
-      wall_excess = std::max(wall_excess, slack > 0.0 ? dw2 - slack * slack : 1.0);
+      we = std::max(we, slack > 0.0 ? dw2 - slack * slack : 1.0);
     }
+  };
+  if (par(w, s.size())) {
+#pragma omp parallel for schedule(static) num_threads(w.params.threads) reduction(max : m2, pair_excess, wall_excess)
+    for (long k = 0; k < n; ++k) drift(k, m2, pair_excess, wall_excess);
+  } else {
+    // parallel_for.hpp: no OpenMP region at all on one thread.
+    for (long k = 0; k < n; ++k) drift(k, m2, pair_excess, wall_excess);
   }
   w.max_move = std::sqrt(m2);
   w.pairs_stale = pair_excess > 0.0;
@@ -403,8 +409,7 @@ void gather_pair_loads(World& w) {
   const PairContacts::Load* __restrict load = p.load.data();
   Vec3* __restrict fo = s.f.data();
   Vec3* __restrict to = s.t.data();
-#pragma omp parallel for schedule(static) num_threads(w.params.threads) if (par(w, s.size()))
-  for (long q = 0; q < n; ++q) {
+  parallel_for(n, par(w, s.size()) ? w.params.threads : 1, [&](long q) {
     Vec3 f = Vec3::Zero(), t = Vec3::Zero();
     for (std::uint32_t r = off[q]; r < off[q + 1]; ++r) {
       const std::uint32_t ref = refs[r];
@@ -419,7 +424,7 @@ void gather_pair_loads(World& w) {
     }
     fo[q] = f;
     to[q] = t;
-  }
+  });
 }
 
 }  // namespace
@@ -458,13 +463,12 @@ void stage_contacts(World& w) {
     args.f = fo;
     args.t = to;
   }
-#pragma omp parallel for schedule(static) num_threads(w.params.threads) if (gather)
-  for (long c = 0; c < chunks; ++c) {
+  parallel_for(chunks, gather ? w.params.threads : 1, [&](long c) {
     const long kend = std::min(np, (c + 1) * static_cast<long>(kChunk));
     const std::array<double, 4> e = pair_forces(args, c * static_cast<long>(kChunk), kend);
     double* out = &p.chunk_energy[4 * static_cast<std::size_t>(c)];
     for (int q = 0; q < 4; ++q) out[q] = e[q];
-  }
+  });
 
   if (gather) gather_pair_loads(w);
 
@@ -473,8 +477,7 @@ void stage_contacts(World& w) {
     const Wall& wl = w.walls[wq];
     WallContacts& c = w.wall_contacts[wq];
     const long m = static_cast<long>(c.sphere.size());
-#pragma omp parallel for schedule(static) num_threads(w.params.threads) if (par(w, c.sphere.size()))
-    for (long e = 0; e < m; ++e) {
+    parallel_for(m, par(w, c.sphere.size()) ? w.params.threads : 1, [&](long e) {
       const std::uint32_t k = c.sphere[e];
       const WallProximity pr = wall_proximity(wl, c.patch[e], s.x[k]);
       const double r = s.radius[k];
@@ -482,7 +485,7 @@ void stage_contacts(World& w) {
         c.touching[e] = 0;
         c.shear[e].setZero();
         c.damping[e].setZero();
-        continue;
+        return;
       }
       c.touching[e] = 1;
       const double dn = r - pr.gap;
@@ -495,7 +498,7 @@ void stage_contacts(World& w) {
       c.force[e] = res.force;
       c.torque[e] = res.torque_i;
       c.energy[e] = Eigen::Vector3d(res.elastic_energy, res.damping_loss, res.friction_loss);
-    }
+    });
     for (long e = 0; e < m; ++e) {
       if (!c.touching[e]) continue;
       s.f[c.sphere[e]] += c.force[e];
@@ -531,11 +534,10 @@ void stage_integrate(World& w) {
   const Vec3 g = w.params.gravity;
   const double vmax = w.params.max_speed, wmax = w.params.max_angular_speed;
   const long n = static_cast<long>(s.size());
-#pragma omp parallel for schedule(static) num_threads(w.params.threads) if (par(w, s.size()))
-  for (long k = 0; k < n; ++k) {
+  parallel_for(n, par(w, s.size()) ? w.params.threads : 1, [&](long k) {
     if (s.inv_mass[k] > 0.0) s.v[k] += h * (s.f[k] * s.inv_mass[k] + g);
     s.w[k] += h * s.inv_inertia[k] * s.t[k];
-  }
+  });
   if (vmax > 0.0 || wmax > 0.0) {
     // thesis section 6: speed caps against 'splattering'; the energy removed is booked.
     const auto removed = chunked_sum<1>(s.size(), w.params.threads, w.scratch,
