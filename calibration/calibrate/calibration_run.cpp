@@ -33,6 +33,11 @@ namespace fs = std::filesystem;
 namespace {
 
 std::string num(double v) { return std::isfinite(v) ? format_number(v) : std::string("nan"); }
+std::string fmt4(double v) {
+  char b[32];
+  std::snprintf(b, sizeof b, "%.4g", v);
+  return b;
+}
 
 std::string duration_text(double s) {
   if (!std::isfinite(s) || s < 0) return "?";
@@ -193,10 +198,11 @@ int run_calibration(CalibrationSpec spec, const CalibrationRunOptions& o, const 
                                             planned_now);
       std::string bar(static_cast<std::size_t>(width), ' ');
       for (int i = 0; i < static_cast<int>(frac * width); ++i) bar[static_cast<std::size_t>(i)] = '#';
-      char line[256];
+      char line[256], best[32] = "-";
+      if (std::isfinite(p.best_objective)) std::snprintf(best, sizeof best, "%.4g", p.best_objective);
       std::snprintf(line, sizeof line, "%s[%s] %-14s run %d/%d  tests %2d/%d  best %s  ETA %s", tty ? "\r" : "",
                     bar.c_str(), p.stage.c_str(), p.evaluations_done + 1, planned_now, p.tests_done,
-                    p.tests_in_evaluation, std::isfinite(p.best_objective) ? format_number(p.best_objective).c_str() : "-",
+                    p.tests_in_evaluation, best,
                     duration_text(per_test * left_tests).c_str());
       std::fprintf(stderr, "%s%s", line, tty ? "\033[K" : "\n");
       std::fflush(stderr);
@@ -549,7 +555,7 @@ int run_calibration(CalibrationSpec spec, const CalibrationRunOptions& o, const 
       << " evaluations, " << ev.simulated_tests() << " virtual tests"
       << (spec.bed.enabled ? " and " + std::to_string(ev.simulated_beds()) + " bed tests" : std::string()) << " simulated"
       << (ev.simulated_tests() < static_cast<int>(ev.history().size()) * spec.tests ? ", the rest from the store" : "")
-      << "); best: evaluation " << best.seq << " (" << best.stage << "), objective " << num(best.objective) << "\n\n";
+      << "); best: evaluation " << best.seq << " (" << best.stage << "), objective " << fmt4(best.objective) << "\n\n";
   out << "  target               measured     achieved   error\n";
   for (const auto& r : best.targets.rows) {
     const Shown s = shown(r.kind);

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <sstream>
 
 #include "calibration/labdata/number_text.hpp"
@@ -12,6 +13,13 @@
 namespace bpmcal::calib {
 
 namespace {
+
+// Reasons are read by people: four significant digits, not the round-trip text.
+std::string short_number(double v) {
+  char b[32];
+  std::snprintf(b, sizeof b, "%.4g", v);
+  return b;
+}
 
 // The response a screening analyses for a target: log of the achieved value (the distance is
 // used as it is: it is near zero where the fit is good).
@@ -121,11 +129,11 @@ ScreeningResult run_screening(Evaluator& ev, const CalibrationSpec& spec) {
     s.active[jj] = best_ratio[jj] > 1.0;
     std::ostringstream os;
     if (s.active[jj])
-      os << "active: main effect on " << best_on[jj] << " is " << format_number(best_ratio[jj])
+      os << "active: main effect on " << best_on[jj] << " is " << short_number(best_ratio[jj])
          << " x Lenth's margin of error (alpha " << spec.screening.alpha << ")";
     else
-      os << "fixed at the centre " << format_number(doe::to_natural(free[jj]->factor, 0.0)) << " "
-         << free[jj]->factor.units << ": largest main effect " << format_number(best_ratio[jj])
+      os << "fixed at the centre " << short_number(doe::to_natural(free[jj]->factor, 0.0)) << " "
+         << free[jj]->factor.units << ": largest main effect " << short_number(best_ratio[jj])
          << " x Lenth's margin" << (best_on[jj].empty() ? "" : " (on " + best_on[jj] + ")")
          << ", not significant on any target";
     s.reason[jj] = os.str();
@@ -133,7 +141,7 @@ ScreeningResult run_screening(Evaluator& ev, const CalibrationSpec& spec) {
   if (std::none_of(s.active.begin(), s.active.end(), [](bool a) { return a; })) {
     const auto j = static_cast<std::size_t>(std::max_element(best_ratio.begin(), best_ratio.end()) - best_ratio.begin());
     s.active[j] = true;
-    s.reason[j] = "active: no effect was significant; kept the largest (" + format_number(best_ratio[j]) +
+    s.reason[j] = "active: no effect was significant; kept the largest (" + short_number(best_ratio[j]) +
                   " x Lenth's margin on " + best_on[j] + ")";
   }
   return s;

@@ -95,6 +95,7 @@ std::string export_json(const CalibratedMaterial& m) {
   j.member("staircase", m.options.press.staircase).member("gravity", m.options.gravity);
   j.member("tests", m.plan.tests).member("seed", std::to_string(m.plan.seed));
   j.member("random_orientation", m.plan.random_orientation);
+  j.member("resting_orientation", m.plan.resting_orientation);
   j.key("heights_m").begin_array();
   for (double h : m.plan.heights_m) j.value(h);
   j.end_array();
@@ -333,6 +334,7 @@ std::vector<RecordEntry> record_entries(const CalibratedMaterial& m) {
   number("batch.tests", m.plan.tests, "-");
   text("batch.seed", std::to_string(m.plan.seed));
   text("batch.random_orientation", yes_no(m.plan.random_orientation));
+  text("batch.resting_orientation", yes_no(m.plan.resting_orientation));
   v.push_back({"batch.heights_m", heights_text(m.plan.heights_m), "m", std::nan("")});
   number("validity.height_min_m", m.validity.height_min_m, "m");
   number("validity.height_max_m", m.validity.height_max_m, "m");

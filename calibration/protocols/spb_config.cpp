@@ -147,7 +147,7 @@ void read_spb_tables(const toml::table& root, const std::string& file, SpbConfig
     if (!msg.empty()) rd.fail(t, "test", msg);
   }
   if (const toml::table* t = rd.table(root, "batch")) {
-    rd.keys(*t, "batch.", {"tests", "seed", "clusters", "heights_mm", "random_orientation"});
+    rd.keys(*t, "batch.", {"tests", "seed", "clusters", "heights_mm", "random_orientation", "resting_orientation"});
     long long tests = cfg.plan.tests, seed = static_cast<long long>(cfg.plan.seed);
     rd.integer(*t, "tests", "batch.", tests);
     rd.integer(*t, "seed", "batch.", seed);
@@ -156,6 +156,10 @@ void read_spb_tables(const toml::table& root, const std::string& file, SpbConfig
     cfg.plan.tests = static_cast<int>(tests);
     cfg.plan.seed = static_cast<std::uint64_t>(seed);
     rd.boolean(*t, "random_orientation", "batch.", cfg.plan.random_orientation);
+    rd.boolean(*t, "resting_orientation", "batch.", cfg.plan.resting_orientation);
+    if (cfg.plan.resting_orientation && !cfg.plan.random_orientation)
+      rd.fail(t->get("resting_orientation"), "batch.resting_orientation",
+              "needs random_orientation = true (a resting pose turns each rock at random about the vertical)");
     if (const toml::node* c = t->get("clusters")) {
       if (!c->is_array()) rd.fail(c, "batch.clusters", "expected an array of file names");
       cfg.cluster_files.clear();
@@ -290,6 +294,9 @@ std::string spb_tables_toml(const SpbConfig& cfg) {
   s += "tests = " + std::to_string(cfg.plan.tests) + "\n";
   s += "seed = " + std::to_string(cfg.plan.seed) + "\n";
   s += "random_orientation = " + b(cfg.plan.random_orientation) + "\n";
+  // Written only when set, so records calibrated with uniform rotations keep their bytes.
+  if (cfg.plan.resting_orientation)
+    s += "resting_orientation = true  # thinnest axis vertical, as the lab lays a rock on the plate\n";
   s += "heights_mm = [";
   for (std::size_t k = 0; k < cfg.plan.heights_m.size(); ++k)
     s += (k ? ", " : "") + mm_text(cfg.plan.heights_m[k]);

@@ -23,7 +23,8 @@
 //            dt_fraction, mass_scale, local_damping, overlap_tolerance, skin_fraction,
 //            split_fraction
 //   [batch]  tests, seed, clusters = ["file.xyzr", ...], heights_mm = [...],
-//            random_orientation (bool)
+//            random_orientation (bool), resting_orientation (bool: with random_orientation,
+//            each rock's thinnest axis vertical, turned at random about it)
 //
 // Errors: InputError "file:line: key: what was expected".
 #include <filesystem>

@@ -85,6 +85,32 @@ TEST_CASE("material record: write then read gives the same material bit for bit"
   CHECK(cfg.plan.templates[0].size() == a.size());
 }
 
+TEST_CASE("material record: the resting orientation of the calibration survives the round trip") {
+  // A material calibrated on resting rocks must be run on resting rocks by spb --material:
+  // the same parameters on uniformly turned rocks gave a quarter of the strength.
+  CalibratedMaterial m = make_material();
+  CHECK(material_record_text(m).find("resting_orientation") == std::string::npos);  // old bytes kept
+  m.plan.resting_orientation = true;
+  const std::string text = material_record_text(m);
+  CHECK(text.find("resting_orientation = true") != std::string::npos);
+  const CalibratedMaterial r = parse(text);
+  CHECK(r.plan.resting_orientation);
+  CHECK(r.plan.random_orientation);
+  CHECK(spb_config_of(r).plan.resting_orientation);
+  CHECK(material_record_text(r) == text);
+  // A resting pose is a random one: asking for it with fixed orientations is an error.
+  std::string bad = text;
+  const std::string on = "random_orientation = true";
+  REQUIRE(bad.find(on) != std::string::npos);
+  bad.replace(bad.find(on), on.size(), "random_orientation = false");
+  const std::size_t c = bad.find("checksum = ");
+  REQUIRE(c != std::string::npos);
+  bad.erase(c, bad.find('\n', c) + 1 - c);  // a draft: the edit is what is judged, not the checksum
+  RecordReadOptions draft;
+  draft.allow_draft = true;
+  CHECK_THROWS_WITH(parse_material_record(bad, "d.toml", draft, nullptr), Catch::Contains("batch.resting_orientation"));
+}
+
 TEST_CASE("material record: the checksum is the SHA-256 of the file without its checksum line") {
   const std::string text = material_record_text(make_material());
   const auto at = text.find("checksum = \"sha256:");
