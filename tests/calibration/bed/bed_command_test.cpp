@@ -2,6 +2,8 @@
 // bad input gives one line, exit 2 and no output folder.
 #include <catch2/catch.hpp>
 
+#include "tests/cli_run.hpp"
+
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -15,21 +17,8 @@ namespace fs = std::filesystem;
 
 namespace {
 
-struct Run {
-  int status;
-  std::string output;
-};
-
-Run run_cli(const std::string& args) {
-  const std::string cmd = std::string(BPMCAL_BINARY) + " " + args + " 2>&1";
-  FILE* p = popen(cmd.c_str(), "r");
-  REQUIRE(p);
-  std::string out;
-  char buf[4096];
-  while (std::fgets(buf, sizeof buf, p)) out += buf;
-  const int rc = pclose(p);
-  return {WIFEXITED(rc) ? WEXITSTATUS(rc) : -1, out};
-}
+using Run = bpmcal::test_support::CliRun;
+using bpmcal::test_support::run_cli;
 
 fs::path scratch(const std::string& name) {
   const fs::path d = fs::temp_directory_path() / ("bpmcal_bed_cli_test_" + std::to_string(::getpid())) / name;

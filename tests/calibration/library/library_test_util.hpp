@@ -3,6 +3,8 @@
 // folder per process, and the CLI runner.
 #include <catch2/catch.hpp>
 
+#include "tests/cli_run.hpp"
+
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -35,21 +37,8 @@ inline std::string slurp(const fs::path& p) {
   return ss.str();
 }
 
-struct Run {
-  int status;
-  std::string output;  // stdout and stderr together
-};
-
-inline Run run_cli(const std::string& args) {
-  const std::string cmd = std::string(BPMCAL_BINARY) + " " + args + " 2>&1";
-  FILE* p = popen(cmd.c_str(), "r");
-  REQUIRE(p);
-  std::string out;
-  char buf[4096];
-  while (std::fgets(buf, sizeof buf, p)) out += buf;
-  const int rc = pclose(p);
-  return {WIFEXITED(rc) ? WEXITSTATUS(rc) : -1, out};
-}
+using Run = bpmcal::test_support::CliRun;
+using bpmcal::test_support::run_cli;
 
 inline int lines(const std::string& s) {
   int n = 0;

@@ -2,6 +2,8 @@
 // file:line:key errors, a non-zero exit, and no output folder.
 #include <catch2/catch.hpp>
 
+#include "tests/cli_run.hpp"
+
 #include <algorithm>
 #include <cstdio>
 #include <filesystem>
@@ -14,21 +16,9 @@ namespace fs = std::filesystem;
 
 namespace {
 
-struct Run {
-  int status;
-  std::string output;  // stdout + stderr
-};
+using Run = bpmcal::test_support::CliRun;
 
-Run bpmcal(const std::string& args) {
-  const std::string cmd = std::string(BPMCAL_BINARY) + " sim " + args + " 2>&1";
-  FILE* p = popen(cmd.c_str(), "r");
-  REQUIRE(p);
-  std::string out;
-  char buf[4096];
-  while (std::fgets(buf, sizeof buf, p)) out += buf;
-  const int rc = pclose(p);
-  return {WIFEXITED(rc) ? WEXITSTATUS(rc) : -1, out};
-}
+Run bpmcal(const std::string& args) { return bpmcal::test_support::run_cli("sim " + args); }
 
 std::string slurp(const fs::path& p) {
   std::ifstream in(p);
