@@ -18,7 +18,7 @@ namespace {
 
 using Run = bpmcal::test_support::CliRun;
 
-Run bpmcal(const std::string& args) { return bpmcal::test_support::run_cli("sim " + args); }
+Run run_sim(const std::string& args) { return bpmcal::test_support::run_cli("sim " + args); }
 
 std::string slurp(const fs::path& p) {
   std::ifstream in(p);
@@ -66,7 +66,7 @@ fs::path scene_with(const std::string& name, const std::string& extra, const std
 
 TEST_CASE("bpmcal sim runs the shipped example scene and writes a physical series", "[sim]") {
   const fs::path out = scratch("example");
-  const Run r = bpmcal(std::string(BPMCAL_SOURCE_DIR) + "/data/scenes/example_pour.toml --quiet --out " + out.string());
+  const Run r = run_sim(std::string(BPMCAL_SOURCE_DIR) + "/data/scenes/example_pour.toml --quiet --out " + out.string());
   INFO(r.output);
   REQUIRE(r.status == 0);
   for (const char* f : {"series.csv", "summary.json", "snapshots.h5", "snapshots.xmf", "scene.toml"})
@@ -99,8 +99,8 @@ TEST_CASE("bpmcal sim runs the shipped example scene and writes a physical serie
 TEST_CASE("bpmcal sim is deterministic: two runs give identical series", "[sim][determinism]") {
   const fs::path a = scratch("det_a"), b = scratch("det_b");
   const std::string scene = std::string(BPMCAL_SOURCE_DIR) + "/data/scenes/example_pour.toml --quiet";
-  REQUIRE(bpmcal(scene + " --out " + a.string()).status == 0);
-  REQUIRE(bpmcal(scene + " --threads 2 --out " + b.string()).status == 0);
+  REQUIRE(run_sim(scene + " --out " + a.string()).status == 0);
+  REQUIRE(run_sim(scene + " --threads 2 --out " + b.string()).status == 0);
   CHECK(slurp(a / "series.csv") == slurp(b / "series.csv"));
 }
 
@@ -124,7 +124,7 @@ TEST_CASE("bad scenes: one-line file:line:key errors, exit 2, nothing written", 
   for (const Case& c : cases) {
     const fs::path scene = scene_with(c.name, c.extra, c.sim_extra);
     const fs::path out = scratch(std::string(c.name) + "_out");
-    const Run r = bpmcal(scene.string() + " --quiet --out " + out.string());
+    const Run r = run_sim(scene.string() + " --quiet --out " + out.string());
     INFO(c.name << ": " << r.output);
     CHECK(r.status == 2);
     CHECK(r.output.find(scene.string() + ":") != std::string::npos);
@@ -138,7 +138,7 @@ TEST_CASE("bad scenes: one-line file:line:key errors, exit 2, nothing written", 
 // the intact count never rises, and the summary's bond tally adds up to the series.
 TEST_CASE("bpmcal sim runs the shipped rocks example: library rocks break on impact", "[sim][rocks]") {
   const fs::path out = scratch("rocks");
-  const Run r = bpmcal(std::string(BPMCAL_SOURCE_DIR) + "/data/scenes/example_rocks.toml --quiet --out " + out.string());
+  const Run r = run_sim(std::string(BPMCAL_SOURCE_DIR) + "/data/scenes/example_rocks.toml --quiet --out " + out.string());
   INFO(r.output);
   REQUIRE(r.status == 0);
   std::vector<std::string> h;
