@@ -85,23 +85,31 @@ CampaignStore::CampaignStore(const std::filesystem::path& file, const std::strin
     sqlite3_close(db_);
     throw InputError(file.string(), 0, "", "campaign store: " + m);
   }
-  sqlite3_busy_timeout(db_, 10000);
-  exec("PRAGMA journal_mode=WAL; PRAGMA synchronous=FULL;");
-  exec("CREATE TABLE IF NOT EXISTS meta(key TEXT PRIMARY KEY, value TEXT NOT NULL);"
-       "CREATE TABLE IF NOT EXISTS tests(eval_key TEXT NOT NULL, test_index INTEGER NOT NULL, outcome BLOB NOT NULL,"
-       " PRIMARY KEY(eval_key, test_index));"
-       "CREATE TABLE IF NOT EXISTS evaluations(seq INTEGER PRIMARY KEY, eval_key TEXT UNIQUE NOT NULL,"
-       " stage TEXT NOT NULL, coded TEXT NOT NULL, natural TEXT NOT NULL, objective REAL NOT NULL,"
-       " targets TEXT NOT NULL);");
-  Stmt q(db_, "SELECT value FROM meta WHERE key = 'spec_sha256'");
-  if (sqlite3_step(q.st) == SQLITE_ROW) {
-    if (q.col_text(0) != spec_sha256)
-      throw InputError(file.string(), 0, "", "--resume: the campaign was started with another spec (checksum differs)");
-    resumed_ = true;
-  } else {
-    Stmt ins(db_, "INSERT INTO meta(key, value) VALUES('spec_sha256', ?)");
-    ins.text(1, spec_sha256);
-    if (sqlite3_step(ins.st) != SQLITE_DONE) throw std::runtime_error("campaign store: cannot write meta");
+  try {
+    sqlite3_busy_timeout(db_, 10000);
+    exec("PRAGMA journal_mode=WAL; PRAGMA synchronous=FULL;");
+    exec("CREATE TABLE IF NOT EXISTS meta(key TEXT PRIMARY KEY, value TEXT NOT NULL);"
+         "CREATE TABLE IF NOT EXISTS tests(eval_key TEXT NOT NULL, test_index INTEGER NOT NULL, outcome BLOB NOT NULL,"
+         " PRIMARY KEY(eval_key, test_index));"
+         "CREATE TABLE IF NOT EXISTS evaluations(seq INTEGER PRIMARY KEY, eval_key TEXT UNIQUE NOT NULL,"
+         " stage TEXT NOT NULL, coded TEXT NOT NULL, natural TEXT NOT NULL, objective REAL NOT NULL,"
+         " targets TEXT NOT NULL);");
+    Stmt q(db_, "SELECT value FROM meta WHERE key = 'spec_sha256'");
+    if (sqlite3_step(q.st) == SQLITE_ROW) {
+      if (q.col_text(0) != spec_sha256)
+        throw InputError(file.string(), 0, "", "--resume: the campaign was started with another spec (checksum differs)");
+      resumed_ = true;
+    } else {
+      Stmt ins(db_, "INSERT INTO meta(key, value) VALUES('spec_sha256', ?)");
+      ins.text(1, spec_sha256);
+      if (sqlite3_step(ins.st) != SQLITE_DONE) throw std::runtime_error("campaign store: cannot write meta");
+    }
+  } catch (...) {
+    // A constructor that throws runs no destructor: close the handle here (unwinding has
+    // finalised the statements above, so the close succeeds).
+    sqlite3_close(db_);
+    db_ = nullptr;
+    throw;
   }
 }
 

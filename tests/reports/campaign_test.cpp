@@ -262,9 +262,14 @@ TEST_CASE("campaign surfaces: the measured line lies where the surrogate equals 
   const double measured_MPa = c.targets[0].measured * 1e-6;
   int points = 0;
   const std::regex red("<path[^>]*stroke=\"#ff3b30\"[^>]*d=\"M([-0-9.]+),([-0-9.]+)L([-0-9.]+),([-0-9.]+)\"");
-  for (auto it = std::sregex_iterator(data.begin(), data.end(), red); it != std::sregex_iterator(); ++it) {
+  // One <path ...> element at a time: std::regex recurses once per character matched, and over
+  // the whole figure that overflows the stack under AddressSanitizer.
+  for (std::size_t at = data.find("<path"); at != std::string::npos; at = data.find("<path", at + 1)) {
+    const std::string element = data.substr(at, data.find('>', at) + 1 - at);
+    std::smatch hit;
+    if (!std::regex_search(element, hit, red)) continue;
     for (int k : {1, 3}) {
-      const double kn = inverse(fr.x, std::stod((*it)[k])), sc = inverse(fr.y, std::stod((*it)[k + 1]));
+      const double kn = inverse(fr.x, std::stod(hit[k])), sc = inverse(fr.y, std::stod(hit[k + 1]));
       const std::vector<double> u = {coded_of(c.parameters[0], kn), coded_of(c.parameters[1], sc)};
       CHECK(std::exp(c.surrogates[0].predict(u)) * 1e-6 == Approx(measured_MPa).epsilon(0.005));
       ++points;
