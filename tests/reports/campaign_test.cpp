@@ -3,6 +3,7 @@
 #include <catch2/catch.hpp>
 #include <algorithm>
 #include <cmath>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <regex>
@@ -261,15 +262,25 @@ TEST_CASE("campaign surfaces: the measured line lies where the surrogate equals 
   };
   const double measured_MPa = c.targets[0].measured * 1e-6;
   int points = 0;
-  const std::regex red("<path[^>]*stroke=\"#ff3b30\"[^>]*d=\"M([-0-9.]+),([-0-9.]+)L([-0-9.]+),([-0-9.]+)\"");
-  // One <path ...> element at a time: std::regex recurses once per character matched, and over
-  // the whole figure that overflows the stack under AddressSanitizer.
+  // One <path ...> element at a time, read by hand: std::regex recurses once per character and
+  // a long contour path overflows the stack under AddressSanitizer.
   for (std::size_t at = data.find("<path"); at != std::string::npos; at = data.find("<path", at + 1)) {
     const std::string element = data.substr(at, data.find('>', at) + 1 - at);
-    std::smatch hit;
-    if (!std::regex_search(element, hit, red)) continue;
-    for (int k : {1, 3}) {
-      const double kn = inverse(fr.x, std::stod(hit[k])), sc = inverse(fr.y, std::stod(hit[k + 1]));
+    const std::size_t d = element.find(" d=\"M");
+    if (element.find("stroke=\"#ff3b30\"") == std::string::npos || d == std::string::npos) continue;
+    // d="Mx0,y0Lx1,y1" exactly: a two-point segment of the measured line.
+    const char* from = element.c_str() + d + 5;
+    char* end = nullptr;
+    double v[4];
+    bool ok = true;
+    for (int q = 0; q < 4 && ok; ++q) {
+      v[q] = std::strtod(from, &end);
+      ok = end != from && *end == (q == 0 || q == 2 ? ',' : q == 1 ? 'L' : '"');
+      from = end + 1;
+    }
+    if (!ok) continue;
+    for (int k : {0, 2}) {
+      const double kn = inverse(fr.x, v[k]), sc = inverse(fr.y, v[k + 1]);
       const std::vector<double> u = {coded_of(c.parameters[0], kn), coded_of(c.parameters[1], sc)};
       CHECK(std::exp(c.surrogates[0].predict(u)) * 1e-6 == Approx(measured_MPa).epsilon(0.005));
       ++points;
