@@ -10,6 +10,13 @@ namespace {
 
 constexpr int B = 64;  // batch of touching pairs staged at once
 
+// One pair's loads: force on i (j gets its opposite), torques about the two centres.
+struct PairLoad {
+  Vec3 force;     // (N)
+  Vec3 torque_i;  // (N m)
+  Vec3 torque_j;  // (N m)
+};
+
 struct Batch {
   // Inputs.
   alignas(64) double dx[B], dy[B], dz[B], d2[B], rsum[B], ra[B], rb[B], rstar[B], mstar[B];
@@ -120,49 +127,63 @@ void batch_law(Batch& b, int m, double dt) {
 }  // namespace
 
 std::array<double, 4> pair_forces(const PairKernelArgs& a, long begin, long end) {
-  const auto* geom = static_cast<const PairContacts::Geometry*>(a.geometry);
-  auto* load = static_cast<PairContacts::Load*>(a.load);
+  // Local copies of the pointers: read through `a` (memory the stores below might reach, as far
+  // as the compiler can tell -- the flag stores are bytes, which alias anything), every one of
+  // them would be reloaded after each store. The lambda below captures them by value for the
+  // same reason.
+  const auto* __restrict geom = static_cast<const PairContacts::Geometry*>(a.geometry);
+  const Vec3* __restrict x = a.x;
+  const Vec3* __restrict v = a.v;
+  const Vec3* __restrict w = a.w;
+  const double* __restrict radius = a.radius;
+  const std::uint32_t* __restrict pi = a.pi;
+  const std::uint32_t* __restrict pj = a.pj;
+  const PairConstants* __restrict table = a.table;
+  std::uint8_t* __restrict flags = a.flags;
+  Vec3* __restrict shear = a.shear;
+  Vec3* __restrict damping = a.damping;
+  Vec3* __restrict fo = a.f;
+  Vec3* __restrict to = a.t;
+  const double dt = a.dt;
+  const bool rolling = a.rolling;
+  const std::uint32_t j_begin = a.j_begin, j_end = a.j_end;
   std::array<double, 4> sum{};
   Batch b;
   int m = 0;
 
-  auto flush = [&] {
-    batch_law(b, m, a.dt);
+  auto flush = [&b, &m, &sum, geom, w, pi, pj, table, shear, damping, fo, to, dt, rolling] {
+    batch_law(b, m, dt);
     for (int q = 0; q < m; ++q) {
       const long k = b.idx[q];
-      const std::uint32_t i = a.pi[k], j = a.pj[k];
-      PairContacts::Load l{Vec3(b.fx[q], b.fy[q], b.fz[q]), Vec3(b.tix[q], b.tiy[q], b.tiz[q]),
+      const std::uint32_t i = pi[k], j = pj[k];
+      PairLoad l{Vec3(b.fx[q], b.fy[q], b.fz[q]), Vec3(b.tix[q], b.tiy[q], b.tiz[q]),
                            Vec3(b.tjx[q], b.tjy[q], b.tjz[q])};
       double loss_fric = b.efr[q];
-      if (a.rolling) {
+      if (rolling) {
         // Rolling resistance (hertz_mindlin.hpp), rare enough to stay scalar.
-        const PairConstants& pc = a.table[geom[k].pc];
+        const PairConstants& pc = table[geom[k].pc];
         const double fn = b.fnv[q];
         if (pc.rolling > 0.0 && fn > 0.0) {
-          const double wi2 = a.w[i].squaredNorm();
+          const double wi2 = w[i].squaredNorm();
           if (wi2 > 0.0) {
             const double wn = std::sqrt(wi2);
-            l.torque_i -= (pc.rolling * fn * b.lia[q] / wn) * a.w[i];
-            loss_fric += pc.rolling * fn * b.lia[q] * wn * a.dt;
+            l.torque_i -= (pc.rolling * fn * b.lia[q] / wn) * w[i];
+            loss_fric += pc.rolling * fn * b.lia[q] * wn * dt;
           }
-          const double wj2 = a.w[j].squaredNorm();
+          const double wj2 = w[j].squaredNorm();
           if (wj2 > 0.0) {
             const double wn = std::sqrt(wj2);
-            l.torque_j -= (pc.rolling * fn * b.ljb[q] / wn) * a.w[j];
-            loss_fric += pc.rolling * fn * b.ljb[q] * wn * a.dt;
+            l.torque_j -= (pc.rolling * fn * b.ljb[q] / wn) * w[j];
+            loss_fric += pc.rolling * fn * b.ljb[q] * wn * dt;
           }
         }
       }
-      if (a.f) {
-        a.f[i] += l.force;
-        a.t[i] += l.torque_i;
-        a.f[j] -= l.force;
-        a.t[j] += l.torque_j;
-      } else {
-        load[k] = l;
-      }
-      a.shear[k] = Vec3(b.sx[q], b.sy[q], b.sz[q]);
-      a.damping[k] = Vec3(b.pdx[q], b.pdy[q], b.pdz[q]);
+      fo[i] += l.force;
+      to[i] += l.torque_i;
+      fo[j] -= l.force;
+      to[j] += l.torque_j;
+      shear[k] = Vec3(b.sx[q], b.sy[q], b.sz[q]);
+      damping[k] = Vec3(b.pdx[q], b.pdy[q], b.pdz[q]);
       sum[0] += b.eel[q];
       sum[1] += b.edm[q];
       sum[2] += loss_fric;
@@ -172,52 +193,53 @@ std::array<double, 4> pair_forces(const PairKernelArgs& a, long begin, long end)
   };
 
   for (long k = begin; k < end; ++k) {
-    std::uint8_t& fl = a.flags[k];
+    const std::uint32_t j = pj[k];
+    if (j < j_begin || j >= j_end) continue;  // another pass's pair
+    const std::uint8_t fl = flags[k];
     if (fl & PairContacts::excluded) {
-      fl = PairContacts::excluded;
+      flags[k] = PairContacts::excluded;
       continue;
     }
-    const std::uint32_t i = a.pi[k], j = a.pj[k];
+    const std::uint32_t i = pi[k];
     const PairContacts::Geometry& g = geom[k];
-    const Vec3 d = a.x[i] - a.x[j];
+    const Vec3 d = x[i] - x[j];
     const double d2 = d.squaredNorm();
     if (d2 >= g.r_sum * g.r_sum || d2 == 0.0) {
       if (fl) {  // the contact just ended
-        fl = 0;
-        a.shear[k].setZero();
-        a.damping[k].setZero();
-        load[k] = PairContacts::Load{Vec3::Zero(), Vec3::Zero(), Vec3::Zero()};
+        flags[k] = 0;
+        shear[k].setZero();
+        damping[k].setZero();
       }
       continue;
     }
-    fl = PairContacts::touching;
-    const PairConstants& pc = a.table[g.pc];
+    flags[k] = PairContacts::touching;
+    const PairConstants& pc = table[g.pc];
     b.idx[m] = k;
     b.dx[m] = d.x();
     b.dy[m] = d.y();
     b.dz[m] = d.z();
     b.d2[m] = d2;
     b.rsum[m] = g.r_sum;
-    b.ra[m] = a.radius[i];
-    b.rb[m] = a.radius[j];
+    b.ra[m] = radius[i];
+    b.rb[m] = radius[j];
     b.rstar[m] = g.r_star;
     b.mstar[m] = g.m_star;
-    const Vec3 dv = a.v[i] - a.v[j];
+    const Vec3 dv = v[i] - v[j];
     b.dvx[m] = dv.x();
     b.dvy[m] = dv.y();
     b.dvz[m] = dv.z();
-    b.wax[m] = a.w[i].x();
-    b.way[m] = a.w[i].y();
-    b.waz[m] = a.w[i].z();
-    b.wbx[m] = a.w[j].x();
-    b.wby[m] = a.w[j].y();
-    b.wbz[m] = a.w[j].z();
-    b.sx[m] = a.shear[k].x();
-    b.sy[m] = a.shear[k].y();
-    b.sz[m] = a.shear[k].z();
-    b.pdx[m] = a.damping[k].x();
-    b.pdy[m] = a.damping[k].y();
-    b.pdz[m] = a.damping[k].z();
+    b.wax[m] = w[i].x();
+    b.way[m] = w[i].y();
+    b.waz[m] = w[i].z();
+    b.wbx[m] = w[j].x();
+    b.wby[m] = w[j].y();
+    b.wbz[m] = w[j].z();
+    b.sx[m] = shear[k].x();
+    b.sy[m] = shear[k].y();
+    b.sz[m] = shear[k].z();
+    b.pdx[m] = damping[k].x();
+    b.pdy[m] = damping[k].y();
+    b.pdz[m] = damping[k].z();
     b.es[m] = pc.e_star;
     b.gs[m] = pc.g_star;
     b.cnf[m] = pc.damping_n;

@@ -27,21 +27,20 @@ struct PairKernelArgs {
   std::uint8_t* flags;
   Vec3* shear;
   Vec3* damping;
-  void* load;  // PairContacts::Load*
   double dt;
   bool rolling;  // any material pair with rolling friction
-  // When set (one thread), each touching pair adds its loads straight to the spheres' f and t,
-  // which the caller has zeroed, instead of writing its load slot for the per-sphere gather:
-  // the contributions reach every sphere in pair order, so the sums are the gather's bit for
-  // bit (the gather also adds the zero loads of pairs not touching, but a round-to-nearest sum
-  // that starts at +0.0 is never -0.0, so adding +0.0 changes nothing), and the load slots and
-  // the gather's second pass over memory are saved.
+  // Each touching pair adds its loads straight to the spheres' f and t (which the caller has
+  // zeroed): the contributions reach every sphere in the order the pairs are visited.
   Vec3* f;
   Vec3* t;
+  // Only the pairs whose j lies in [j_begin, j_end) are visited (stage_contacts's passes).
+  std::uint32_t j_begin = 0;
+  std::uint32_t j_end = 0xffffffffu;
 };
 
-// Forces of pairs [begin, end); returns elastic energy (J), damping loss (J), friction loss (J)
-// and the touching count, summed in pair order.
+// Forces of the pairs in [begin, end) whose j is in [a.j_begin, a.j_end), added to a.f and a.t;
+// returns elastic energy (J), damping loss (J), friction loss (J) and the touching count, summed
+// in pair order.
 std::array<double, 4> pair_forces(const PairKernelArgs& a, long begin, long end);
 
 }  // namespace bpmcal::engine

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <sstream>
 
 namespace bpmcal::engine {
@@ -15,6 +16,10 @@ constexpr std::size_t kParallelBonds = 2048;
 
 // Bonds evaluated at once by the vectorised kernel (the staged block stays in L1).
 constexpr std::size_t kBondBlock = 64;
+
+// Segments (Bonds::segment_begin) shorter than this join the next: a segment's blocks are cut at
+// its ends, and many short segments would leave the blocks part empty.
+constexpr std::size_t kMinSegmentBonds = 1024;
 
 }  // namespace
 
@@ -74,6 +79,7 @@ void Bonds::rebuild_adjacency(std::size_t sphere_count) {
     adj[fill[i[b]]++] = static_cast<std::uint32_t>(b);
     adj[fill[j[b]]++] = static_cast<std::uint32_t>(b);
   }
+  rebuild_blocks();
 }
 
 bool Bonds::bonded(std::uint32_t a, std::uint32_t b) const {
@@ -116,6 +122,13 @@ struct Block {
   alignas(64) double wbx[kBondBlock], wby[kBondBlock], wbz[kBondBlock];
   alignas(64) double ux[kBondBlock], uy[kBondBlock], uz[kBondBlock];
   alignas(64) double cs[kBondBlock], sn[kBondBlock], ok[kBondBlock];
+  // the state as it was before this step: the loops store the new state unconditionally (plain
+  // stores; a conditional store becomes a masked store, slow on AMD cores), and the bonds whose
+  // new state does not hold (ok = 0) get this back before their exact pass
+  alignas(64) double n0x[kBondBlock], n0y[kBondBlock], n0z[kBondBlock];
+  alignas(64) double fn0[kBondBlock], fs0x[kBondBlock], fs0y[kBondBlock], fs0z[kBondBlock];
+  alignas(64) double mt0[kBondBlock], mb0x[kBondBlock], mb0y[kBondBlock], mb0z[kBondBlock];
+  alignas(64) double sigma0[kBondBlock], tau0[kBondBlock];
 };
 
 struct Constants {
@@ -209,11 +222,13 @@ __attribute__((always_inline)) inline void bond_kinematics(Block& __restrict k, 
     k.ux[q] = (n0x + nx) * inv_1c;
     k.uy[q] = (n0y + ny) * inv_1c;
     k.uz[q] = (n0z + nz) * inv_1c;
-    const double ok = k.live[q] * ((Exact || small) ? 1.0 : 0.0);
-    k.ok[q] = ok;
-    snx[q] = ok != 0.0 ? nx : n0x;
-    sny[q] = ok != 0.0 ? ny : n0y;
-    snz[q] = ok != 0.0 ? nz : n0z;
+    k.ok[q] = k.live[q] * ((Exact || small) ? 1.0 : 0.0);
+    k.n0x[q] = n0x;
+    k.n0y[q] = n0y;
+    k.n0z[q] = n0z;
+    snx[q] = nx;
+    sny[q] = ny;
+    snz[q] = nz;
   }
 }
 
@@ -344,19 +359,27 @@ __attribute__((always_inline)) inline void bond_loads(
     k.apply[q] = apply;
     k.breaks[q] = breaks;
     k.fast[q] = k.live[q] - ok;
-    // the new state where it holds (the old one is kept otherwise)
-    const bool keep = ok == 0.0;
-    const double fn0 = sfn[q], sigma0 = ssigma[q], tau0 = stau[q];
-    sfn[q] = keep ? fn0 : fn;
-    sfsx[q] = keep ? fs0x : fsx;
-    sfsy[q] = keep ? fs0y : fsy;
-    sfsz[q] = keep ? fs0z : fsz;
-    smt[q] = keep ? mt0 : mt;
-    smbx[q] = keep ? mb0x : mbx;
-    smby[q] = keep ? mb0y : mby;
-    smbz[q] = keep ? mb0z : mbz;
-    ssigma[q] = keep ? sigma0 : sigma;
-    stau[q] = keep ? tau0 : tau;
+    // the new state, unconditionally; the old one aside for the bonds where it does not hold
+    k.fn0[q] = sfn[q];
+    k.fs0x[q] = fs0x;
+    k.fs0y[q] = fs0y;
+    k.fs0z[q] = fs0z;
+    k.mt0[q] = mt0;
+    k.mb0x[q] = mb0x;
+    k.mb0y[q] = mb0y;
+    k.mb0z[q] = mb0z;
+    k.sigma0[q] = ssigma[q];
+    k.tau0[q] = stau[q];
+    sfn[q] = fn;
+    sfsx[q] = fsx;
+    sfsy[q] = fsy;
+    sfsz[q] = fsz;
+    smt[q] = mt;
+    smbx[q] = mbx;
+    smby[q] = mby;
+    smbz[q] = mbz;
+    ssigma[q] = sigma;
+    stau[q] = tau;
   }
 }
 
@@ -437,8 +460,23 @@ void evaluate_block(const Spheres& s, Bonds& bonds, const Constants& c, bool dam
   const StateRefs r = state_refs(bonds, b0);
   if (damped) bond_block_damped(k, r, c, m);
   else bond_block(k, r, c, m);
-  // a bond turning too fast for the expansions: again, alone, exactly (rare)
+  // a bond whose new state does not hold (broken, or turning too fast for the expansions): its
+  // state back as it was; the fast ones again, alone, exactly (rare)
   for (int q = 0; q < m; ++q) {
+    if (k.ok[q] != 0.0) continue;
+    r.nx[q] = k.n0x[q];
+    r.ny[q] = k.n0y[q];
+    r.nz[q] = k.n0z[q];
+    r.fn[q] = k.fn0[q];
+    r.fsx[q] = k.fs0x[q];
+    r.fsy[q] = k.fs0y[q];
+    r.fsz[q] = k.fs0z[q];
+    r.mt[q] = k.mt0[q];
+    r.mbx[q] = k.mb0x[q];
+    r.mby[q] = k.mb0y[q];
+    r.mbz[q] = k.mb0z[q];
+    r.sigma[q] = k.sigma0[q];
+    r.tau[q] = k.tau0[q];
     if (k.fast[q] == 0.0) continue;
     if (damped) bond_law<true, true>(k, r, c, q, q + 1);
     else bond_law<false, true>(k, r, c, q, q + 1);
@@ -463,131 +501,73 @@ void block_sums(const Block& k, int m, double& energy, double& dissipated) {
 
 }  // namespace
 
-BondStepStats bond_stage(Spheres& s, Bonds& bonds, const BondParams& p, double dt, double time,
-                         int threads) {
-  BondStepStats stats;
-  const std::size_t nb = bonds.size();
-  if (nb == 0) return stats;
-  const Constants c{p.kn, p.ks, 1.0 / p.kn, 1.0 / p.ks, p.damping_ratio, dt};
-  const bool damped = p.damping_ratio > 0.0;
-  const std::size_t blocks = (nb + kBondBlock - 1) / kBondBlock;
+namespace {
 
-  const auto record_break = [&](std::size_t b) {
-    const std::uint32_t i = bonds.i[b];
-    const Vec3 dvec = s.x[bonds.j[b]] - s.x[i];
-    const double d = dvec.norm();
-    const double li = s.radius[i] + 0.5 * (d - s.radius[i] - s.radius[bonds.j[b]]);
-    const double rs = bonds.sigma[b] / bonds.sigma_c[b];
-    const double rt = bonds.tau[b] / bonds.tau_c[b];
-    BondBreak ev;
-    ev.bond = b;
-    ev.time = time;
-    ev.mode = rs >= rt ? BreakMode::tension : BreakMode::shear;
-    ev.position = s.x[i] + (li / d) * dvec;
-    ev.sigma = bonds.sigma[b];
-    ev.tau = bonds.tau[b];
-    bonds.breaks.push_back(ev);
-    bonds.intact[b] = 0;
-    --bonds.intact_count;
-    ++stats.broken_now;
-  };
-  const auto block_range = [&](std::size_t blk, std::size_t& b0, int& m) {
-    b0 = blk * kBondBlock;
-    m = static_cast<int>(std::min<std::size_t>(kBondBlock, nb - b0));
-  };
-
-  if (threads <= 1 || nb < kParallelBonds) {
-    // One thread: evaluate a block, then break and apply its bonds in bond order. A run of bonds
-    // of the same sphere i (bonds sorted by i) keeps f[i] and t[i] in registers: the additions
-    // are the same, in the same order, as one at a time through memory.
-    Block k;
-    Vec3* __restrict f = s.f.data();
-    Vec3* __restrict t = s.t.data();
-    const std::uint32_t* __restrict bi = bonds.i.data();
-    const std::uint32_t* __restrict bj = bonds.j.data();
-    for (std::size_t blk = 0; blk < blocks; ++blk) {
-      std::size_t b0;
-      int m;
-      block_range(blk, b0, m);
-      evaluate_block(s, bonds, c, damped, b0, m, k);
-      std::uint32_t cur = bi[b0];
-      Vec3 fi = f[cur], ti = t[cur];
-      for (int q = 0; q < m; ++q) {
-        const std::size_t b = b0 + static_cast<std::size_t>(q);
-        if (k.apply[q] == 0.0) {
-          if (k.breaks[q] != 0.0) record_break(b);  // a bond that breaks applies no load now
-          continue;
-        }
-        const std::uint32_t i = bi[b], j = bj[b];
-        if (i != cur) {
-          f[cur] = fi;
-          t[cur] = ti;
-          cur = i;
-          fi = f[i];
-          ti = t[i];
-        }
-        const Vec3 fj(k.fjx[q], k.fjy[q], k.fjz[q]);
-        fi -= fj;
-        f[j] += fj;
-        ti += Vec3(k.tix[q], k.tiy[q], k.tiz[q]);
-        t[j] += Vec3(k.tjx[q], k.tjy[q], k.tjz[q]);
-      }
+// Evaluates block `blk` and adds its loads straight to the spheres, in bond order; a run of bonds
+// of the same sphere i (bonds sorted by i) keeps f[i] and t[i] in registers: the additions are
+// the same, in the same order, as one at a time through memory. Breaking bonds are counted, not
+// recorded (bond_stage records them afterwards, in bond order).
+void evaluate_and_apply(Spheres& s, Bonds& bonds, const Constants& c, bool damped, std::size_t blk,
+                        Block& k) {
+  const std::size_t b0 = bonds.block_begin[blk];
+  const int m = static_cast<int>(bonds.block_begin[blk + 1] - b0);
+  evaluate_block(s, bonds, c, damped, b0, m, k);
+  Vec3* __restrict f = s.f.data();
+  Vec3* __restrict t = s.t.data();
+  const std::uint32_t* __restrict bi = bonds.i.data();
+  const std::uint32_t* __restrict bj = bonds.j.data();
+  std::uint32_t nbreak = 0;
+  std::uint32_t cur = bi[b0];
+  Vec3 fi = f[cur], ti = t[cur];
+  for (int q = 0; q < m; ++q) {
+    if (k.apply[q] == 0.0) {
+      nbreak += k.breaks[q] != 0.0;  // a bond that breaks applies no load now
+      continue;
+    }
+    const std::size_t b = b0 + static_cast<std::size_t>(q);
+    const std::uint32_t i = bi[b], j = bj[b];
+    if (i != cur) {
       f[cur] = fi;
       t[cur] = ti;
-      double e, dis;
-      block_sums(k, m, e, dis);
-      stats.energy += e;
-      stats.dissipated += dis;
+      cur = i;
+      fi = f[i];
+      ti = t[i];
     }
-    return stats;
+    const Vec3 fj(k.fjx[q], k.fjy[q], k.fjz[q]);
+    fi -= fj;
+    f[j] += fj;
+    ti += Vec3(k.tix[q], k.tiy[q], k.tiz[q]);
+    t[j] += Vec3(k.tjx[q], k.tjy[q], k.tjz[q]);
   }
+  f[cur] = fi;
+  t[cur] = ti;
+  block_sums(k, m, bonds.block_energy[blk], bonds.block_dissipated[blk]);
+  bonds.block_breaking[blk] = nbreak;
+}
 
-  // Several threads: blocks evaluated in parallel into the bonds' output slots.
-  if (bonds.adj_offset.size() != s.size() + 1) bonds.rebuild_adjacency(s.size());
-  bonds.block_energy.resize(blocks);
-  bonds.block_dissipated.resize(blocks);
-  bonds.block_breaking.resize(blocks);
-  const long nblk = static_cast<long>(blocks);
-#pragma omp parallel num_threads(threads)
-  {
-    Block k;
-#pragma omp for schedule(static)
-    for (long bl = 0; bl < nblk; ++bl) {
-      const std::size_t blk = static_cast<std::size_t>(bl);
-      std::size_t b0;
-      int m;
-      block_range(blk, b0, m);
-      evaluate_block(s, bonds, c, damped, b0, m, k);
-      std::uint32_t nbreak = 0;
-      for (int q = 0; q < m; ++q) {
-        const std::size_t b = b0 + static_cast<std::size_t>(q);
-        if (k.apply[q] == 0.0) {
-          nbreak += k.breaks[q] != 0.0;
-          continue;
-        }
-        bonds.out_force_j[b] = Vec3(k.fjx[q], k.fjy[q], k.fjz[q]);
-        bonds.out_torque_i[b] = Vec3(k.tix[q], k.tiy[q], k.tiz[q]);
-        bonds.out_torque_j[b] = Vec3(k.tjx[q], k.tjy[q], k.tjz[q]);
-      }
-      block_sums(k, m, bonds.block_energy[blk], bonds.block_dissipated[blk]);
-      bonds.block_breaking[blk] = nbreak;
+// Evaluates block `blk` into the bonds' output slots (the one-segment, several-thread path).
+void evaluate_into_slots(const Spheres& s, Bonds& bonds, const Constants& c, bool damped,
+                         std::size_t blk, Block& k) {
+  const std::size_t b0 = bonds.block_begin[blk];
+  const int m = static_cast<int>(bonds.block_begin[blk + 1] - b0);
+  evaluate_block(s, bonds, c, damped, b0, m, k);
+  std::uint32_t nbreak = 0;
+  for (int q = 0; q < m; ++q) {
+    const std::size_t b = b0 + static_cast<std::size_t>(q);
+    if (k.apply[q] == 0.0) {
+      nbreak += k.breaks[q] != 0.0;
+      continue;
     }
+    bonds.out_force_j[b] = Vec3(k.fjx[q], k.fjy[q], k.fjz[q]);
+    bonds.out_torque_i[b] = Vec3(k.tix[q], k.tiy[q], k.tiz[q]);
+    bonds.out_torque_j[b] = Vec3(k.tjx[q], k.tjy[q], k.tjz[q]);
   }
-  // Breakage in bond order (the bonds whose new state holds a stress at its strength), and the
-  // totals in block order.
-  for (std::size_t blk = 0; blk < blocks; ++blk) {
-    stats.energy += bonds.block_energy[blk];
-    stats.dissipated += bonds.block_dissipated[blk];
-    if (bonds.block_breaking[blk] == 0) continue;
-    std::size_t b0;
-    int m;
-    block_range(blk, b0, m);
-    for (std::size_t b = b0; b < b0 + static_cast<std::size_t>(m); ++b)
-      if (bonds.intact[b] &&
-          (bonds.sigma[b] >= bonds.sigma_c[b] || bonds.tau[b] >= bonds.tau_c[b]))
-        record_break(b);
-  }
-  // Every sphere adds its intact bonds' loads in ascending bond order.
+  block_sums(k, m, bonds.block_energy[blk], bonds.block_dissipated[blk]);
+  bonds.block_breaking[blk] = nbreak;
+}
+
+// Every sphere adds the slots of its intact bonds in ascending bond order.
+void gather_slots(Spheres& s, const Bonds& bonds, int threads) {
   const long n = static_cast<long>(s.size());
   const std::uint32_t* __restrict off = bonds.adj_offset.data();
   const std::uint32_t* __restrict adj = bonds.adj.data();
@@ -615,6 +595,123 @@ BondStepStats bond_stage(Spheres& s, Bonds& bonds, const BondParams& p, double d
     }
     f[q] = fq;
     t[q] = tq;
+  }
+}
+
+}  // namespace
+
+void Bonds::rebuild_blocks() {
+  const std::size_t n = size();
+  segment_begin.assign(1, 0);
+  segment_block.clear();
+  block_begin.clear();
+  // A split before bond b is valid when max over c < b of max(i_c, j_c) is below min over c >= b
+  // of min(i_c, j_c): the bonds before and after then touch disjoint sets of spheres.
+  std::vector<std::uint32_t> suffix_min(n + 1, std::numeric_limits<std::uint32_t>::max());
+  for (std::size_t b = n; b-- > 0;) suffix_min[b] = std::min(suffix_min[b + 1], std::min(i[b], j[b]));
+  std::uint32_t prefix_max = 0;
+  for (std::size_t b = 1; b < n; ++b) {
+    prefix_max = std::max(prefix_max, std::max(i[b - 1], j[b - 1]));
+    if (prefix_max < suffix_min[b] && b - segment_begin.back() >= kMinSegmentBonds)
+      segment_begin.push_back(static_cast<std::uint32_t>(b));
+  }
+  // a short last segment joins the one before (a union of segments is a segment)
+  if (segment_begin.size() > 1 && n - segment_begin.back() < kMinSegmentBonds) segment_begin.pop_back();
+  segment_begin.push_back(static_cast<std::uint32_t>(n));
+  for (std::size_t g = 0; g + 1 < segment_begin.size(); ++g) {
+    segment_block.push_back(static_cast<std::uint32_t>(block_begin.size()));
+    for (std::size_t b = segment_begin[g]; b < segment_begin[g + 1]; b += kBondBlock)
+      block_begin.push_back(static_cast<std::uint32_t>(b));
+  }
+  segment_block.push_back(static_cast<std::uint32_t>(block_begin.size()));
+  const std::size_t blocks = block_begin.size();
+  block_begin.push_back(static_cast<std::uint32_t>(n));
+  block_energy.assign(blocks, 0.0);
+  block_dissipated.assign(blocks, 0.0);
+  block_breaking.assign(blocks, 0);
+}
+
+BondStepStats bond_stage(Spheres& s, Bonds& bonds, const BondParams& p, double dt, double time,
+                         int threads) {
+  BondStepStats stats;
+  const std::size_t nb = bonds.size();
+  if (nb == 0) return stats;
+  if (bonds.block_begin.empty() || bonds.block_begin.back() != nb) bonds.rebuild_blocks();
+  const Constants c{p.kn, p.ks, 1.0 / p.kn, 1.0 / p.ks, p.damping_ratio, dt};
+  const bool damped = p.damping_ratio > 0.0;
+  const std::size_t segments = bonds.segment_begin.size() - 1;
+  const std::size_t blocks = bonds.block_begin.size() - 1;
+
+  const auto record_break = [&](std::size_t b) {
+    const std::uint32_t i = bonds.i[b];
+    const Vec3 dvec = s.x[bonds.j[b]] - s.x[i];
+    const double d = dvec.norm();
+    const double li = s.radius[i] + 0.5 * (d - s.radius[i] - s.radius[bonds.j[b]]);
+    const double rs = bonds.sigma[b] / bonds.sigma_c[b];
+    const double rt = bonds.tau[b] / bonds.tau_c[b];
+    BondBreak ev;
+    ev.bond = b;
+    ev.time = time;
+    ev.mode = rs >= rt ? BreakMode::tension : BreakMode::shear;
+    ev.position = s.x[i] + (li / d) * dvec;
+    ev.sigma = bonds.sigma[b];
+    ev.tau = bonds.tau[b];
+    bonds.breaks.push_back(ev);
+    bonds.intact[b] = 0;
+    --bonds.intact_count;
+    ++stats.broken_now;
+  };
+  // Breakage in bond order: the bonds whose new state holds a stress at its strength.
+  const auto record_breaks = [&] {
+    for (std::size_t blk = 0; blk < blocks; ++blk) {
+      if (bonds.block_breaking[blk] == 0) continue;
+      for (std::size_t b = bonds.block_begin[blk]; b < bonds.block_begin[blk + 1]; ++b)
+        if (bonds.intact[b] &&
+            (bonds.sigma[b] >= bonds.sigma_c[b] || bonds.tau[b] >= bonds.tau_c[b]))
+          record_break(b);
+    }
+  };
+
+  const bool parallel = threads > 1 && nb >= kParallelBonds;
+  if (!parallel) {
+    Block k;
+    for (std::size_t blk = 0; blk < blocks; ++blk) evaluate_and_apply(s, bonds, c, damped, blk, k);
+    record_breaks();
+  } else if (segments > 1) {
+    // Segments share no sphere: each thread adds whole segments' loads to the spheres.
+    const long nseg = static_cast<long>(segments);
+#pragma omp parallel num_threads(threads)
+    {
+      Block k;
+#pragma omp for schedule(dynamic, 1)
+      for (long g = 0; g < nseg; ++g)
+        for (std::size_t blk = bonds.segment_block[g]; blk < bonds.segment_block[g + 1]; ++blk)
+          evaluate_and_apply(s, bonds, c, damped, blk, k);
+    }
+    record_breaks();
+  } else {
+    // One segment: blocks evaluated in parallel into the bonds' output slots, breakage recorded
+    // (the gather skips the bonds broken now), then every sphere sums its bonds' slots.
+    if (bonds.adj_offset.size() != s.size() + 1) bonds.rebuild_adjacency(s.size());
+    const long nblk = static_cast<long>(blocks);
+#pragma omp parallel num_threads(threads)
+    {
+      Block k;
+#pragma omp for schedule(static)
+      for (long bl = 0; bl < nblk; ++bl) evaluate_into_slots(s, bonds, c, damped, static_cast<std::size_t>(bl), k);
+    }
+    record_breaks();
+    gather_slots(s, bonds, threads);
+  }
+  // The totals: blocks in order within a segment, segments in order.
+  for (std::size_t g = 0; g < segments; ++g) {
+    double e = 0.0, dis = 0.0;
+    for (std::size_t blk = bonds.segment_block[g]; blk < bonds.segment_block[g + 1]; ++blk) {
+      e += bonds.block_energy[blk];
+      dis += bonds.block_dissipated[blk];
+    }
+    stats.energy += e;
+    stats.dissipated += dis;
   }
   return stats;
 }

@@ -46,15 +46,20 @@
 // 0.8 deg per step); a bond of a block outside either range is evaluated again alone with cos,
 // sin and the division.
 //
-// Determinism: steps 1-5 touch only the bond's own record. One thread: the loads are added to
-// the spheres block by block in bond order (f and t of the current sphere i held in registers
-// along its run of bonds: the same additions in the same order). Several threads: blocks are evaluated in parallel
-// into per-bond output slots (out_*), breakage is recorded serially in bond order, and every
-// sphere then sums the slots of its bonds in ascending bond order -- the same additions in the
-// same order as the one-thread path, so the result is bit-identical for any thread count. The
-// energy totals are summed within each block in bond order and over blocks in block order, in
-// both paths. A bond that breaks applies no load in that step; afterwards the pair interacts by
-// Hertz-Mindlin only (thesis 2.2.5).
+// Determinism: steps 1-5 touch only the bond's own record, and the blocks depend on the bonds
+// alone (see Bonds::segment_begin). One thread: the loads are added to the spheres block by
+// block in bond order (f and t of the current sphere i held in registers along its run of bonds:
+// the same additions in the same order). Several threads, when the bonds fall into several
+// segments (a bed of rocks): the segments share no sphere, so each thread takes whole segments
+// and adds their loads straight to the spheres, in bond order within each -- every sphere sees
+// the additions of the one-thread path, in its order. Several threads on a single segment (one
+// rock): blocks are evaluated in parallel into per-bond output slots (out_*), and every sphere
+// then sums the slots of its bonds in ascending bond order -- again the one-thread order. In all
+// paths breakage is recorded serially in bond order after the loads, and the energy totals are
+// summed within each block in bond order, over the blocks of a segment in order and over the
+// segments in order, so the result is bit-identical for any thread count. A bond that breaks
+// applies no load in that step; afterwards the pair interacts by Hertz-Mindlin only (thesis
+// 2.2.5).
 #include "engine/spheres.hpp"
 
 #include <Eigen/Geometry>
@@ -109,7 +114,14 @@ struct Bonds {
   std::vector<Vec3> out_force_j;      // force on j; on i it is the opposite (N)
   std::vector<Vec3> out_torque_i;     // torque on i about its centre (N m)
   std::vector<Vec3> out_torque_j;     // torque on j about its centre (N m)
-  // per block of the multi-threaded path: energy stored (J), dissipated (J), bonds breaking
+  // The evaluation layout (rebuild_blocks): bonds cut into segments that share no sphere (a
+  // split before bond b is valid when every bond before it touches only spheres below every
+  // sphere touched from b on: separate rocks, for instance), and each segment into blocks of at
+  // most kBondBlock bonds. Segment s is bonds [segment_begin[s], segment_begin[s + 1]); block k
+  // is [block_begin[k], block_begin[k + 1]); segment s holds blocks [segment_block[s],
+  // segment_block[s + 1]). It depends on the bonds alone, never on the thread count.
+  std::vector<std::uint32_t> segment_begin, segment_block, block_begin;
+  // per block: energy stored (J), dissipated (J), bonds breaking
   std::vector<double> block_energy, block_dissipated;
   std::vector<std::uint32_t> block_breaking;
   // adjacency: the bonds of sphere s are adj[adj_offset[s] .. adj_offset[s+1]), ascending
@@ -130,8 +142,11 @@ struct Bonds {
   // spheres' current positions. Call rebuild_adjacency() after the last add.
   std::size_t add(const Spheres& s, std::uint32_t a, std::uint32_t b, double bond_radius,
                   double strength_sigma, double strength_tau);
-  // Sizes the per-sphere adjacency for `sphere_count` spheres.
+  // Sizes the per-sphere adjacency for `sphere_count` spheres (and rebuilds the blocks).
   void rebuild_adjacency(std::size_t sphere_count);
+  // Cuts the bonds into segments and blocks (see segment_begin); bond_stage calls it when the
+  // layout does not cover the bonds.
+  void rebuild_blocks();
   // True when an intact bond joins a and b (either order). O(bonds of a).
   bool bonded(std::uint32_t a, std::uint32_t b) const;
 };

@@ -86,11 +86,9 @@ void World::exclude_pair(std::uint32_t a, std::uint32_t b) {
   excluded_.insert(pair_key(a, b));
   const long k = pairs.find(a, b);
   if (k >= 0) {
-    pairs.refs_stale = true;
     pairs.flags[k] = PairContacts::excluded;
     pairs.shear[k].setZero();
     pairs.damping[k].setZero();
-    pairs.load[k] = PairContacts::Load{Vec3::Zero(), Vec3::Zero(), Vec3::Zero()};
   }
 }
 
@@ -98,11 +96,9 @@ void World::include_pair(std::uint32_t a, std::uint32_t b) {
   excluded_.erase(pair_key(a, b));
   const long k = pairs.find(a, b);
   if (k >= 0) {
-    pairs.refs_stale = true;
     pairs.flags[k] = 0;
     pairs.shear[k].setZero();
     pairs.damping[k].setZero();
-    pairs.load[k] = PairContacts::Load{Vec3::Zero(), Vec3::Zero(), Vec3::Zero()};
   }
 }
 
@@ -229,18 +225,29 @@ void stage_predict(World& w) {
   // Largest squared move, and the largest excess over the pair and wall allowances (> 0: stale);
   // maxima do not depend on the order, so neither on the thread count.
   double m2 = 0.0, pair_excess = -1.0, wall_excess = -1.0;
-  auto drift = [&](long k, double& mm, double& pe, double& we) {
-    if (s.inv_mass[k] > 0.0) {
-      s.v[k] += h * (s.f[k] * s.inv_mass[k] + g);
-      s.x[k] += dt * s.v[k];
+  // Raw pointers: through the vectors' references every store would force the data pointers
+  // to be reloaded (the compiler cannot tell a Vec3 store from one to a vector's header).
+  Vec3* __restrict xs = s.x.data();
+  Vec3* __restrict vs = s.v.data();
+  Vec3* __restrict ws = s.w.data();
+  const Vec3* __restrict fs = s.f.data();
+  const Vec3* __restrict ts = s.t.data();
+  const double* __restrict im = s.inv_mass.data();
+  const double* __restrict ii = s.inv_inertia.data();
+  // Captures by value: captured by reference, every pointer and flag would be reloaded from the
+  // stack after each store (the compiler cannot rule out the store hitting the local).
+  auto drift = [=](long k, double& mm, double& pe, double& we) {
+    if (im[k] > 0.0) {
+      vs[k] += h * (fs[k] * im[k] + g);
+      xs[k] += dt * vs[k];
     }
-    s.w[k] += h * s.inv_inertia[k] * s.t[k];
-    const double d2 = (s.x[k] - xb[k]).squaredNorm();
+    ws[k] += h * ii[k] * ts[k];
+    const double d2 = (xs[k] - xb[k]).squaredNorm();
     mm = std::max(mm, d2);
     pe = std::max(pe, d2 - allow2[k]);
     if (walls) {
       const double slack = clear[k] - wall_move;
-      const double dw2 = (s.x[k] - xw[k]).squaredNorm();
+      const double dw2 = (xs[k] - xw[k]).squaredNorm();
       we = std::max(we, slack > 0.0 ? dw2 - slack * slack : 1.0);
     }
   };
@@ -270,6 +277,32 @@ void build_neighbours(World& w) {
   build_wall_lists(w);
   w.rebuild_requested = false;
 }
+
+namespace {
+
+// Listed pairs above which the contacts stage cuts the spheres in two (PairContacts::split_sphere).
+constexpr std::size_t kSplitPairs = 2048;
+
+// The passes of the contacts stage for the list just built; they depend on the list alone, never
+// on the thread count.
+void set_contact_passes(World& w) {
+  PairContacts& p = w.pairs;
+  const std::size_t np = p.size();
+  p.split_sphere = static_cast<std::uint32_t>(w.spheres.size());
+  p.split_pair = np;
+  if (np > kSplitPairs) {
+    // the cut at the middle pair's i: about half the pairs on either side (sorted by i)
+    p.split_sphere = p.i[np / 2];
+    p.split_pair = static_cast<std::size_t>(
+        std::lower_bound(p.i.begin(), p.i.end(), p.split_sphere) - p.i.begin());
+  }
+  const std::size_t ks = p.split_pair;
+  const std::size_t chunks = (ks + kChunk - 1) / kChunk + (np - ks + kChunk - 1) / kChunk +
+                             (p.split_sphere < w.spheres.size() ? (ks + kChunk - 1) / kChunk : 0);
+  p.chunk_energy.assign(4 * chunks, 0.0);
+}
+
+}  // namespace
 
 void build_pair_list(World& w) {
   const Spheres& s = w.spheres;
@@ -311,7 +344,6 @@ void build_pair_list(World& w) {
   p.shear = std::move(shear);
   p.damping = std::move(damping);
   p.flags = std::move(flags);
-  p.load.assign(np, PairContacts::Load{Vec3::Zero(), Vec3::Zero(), Vec3::Zero()});
   p.geometry.resize(np);
   for (std::size_t k = 0; k < np; ++k) {
     const std::uint32_t a = p.i[k], b = p.j[k];
@@ -319,33 +351,11 @@ void build_pair_list(World& w) {
     p.geometry[k] = {ra + rb, ra * rb / (ra + rb), 1.0 / (s.inv_mass[a] + s.inv_mass[b]),
                      static_cast<std::uint32_t>(s.material[a] * w.materials.size() + s.material[b])};
   }
-  p.chunk_energy.assign(4 * ((np + kChunk - 1) / kChunk), 0.0);
-
-  build_pair_refs(w);
+  set_contact_passes(w);
   w.x_at_build = s.x;
   w.max_move = 0.0;
   w.pairs_stale = false;
   ++w.neighbour_builds;
-}
-
-void build_pair_refs(World& w) {
-  PairContacts& p = w.pairs;
-  const std::size_t n = w.spheres.size(), np = p.size();
-  p.offset.assign(n + 1, 0);
-  for (std::size_t k = 0; k < np; ++k) {
-    if (p.flags[k] & PairContacts::excluded) continue;
-    ++p.offset[p.i[k] + 1];
-    ++p.offset[p.j[k] + 1];
-  }
-  for (std::size_t k = 0; k < n; ++k) p.offset[k + 1] += p.offset[k];
-  p.ref.resize(p.offset[n]);
-  std::vector<std::uint32_t> fill(p.offset.begin(), p.offset.end() - 1);
-  for (std::size_t k = 0; k < np; ++k) {
-    if (p.flags[k] & PairContacts::excluded) continue;
-    p.ref[fill[p.i[k]]++] = static_cast<std::uint32_t>(2 * k);
-    p.ref[fill[p.j[k]]++] = static_cast<std::uint32_t>(2 * k + 1);
-  }
-  p.refs_stale = false;
 }
 
 void build_wall_lists(World& w) {
@@ -394,48 +404,12 @@ void build_wall_lists(World& w) {
   ++w.wall_builds;
 }
 
-namespace {
-
-// Several threads: every sphere sums the load slots of its own pairs in pair order (the loads
-// of pairs not touching are zero; excluded, bonded, pairs are not referenced: they are most of a
-// bonded body's list).
-void gather_pair_loads(World& w) {
-  Spheres& s = w.spheres;
-  PairContacts& p = w.pairs;
-  if (p.refs_stale) build_pair_refs(w);
-  const long n = static_cast<long>(s.size());
-  const std::uint32_t* __restrict off = p.offset.data();
-  const std::uint32_t* __restrict refs = p.ref.data();
-  const PairContacts::Load* __restrict load = p.load.data();
-  Vec3* __restrict fo = s.f.data();
-  Vec3* __restrict to = s.t.data();
-  parallel_for(n, par(w, s.size()) ? w.params.threads : 1, [&](long q) {
-    Vec3 f = Vec3::Zero(), t = Vec3::Zero();
-    for (std::uint32_t r = off[q]; r < off[q + 1]; ++r) {
-      const std::uint32_t ref = refs[r];
-      const PairContacts::Load& l = load[ref >> 1];
-      if (ref & 1u) {
-        f -= l.force;
-        t += l.torque_j;
-      } else {
-        f += l.force;
-        t += l.torque_i;
-      }
-    }
-    fo[q] = f;
-    to[q] = t;
-  });
-}
-
-}  // namespace
-
 void stage_contacts(World& w) {
   Spheres& s = w.spheres;
   PairContacts& p = w.pairs;
   const PairConstants* const table = w.materials.pair_table().data();
   const std::size_t nm = w.materials.size();
   const double dt = w.dt;
-  const long np = static_cast<long>(p.size());
   // Raw pointers: the compiler then knows the outputs do not alias the sphere state.
   const Vec3* __restrict x = s.x.data();
   const Vec3* __restrict v = s.v.data();
@@ -447,30 +421,42 @@ void stage_contacts(World& w) {
   std::uint8_t* __restrict flags = p.flags.data();
   Vec3* __restrict shear = p.shear.data();
   Vec3* __restrict damping = p.damping.data();
-  PairContacts::Load* __restrict load = p.load.data();
 
-  PairKernelArgs args{x, v, om, radius, pi, pj, geom, table, flags, shear, damping, load, dt, false,
-                    nullptr, nullptr};
+  // The pairs add their loads straight to the spheres (pair_kernel.hpp), in the passes of
+  // set_contact_passes: every sphere receives its contributions in the same order whatever the
+  // thread count, so the sums are bit-identical.
+  std::fill(s.f.begin(), s.f.end(), Vec3::Zero());
+  std::fill(s.t.begin(), s.t.end(), Vec3::Zero());
+  PairKernelArgs args{x, v, om, radius, pi, pj, geom, table, flags, shear, damping, dt, false,
+                      s.f.data(), s.t.data()};
   for (const PairConstants& pc : w.materials.pair_table()) args.rolling = args.rolling || pc.rolling > 0.0;
-  const long chunks = static_cast<long>((p.size() + kChunk - 1) / kChunk);
-  Vec3* __restrict fo = s.f.data();
-  Vec3* __restrict to = s.t.data();
-  const bool gather = par(w, p.size());
-  if (!gather) {
-    // One thread: the pairs add their loads to the spheres as they go (pair_kernel.hpp).
-    std::fill(s.f.begin(), s.f.end(), Vec3::Zero());
-    std::fill(s.t.begin(), s.t.end(), Vec3::Zero());
-    args.f = fo;
-    args.t = to;
+  const std::size_t np = p.size(), ks = p.split_pair;
+  const std::uint32_t cut = p.split_sphere, all = std::numeric_limits<std::uint32_t>::max();
+  const bool split = cut < s.size();
+  const std::size_t chunks_a = (ks + kChunk - 1) / kChunk, chunks_b = (np - ks + kChunk - 1) / kChunk;
+  // Pairs [begin, end) with j in [jb, je), chunk by chunk, the sums into chunk_energy from chunk0.
+  const auto pass = [&](std::size_t begin, std::size_t end, std::uint32_t jb, std::uint32_t je,
+                        std::size_t chunk0) {
+    PairKernelArgs a = args;
+    a.j_begin = jb;
+    a.j_end = je;
+    for (std::size_t c = 0; begin + c * kChunk < end; ++c) {
+      const std::size_t b0 = begin + c * kChunk, e0 = std::min(end, b0 + kChunk);
+      const std::array<double, 4> e = pair_forces(a, static_cast<long>(b0), static_cast<long>(e0));
+      std::copy(e.begin(), e.end(), p.chunk_energy.begin() + static_cast<long>(4 * (chunk0 + c)));
+    }
+  };
+  if (split && w.params.threads > 1) {
+    // A and B touch disjoint spheres: one thread each.
+    parallel_for(2, 2, [&](long q) {
+      if (q == 0) pass(0, ks, 0, cut, 0);
+      else pass(ks, np, 0, all, chunks_a);
+    });
+  } else {
+    pass(0, ks, 0, split ? cut : all, 0);
+    pass(ks, np, 0, all, chunks_a);
   }
-  parallel_for(chunks, gather ? w.params.threads : 1, [&](long c) {
-    const long kend = std::min(np, (c + 1) * static_cast<long>(kChunk));
-    const std::array<double, 4> e = pair_forces(args, c * static_cast<long>(kChunk), kend);
-    double* out = &p.chunk_energy[4 * static_cast<std::size_t>(c)];
-    for (int q = 0; q < 4; ++q) out[q] = e[q];
-  });
-
-  if (gather) gather_pair_loads(w);
+  if (split) pass(0, ks, cut, all, chunks_a + chunks_b);  // C: the pairs across the cut
 
   // Sphere-wall contacts (walls have infinite mass and radius), wall by wall.
   for (std::size_t wq = 0; wq < w.walls.size(); ++wq) {
@@ -534,9 +520,15 @@ void stage_integrate(World& w) {
   const Vec3 g = w.params.gravity;
   const double vmax = w.params.max_speed, wmax = w.params.max_angular_speed;
   const long n = static_cast<long>(s.size());
-  parallel_for(n, par(w, s.size()) ? w.params.threads : 1, [&](long k) {
-    if (s.inv_mass[k] > 0.0) s.v[k] += h * (s.f[k] * s.inv_mass[k] + g);
-    s.w[k] += h * s.inv_inertia[k] * s.t[k];
+  Vec3* __restrict vs = s.v.data();
+  Vec3* __restrict ws = s.w.data();
+  const Vec3* __restrict fs = s.f.data();
+  const Vec3* __restrict ts = s.t.data();
+  const double* __restrict im = s.inv_mass.data();
+  const double* __restrict ii = s.inv_inertia.data();
+  parallel_for(n, par(w, s.size()) ? w.params.threads : 1, [=](long k) {
+    if (im[k] > 0.0) vs[k] += h * (fs[k] * im[k] + g);
+    ws[k] += h * ii[k] * ts[k];
   });
   if (vmax > 0.0 || wmax > 0.0) {
     // thesis section 6: speed caps against 'splattering'; the energy removed is booked.

@@ -74,23 +74,17 @@ struct PairContacts {
     std::uint32_t pc;  // index into the material pair table
   };
   std::vector<Geometry> geometry;
-  // Contact stage output per pair, zero where not touching, one record per pair so that the
-  // gather reads one place.
-  struct Load {
-    Vec3 force;     // on i (N); j gets -force
-    Vec3 torque_i;  // (N m)
-    Vec3 torque_j;  // (N m)
-  };
-  std::vector<Load> load;
-  // Energy of the last contacts stage summed per fixed chunk of pairs (in chunk order, so the
-  // totals do not depend on the thread count): elastic (J), damping loss (J), friction loss
-  // (J), touching count, four numbers a chunk.
+  // Energy of the last contacts stage summed per fixed chunk of pairs within each pass (in
+  // order, so the totals do not depend on the thread count): elastic (J), damping loss (J),
+  // friction loss (J), touching count, four numbers a chunk.
   std::vector<double> chunk_energy;
-  // Per sphere, its pair references in pair order: 2 * pair + (1 if the sphere is j), for the
-  // pairs that are not excluded (a bonded pair never contributes a contact force); rebuilt when
-  // an exclusion changes (refs_stale).
-  std::vector<std::uint32_t> offset, ref;
-  bool refs_stale = false;
+  // The passes of the contacts stage (stage_contacts), set when the list is built: with
+  // split_pair = the first pair whose i >= split_sphere, pass A is pairs [0, split_pair) with
+  // j < split_sphere, pass B pairs [split_pair, size()), pass C pairs [0, split_pair) with
+  // j >= split_sphere. A and B touch disjoint spheres (they run in parallel); C runs after both.
+  // A short list has split_sphere = the sphere count: pass A alone.
+  std::uint32_t split_sphere = 0;
+  std::size_t split_pair = 0;
 
   std::size_t size() const { return i.size(); }
   long find(std::uint32_t a, std::uint32_t b) const;  // pair index, or -1
@@ -212,8 +206,6 @@ void stage_record(World& w);
 // the wall lists, or each alone.
 void build_neighbours(World& w);
 void build_pair_list(World& w);
-// Rebuilds the per-sphere references of the non-excluded pairs (PairContacts::ref).
-void build_pair_refs(World& w);
 void build_wall_lists(World& w);
 // Forces at the current state without moving anything (contacts + walls + any force stages).
 void compute_forces(World& w);

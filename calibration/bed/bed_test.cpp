@@ -300,7 +300,22 @@ BedResult run_bed_test(const std::vector<ClusterTemplate>& templates, const SpbM
       all_r.push_back(bodies[k].r[i]);
       all_inst.push_back(static_cast<std::uint32_t>(k));
     }
-  const auto order = engine::morton_order(all_x, 2.0 * rmax);  // cache-friendly sphere order
+  // A cache-friendly sphere order that keeps every rock's spheres contiguous: the rocks along the
+  // Morton curve of their centres, the spheres of each along the curve of theirs. Rocks whose
+  // spheres are contiguous have bonds that touch disjoint index ranges, so the bond stage can
+  // hand whole rocks to threads and add their loads directly (parallel_bond.hpp).
+  std::vector<std::uint32_t> order;
+  order.reserve(all_x.size());
+  {
+    std::vector<std::size_t> first(bodies.size() + 1, 0);
+    for (std::size_t k = 0; k < bodies.size(); ++k) first[k + 1] = first[k] + bodies[k].x.size();
+    const auto rock_order = engine::morton_order(dep.offset, 2.0 * rmax);
+    for (std::uint32_t k : rock_order) {
+      const std::vector<Vec3> xk(all_x.begin() + static_cast<long>(first[k]), all_x.begin() + static_cast<long>(first[k + 1]));
+      for (std::uint32_t q : engine::morton_order(xk, 2.0 * rmax))
+        order.push_back(static_cast<std::uint32_t>(first[k] + q));
+    }
+  }
   std::vector<std::uint32_t> inst;
   inst.reserve(order.size());
   for (std::uint32_t k : order) {

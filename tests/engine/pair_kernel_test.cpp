@@ -31,16 +31,18 @@ TEST_CASE("batched pair kernel matches the scalar Hertz-Mindlin law", "[contact]
     p.flags.push_back(k % 17 == 0 ? PairContacts::excluded : 0);
     p.shear.push_back(Vec3(u(), u(), u()) * ((k % 2) ? 1e-4 : 1e-10));  // some slide, some stick
     p.damping.push_back(Vec3(u(), u(), u()) * 1e-3);
-    p.load.push_back({Vec3::Zero(), Vec3::Zero(), Vec3::Zero()});
     const double ra = s.radius[a], rb = s.radius[b];
     p.geometry.push_back({ra + rb, ra * rb / (ra + rb), 1.0 / (s.inv_mass[a] + s.inv_mass[b]),
                           static_cast<std::uint32_t>(s.material[a] * mt.size() + s.material[b])});
   }
   const PairContacts before = p;
   const double dt = 1e-7;
+  // Each sphere is in one pair only, so its f and t are that pair's loads.
+  std::fill(s.f.begin(), s.f.end(), Vec3::Zero());
+  std::fill(s.t.begin(), s.t.end(), Vec3::Zero());
   PairKernelArgs args{s.x.data(), s.v.data(), s.w.data(), s.radius.data(), p.i.data(), p.j.data(),
                       p.geometry.data(), mt.pair_table().data(), p.flags.data(), p.shear.data(),
-                      p.damping.data(), p.load.data(), dt, true, nullptr, nullptr};
+                      p.damping.data(), dt, true, s.f.data(), s.t.data()};
   const auto sums = pair_forces(args, 0, n);
 
   double el = 0, dmp = 0, fr = 0;
@@ -50,7 +52,8 @@ TEST_CASE("batched pair kernel matches the scalar Hertz-Mindlin law", "[contact]
     const Vec3 d = s.x[a] - s.x[b];
     const double rs = s.radius[a] + s.radius[b];
     if ((before.flags[k] & PairContacts::excluded) || d.norm() >= rs) {
-      CHECK(p.load[k].force == Vec3::Zero());
+      CHECK(s.f[a] == Vec3::Zero());
+      CHECK(s.f[b] == Vec3::Zero());
       continue;
     }
     ++touching;
@@ -66,9 +69,10 @@ TEST_CASE("batched pair kernel matches the scalar Hertz-Mindlin law", "[contact]
     const double fn = r.force.dot(nrm);
     if ((r.force - fn * nrm).norm() >= (1.0 - 1e-9) * mt.pair_table()[p.geometry[k].pc].friction * fn) ++sliding;
     const double scale = r.force.norm() + 1e-30;
-    CHECK((p.load[k].force - r.force).norm() < 1e-12 * scale);
-    CHECK((p.load[k].torque_i - r.torque_i).norm() < 1e-12 * scale * 1e-3);
-    CHECK((p.load[k].torque_j - r.torque_j).norm() < 1e-12 * scale * 1e-3);
+    CHECK((s.f[a] - r.force).norm() < 1e-12 * scale);
+    CHECK((s.f[b] + r.force).norm() < 1e-12 * scale);
+    CHECK((s.t[a] - r.torque_i).norm() < 1e-12 * scale * 1e-3);
+    CHECK((s.t[b] - r.torque_j).norm() < 1e-12 * scale * 1e-3);
     CHECK((p.shear[k] - shear).norm() <= 1e-12 * shear.norm());
     CHECK((p.damping[k] - damping).norm() <= 1e-12 * damping.norm() + 1e-300);
     el += r.elastic_energy;

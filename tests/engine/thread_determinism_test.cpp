@@ -72,3 +72,68 @@ TEST_CASE("breaking bonds on 2 threads: the same breaks in the same order as on 
   CHECK(same);
   CHECK(x1 == x2);
 }
+
+TEST_CASE("two separate rocks on 2 threads: each thread takes whole rocks, the same bits as on 1", "[determinism][bond_model]") {
+  // Two copies of the ball, each rock's spheres contiguous: the bonds fall into two segments
+  // (parallel_bond.hpp), which the threads evaluate and apply directly; weak bonds break.
+  const auto run = [](int threads) {
+    World w;
+    w.params.gravity = Vec3::Zero();
+    const Spheres ball = read_cluster("data/bench/spb_ball_40mm.xyzr");
+    for (int c = 0; c < 2; ++c)
+      for (std::size_t k = 0; k < ball.size(); ++k)
+        w.spheres.add(ball.x[k] + Vec3(0.05 * c, 0.0, 0.0), ball.radius[k], 2630.0, 0, w.spheres.size());
+    w.params.threads = threads;
+    BondFormationParams fp;
+    fp.contact_factor = 1.01;
+    fp.sigma_c = StrengthDistribution::constant_value(2e5);
+    fp.tau_c = StrengthDistribution::constant_value(2e5);
+    auto model = install_bonds(w, fp, BondParams{});
+    REQUIRE(model->bonds.segment_begin.size() == 3);  // two segments
+    const std::uint32_t half = model->bonds.segment_begin[1];
+    CHECK(model->bonds.j[half - 1] < ball.size());  // the first segment is the first rock
+    CHECK(model->bonds.i[half] >= ball.size());
+    std::mt19937_64 g(5);
+    for (auto& v : w.spheres.v) v = 0.5 * Vec3(uniform(g) - 0.5, uniform(g) - 0.5, uniform(g) - 0.5);
+    REQUIRE(w.initialise().ok);
+    REQUIRE(w.advance(40).ok);
+    return std::make_tuple(w.spheres.x, w.spheres.w, model->bonds.breaks, w.energy.bond_elastic);
+  };
+  const auto [x1, w1, b1, e1] = run(1);
+  const auto [x2, w2, b2, e2] = run(2);
+  REQUIRE(b1.size() > 50);
+  REQUIRE(b1.size() == b2.size());
+  bool same = true;
+  for (std::size_t k = 0; k < b1.size(); ++k)
+    same = same && b1[k].bond == b2[k].bond && b1[k].time == b2[k].time && b1[k].sigma == b2[k].sigma;
+  CHECK(same);
+  CHECK(x1 == x2);
+  CHECK(w1 == w2);
+  CHECK(e1 == e2);
+}
+
+TEST_CASE("dense bed of 10,000 spheres: the two-pass contact stage gives the same bits on 1 and 2 threads", "[determinism][world]") {
+  // The settle benchmark's start state (23,000 listed pairs, most touching): the contacts stage
+  // cuts the spheres in two (PairContacts::split_sphere), the halves on one thread each, the pairs
+  // across the cut after both.
+  const auto run = [](int threads) {
+    World w;
+    w.materials.add(Material::rock(), Interaction{0.5, 0.5, 0.0});
+    w.spheres = read_cluster("data/bench/settle_bed.xyzr");
+    w.walls.push_back(Wall::infinite_plane(Vec3::Zero(), Vec3::UnitZ()));
+    w.walls.push_back(Wall::cylinder_inner(Vec3::Zero(), Vec3::UnitZ(), 0.06, 0.1, false, false));
+    w.params.dt = 1e-6;
+    w.params.threads = threads;
+    REQUIRE(w.initialise().ok);
+    REQUIRE(w.advance(30).ok);
+    return w;
+  };
+  const World a = run(1), b = run(2);
+  REQUIRE(a.pairs.size() > 20000);
+  REQUIRE(a.pairs.split_sphere < a.spheres.size());
+  REQUIRE(a.contact_count > 15000);
+  CHECK(a.spheres.x == b.spheres.x);
+  CHECK(a.spheres.w == b.spheres.w);
+  CHECK(a.energy.elastic == b.energy.elastic);
+  CHECK(a.walls[0].force == b.walls[0].force);
+}
