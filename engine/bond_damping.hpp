@@ -13,8 +13,9 @@
 namespace bpmcal::engine {
 
 // Applies the damping to s.f and s.t in place; returns the power removed x dt (J), i.e. the
-// work of the damping forces over the step at the current (mid-step) velocities.
-double apply_local_damping(Spheres& s, const Vec3& gravity, double alpha, double dt);
+// work of the damping forces over the step at the current (mid-step) velocities. `threads`
+// OpenMP threads (the result does not depend on it).
+double apply_local_damping(Spheres& s, const Vec3& gravity, double alpha, double dt, int threads = 1);
 
 // Inserts a stage "local_damping" after "bonds" (or after "contacts" without bonds), booking
 // its losses in World::energy.damping_loss. alpha in [0, 1).

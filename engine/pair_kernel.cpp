@@ -193,13 +193,13 @@ std::array<double, 4> pair_forces(const PairKernelArgs& a, long begin, long end)
   };
 
   for (long k = begin; k < end; ++k) {
-    const std::uint32_t j = pj[k];
-    if (j < j_begin || j >= j_end) continue;  // another pass's pair
     const std::uint8_t fl = flags[k];
-    if (fl & PairContacts::excluded) {
+    if (fl & PairContacts::excluded) {  // (any pass may clear it: the same byte, never at once)
       flags[k] = PairContacts::excluded;
       continue;
     }
+    const std::uint32_t j = pj[k];
+    if (j < j_begin || j >= j_end) continue;  // another pass's pair
     const std::uint32_t i = pi[k];
     const PairContacts::Geometry& g = geom[k];
     const Vec3 d = x[i] - x[j];
