@@ -36,12 +36,15 @@
 //
 // Layout and cost: the bond state is stored as structure of arrays (one array per component),
 // so that the kernel streams it for a contiguous run of bonds; bonds are taken in blocks of
-// kBondBlock (parallel_bond.cpp). For each block a scalar pass stages the spheres' kinematics
-// (gathered by index), two straight-line loops (the step's kinematics, then steps 1-5; flags are
-// 0/1 products, not branches) run over the whole block reading and committing the state in
-// place (compiled for AVX-512, AVX2 and the baseline and picked at run time, floating-point
-// contraction off so every variant gives the same bits), and a scalar pass checks breakage and
-// adds the loads to the spheres. The frame spin uses its Taylor series (exact to rounding for
+// at most kBondBlock (parallel_bond.cpp; blocks never straddle a segment, see
+// Bonds::segment_begin). For each block a scalar pass stages the spheres' kinematics (gathered
+// by index), two straight-line loops (the step's kinematics, then steps 1-5; flags are 0/1
+// products, not branches) run over the whole block reading the state and storing the new one
+// unconditionally -- the old one set aside in the block and put back where the new one does not
+// hold (a conditional store would compile to a masked store, slow on AMD cores) -- (compiled for
+// AVX-512, AVX2 and the baseline and picked at run time, floating-point contraction off so every
+// variant gives the same bits), and a scalar pass counts breaking bonds and adds the loads to
+// the spheres. The frame spin uses its Taylor series (exact to rounding for
 // |phi| < 1e-2) and 1/(1 + n_prev . n) two Newton steps (exact to rounding for a turn below
 // 0.8 deg per step); a bond of a block outside either range is evaluated again alone with cos,
 // sin and the division.
