@@ -39,6 +39,26 @@ std::array<double, K> chunked_sum(std::size_t n, int threads, std::vector<double
 
 bool par(const World& w, std::size_t n) { return w.params.threads > 1 && n > 2000; }
 
+// Velocity Verlet's half kick of sphere k over h (s): v += h (f/m + g) for a free sphere,
+// w += h t/I. Raw pointers, copied into the stage's lambdas: through the vectors' references
+// every store would force the data pointers to be reloaded (the compiler cannot tell a Vec3 store
+// from one to a vector's header).
+struct HalfKick {
+  Vec3* v;
+  Vec3* w;
+  const Vec3* f;
+  const Vec3* t;
+  const double* im;
+  const double* ii;
+  explicit HalfKick(Spheres& s)
+      : v(s.v.data()), w(s.w.data()), f(s.f.data()), t(s.t.data()), im(s.inv_mass.data()),
+        ii(s.inv_inertia.data()) {}
+  void operator()(long k, double h, const Vec3& g) const {
+    if (im[k] > 0.0) v[k] += h * (f[k] * im[k] + g);
+    w[k] += h * ii[k] * t[k];
+  }
+};
+
 }  // namespace
 
 // ------------------------------------------------------------------------------------------
@@ -225,23 +245,13 @@ void stage_predict(World& w) {
   // Largest squared move, and the largest excess over the pair and wall allowances (> 0: stale);
   // maxima do not depend on the order, so neither on the thread count.
   double m2 = 0.0, pair_excess = -1.0, wall_excess = -1.0;
-  // Raw pointers: through the vectors' references every store would force the data pointers
-  // to be reloaded (the compiler cannot tell a Vec3 store from one to a vector's header).
   Vec3* __restrict xs = s.x.data();
-  Vec3* __restrict vs = s.v.data();
-  Vec3* __restrict ws = s.w.data();
-  const Vec3* __restrict fs = s.f.data();
-  const Vec3* __restrict ts = s.t.data();
-  const double* __restrict im = s.inv_mass.data();
-  const double* __restrict ii = s.inv_inertia.data();
+  const HalfKick kick(s);
   // Captures by value: captured by reference, every pointer and flag would be reloaded from the
   // stack after each store (the compiler cannot rule out the store hitting the local).
   auto drift = [=](long k, double& mm, double& pe, double& we) {
-    if (im[k] > 0.0) {
-      vs[k] += h * (fs[k] * im[k] + g);
-      xs[k] += dt * vs[k];
-    }
-    ws[k] += h * ii[k] * ts[k];
+    kick(k, h, g);
+    if (kick.im[k] > 0.0) xs[k] += dt * kick.v[k];
     const double d2 = (xs[k] - xb[k]).squaredNorm();
     mm = std::max(mm, d2);
     pe = std::max(pe, d2 - allow2[k]);
@@ -520,16 +530,8 @@ void stage_integrate(World& w) {
   const Vec3 g = w.params.gravity;
   const double vmax = w.params.max_speed, wmax = w.params.max_angular_speed;
   const long n = static_cast<long>(s.size());
-  Vec3* __restrict vs = s.v.data();
-  Vec3* __restrict ws = s.w.data();
-  const Vec3* __restrict fs = s.f.data();
-  const Vec3* __restrict ts = s.t.data();
-  const double* __restrict im = s.inv_mass.data();
-  const double* __restrict ii = s.inv_inertia.data();
-  parallel_for(n, par(w, s.size()) ? w.params.threads : 1, [=](long k) {
-    if (im[k] > 0.0) vs[k] += h * (fs[k] * im[k] + g);
-    ws[k] += h * ii[k] * ts[k];
-  });
+  const HalfKick kick(s);
+  parallel_for(n, par(w, s.size()) ? w.params.threads : 1, [=](long k) { kick(k, h, g); });
   if (vmax > 0.0 || wmax > 0.0) {
     // thesis section 6: speed caps against 'splattering'; the energy removed is booked.
     const auto removed = chunked_sum<1>(s.size(), w.params.threads, w.scratch,
