@@ -137,3 +137,35 @@ TEST_CASE("dense bed of 10,000 spheres: the two-pass contact stage gives the sam
   CHECK(a.energy.elastic == b.energy.elastic);
   CHECK(a.walls[0].force == b.walls[0].force);
 }
+
+TEST_CASE("bond segments: separate rocks are cut apart and one bond between them joins them", "[bond_model]") {
+  const Spheres ball = read_cluster("data/bench/spb_ball_40mm.xyzr");
+  Spheres s;
+  for (int c = 0; c < 2; ++c)
+    for (std::size_t k = 0; k < ball.size(); ++k)
+      s.add(ball.x[k] + Vec3(0.05 * c, 0.0, 0.0), ball.radius[k], 2630.0, 0, s.size());
+  BondFormationParams fp;
+  fp.contact_factor = 1.01;
+  Bonds b = form_bonds(s, fp);
+  const auto check_blocks = [&] {
+    // blocks cover the bonds in order, none longer than a block, none across a segment
+    REQUIRE(b.block_begin.front() == 0);
+    REQUIRE(b.block_begin.back() == b.size());
+    for (std::size_t k = 0; k + 1 < b.block_begin.size(); ++k) {
+      CHECK(b.block_begin[k] < b.block_begin[k + 1]);
+      CHECK(b.block_begin[k + 1] - b.block_begin[k] <= 64);
+    }
+    for (std::size_t g = 0; g + 1 < b.segment_begin.size(); ++g)
+      CHECK(b.block_begin[b.segment_block[g]] == b.segment_begin[g]);
+  };
+  REQUIRE(b.segment_begin.size() == 3);
+  check_blocks();
+  // every sphere's bonds lie in one segment
+  for (std::size_t g = 0; g + 1 < b.segment_begin.size(); ++g)
+    for (std::size_t k = b.segment_begin[g]; k < b.segment_begin[g + 1]; ++k)
+      CHECK((b.j[k] < ball.size()) == (g == 0));
+  b.add(s, 0, static_cast<std::uint32_t>(ball.size()), 1e-4, 1e6, 1e6);  // a bridge
+  b.rebuild_adjacency(s.size());
+  CHECK(b.segment_begin.size() == 2);  // one segment now
+  check_blocks();
+}
