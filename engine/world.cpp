@@ -300,7 +300,8 @@ void set_contact_passes(World& w) {
   const std::size_t np = p.size();
   p.split_sphere = static_cast<std::uint32_t>(w.spheres.size());
   p.split_pair = np;
-  if (np > kSplitPairs) {
+  p.split = np > kSplitPairs;
+  if (p.split) {
     // the cut at the middle pair's i: about half the pairs on either side (sorted by i)
     p.split_sphere = p.i[np / 2];
     p.split_pair = static_cast<std::size_t>(
@@ -308,7 +309,7 @@ void set_contact_passes(World& w) {
   }
   const std::size_t ks = p.split_pair;
   const std::size_t chunks = (ks + kChunk - 1) / kChunk + (np - ks + kChunk - 1) / kChunk +
-                             (p.split_sphere < w.spheres.size() ? (ks + kChunk - 1) / kChunk : 0);
+                             (p.split ? (ks + kChunk - 1) / kChunk : 0);
   p.chunk_energy.assign(4 * chunks, 0.0);
 }
 
@@ -442,7 +443,7 @@ void stage_contacts(World& w) {
   for (const PairConstants& pc : w.materials.pair_table()) args.rolling = args.rolling || pc.rolling > 0.0;
   const std::size_t np = p.size(), ks = p.split_pair;
   const std::uint32_t cut = p.split_sphere, all = std::numeric_limits<std::uint32_t>::max();
-  const bool split = cut < s.size();
+  const bool split = p.split;
   const std::size_t chunks_a = (ks + kChunk - 1) / kChunk, chunks_b = (np - ks + kChunk - 1) / kChunk;
   // Pairs [begin, end) with j in [jb, je), chunk by chunk, the sums into chunk_energy from chunk0.
   const auto pass = [&](std::size_t begin, std::size_t end, std::uint32_t jb, std::uint32_t je,

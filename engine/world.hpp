@@ -82,7 +82,8 @@ struct PairContacts {
   // split_pair = the first pair whose i >= split_sphere, pass A is pairs [0, split_pair) with
   // j < split_sphere, pass B pairs [split_pair, size()), pass C pairs [0, split_pair) with
   // j >= split_sphere. A and B touch disjoint spheres (they run in parallel); C runs after both.
-  // A short list has split_sphere = the sphere count: pass A alone.
+  // A short list (split false) has pass A alone, over every pair.
+  bool split = false;
   std::uint32_t split_sphere = 0;
   std::size_t split_pair = 0;
 

@@ -130,7 +130,7 @@ TEST_CASE("dense bed of 10,000 spheres: the two-pass contact stage gives the sam
   };
   const World a = run(1), b = run(2);
   REQUIRE(a.pairs.size() > 20000);
-  REQUIRE(a.pairs.split_sphere < a.spheres.size());
+  REQUIRE(a.pairs.split);
   REQUIRE(a.contact_count > 15000);
   CHECK(a.spheres.x == b.spheres.x);
   CHECK(a.spheres.w == b.spheres.w);
