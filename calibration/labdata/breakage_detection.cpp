@@ -70,23 +70,29 @@ BreakageResult detect_breakage(const SpbRecord& r, const DetectionOptions& opt, 
   if (H > 0) res.max_compression = (dmax - d[c]) / H;
 
   res.drops = force_drops(f, d, c, opt);
-  // Main breakage: the largest relative drop that is not unloading (rule step 4).
-  int main = -1;
+  // Main breakage (rule step 4): of the drops of at least min_break_drop, the one that sheds the
+  // most force. Not the largest relative drop: after the main fracture the fragments are often
+  // reloaded a little and fall to zero, and that after-shock's 100 % beats the fracture's 90 %.
   // Drops whose peak is below the floor are contact noise, not breakage (rule step 3).
   const double floor = std::max(opt.floor_threshold_multiple * opt.contact_threshold_N, opt.floor_rel * f[imax]);
   std::erase_if(res.drops, [&](const ForceDrop& dr) { return f[dr.peak] < floor; });
+  auto shed = [&](const ForceDrop& dr) { return f[dr.peak] - f[dr.trough]; };
+  int main = -1;
+  double largest_relative = 0.0;
   for (std::size_t k = 0; k < res.drops.size(); ++k) {
     const auto& dr = res.drops[k];
     if (dr.unloading) continue;
-    if (main < 0 || dr.relative > res.drops[static_cast<std::size_t>(main)].relative) main = static_cast<int>(k);
+    largest_relative = std::max(largest_relative, dr.relative);
+    if (dr.relative < opt.min_break_drop) continue;
+    if (main < 0 || shed(dr) > shed(res.drops[static_cast<std::size_t>(main)])) main = static_cast<int>(k);
   }
-  double second = 0.0;
+  double second = 0.0;  // the largest force shed by any other drop (rule step 6)
   for (std::size_t k = 0; k < res.drops.size(); ++k)
-    if (static_cast<int>(k) != main && !res.drops[k].unloading) second = std::max(second, res.drops[k].relative);
-  const double d1 = main >= 0 ? res.drops[static_cast<std::size_t>(main)].relative : 0.0;
+    if (static_cast<int>(k) != main && !res.drops[k].unloading) second = std::max(second, shed(res.drops[k]));
+  const double d1 = main >= 0 ? res.drops[static_cast<std::size_t>(main)].relative : largest_relative;
   res.main_drop = d1;
 
-  if (main < 0 || d1 < opt.min_break_drop) {
+  if (main < 0) {
     res.broken = false;
     res.mode = "unbroken";
     res.peak_index = imax;
@@ -113,7 +119,7 @@ BreakageResult detect_breakage(const SpbRecord& r, const DetectionOptions& opt, 
   res.peak_index = q;
   res.peak_sample_force_N = f[q];
   res.critical_force_N = f[q];
-  res.confidence = std::clamp(1.0 - second / d1, 0.0, 1.0);
+  res.confidence = std::clamp(1.0 - second / shed(md), 0.0, 1.0);
   res.ambiguous = res.confidence < opt.ambiguous_below || d1 < opt.clear_break_drop;
   bool sequential = false;
   for (int k = 0; k < main; ++k) {

@@ -13,16 +13,19 @@
 //     during which the plate moves back by more than the displacement noise is unloading by the
 //     operator, not fracture, and is ignored; so is a drop from a peak below the floor
 //     max(2 * threshold, 10 % of the highest force): contact noise, not breakage.
-//  4. The main breakage is the peak before the largest relative drop, provided that drop is at
-//     least min_break_drop; otherwise the rock is unbroken within the record (right-censored
-//     at its highest force).
+//  4. The main breakage is the peak before the drop that sheds the most force (Fp - Ft) among
+//     the drops of at least min_break_drop relative size; without such a drop the rock is
+//     unbroken within the record (right-censored at its highest force). The largest relative
+//     drop was the rule before: it took the fragments' small reload falling to zero after a
+//     fracture (100 %) over the fracture itself (90 %), so on virtual rocks it often called a
+//     1.6 kN after-shock the breakage of a rock that had carried 14 kN.
 //  5. Critical force: the force at the last sample before the fall (the fall: the first sample
 //     below the peak by half the main drop; the last sample before it within h of the peak).
 //     Taking the last sample before the fall rather than the highest noisy sample avoids the
 //     upward bias of a maximum of noisy values; a local line fit was tried and dropped because
 //     the pump's stroke starts put kinks into any window of more than two or three samples.
-//  6. Confidence = 1 - d2/d1 (d1 the main relative drop, d2 the largest other one): 1 for a
-//     lone clean fracture, near 0 when two drops compete. Ambiguous when below
+//  6. Confidence = 1 - s2/s1 (s1 the force the main drop sheds, s2 the most any other drop
+//     sheds): 1 for a lone clean fracture, near 0 when two drops compete. Ambiguous when below
 //     ambiguous_below, or when the main drop is less than clear_break_drop.
 //  7. Mode: "sequential" when an earlier drop of at least chip_drop happened at a force of at
 //     least chip_force_fraction * Fc (a chip, then reloading: thesis 5.1); else "single".

@@ -90,7 +90,7 @@ TEST_CASE("Detection on hand-made curves: peak, contact, height, ratios, work", 
 }
 
 TEST_CASE("Detection: a chip above the main peak, unloading, two competing drops", "[labdata]") {
-  SECTION("the main breakage is the largest relative drop, not the highest peak") {
+  SECTION("the main breakage is the largest qualifying drop, not a chip at the highest peak") {
     // Rise to 9 kN, chip to 6 kN (33 %), reload to 8 kN, main fracture to 400 N (95 %).
     std::vector<std::pair<double, double>> p;
     double d = 0;
@@ -105,8 +105,31 @@ TEST_CASE("Detection: a chip above the main peak, unloading, two competing drops
     REQUIRE(b.broken);
     CHECK(b.critical_force_N == Approx(8000.0));
     CHECK(b.mode == "sequential");
-    // Chip drop 9000 -> 6066.7 (first reloading sample), main drop 8000 -> 400.
-    CHECK(b.confidence == Approx(1.0 - ((9000.0 - (6000.0 + 2000.0 / 30)) / 9000.0) / 0.95).epsilon(1e-9));
+    // The chip sheds 9000 -> 6066.7 N (first reloading sample, a 33 % drop: below 35 %, so no
+    // breakage), the main fracture 8000 -> 400 N.
+    CHECK(b.confidence == Approx(1.0 - (9000.0 - (6000.0 + 2000.0 / 30)) / 7600.0).epsilon(1e-9));
+  }
+  SECTION("fragments reloaded a little after the fracture and falling to zero are not the breakage") {
+    // Rise to 14 kN, fracture to 1.46 kN (90 %), fragments reloaded to 2 kN (a rise above the
+    // 240 N hysteresis), then fall to 0 (100 %): the breakage is the 14 kN fracture, whose drop
+    // is the smaller relative one.
+    std::vector<std::pair<double, double>> p;
+    double d = 0;
+    auto ramp = [&](double f0, double f1, int n) {
+      for (int i = 1; i <= n; ++i) p.push_back({d += 0.01, f0 + (f1 - f0) * i / n});
+    };
+    p.push_back({0, 0});
+    ramp(0, 14000, 60);
+    ramp(1400, 2000, 10);
+    ramp(0, 0, 5);
+    const BreakageResult b = detect_breakage(make(p), DetectionOptions{}, 25e-3);
+    REQUIRE(b.broken);
+    CHECK(b.critical_force_N == Approx(14000.0));
+    CHECK(b.peak_index == 60);
+    CHECK(b.mode == "single");
+    // The after-shock sheds 2000 N against the fracture's 14000 - 1460 N.
+    CHECK(b.confidence == Approx(1.0 - 2000.0 / (14000.0 - 1460.0)).epsilon(1e-9));
+    CHECK_FALSE(b.ambiguous);
   }
   SECTION("unloading by the operator is no breakage: censored at the highest force") {
     std::vector<std::pair<double, double>> p;
@@ -125,12 +148,13 @@ TEST_CASE("Detection: a chip above the main peak, unloading, two competing drops
     };
     p.push_back({0, 0});
     ramp(0, 6000, 40);
-    ramp(2400, 7000, 40);  // 60 % drop, then
-    ramp(2900, 2900, 5);   // 58.6 % drop
+    ramp(2400, 7000, 40);  // 60 % drop shedding 6000 - 2515 N (first reloading sample), then
+    ramp(2900, 2900, 5);   // 58.6 % drop shedding 4100 N: the main breakage
     const BreakageResult b = detect_breakage(make(p), DetectionOptions{}, 25e-3);
     REQUIRE(b.broken);
+    CHECK(b.critical_force_N == Approx(7000.0));
     CHECK(b.ambiguous);
-    CHECK(b.confidence < 0.1);
+    CHECK(b.confidence == Approx(1.0 - (6000.0 - 2515.0) / 4100.0).epsilon(1e-9));
   }
   SECTION("no contact") {
     const BreakageResult b = detect_breakage(make({{0, 1}, {0.1, 20}, {0.2, 49.9}}), DetectionOptions{}, 25e-3);
