@@ -220,6 +220,7 @@ int run_calibration(CalibrationSpec spec, const CalibrationRunOptions& o, const 
 
   // --- The three stages. ---
   const ScreeningResult screening = run_screening(ev, spec);
+  ev.fix_inactive(screening.active);  // the later stages, and the result, keep them at their centre
   int active_count = 0;
   for (bool a : screening.active) active_count += a ? 1 : 0;
   const int reserve = refinement_evaluations(active_count, spec.refinement);

@@ -106,9 +106,14 @@ MaterialPoint Evaluator::material_of(const std::vector<double>& coded) const {
 }
 
 const EvaluationResult* Evaluator::best() const {
+  auto in_subspace = [&](const EvaluationResult& e) {
+    for (std::size_t j = 0; j < active_.size() && j < e.coded.size(); ++j)
+      if (!active_[j] && e.coded[j] != 0.0) return false;
+    return true;
+  };
   const EvaluationResult* b = nullptr;
   for (const auto& e : history_)
-    if (!b || e.objective < b->objective) b = &e;
+    if (in_subspace(e) && (!b || e.objective < b->objective)) b = &e;
   return b;
 }
 

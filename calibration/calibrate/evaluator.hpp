@@ -60,7 +60,14 @@ public:
   std::vector<double> natural_of(const std::vector<double>& coded) const;
   MaterialPoint material_of(const std::vector<double>& coded) const;
   const std::vector<EvaluationResult>& history() const { return history_; }
+  // The lowest objective so far; after fix_inactive, only among the evaluations whose inactive
+  // parameters sit at their centre (coded 0), null when there is none.
   const EvaluationResult* best() const;
+  // After screening: parameters with active[j] false are fixed at their centre from here on, so
+  // the best point the later stages start from and report lies in that subspace. A screening
+  // corner with a lower objective is a point of another model (its inactive parameters at
+  // extremes): starting there made the twin experiment fit sigma_c 66 % low to compensate.
+  void fix_inactive(const std::vector<bool>& active) { active_ = active; }
   int budget_left() const { return spec_.budget - static_cast<int>(history_.size()); }
   const std::vector<BatchTest>& plan() const { return tests_; }
   const BatchPlan& batch_plan() const { return plan_; }
@@ -80,6 +87,7 @@ private:
   BatchPlan plan_;
   std::vector<BatchTest> tests_;
   std::vector<EvaluationResult> history_;
+  std::vector<bool> active_;  // empty: every parameter free (before screening ends)
   int simulated_ = 0;
   int simulated_beds_ = 0;
 };

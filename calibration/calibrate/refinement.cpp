@@ -138,7 +138,7 @@ RefinementResult run_refinement(Evaluator& ev, const CalibrationSpec& spec, cons
   }
   rr.end = best.coded;
   for (int a = 0; a < p; ++a) rr.end[static_cast<std::size_t>(active[static_cast<std::size_t>(a)])] = u[static_cast<std::size_t>(a)];
-  // The best point of the whole campaign is what the covariance describes.
+  // The best point of the campaign (inactive parameters at their centre) is what the covariance describes.
   const EvaluationResult now_best = *ev.best();
   rr.end = now_best.coded;
   rr.end_objective = now_best.objective;

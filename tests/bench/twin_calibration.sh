@@ -1,0 +1,61 @@
+#!/usr/bin/env bash
+# The full twin experiment of issue 6 (a benchmark, not a ctest case: about 6 minutes on 2 cores).
+#
+# 1. "Lab" records at known parameters: the shipped calibrated material (data/materials/
+#    kallered-synthetic-bpm.toml: its pruned templates, resting poses, protocol and mass scale)
+#    runs 116 virtual SPB tests, as many as the lab set, at heights drawn from the lab set, with
+#    another batch seed than the calibration's, so the calibration sees other rocks, sizes and
+#    poses than the records were made from.
+# 2. The main job's spec (data/calibration/default.toml, only the data set changed) calibrates
+#    those records back.
+# 3. The table: each parameter's truth, its recovered value, the calibration's standard error,
+#    the error in per cent and in standard errors. The issue asks the identifiable parameters
+#    back within 10 %.
+#
+# Usage: bash tests/bench/twin_calibration.sh [BPMCAL_BINARY] [OUT_DIR]   (from anywhere)
+set -euo pipefail
+root=$(cd "$(dirname "$0")/../.." && pwd)
+bin=$(realpath "${1:-$root/build/bpmcal}")
+out=$(realpath -m "${2:-$root/out/twin}")
+material="$root/data/materials/kallered-synthetic-bpm.toml"
+mkdir -p "$out"
+
+# Truth: the material record's [parameters] values (name = value lines of its calibrated set).
+"$bin" library show kallered-synthetic-bpm --library "$root/data/materials" > "$out/truth.txt"
+
+echo "1/2: 116 'lab' records from the material (batch seed 4242)"
+"$bin" spb --material kallered-synthetic-bpm --library "$root/data/materials" --tests 116 --seed 4242 \
+  --heights-from "$root/data/spb/kallered-synthetic" --out "$out/lab" --force --quiet
+
+# The default spec with the twin records as its data set; its other paths made absolute.
+sed -e "s|^dataset = .*|dataset = \"$out/lab\"|" -e "s|\"\.\./|\"$root/data/|g" \
+    -e "s|^base = \"base.toml\"|base = \"$root/data/calibration/base.toml\"|" \
+    -e "s|^name = .*|name = \"twin\"|" \
+    "$root/data/calibration/default.toml" > "$out/spec.toml"
+
+echo "2/2: calibrating them back with the default spec"
+"$bin" calibrate --spec "$out/spec.toml" --out "$out/calibration" --no-best --force > "$out/calibrate.log" 2>&1 \
+  || { tail -5 "$out/calibrate.log"; exit 1; }
+sed -n '/^Calibrated/,/^  mass scale/p' "$out/calibrate.log"
+
+# Recovered values and standard errors from the calibration's table; truth from the record's
+# "Calibrated parameters" table (| name | value | standard error | unit |).
+echo
+printf '%-18s %12s %12s %10s %8s %8s\n' parameter truth recovered "std err" "error" "err/se"
+awk -v truth="$out/truth.txt" '
+  BEGIN {
+    while ((getline l < truth) > 0) {
+      if (l ~ /^## Calibrated parameters/) { in_t = 1; continue }
+      if (l ~ /^## /) in_t = 0
+      if (in_t && split(l, c, "|") >= 5) { gsub(/ /, "", c[2]); gsub(/ /, "", c[3]); if (c[3] ~ /^[-0-9.eE+]+$/) t[c[2]] = c[3] }
+    }
+  }
+  /^  parameter/ { on = 1; next }
+  /^  mass scale/ { on = 0 }
+  on && ($1 in t) {
+    # columns: name value unit std_error screening...
+    name = $1; val = $2; se = $4
+    err = 100 * (val - t[name]) / t[name]
+    if (se == "-") printf "%-18s %12.4g %12.4g %10s %7.1f%% %8s  fixed\n", name, t[name], val, "-", err, "-"
+    else printf "%-18s %12.4g %12.4g %10.2g %7.1f%% %8.2f  active\n", name, t[name], val, se, err, (val - t[name]) / se
+  }' "$out/calibrate.log"
