@@ -20,6 +20,16 @@ SpbRecord make(const std::vector<std::pair<double, double>>& pts) {
   return r;
 }
 
+// Straight segments from (0 mm, 0 N), one sample every 0.01 mm: ramp(f0, f1, n) adds n samples
+// rising (or falling) from just above f0 to f1.
+struct Curve {
+  std::vector<std::pair<double, double>> p{{0.0, 0.0}};
+  double d = 0.0;
+  void ramp(double f0, double f1, int n) {
+    for (int i = 1; i <= n; ++i) p.push_back({d += 0.01, f0 + (f1 - f0) * i / n});
+  }
+};
+
 struct ModeCase {
   const char* name;
   double p_crumbling, p_sequential;
@@ -92,16 +102,11 @@ TEST_CASE("Detection on hand-made curves: peak, contact, height, ratios, work", 
 TEST_CASE("Detection: a chip above the main peak, unloading, two competing drops", "[labdata]") {
   SECTION("the main breakage is the largest qualifying drop, not a chip at the highest peak") {
     // Rise to 9 kN, chip to 6 kN (33 %), reload to 8 kN, main fracture to 400 N (95 %).
-    std::vector<std::pair<double, double>> p;
-    double d = 0;
-    auto ramp = [&](double f0, double f1, int n) {
-      for (int i = 1; i <= n; ++i) p.push_back({d += 0.01, f0 + (f1 - f0) * i / n});
-    };
-    p.push_back({0, 0});
-    ramp(0, 9000, 50);
-    ramp(6000, 8000, 30);
-    ramp(400, 400, 10);
-    const BreakageResult b = detect_breakage(make(p), DetectionOptions{}, 25e-3);
+    Curve c;
+    c.ramp(0, 9000, 50);
+    c.ramp(6000, 8000, 30);
+    c.ramp(400, 400, 10);
+    const BreakageResult b = detect_breakage(make(c.p), DetectionOptions{}, 25e-3);
     REQUIRE(b.broken);
     CHECK(b.critical_force_N == Approx(8000.0));
     CHECK(b.mode == "sequential");
@@ -113,16 +118,11 @@ TEST_CASE("Detection: a chip above the main peak, unloading, two competing drops
     // Rise to 14 kN, fracture to 1.46 kN (90 %), fragments reloaded to 2 kN (a rise above the
     // 240 N hysteresis), then fall to 0 (100 %): the breakage is the 14 kN fracture, whose drop
     // is the smaller relative one.
-    std::vector<std::pair<double, double>> p;
-    double d = 0;
-    auto ramp = [&](double f0, double f1, int n) {
-      for (int i = 1; i <= n; ++i) p.push_back({d += 0.01, f0 + (f1 - f0) * i / n});
-    };
-    p.push_back({0, 0});
-    ramp(0, 14000, 60);
-    ramp(1400, 2000, 10);
-    ramp(0, 0, 5);
-    const BreakageResult b = detect_breakage(make(p), DetectionOptions{}, 25e-3);
+    Curve c;
+    c.ramp(0, 14000, 60);
+    c.ramp(1400, 2000, 10);
+    c.ramp(0, 0, 5);
+    const BreakageResult b = detect_breakage(make(c.p), DetectionOptions{}, 25e-3);
     REQUIRE(b.broken);
     CHECK(b.critical_force_N == Approx(14000.0));
     CHECK(b.peak_index == 60);
@@ -141,16 +141,11 @@ TEST_CASE("Detection: a chip above the main peak, unloading, two competing drops
     CHECK(b.critical_force_N == Approx(5000.0));
   }
   SECTION("two drops of about the same size are flagged ambiguous") {
-    std::vector<std::pair<double, double>> p;
-    double d = 0;
-    auto ramp = [&](double f0, double f1, int n) {
-      for (int i = 1; i <= n; ++i) p.push_back({d += 0.01, f0 + (f1 - f0) * i / n});
-    };
-    p.push_back({0, 0});
-    ramp(0, 6000, 40);
-    ramp(2400, 7000, 40);  // 60 % drop shedding 6000 - 2515 N (first reloading sample), then
-    ramp(2900, 2900, 5);   // 58.6 % drop shedding 4100 N: the main breakage
-    const BreakageResult b = detect_breakage(make(p), DetectionOptions{}, 25e-3);
+    Curve c;
+    c.ramp(0, 6000, 40);
+    c.ramp(2400, 7000, 40);  // 60 % drop shedding 6000 - 2515 N (first reloading sample), then
+    c.ramp(2900, 2900, 5);   // 58.6 % drop shedding 4100 N: the main breakage
+    const BreakageResult b = detect_breakage(make(c.p), DetectionOptions{}, 25e-3);
     REQUIRE(b.broken);
     CHECK(b.critical_force_N == Approx(7000.0));
     CHECK(b.ambiguous);
