@@ -138,7 +138,6 @@ std::array<double, 4> pair_forces(const PairKernelArgs& a, long begin, long end)
   const double* __restrict radius = a.radius;
   const std::uint32_t* __restrict pi = a.pi;
   const std::uint32_t* __restrict pj = a.pj;
-  const double* __restrict r_sum = a.r_sum;
   const PairConstants* __restrict table = a.table;
   std::uint8_t* __restrict flags = a.flags;
   Vec3* __restrict shear = a.shear;
@@ -202,10 +201,10 @@ std::array<double, 4> pair_forces(const PairKernelArgs& a, long begin, long end)
     const std::uint32_t j = pj[k];
     if (j < j_begin || j >= j_end) continue;  // another pass's pair
     const std::uint32_t i = pi[k];
+    const PairContacts::Geometry& g = geom[k];
     const Vec3 d = x[i] - x[j];
     const double d2 = d.squaredNorm();
-    const double rs = r_sum[k];
-    if (d2 >= rs * rs || d2 == 0.0) {
+    if (d2 >= g.r_sum * g.r_sum || d2 == 0.0) {
       if (fl) {  // the contact just ended
         flags[k] = 0;
         shear[k].setZero();
@@ -214,14 +213,13 @@ std::array<double, 4> pair_forces(const PairKernelArgs& a, long begin, long end)
       continue;
     }
     flags[k] = PairContacts::touching;
-    const PairContacts::Geometry& g = geom[k];
     const PairConstants& pc = table[g.pc];
     b.idx[m] = k;
     b.dx[m] = d.x();
     b.dy[m] = d.y();
     b.dz[m] = d.z();
     b.d2[m] = d2;
-    b.rsum[m] = rs;
+    b.rsum[m] = g.r_sum;
     b.ra[m] = radius[i];
     b.rb[m] = radius[j];
     b.rstar[m] = g.r_star;

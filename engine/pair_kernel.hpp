@@ -22,7 +22,6 @@ struct PairKernelArgs {
   const double* radius;
   const std::uint32_t* pi;
   const std::uint32_t* pj;
-  const double* r_sum;   // per pair: r_i + r_j (m)
   const void* geometry;  // PairContacts::Geometry*
   const PairConstants* table;
   std::uint8_t* flags;

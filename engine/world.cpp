@@ -356,12 +356,10 @@ void build_pair_list(World& w) {
   p.damping = std::move(damping);
   p.flags = std::move(flags);
   p.geometry.resize(np);
-  p.r_sum.resize(np);
   for (std::size_t k = 0; k < np; ++k) {
     const std::uint32_t a = p.i[k], b = p.j[k];
     const double ra = s.radius[a], rb = s.radius[b];
-    p.r_sum[k] = ra + rb;
-    p.geometry[k] = {ra * rb / (ra + rb), 1.0 / (s.inv_mass[a] + s.inv_mass[b]),
+    p.geometry[k] = {ra + rb, ra * rb / (ra + rb), 1.0 / (s.inv_mass[a] + s.inv_mass[b]),
                      static_cast<std::uint32_t>(s.material[a] * w.materials.size() + s.material[b])};
   }
   set_contact_passes(w);
@@ -440,8 +438,8 @@ void stage_contacts(World& w) {
   // thread count, so the sums are bit-identical.
   std::fill(s.f.begin(), s.f.end(), Vec3::Zero());
   std::fill(s.t.begin(), s.t.end(), Vec3::Zero());
-  PairKernelArgs args{x, v, om, radius, pi, pj, p.r_sum.data(), geom, table, flags,
-                      shear, damping, dt, false, s.f.data(), s.t.data()};
+  PairKernelArgs args{x, v, om, radius, pi, pj, geom, table, flags, shear, damping, dt, false,
+                      s.f.data(), s.t.data()};
   for (const PairConstants& pc : w.materials.pair_table()) args.rolling = args.rolling || pc.rolling > 0.0;
   const std::size_t np = p.size(), ks = p.split_pair;
   const std::uint32_t cut = p.split_sphere, all = std::numeric_limits<std::uint32_t>::max();

@@ -66,12 +66,9 @@ struct PairContacts {
   std::vector<Vec3> shear;           // tangential spring (m)
   std::vector<Vec3> damping;         // damping force on i at the last step (N), energy account
   std::vector<std::uint8_t> flags;
-  // Constants of each listed pair, set when the list is built (streams, not random access).
-  // r_sum stands alone: the contacts stage reads it for every listed pair to find the touching
-  // ones, the rest only for those (a fifth of the list in a settled bed), so the scan streams
-  // 8 bytes a pair instead of a 32-byte record.
-  std::vector<double> r_sum;  // r_i + r_j (m)
+  // Constants of each listed pair, set when the list is built (a stream, not random access).
   struct Geometry {
+    double r_sum;      // r_i + r_j (m)
     double r_star;     // equivalent radius (m), thesis Eq. 5
     double m_star;     // equivalent mass (kg), thesis Eq. 6
     std::uint32_t pc;  // index into the material pair table

@@ -32,8 +32,7 @@ TEST_CASE("batched pair kernel matches the scalar Hertz-Mindlin law", "[contact]
     p.shear.push_back(Vec3(u(), u(), u()) * ((k % 2) ? 1e-4 : 1e-10));  // some slide, some stick
     p.damping.push_back(Vec3(u(), u(), u()) * 1e-3);
     const double ra = s.radius[a], rb = s.radius[b];
-    p.r_sum.push_back(ra + rb);
-    p.geometry.push_back({ra * rb / (ra + rb), 1.0 / (s.inv_mass[a] + s.inv_mass[b]),
+    p.geometry.push_back({ra + rb, ra * rb / (ra + rb), 1.0 / (s.inv_mass[a] + s.inv_mass[b]),
                           static_cast<std::uint32_t>(s.material[a] * mt.size() + s.material[b])});
   }
   const PairContacts before = p;
@@ -42,7 +41,7 @@ TEST_CASE("batched pair kernel matches the scalar Hertz-Mindlin law", "[contact]
   std::fill(s.f.begin(), s.f.end(), Vec3::Zero());
   std::fill(s.t.begin(), s.t.end(), Vec3::Zero());
   PairKernelArgs args{s.x.data(), s.v.data(), s.w.data(), s.radius.data(), p.i.data(), p.j.data(),
-                      p.r_sum.data(), p.geometry.data(), mt.pair_table().data(), p.flags.data(), p.shear.data(),
+                      p.geometry.data(), mt.pair_table().data(), p.flags.data(), p.shear.data(),
                       p.damping.data(), dt, true, s.f.data(), s.t.data()};
   const auto sums = pair_forces(args, 0, n);
 
