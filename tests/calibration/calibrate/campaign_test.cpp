@@ -11,6 +11,7 @@
 
 #include "calibration/calibrate/calibration_run.hpp"
 #include "calibration/calibrate/campaign_store.hpp"
+#include "calibration/calibrate/evaluator.hpp"
 #include "calibration/labdata/dataset_folder.hpp"
 #include "calibration/protocols/cluster_source.hpp"
 #include "calibration/protocols/spb_batch.hpp"
@@ -114,6 +115,34 @@ TEST_CASE("slow: a campaign killed with SIGKILL resumes to the same result witho
   CHECK(at_start > 0);
   CHECK(resumed < total);
   CHECK(resumed + at_start == total);
+}
+
+TEST_CASE("after screening the best point keeps the inactive parameters at their centre") {
+  // Two free parameters (sigma_c, kn), kn declared inactive. The four corners and two points on
+  // the kn = centre line are evaluated; the lowest objective of all is a corner (required, the
+  // set-up of the test), yet after fix_inactive best() is the better of the two centre-line
+  // points, and without it best() is that corner.
+  const fs::path dir = work_dir("subspace");
+  const fs::path spec_file = write_spec(dir, write_ball(dir), kRoot + "/data/spb/kallered-synthetic", 6, "");
+  const CalibrationSpec spec = read_calibration_spec(spec_file);
+  REQUIRE(spec.free_parameters().size() == 2);
+  REQUIRE(spec.free_parameters()[0]->name == "kn");  // the free parameters in name order
+  const Dataset ds = read_dataset_folder(spec.dataset);
+  const DatasetAnalysis an = analyse_dataset(ds, analysis_options_for(ds.info));
+  MpiContext mpi;
+  Evaluator ev(spec, sample_of(an), analysis_options_for(ds.info).detection, nullptr, mpi, 2);
+  for (double kn : {-1.0, 1.0})
+    for (double sc : {-1.0, 1.0}) ev.evaluate({kn, sc}, "screening");
+  const EvaluationResult a = ev.evaluate({0.0, -0.5}, "fitting");
+  const EvaluationResult b = ev.evaluate({0.0, 0.5}, "fitting");
+  const EvaluationResult global = *ev.best();
+  REQUIRE(global.coded[0] != 0.0);  // a corner wins overall
+  ev.fix_inactive({false, true});
+  const EvaluationResult* in_subspace = ev.best();
+  REQUIRE(in_subspace != nullptr);
+  CHECK(in_subspace->coded[0] == 0.0);
+  CHECK(in_subspace->objective == std::min(a.objective, b.objective));
+  CHECK(in_subspace->objective > global.objective);
 }
 
 TEST_CASE("slow: a two-rank MPI campaign equals the single-process one") {
