@@ -342,8 +342,10 @@ void add_campaign_search(HtmlReport& r, const CampaignView& c) {
     r.section("Screening");
     r.paragraph("A two-level fractional factorial design" + (c.screening_design.empty() ? std::string() : " (" + c.screening_design + ")") +
                 " estimated the main effect of every free parameter on the logarithm of each target and of the "
-                "objective. A parameter whose effect exceeds Lenth's margin of error ME on some response stays "
-                "active; the others are held at their centre values.");
+                "objective. Parameters are chosen by column pivoting on their effects on the weighted residuals: "
+                "each must add an effect the ones already chosen do not explain, at most as many as there are "
+                "targets; the others are held at their centre values (the parameter table gives each reason). "
+                "The charts show the effects against Lenth's margin of error ME.");
     const std::vector<BarChart> charts = screening_charts(c);
     std::vector<const Plot*> ptrs;
     std::vector<std::string> caps;

@@ -417,6 +417,18 @@ int run_calibration(CalibrationSpec spec, const CalibrationRunOptions& o, const 
     w.end_object();
   }
   w.end_array();
+  // The decision: each parameter's effect on the weighted residuals, and the part of it the
+  // parameters chosen before it (or, if fixed, all chosen) do not explain.
+  w.member("min_effect", spec.screening.min_effect);
+  w.key("weighted_effects").begin_object();
+  for (std::size_t j = 0; j < screening.total_effect.size() && j < free.size(); ++j) {
+    w.key(free[j]->name).begin_object();
+    w.member("total", screening.total_effect[j]);
+    w.member("unexplained", screening.unique_effect[j]);
+    w.member("active", static_cast<bool>(screening.active[j]));
+    w.end_object();
+  }
+  w.end_object();
   w.end_object();
   w.key("fitting").begin_object();
   w.member("direct_search", fitting.direct);
@@ -580,7 +592,7 @@ int run_calibration(CalibrationSpec spec, const CalibrationRunOptions& o, const 
     std::snprintf(value, sizeof value, "%.4g %s", best.natural[j], free[j]->factor.units.c_str());
     std::snprintf(error, sizeof error, std::isfinite(se) ? "%.2g" : "-", se);
     std::snprintf(line, sizeof line, "  %-19s %-15s %-10s %s\n", free[j]->name.c_str(), value, error,
-                  screening.active[j] ? "active" : "fixed (no significant effect)");
+                  screening.active[j] ? "active" : "fixed by screening");
     out << line;
   }
   char ms[64];

@@ -35,6 +35,12 @@ struct ScreeningOptions {
   bool enabled = true;
   int center_points = 2;
   double alpha = 0.05;    // Lenth's margin of error at this level (Lenth 1989)
+  // A parameter is active when its main effect on the weighted residuals sqrt(w) r, beyond what
+  // the parameters already chosen explain, reaches this (screening.hpp). 0.1 with the default
+  // weights (mean strength 1 for a 5 % tolerance): fixing such a parameter at its centre could
+  // cost it a miss of one tolerance (half its range-wide effect).
+  double min_effect = 0.1;
+  int max_active = 0;     // at most this many active; 0: as many as there are targets
 };
 
 struct FittingOptions {

@@ -8,7 +8,9 @@
 #include "calibration/labdata/number_text.hpp"
 #include "doe/design.hpp"
 #include "doe/fractional_factorial.hpp"
+#include "doe/missing_runs.hpp"
 #include "doe/plackett_burman.hpp"
+#include "doe/subset_selection.hpp"
 
 namespace bpmcal::calib {
 
@@ -86,15 +88,17 @@ ScreeningResult run_screening(Evaluator& ev, const CalibrationSpec& spec) {
   for (auto& [name, y] : ys) {
     ScreeningResponse resp;
     resp.name = name;
-    double sum = 0.0;
     int m = 0;
-    for (double v : y)
-      if (std::isfinite(v)) sum += v, ++m;
+    for (double v : y) m += std::isfinite(v) ? 1 : 0;
     if (m < n / 2) continue;  // mostly not computable (too few broken rocks): no information
-    for (double& v : y)
-      if (!std::isfinite(v)) v = sum / m, ++resp.substituted;
+    // A run whose target could not be computed (no rock broke within the compression limit) is
+    // filled by the main-effects model of the other runs, not their mean: see doe/missing_runs.hpp.
     Eigen::VectorXd yv(n);
     for (int i = 0; i < n; ++i) yv(i) = y[static_cast<std::size_t>(i)];
+    const doe::MissingRunFill filled = doe::fill_missing_runs(s.design, yv);
+    yv = filled.y;
+    resp.substituted = static_cast<int>(filled.filled.size());
+    resp.substituted_from_model = filled.from_model;
     doe::AnalysisOptions ao;
     ao.alpha = spec.screening.alpha;
     resp.analysis = doe::analyze(s.design, yv, name, ao);
@@ -113,36 +117,56 @@ ScreeningResult run_screening(Evaluator& ev, const CalibrationSpec& spec) {
     }
     s.responses.push_back(std::move(resp));
   }
-  // Lenth's pseudo standard error needs enough effects to tell the inert from the active
-  // (Lenth 1989 studies m >= 7); a smaller design screens nothing: every factor stays.
-  const int effects = s.responses.empty() || !s.responses.front().analysis.lenth ? 0 : s.responses.front().analysis.lenth->m;
-  if (effects < 7) {
-    for (int j = 0; j < k; ++j) {
-      s.active[static_cast<std::size_t>(j)] = true;
-      s.reason[static_cast<std::size_t>(j)] = "active: the " + std::to_string(n) + "-run design estimates " +
-                                              std::to_string(effects) + " effects, too few for Lenth's method (7+)";
-    }
-    return s;
+  // The decision (see screening.hpp): subset selection on the main effects of the weighted
+  // residuals, sqrt(w_t) x effect_tj (the residuals are relative, the responses logarithms: the
+  // same to first order), at most as many parameters as targets.
+  std::vector<int> rows_t;  // responses that are targets (the objective is their combination)
+  for (std::size_t r = 0; r < s.responses.size(); ++r)
+    if (s.responses[r].name != "objective") rows_t.push_back(static_cast<int>(r));
+  Eigen::MatrixXd S = Eigen::MatrixXd::Zero(static_cast<Eigen::Index>(rows_t.size()), k);
+  for (std::size_t a = 0; a < rows_t.size(); ++a) {
+    const ScreeningResponse& resp = s.responses[static_cast<std::size_t>(rows_t[a])];
+    double w = 0.0;
+    for (const auto& t : spec.targets)
+      if (target_name(t.kind) == resp.name) w = t.weight;
+    for (int j = 0; j < k; ++j)
+      S(static_cast<Eigen::Index>(a), j) = std::sqrt(w) * resp.main_effect[static_cast<std::size_t>(j)];
+  }
+  const int cap = spec.screening.max_active > 0 ? spec.screening.max_active : static_cast<int>(rows_t.size());
+  const doe::SubsetSelection sel = doe::select_columns(S, spec.screening.min_effect, std::max(cap, 1));
+  s.unique_effect = sel.unique;
+  s.total_effect = sel.norm;
+  s.active.assign(static_cast<std::size_t>(k), false);
+  std::string before;  // the parameters chosen so far, for the reasons
+  for (std::size_t c = 0; c < sel.chosen.size(); ++c) {
+    const auto j = static_cast<std::size_t>(sel.chosen[c]);
+    s.active[j] = true;
+    std::ostringstream os;
+    os << "active: its effect on the weighted residuals is " << short_number(sel.norm[j]);
+    if (!before.empty()) os << ", " << short_number(sel.unique[j]) << " of it not explained by " << before;
+    os << " (threshold " << short_number(spec.screening.min_effect) << "); largest on " << best_on[j] << ", "
+       << short_number(best_ratio[j]) << " x Lenth's margin";
+    s.reason[j] = os.str();
+    before += (before.empty() ? "" : ", ") + free[j]->name;
   }
   for (int j = 0; j < k; ++j) {
     const auto jj = static_cast<std::size_t>(j);
-    s.active[jj] = best_ratio[jj] > 1.0;
+    if (s.active[jj]) continue;
     std::ostringstream os;
-    if (s.active[jj])
-      os << "active: main effect on " << best_on[jj] << " is " << short_number(best_ratio[jj])
-         << " x Lenth's margin of error (alpha " << spec.screening.alpha << ")";
+    os << "fixed at the centre " << short_number(doe::to_natural(free[jj]->factor, 0.0)) << " "
+       << free[jj]->factor.units << ": its effect on the weighted residuals is " << short_number(sel.norm[jj]);
+    if (!before.empty()) os << ", " << short_number(sel.unique[jj]) << " of it not explained by " << before;
+    if (static_cast<int>(sel.chosen.size()) >= cap && sel.unique[jj] >= spec.screening.min_effect)
+      os << " (already " << cap << " active: as many as the targets can determine)";
     else
-      os << "fixed at the centre " << short_number(doe::to_natural(free[jj]->factor, 0.0)) << " "
-         << free[jj]->factor.units << ": largest main effect " << short_number(best_ratio[jj])
-         << " x Lenth's margin" << (best_on[jj].empty() ? "" : " (on " + best_on[jj] + ")")
-         << ", not significant on any target";
+      os << " (threshold " << short_number(spec.screening.min_effect) << ")";
     s.reason[jj] = os.str();
   }
-  if (std::none_of(s.active.begin(), s.active.end(), [](bool a) { return a; })) {
-    const auto j = static_cast<std::size_t>(std::max_element(best_ratio.begin(), best_ratio.end()) - best_ratio.begin());
+  if (sel.chosen.empty()) {
+    const auto j = static_cast<std::size_t>(std::max_element(sel.norm.begin(), sel.norm.end()) - sel.norm.begin());
     s.active[j] = true;
-    s.reason[j] = "active: no effect was significant; kept the largest (" + short_number(best_ratio[j]) +
-                  " x Lenth's margin on " + best_on[j] + ")";
+    s.reason[j] = "active: no effect reached the threshold " + short_number(spec.screening.min_effect) +
+                  "; kept the largest (" + short_number(sel.norm[j]) + ")";
   }
   return s;
 }

@@ -1,11 +1,22 @@
 #pragma once
-// Stage 1, screening (Montgomery 2013, ch. 8; Lenth 1989): a resolution IV two-level fraction
-// over every free parameter (main effects clear of two-factor interactions), or Plackett-Burman
-// above 11 factors, plus centre points. Each target's response (the logarithm of the achieved
-// value: parameters act multiplicatively on strengths and stiffnesses) is analysed by doe/;
-// a parameter is active when its main effect exceeds Lenth's margin of error on any target or
-// on the objective. The others are fixed at their centre (the report says why: their largest
-// standardised effect and the margin it did not reach).
+// Stage 1, screening (Montgomery 2013, ch. 8): a resolution IV two-level fraction over every
+// free parameter (main effects clear of two-factor interactions), or Plackett-Burman above 11
+// factors, plus centre points. Each target's response (the logarithm of the achieved value:
+// parameters act multiplicatively on strengths and stiffnesses; a distance as it is) is analysed
+// by doe/, a run where it could not be computed filled by the main-effects model of the others
+// (Yates 1933, doe/missing_runs.hpp: a mean would shift every contrast).
+//
+// The decision is not Lenth's test. Lenth's pseudo standard error assumes that most effects are
+// inert (effect sparsity); over calibration ranges of a decade and more, most of the 15
+// contrasts of a 16-run fraction are real, the PSE is inflated, and a parameter that halves the
+// compression at breakage (the contact shear modulus) was declared insignificant in one run and
+// significant in the next. Instead (Brun, Reichert & Kuensch 2001; doe/subset_selection.hpp):
+// each parameter's main effects on the weighted residuals, sqrt(w_t) x effect_tj, form a column
+// of a sensitivity matrix, and parameters are chosen by column pivoting while the part of the
+// column not explained by those already chosen reaches [screening] min_effect, at most as many as
+// there are targets (more could not be determined). A parameter with a large effect that another
+// already carries (bond radius next to bond strength: both scale the strength) is fixed: fitting
+// both gives a ridge, not values. Lenth's margins stay in the report as a diagnostic.
 #include <string>
 #include <vector>
 
@@ -19,7 +30,8 @@ struct ScreeningResponse {
   doe::AnalysisResult analysis;
   std::vector<double> main_effect;  // per free parameter (effect on the response)
   double margin = 0.0;              // Lenth's ME
-  int substituted = 0;              // runs whose target could not be computed (set to the mean)
+  int substituted = 0;              // runs whose target could not be computed (filled: doe/missing_runs.hpp)
+  bool substituted_from_model = true;  // false: filled with the observed mean (too few runs for the model)
 };
 
 struct ScreeningResult {
@@ -30,6 +42,8 @@ struct ScreeningResult {
   std::vector<ScreeningResponse> responses;
   std::vector<bool> active;         // per free parameter
   std::vector<std::string> reason;  // per free parameter: why active or fixed
+  std::vector<double> total_effect;  // per free parameter: norm of its effects on the weighted residuals
+  std::vector<double> unique_effect; // per free parameter: the part the chosen others do not explain
 };
 
 ScreeningResult run_screening(Evaluator& ev, const CalibrationSpec& spec);

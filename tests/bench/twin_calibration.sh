@@ -12,19 +12,21 @@
 #    the error in per cent and in standard errors. The issue asks the identifiable parameters
 #    back within 10 %.
 #
-# Usage: bash tests/bench/twin_calibration.sh [BPMCAL_BINARY] [OUT_DIR]   (from anywhere)
+# Usage: bash tests/bench/twin_calibration.sh [BPMCAL_BINARY] [OUT_DIR] [LAB_SEED]   (from anywhere;
+#        LAB_SEED: the batch seed of the "lab" records, default 4242)
 set -euo pipefail
 root=$(cd "$(dirname "$0")/../.." && pwd)
 bin=$(realpath "${1:-$root/build/bpmcal}")
 out=$(realpath -m "${2:-$root/out/twin}")
 material="$root/data/materials/kallered-synthetic-bpm.toml"
+seed="${3:-4242}"
 mkdir -p "$out"
 
 # Truth: the material record's [parameters] values (name = value lines of its calibrated set).
 "$bin" library show kallered-synthetic-bpm --library "$root/data/materials" > "$out/truth.txt"
 
-echo "1/2: 116 'lab' records from the material (batch seed 4242)"
-"$bin" spb --material kallered-synthetic-bpm --library "$root/data/materials" --tests 116 --seed 4242 \
+echo "1/2: 116 'lab' records from the material (batch seed $seed)"
+"$bin" spb --material kallered-synthetic-bpm --library "$root/data/materials" --tests 116 --seed "$seed" \
   --heights-from "$root/data/spb/kallered-synthetic" --out "$out/lab" --force --quiet
 
 # The default spec with the twin records as its data set; its other paths made absolute.
