@@ -411,6 +411,7 @@ int run_calibration(CalibrationSpec spec, const CalibrationRunOptions& o, const 
     w.member("response", r.name);
     w.member("lenth_margin", r.margin);
     w.member("substituted_runs", r.substituted);
+    if (r.substituted > 0) w.member("substituted_by", r.substituted_from_model ? "main-effects model" : "mean of the observed runs");
     w.key("main_effects").begin_object();
     for (std::size_t j = 0; j < free.size(); ++j) w.member(free[j]->name, r.main_effect[j]);
     w.end_object();

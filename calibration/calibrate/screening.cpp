@@ -144,8 +144,8 @@ ScreeningResult run_screening(Evaluator& ev, const CalibrationSpec& spec) {
     std::ostringstream os;
     os << "active: its effect on the weighted residuals is " << short_number(sel.norm[j]);
     if (!before.empty()) os << ", " << short_number(sel.unique[j]) << " of it not explained by " << before;
-    os << " (threshold " << short_number(spec.screening.min_effect) << "); largest on " << best_on[j] << ", "
-       << short_number(best_ratio[j]) << " x Lenth's margin";
+    os << " (threshold " << short_number(spec.screening.min_effect) << ")";
+    if (!best_on[j].empty()) os << "; largest on " << best_on[j] << ", " << short_number(best_ratio[j]) << " x Lenth's margin";
     s.reason[j] = os.str();
     before += (before.empty() ? "" : ", ") + free[j]->name;
   }

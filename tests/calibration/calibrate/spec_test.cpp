@@ -77,6 +77,13 @@ TEST_CASE("a bad spec fails before any simulation with file line and key") {
     const auto e = error_of(write_spec("key", "", "[fitting]\nlhs = 3\n"));
     CHECK(e.find("fitting.lhs: unknown key") != std::string::npos);
   }
+  SECTION("a negative screening threshold") {
+    const auto e = error_of(write_spec("min_effect", "", "[screening]\nmin_effect = -0.1\n"));
+    CHECK(e.find("min_effect.toml:") != std::string::npos);
+    CHECK(e.find("screening.min_effect") != std::string::npos);
+    CHECK(e.find("expected a non-negative effect") != std::string::npos);
+    CHECK(read_calibration_spec(write_spec("min_ok", "", "[screening]\nmin_effect = 0.2\nmax_active = 1\n")).screening.max_active == 1);
+  }
   SECTION("log scale with a non-positive low") {
     const auto e = error_of(write_spec("log", "tau_ratio = { low = 0.0, high = 1.0, scale = \"log\" }\n", ""));
     CHECK(e.find("parameters.tau_ratio") != std::string::npos);
