@@ -8,6 +8,13 @@
 
 namespace bpmcal::doe {
 
+namespace {
+
+// A centre run has every factor at coded 0 (the rule doe/analysis.cpp uses for its curvature term).
+bool is_centre(const Design& d, int i) { return d.coded.row(i).cwiseAbs().maxCoeff() == 0.0; }
+
+}  // namespace
+
 MissingRunFill fill_missing_runs(const Design& d, const Eigen::VectorXd& y) {
   const int n = d.runs();
   if (y.size() != n) throw std::invalid_argument("fill_missing_runs: " + std::to_string(y.size()) +
@@ -19,7 +26,7 @@ MissingRunFill fill_missing_runs(const Design& d, const Eigen::VectorXd& y) {
   for (int i = 0; i < n; ++i) {
     if (std::isfinite(y(i))) {
       seen.push_back(i);
-      center_seen = center_seen || d.coded.row(i).cwiseAbs().maxCoeff() == 0.0;
+      center_seen = center_seen || is_centre(d, i);
     } else {
       f.filled.push_back(i);
     }
@@ -36,7 +43,7 @@ MissingRunFill fill_missing_runs(const Design& d, const Eigen::VectorXd& y) {
     for (int a = 0; a < m; ++a) {
       r.coded.row(a) = d.coded.row(seen[static_cast<std::size_t>(a)]);
       r.y(a) = y(seen[static_cast<std::size_t>(a)]);
-      r.center.push_back(d.coded.row(seen[static_cast<std::size_t>(a)]).cwiseAbs().maxCoeff() == 0.0);
+      r.center.push_back(is_centre(d, seen[static_cast<std::size_t>(a)]));
     }
     for (int j = 0; j < d.k; ++j) r.terms.push_back(main_effect(d.k, j));
     r.curvature = center_seen;
@@ -47,7 +54,7 @@ MissingRunFill fill_missing_runs(const Design& d, const Eigen::VectorXd& y) {
     for (const auto& c : fit.columns) kept_terms += c.kind == ColumnKind::term ? 1 : 0;
     if (kept_terms == d.k) {
       for (int i : f.filled) {
-        const bool centre = d.coded.row(i).cwiseAbs().maxCoeff() == 0.0;
+        const bool centre = is_centre(d, i);
         f.y(i) = fit.predict(d.coded.row(i).transpose());
         // predict() evaluates the curvature indicator at 0 (a factorial point); a missing
         // centre run takes the observed centre runs' level instead.
