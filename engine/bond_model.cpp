@@ -6,7 +6,7 @@
 namespace bpmcal::engine {
 
 double bond_critical_step(const Spheres& s, const BondModel& m) {
-  return std::sqrt(2.0) * bond_time_step(s, m.bonds, m.params).dt;
+  return bond_modal_time_step(s, m.bonds, m.params).dt;
 }
 
 std::shared_ptr<BondModel> install_bonds(World& w, Bonds bonds, const BondParams& params) {

@@ -7,7 +7,7 @@
 //  - excludes every bonded pair from Hertz-Mindlin (World::exclude_pair): while bonded only the
 //    bond acts; when it breaks, World::include_pair lets Hertz-Mindlin act again (thesis 2.2.5);
 //  - inserts the stage "bonds" right after "contacts" (contacts overwrite f and t, bonds add);
-//  - adds a time-step bound from bond stiffness (bond_time_step.hpp) to World::time_step_limits.
+//  - adds the bonded bodies' stability limit (bond_time_step.hpp) to World::time_step_limits.
 // Call world.initialise() afterwards so that the step honours the bond limit. Bonds are
 // stress-free at formation, so the stage is left out of the t = 0 force pass (an incremental
 // model must not add an increment there).
@@ -31,8 +31,10 @@ struct BondModel {
   double damping_energy = 0.0;    // dissipated by bond damping, since formation (J)
 };
 
-// The stable-step estimate the World receives: sqrt(2) x the per-sphere limit (bond_time_step.hpp
-// explains the margin), so that WorldParams::dt_fraction applies to it as to the Rayleigh step.
+// The stable-step limit the World receives: 2 / omega_max of the bonded bodies
+// (bond_modal_time_step in bond_time_step.hpp), so that WorldParams::dt_fraction applies to it as
+// to the Rayleigh step. Until 2026-12-18 it was sqrt(2) x the per-sphere bound, 1.7 times
+// smaller on the benchmark rocks (and not always below the limit: see bond_time_step_test).
 double bond_critical_step(const Spheres& s, const BondModel& m);
 
 // Forms bonds now and wires them into `w` (see above). The model is shared with the stage.

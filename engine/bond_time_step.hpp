@@ -26,6 +26,32 @@ struct BondTimeStep {
 
 BondTimeStep bond_time_step(const Spheres& s, const Bonds& bonds, const BondParams& p);
 
+// The stability limit of velocity Verlet for the bonded body itself, dt_crit = 2 / omega_max,
+// with omega_max^2 the largest eigenvalue of M^-1 K: K the stiffness of the intact bonds'
+// springs linearised about the current positions (normal kn A along n, shear ks A at the bond
+// centre with its levers l_i, l_j, bending kn I and twisting ks J; the stiffness of
+// parallel_bond.hpp's force law, without the small geometric term of the loads already carried),
+// M the spheres' masses and moments of inertia (fixed spheres take no part).
+//
+// omega_max^2 is found for each bonded body (connected set of intact bonds) by the Lanczos method
+// (Golub & Van Loan, Matrix Computations, 4th ed., 10.1) on M^-1/2 K M^-1/2, matrix-free (one
+// pass over the body's bonds a step), from a seeded start vector. The largest Ritz value
+// converges from below and needs no full reorthogonalisation (Paige: lost orthogonality only
+// repeats converged values); the iteration stops when it changes by less than 1e-10 relative or
+// after `max_iterations`. The top of a packing's spectrum is a few modes localised at small,
+// well-bonded spheres, so it converges fast: 38 steps on the 26 mm benchmark rock, 26 on the
+// 40 mm ball. The per-sphere dt_s above is a Gershgorin-type bound, not the limit: there
+// 2 / omega_max is 1.73 x sqrt(2) dt_s (the estimate the World used until 2026-12-18). Bond
+// damping shrinks the limit by sqrt(1 + zeta^2) - zeta, as above.
+struct BondModalStep {
+  double dt = std::numeric_limits<double>::infinity();  // 2 / omega_max (s); infinite without bonds
+  double omega_max = 0.0;                                // highest natural frequency (rad/s)
+  int iterations = 0;                                    // Lanczos steps taken
+};
+
+BondModalStep bond_modal_time_step(const Spheres& s, const Bonds& bonds, const BondParams& p,
+                                   int max_iterations = 120);
+
 // The step to use: the smaller of fraction x Rayleigh step and the bond limit (s).
 double combined_time_step(double rayleigh_dt, double rayleigh_fraction, const BondTimeStep& bond);
 

@@ -70,6 +70,7 @@ struct SpbCommandOptions {
   bool vtk = false;
   bool quiet = false;
   bool quasi_static = false;
+  bool time_step_check = false;
 };
 
 std::vector<double> parse_list_mm(const std::string& s, const char* key) {
@@ -200,28 +201,40 @@ void warn_outside_validity(const SpbCommandOptions& c, const calib::SpbConfig& c
 
 void print_quasi_static(const calib::QuasiStaticCheck& q) {
   for (const calib::QuasiStaticBatch* b : {&q.full, &q.half})
-    std::printf("  speed %.4g m/s: mean critical force %.1f N (labdata detection), mean peak force %.1f N, mean "
-                "strength %.3f MPa over %d tests (%d broken), %.2f s wall\n",
-                b->speed_m_s, b->mean_critical_force_N, b->mean_peak_force_N, 1e-6 * b->mean_strength_Pa, b->tests,
-                b->broken, b->wall_seconds);
-  std::printf("quasi-static check: halving the speed changes the mean critical force by %.2f %% (%s %.3g %%), "
+    std::printf("  speed %.4g m/s, dt fraction %.3g: mean critical force %.1f N (labdata detection), mean peak force "
+                "%.1f N, mean strength %.3f MPa over %d tests (%d broken), %.2f s wall\n",
+                b->speed_m_s, b->dt_fraction, b->mean_critical_force_N, b->mean_peak_force_N, 1e-6 * b->mean_strength_Pa,
+                b->tests, b->broken, b->wall_seconds);
+  std::printf("%s check: halving the %s changes the mean critical force by %.2f %% (%s %.3g %%), "
               "the mean peak force by %.2f %%\n",
-              100.0 * q.change(), q.passed() ? "below" : "NOT below", 100.0 * q.tolerance, 100.0 * q.peak_change());
+              q.time_step ? "time-step" : "quasi-static", q.time_step ? "time step" : "speed", 100.0 * q.change(),
+              q.passed() ? "below" : "NOT below", 100.0 * q.tolerance, 100.0 * q.peak_change());
 }
 
 void run_spb_command(const SpbCommandOptions& c) {
-  if (c.quasi_static) {
+  if (c.quasi_static && c.time_step_check)
+    throw InputError("", 0, "--time-step-check", "one check at a time: drop --quasi-static or --time-step-check");
+  if (c.quasi_static || c.time_step_check) {
     // A check, not a data set: both batches are printed, nothing is written, and the exit
     // status says whether the speed (with the record's mass scale) is quasi-static.
-    if (!c.out.empty()) throw InputError("", 0, "--out", "--quasi-static writes nothing; drop --out");
+    const char* flag = c.quasi_static ? "--quasi-static" : "--time-step-check";
+    if (!c.out.empty()) throw InputError("", 0, "--out", std::string(flag) + " writes nothing; drop --out");
     const calib::SpbConfig cfg = effective_config(c);
     if (!c.material.empty()) warn_outside_validity(c, cfg);
     const int threads = c.threads > 0 ? c.threads : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
-    std::printf("bpmcal spb --quasi-static: %d virtual test(s) of %zu template(s) at %.4g and %.4g m/s, mass scale %g, "
-                "%d thread(s)\n",
-                cfg.plan.tests, cfg.plan.templates.size(), cfg.options.press.speed, 0.5 * cfg.options.press.speed,
-                cfg.options.mass_scale, threads);
-    const calib::QuasiStaticCheck q = calib::run_quasi_static_check(cfg.plan, cfg.material, cfg.options, threads);
+    if (c.quasi_static)
+      std::printf("bpmcal spb --quasi-static: %d virtual test(s) of %zu template(s) at %.4g and %.4g m/s, mass scale %g, "
+                  "%d thread(s)\n",
+                  cfg.plan.tests, cfg.plan.templates.size(), cfg.options.press.speed, 0.5 * cfg.options.press.speed,
+                  cfg.options.mass_scale, threads);
+    else
+      std::printf("bpmcal spb --time-step-check: %d virtual test(s) of %zu template(s) at %.3g and %.3g of the critical "
+                  "step, %.4g m/s, mass scale %g, %d thread(s)\n",
+                  cfg.plan.tests, cfg.plan.templates.size(), cfg.options.dt_fraction, 0.5 * cfg.options.dt_fraction,
+                  cfg.options.press.speed, cfg.options.mass_scale, threads);
+    const calib::QuasiStaticCheck q =
+        c.quasi_static ? calib::run_quasi_static_check(cfg.plan, cfg.material, cfg.options, threads)
+                       : calib::run_time_step_check(cfg.plan, cfg.material, cfg.options, threads);
     print_quasi_static(q);
     command_exit_status() = q.passed() ? 0 : 1;
     return;
@@ -281,6 +294,7 @@ struct BenchSpbOptions {
   int batch = 32;
   int threads = 2;
   bool quasi_static = false;
+  bool time_step_check = false;
   int quasi_tests = 16;
   double local_damping = -1.0;  // < 0: protocol default
   double bond_damping = -1.0;
@@ -391,18 +405,17 @@ void run_bench_spb(const BenchSpbOptions& b) {
                  o, {}, b.repeat);
     std::printf("case b reference: Yade 2023.02a about 1.4e6 particle-steps/s on one core (data/bench/README.md)\n");
   }
-  if (b.quasi_static) {
+  if (b.quasi_static || b.time_step_check) {
     // The quasi-static check: halving the plate speed must change the mean critical force of a
-    // batch by less than 3 % (common random numbers: the same rocks in both batches).
+    // batch by less than 3 % (common random numbers: the same rocks in both batches). The
+    // time-step check halves the step instead.
     calib::BatchPlan plan;
     plan.templates.push_back(bench_rock(b.rock));
     plan.tests = b.quasi_tests;
     plan.heights_m = {26e-3};
     const calib::SpbOptions o = bench_options(b, 0.0);
-    calib::SpbOptions half = o;
-    half.press.speed *= 0.5;
-    const calib::QuasiStaticCheck q = calib::run_quasi_static_check(plan, rock_material(b), o, b.threads);
-    print_quasi_static(q);
+    if (b.quasi_static) print_quasi_static(calib::run_quasi_static_check(plan, rock_material(b), o, b.threads));
+    if (b.time_step_check) print_quasi_static(calib::run_time_step_check(plan, rock_material(b), o, b.threads));
   }
 }
 
@@ -453,6 +466,9 @@ void setup(CLI::App& app) {
   spb->add_flag("--quasi-static", c->quasi_static,
                 "check instead of writing: the batch at --speed and at half of it; exit 1 if the mean critical "
                 "force changes by 3 % or more");
+  spb->add_flag("--time-step-check", c->time_step_check,
+                "check instead of writing: the batch at the time step and at half of it; exit 1 if the mean "
+                "critical force changes by 3 % or more");
   spb->callback([c] { run_spb_command(*c); });
 
   CLI::App* bench = app.get_subcommand("bench");
@@ -469,7 +485,8 @@ void setup(CLI::App& app) {
   bs->add_option("--batch", bo->batch, "tests in the batch case");
   bs->add_option("--threads", bo->threads, "threads for the batch case and the quasi-static check");
   bs->add_flag("--quasi-static", bo->quasi_static, "run the halved-speed check on a batch");
-  bs->add_option("--quasi-tests", bo->quasi_tests, "tests per batch in the quasi-static check");
+  bs->add_flag("--time-step-check", bo->time_step_check, "run the halved-time-step check on a batch");
+  bs->add_option("--quasi-tests", bo->quasi_tests, "tests per batch in the quasi-static and time-step checks");
   bs->add_option("--local-damping", bo->local_damping, "Cundall local damping alpha (override)");
   bs->add_option("--bond-damping", bo->bond_damping, "bond damping ratio (override)");
   bs->add_option("--dt-fraction", bo->dt_fraction, "fraction of the critical step (override)");

@@ -10,6 +10,7 @@ QuasiStaticBatch run_at(const BatchPlan& plan, const SpbMaterial& m, const SpbOp
   const BatchResult r = run_batch(plan, m, o, threads);
   QuasiStaticBatch b;
   b.speed_m_s = o.press.speed;
+  b.dt_fraction = o.dt_fraction;
   b.tests = static_cast<int>(r.results.size());
   b.wall_seconds = r.wall_seconds;
   for (std::size_t k = 0; k < r.results.size(); ++k) {
@@ -45,6 +46,18 @@ QuasiStaticCheck run_quasi_static_check(const BatchPlan& plan, const SpbMaterial
   SpbOptions slow = o;
   slow.press.speed *= 0.5;
   c.half = run_at(plan, m, slow, threads);
+  return c;
+}
+
+QuasiStaticCheck run_time_step_check(const BatchPlan& plan, const SpbMaterial& m, const SpbOptions& o,
+                                     int threads, double tolerance) {
+  QuasiStaticCheck c;
+  c.tolerance = tolerance;
+  c.time_step = true;
+  c.full = run_at(plan, m, o, threads);
+  SpbOptions fine = o;
+  fine.dt_fraction *= 0.5;
+  c.half = run_at(plan, m, fine, threads);
   return c;
 }
 

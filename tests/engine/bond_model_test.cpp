@@ -84,9 +84,11 @@ TEST_CASE("bonded chain as a cantilever deflects as Euler-Bernoulli predicts", "
 TEST_CASE("slow: bond time step keeps the bonded 40 mm ball of 0.6-3 mm spheres at rest",
           "[bond_model]") {
   // The bench README: Yade's bonded model of this ball lost its bonds at rest at 0.2 x Rayleigh.
-  // Here: random 1 mm/s velocities, no gravity, the step at the full bond critical estimate
-  // (dt_fraction 1); energy must stay bounded (no drift above 5%) and no bond may break. At the
-  // 0.2 x Rayleigh step the same ball is unstable, so the bond limit is what keeps it together.
+  // Here: random 1 mm/s velocities, no gravity, the step at 0.7 x the bond limit the World uses
+  // (2 / omega_max, bond_time_step.hpp; 0.7 is the SPB default: closer to the limit the measured
+  // energy of velocity Verlet oscillates by O((omega dt)^2), 9 % at 0.9); energy must stay bounded (no drift above 5%) and no
+  // bond may break. At the 0.2 x Rayleigh step the same ball is unstable, so the bond limit is
+  // what keeps it together.
   const auto run = [](double dt_fraction_of_bond, double rayleigh_fraction, int steps) {
     World w = rock_world(Vec3::Zero());
     read_ball(w.spheres);
@@ -111,49 +113,59 @@ TEST_CASE("slow: bond time step keeps the bonded 40 mm ball of 0.6-3 mm spheres 
     struct Out { bool accepted, ok; double ratio; std::size_t broken; std::size_t bonds; };
     return Out{accepted, ok, emax / e0, model->bonds.broken_count(), model->bonds.size()};
   };
-  const auto stable = run(1.0, 0.0, 2000);
+  const auto stable = run(0.7, 0.0, 2000);
   REQUIRE(stable.accepted);
   CHECK(stable.bonds > 4000);
   CHECK(stable.ok);
   CHECK(stable.broken == 0);
   CHECK(stable.ratio < 1.05);
-  // 0.2 x Rayleigh exceeds the bond critical estimate: the World refuses it...
+  // 0.2 x Rayleigh exceeds the bond limit: the World refuses it...
   const auto yade = run(0.0, 0.2, 2000);
   CHECK_FALSE(yade.accepted);
 }
 
-TEST_CASE("bond critical estimate is within a factor 2.5 of the true stability limit",
-          "[bond_model]") {
-  // Not excessively conservative: at 2.5 x the per-sphere limit (1.77 x the estimate the World
-  // uses) the undamped bonded ball blows up (measured limit ~2.2 x), so the estimate wastes at
-  // most that factor.
-  Spheres s;
-  read_ball(s);
+TEST_CASE("bond limit 2/omega_max is the stability limit of the bonded ball", "[bond_model]") {
+  // Velocity Verlet on the undamped bonded ball at rest, 1 mm/s random velocities (the linear
+  // regime): at 0.97 x the limit the energy stays bounded, at 1.03 x it grows without bound
+  // (the highest mode's amplification exceeds 1 just above 2 / omega_max). So the limit is
+  // neither optimistic nor wasteful by more than 3 %. The per-sphere bound sqrt(2) dt_s lies
+  // well below (1.73 x smaller).
+  Spheres s0;
+  read_ball(s0);
   BondFormationParams fp;
   fp.contact_factor = 1.01;
-  Bonds bonds = form_bonds(s, fp);
+  const Bonds bonds0 = form_bonds(s0, fp);
   const BondParams bp;
-  const double dt = 2.5 * bond_time_step(s, bonds, bp).dt;
-  std::mt19937_64 rng(7);
-  for (auto& v : s.v) v = 1e-3 * Vec3(uniform01(rng) - 0.5, uniform01(rng) - 0.5, uniform01(rng) - 0.5);
-  const double e0 = kinetic(s);
-  bool exploded = false;
-  for (int k = 0; k < 4000 && !exploded; ++k) {
-    for (std::size_t a = 0; a < s.size(); ++a) {
-      s.v[a] += 0.5 * dt * s.f[a] * s.inv_mass[a];
-      s.w[a] += 0.5 * dt * s.t[a] * s.inv_inertia[a];
-      s.x[a] += dt * s.v[a];
-      s.f[a].setZero();
-      s.t[a].setZero();
+  Bonds with_adj = bonds0;
+  with_adj.rebuild_adjacency(s0.size());
+  const double limit = bond_modal_time_step(s0, with_adj, bp).dt;
+  CHECK(limit > 1.5 * std::sqrt(2.0) * bond_time_step(s0, with_adj, bp).dt);
+  const auto explodes = [&](double factor) {
+    Spheres s = s0;
+    Bonds bonds = bonds0;
+    const double dt = factor * limit;
+    std::mt19937_64 rng(7);
+    for (auto& v : s.v) v = 1e-3 * Vec3(uniform01(rng) - 0.5, uniform01(rng) - 0.5, uniform01(rng) - 0.5);
+    const double e0 = kinetic(s);
+    for (int k = 0; k < 6000; ++k) {
+      for (std::size_t a = 0; a < s.size(); ++a) {
+        s.v[a] += 0.5 * dt * s.f[a] * s.inv_mass[a];
+        s.w[a] += 0.5 * dt * s.t[a] * s.inv_inertia[a];
+        s.x[a] += dt * s.v[a];
+        s.f[a].setZero();
+        s.t[a].setZero();
+      }
+      bond_stage(s, bonds, bp, dt, k * dt);
+      for (std::size_t a = 0; a < s.size(); ++a) {
+        s.v[a] += 0.5 * dt * s.f[a] * s.inv_mass[a];
+        s.w[a] += 0.5 * dt * s.t[a] * s.inv_inertia[a];
+      }
+      if (!(kinetic(s) < 1e4 * e0)) return true;
     }
-    bond_stage(s, bonds, bp, dt, k * dt);
-    for (std::size_t a = 0; a < s.size(); ++a) {
-      s.v[a] += 0.5 * dt * s.f[a] * s.inv_mass[a];
-      s.w[a] += 0.5 * dt * s.t[a] * s.inv_inertia[a];
-    }
-    exploded = !(kinetic(s) < 1e4 * e0);
-  }
-  CHECK(exploded);
+    return false;
+  };
+  CHECK_FALSE(explodes(0.97));
+  CHECK(explodes(1.03));
 }
 
 TEST_CASE("slow: bonded column stands under gravity, the unbonded one collapses", "[bond_model]") {

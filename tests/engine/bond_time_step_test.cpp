@@ -59,3 +59,42 @@ TEST_CASE("bond time step: the World refuses a step above the bond limit", "[bon
   REQUIRE(w.initialise().ok);
   CHECK(w.dt == Approx(0.2 * limit));
 }
+
+TEST_CASE("bond modal time step: one bonded pair against its closed-form modes", "[bond_time_step]") {
+  // Two equal touching spheres along x. The pair's modes (relative motion; the rigid ones have
+  // omega 0): axial 2 kn A / m; shear with rotation (u_j = -u_i = u y, th_i = th_j = th z) from
+  // E = 2 ks A (u - r th)^2: omega^2 = 2 ks A (1/m + r^2/I_s); bending 2 kn I / I_s; twist
+  // 2 ks J / I_s. Velocity Verlet's limit is 2 / the largest omega.
+  Spheres s;
+  const double r = 1e-3;
+  for (double rb : {0.5e-3, 1e-3}) {
+    for (double ks : {667e9, 100e9, 1670e9}) {
+      Spheres p2;
+      p2.add(Vec3(-r, 0, 0), r, 2630.0, 0, 0);
+      p2.add(Vec3(r, 0, 0), r, 2630.0, 0, 1);
+      Bonds b;
+      b.add(p2, 0, 1, rb, 36e6, 24e6);
+      b.rebuild_adjacency(2);
+      BondParams p;
+      p.ks = ks;
+      const BondSection sec = bond_section(rb);
+      const double m = p2.mass[0], is = p2.inertia[0];
+      const double w2 = std::max({2.0 * p.kn * sec.area / m, 2.0 * p.ks * sec.area * (1.0 / m + r * r / is),
+                                  2.0 * p.kn * sec.inertia / is, 2.0 * p.ks * sec.polar / is});
+      const BondModalStep ms = bond_modal_time_step(p2, b, p);
+      CHECK(ms.omega_max == Approx(std::sqrt(w2)).epsilon(1e-9));
+      CHECK(ms.dt == Approx(2.0 / std::sqrt(w2)).epsilon(1e-9));
+      UNSCOPED_INFO("rb " << rb << " ks " << ks << ": sqrt(2) dt_s / modal limit "
+                    << std::sqrt(2.0) * bond_time_step(p2, b, p).dt / ms.dt);
+    }
+  }
+  // no intact bond, or only fixed spheres: no limit
+  Spheres p2;
+  p2.add(Vec3(-r, 0, 0), r, 2630.0, 0, 0);
+  p2.add(Vec3(r, 0, 0), r, 2630.0, 0, 1);
+  Bonds b;
+  b.add(p2, 0, 1, 0.5e-3, 36e6, 24e6);
+  b.rebuild_adjacency(2);
+  b.intact[0] = 0;
+  CHECK(std::isinf(bond_modal_time_step(p2, b, BondParams{}).dt));
+}
