@@ -8,7 +8,7 @@ here=$(cd "$(dirname "$0")" && pwd)
 root=$(cd "$here/../../.." && pwd)
 steps=${1:-20000}
 repeat=${2:-3}
-dt=${3:-3.18e-7}
+dt=${3:-5.49e-7}
 rates=()
 for ((k = 0; k < repeat; k++)); do
   line=$(BALL="$root/data/bench/spb_ball_40mm.xyzr" STEPS="$steps" DT="$dt" OMP_NUM_THREADS=1 \
