@@ -148,3 +148,24 @@ TEST_CASE("bpmcal spb --quasi-static: an elastic rock passes at 1 m/s and fails 
   const Run bad = run_cli(base + "1 --out " + scratch("qs").string() + "/o");
   CHECK(bad.status == 2);
 }
+
+// The same elastic rock: at 0.7 of the bonded rock's own stability limit (engine/bond_time_step.hpp)
+// its force at 10 % compression is converged in the step (halving it moves the mean by far less
+// than 3 %); the check refuses to run with --quasi-static or --out.
+TEST_CASE("bpmcal spb --time-step-check: an elastic rock's force is converged at 0.7 of the bond limit") {
+  const fs::path root = fs::path(BPMCAL_SOURCE_DIR);
+  const std::string base = "spb --cluster " + (root / "data/clusters/coarse_rock_1.xyzr").string() + " --params " +
+                           (root / "data/calibration/base.toml").string() +
+                           " --sigma-c 1e12 --tau-c 1e12 --tests 2 --threads 2 --speed 1 --time-step-check";
+  const Run r = run_cli(base);
+  INFO(r.output);
+  CHECK(r.status == 0);
+  CHECK(r.output.find("time-step check: halving the time step changes the mean critical force by 0.") != std::string::npos);
+  CHECK(r.output.find("dt fraction 0.35") != std::string::npos);
+  CHECK(r.output.find("(0 broken)") != std::string::npos);
+  const Run both = run_cli(base + " --quasi-static");
+  CHECK(both.status == 2);
+  CHECK_THAT(both.output, Catch::Contains("--time-step-check"));
+  const Run out = run_cli(base + " --out " + scratch("ts").string() + "/o");
+  CHECK(out.status == 2);
+}
