@@ -7,14 +7,28 @@
 
 using namespace bpmcal::engine;
 
-TEST_CASE("bond time step: one bonded pair, translational and rotational limits", "[bond_time_step]") {
+namespace {
+
+// Two equal rock spheres of radius r touching along x, joined by one bond of radius rb.
+struct BondedPair {
   Spheres s;
-  const double r = 1e-3, rb = 0.5e-3;
-  s.add(Vec3(-r, 0, 0), r, 2630.0, 0, 0);
-  s.add(Vec3(r, 0, 0), r, 2630.0, 0, 1);
   Bonds b;
-  b.add(s, 0, 1, rb, 36e6, 24e6);
-  b.rebuild_adjacency(2);
+};
+
+BondedPair bonded_pair(double r, double rb) {
+  BondedPair p;
+  p.s.add(Vec3(-r, 0, 0), r, 2630.0, 0, 0);
+  p.s.add(Vec3(r, 0, 0), r, 2630.0, 0, 1);
+  p.b.add(p.s, 0, 1, rb, 36e6, 24e6);
+  p.b.rebuild_adjacency(2);
+  return p;
+}
+
+}  // namespace
+
+TEST_CASE("bond time step: one bonded pair, translational and rotational limits", "[bond_time_step]") {
+  const double r = 1e-3, rb = 0.5e-3;
+  auto [s, b] = bonded_pair(r, rb);
   BondParams p;
   const BondSection sec = bond_section(rb);
   const double dt_t = std::sqrt(s.mass[0] / ((p.kn + p.ks) * sec.area));
@@ -65,16 +79,10 @@ TEST_CASE("bond modal time step: one bonded pair against its closed-form modes",
   // omega 0): axial 2 kn A / m; shear with rotation (u_j = -u_i = u y, th_i = th_j = th z) from
   // E = 2 ks A (u - r th)^2: omega^2 = 2 ks A (1/m + r^2/I_s); bending 2 kn I / I_s; twist
   // 2 ks J / I_s. Velocity Verlet's limit is 2 / the largest omega.
-  Spheres s;
   const double r = 1e-3;
   for (double rb : {0.5e-3, 1e-3}) {
     for (double ks : {667e9, 100e9, 1670e9}) {
-      Spheres p2;
-      p2.add(Vec3(-r, 0, 0), r, 2630.0, 0, 0);
-      p2.add(Vec3(r, 0, 0), r, 2630.0, 0, 1);
-      Bonds b;
-      b.add(p2, 0, 1, rb, 36e6, 24e6);
-      b.rebuild_adjacency(2);
+      const auto [p2, b] = bonded_pair(r, rb);
       BondParams p;
       p.ks = ks;
       const BondSection sec = bond_section(rb);
@@ -88,13 +96,8 @@ TEST_CASE("bond modal time step: one bonded pair against its closed-form modes",
                     << std::sqrt(2.0) * bond_time_step(p2, b, p).dt / ms.dt);
     }
   }
-  // no intact bond, or only fixed spheres: no limit
-  Spheres p2;
-  p2.add(Vec3(-r, 0, 0), r, 2630.0, 0, 0);
-  p2.add(Vec3(r, 0, 0), r, 2630.0, 0, 1);
-  Bonds b;
-  b.add(p2, 0, 1, 0.5e-3, 36e6, 24e6);
-  b.rebuild_adjacency(2);
+  // no intact bond: no limit
+  auto [p2, b] = bonded_pair(r, 0.5e-3);
   b.intact[0] = 0;
   CHECK(std::isinf(bond_modal_time_step(p2, b, BondParams{}).dt));
 }
