@@ -101,3 +101,30 @@ TEST_CASE("bond modal time step: one bonded pair against its closed-form modes",
   b.intact[0] = 0;
   CHECK(std::isinf(bond_modal_time_step(p2, b, BondParams{}).dt));
 }
+
+TEST_CASE("bond modal time step: separate bodies, the stiffest one sets the limit", "[bond_time_step]") {
+  // Two bonded pairs far apart (two bodies, as the rocks of a bed) with different bond radii,
+  // plus a lone sphere: the limit is the smaller of the pairs' own limits, whatever the order.
+  const double r = 1e-3;
+  const auto [a, ba] = bonded_pair(r, 0.5e-3);
+  const auto [b, bb] = bonded_pair(r, 1e-3);
+  const BondParams p;
+  const double dt_a = bond_modal_time_step(a, ba, p).dt, dt_b = bond_modal_time_step(b, bb, p).dt;
+  REQUIRE(dt_b < 0.9 * dt_a);  // the wider bond is the stiffer
+  Spheres s;
+  Bonds bonds;
+  s.add(Vec3(0.1, 0, 0), r, 2630.0, 0, 0);  // unbonded
+  for (int body = 0; body < 2; ++body) {
+    const double off = 0.05 * body;
+    const auto first = static_cast<std::uint32_t>(s.size());
+    s.add(Vec3(-r, off, 0), r, 2630.0, 0, first);
+    s.add(Vec3(r, off, 0), r, 2630.0, 0, first + 1);
+    bonds.add(s, first, first + 1, body == 0 ? 1e-3 : 0.5e-3, 36e6, 24e6);
+  }
+  bonds.rebuild_adjacency(s.size());
+  const BondModalStep both = bond_modal_time_step(s, bonds, p);
+  CHECK(both.dt == Approx(std::min(dt_a, dt_b)).epsilon(1e-9));
+  // a broken bond takes its body out: the softer pair is left
+  bonds.intact[0] = 0;
+  CHECK(bond_modal_time_step(s, bonds, p).dt == Approx(dt_a).epsilon(1e-9));
+}
