@@ -182,20 +182,21 @@ BondModalStep bond_modal_time_step(const Spheres& s, const Bonds& bonds, const B
   }
   for (std::size_t b = 0; b < bonds.size(); ++b)
     if (bonds.intact[b]) body_bonds[body_of[bonds.i[b]]].push_back(static_cast<std::uint32_t>(b));
-  std::vector<std::vector<std::uint32_t>> body_spheres(count.size());
-  for (std::size_t k = 0; k < n; ++k)
-    if (bonded[k]) body_spheres[body_of[k]].push_back(static_cast<std::uint32_t>(k));
+  // M^-1/2 per DOF of each body, (u, theta) a sphere
+  std::vector<std::vector<double>> scales(count.size());
+  for (std::size_t g = 0; g < count.size(); ++g) scales[g].resize(6 * count[g]);
+  for (std::size_t k = 0; k < n; ++k) {
+    if (!bonded[k]) continue;
+    double* sc = &scales[body_of[k]][6 * local[k]];
+    const double sm = std::sqrt(s.inv_mass[k]), si = std::sqrt(s.inv_inertia[k]);
+    for (int c = 0; c < 3; ++c) {
+      sc[c] = sm;
+      sc[3 + c] = si;
+    }
+  }
 
   double lambda_max = 0.0;
   for (std::size_t g = 0; g < count.size(); ++g) {
-    std::vector<double> scale(6 * count[g], 0.0);
-    for (std::uint32_t k : body_spheres[g]) {
-      const double sm = std::sqrt(s.inv_mass[k]), si = std::sqrt(s.inv_inertia[k]);
-      for (int c = 0; c < 3; ++c) {
-        scale[6 * local[k] + c] = sm;
-        scale[6 * local[k] + 3 + c] = si;
-      }
-    }
     std::vector<BondSpring> springs;
     springs.reserve(body_bonds[g].size());
     for (std::uint32_t b : body_bonds[g]) {
@@ -207,7 +208,7 @@ BondModalStep bond_modal_time_step(const Spheres& s, const Bonds& bonds, const B
       springs.push_back({local[i], local[j], dvec / d, li, d - li, p.kn * sec.area, p.ks * sec.area,
                          p.kn * sec.inertia, p.ks * sec.polar});
     }
-    const auto [lambda, steps] = largest_eigenvalue(springs, scale, max_iterations);
+    const auto [lambda, steps] = largest_eigenvalue(springs, scales[g], max_iterations);
     out.iterations = std::max(out.iterations, steps);
     lambda_max = std::max(lambda_max, lambda);
   }

@@ -216,7 +216,8 @@ void run_spb_command(const SpbCommandOptions& c) {
     throw InputError("", 0, "--time-step-check", "one check at a time: drop --quasi-static or --time-step-check");
   if (c.quasi_static || c.time_step_check) {
     // A check, not a data set: both batches are printed, nothing is written, and the exit
-    // status says whether the speed (with the record's mass scale) is quasi-static.
+    // status says whether the speed (with the record's mass scale) is quasi-static, or the time
+    // step fine enough.
     const char* flag = c.quasi_static ? "--quasi-static" : "--time-step-check";
     if (!c.out.empty()) throw InputError("", 0, "--out", std::string(flag) + " writes nothing; drop --out");
     const calib::SpbConfig cfg = effective_config(c);
@@ -403,7 +404,8 @@ void run_bench_spb(const BenchSpbOptions& b) {
     const calib::SpbOptions o = bench_options(b, 0.05);
     bench_single("b (40 mm ball, 36/24 MPa, 0.05 m/s to 10 %)", calib::read_cluster_template(b.ball), ball_material(b),
                  o, {}, b.repeat);
-    std::printf("case b reference: Yade 2023.02a about 1.4e6 particle-steps/s on one core (data/bench/README.md)\n");
+    std::printf("case b reference: Yade 2023.02a 9.9e5 particle-steps/s on one core at this step, 2026-12-18 "
+                "(tests/bench/peers/run_yade_spb_ball.sh; README performance section)\n");
   }
   if (b.quasi_static || b.time_step_check) {
     // The quasi-static check: halving the plate speed must change the mean critical force of a

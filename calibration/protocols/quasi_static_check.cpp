@@ -38,27 +38,32 @@ double QuasiStaticCheck::peak_change() const {
   return std::abs(half.mean_peak_force_N - full.mean_peak_force_N) / full.mean_peak_force_N;
 }
 
-QuasiStaticCheck run_quasi_static_check(const BatchPlan& plan, const SpbMaterial& m, const SpbOptions& o,
-                                        int threads, double tolerance) {
+namespace {
+
+// The batch as given and again with `halve` applied to a copy of the options.
+template <typename Halve>
+QuasiStaticCheck run_halved(const BatchPlan& plan, const SpbMaterial& m, const SpbOptions& o, int threads,
+                            double tolerance, bool time_step, Halve halve) {
   QuasiStaticCheck c;
   c.tolerance = tolerance;
+  c.time_step = time_step;
   c.full = run_at(plan, m, o, threads);
-  SpbOptions slow = o;
-  slow.press.speed *= 0.5;
-  c.half = run_at(plan, m, slow, threads);
+  SpbOptions h = o;
+  halve(h);
+  c.half = run_at(plan, m, h, threads);
   return c;
+}
+
+}  // namespace
+
+QuasiStaticCheck run_quasi_static_check(const BatchPlan& plan, const SpbMaterial& m, const SpbOptions& o,
+                                        int threads, double tolerance) {
+  return run_halved(plan, m, o, threads, tolerance, false, [](SpbOptions& h) { h.press.speed *= 0.5; });
 }
 
 QuasiStaticCheck run_time_step_check(const BatchPlan& plan, const SpbMaterial& m, const SpbOptions& o,
                                      int threads, double tolerance) {
-  QuasiStaticCheck c;
-  c.tolerance = tolerance;
-  c.time_step = true;
-  c.full = run_at(plan, m, o, threads);
-  SpbOptions fine = o;
-  fine.dt_fraction *= 0.5;
-  c.half = run_at(plan, m, fine, threads);
-  return c;
+  return run_halved(plan, m, o, threads, tolerance, true, [](SpbOptions& h) { h.dt_fraction *= 0.5; });
 }
 
 }  // namespace bpmcal::calib
