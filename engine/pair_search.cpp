@@ -1,6 +1,8 @@
 #include "engine/pair_search.hpp"
 
-#include "engine/parallel_for.hpp"
+#ifdef _OPENMP
+#include <omp.h>
+#endif
 
 #include <algorithm>
 #include <cmath>
@@ -71,21 +73,26 @@ void find_pairs(const std::vector<Vec3>& x, const std::vector<double>& radius, d
   const double rmax = *std::max_element(radius.begin(), radius.end());
   CellGrid grid;
   grid.build(x, 2.0 * rmax * factor + margin);
-  const bool parallel = threads > 1 && n > 4000;
-  if (!parallel) {
-    // One pass: each i's partners j > i in cell order, then sorted; an unlisted pair lowers the
-    // clearance of both spheres (the same minima as the parallel pass below: the 3 x 3 x 3
-    // blocks are symmetric, and the pruning only skips gaps that cannot lower either).
-    const double cell = 1.0 / grid.inv_cell;
-    if (clearance)
-      for (std::size_t i = 0; i < n; ++i) (*clearance)[i] = cell - factor * (radius[i] + rmax);
-    double* clear = clearance ? clearance->data() : nullptr;
-    for (std::size_t i = 0; i < n; ++i) {
+  const double cell = 1.0 / grid.inv_cell;
+  // Every sphere outside the 3 x 3 x 3 cells around i is at least one cell width from x_i, hence
+  // at a clearance of at least cell - factor (r_i + r_max) >= margin: where every clearance
+  // starts.
+  const auto clear_init = [&](double* clear) {
+    for (std::size_t i = 0; i < n; ++i) clear[i] = cell - factor * (radius[i] + rmax);
+  };
+
+  // Spheres [i0, i1): each i's partners j > i (cell order, then sorted) appended to oi, oj; an
+  // unlisted pair within the cells lowers the clearance of both spheres in `clear` (when given).
+  // The pruning skips only gaps that cannot lower either, so the final minima do not depend on
+  // the order the pairs are met in.
+  const auto scan = [&](std::size_t i0, std::size_t i1, std::vector<std::uint32_t>& oi,
+                        std::vector<std::uint32_t>& oj, double* clear) {
+    for (std::size_t i = i0; i < i1; ++i) {
       long cx, cy, cz;
       grid.cell_of(x[i], cx, cy, cz);
       const Vec3 xi = x[i];
       const double fi = factor * radius[i];
-      const std::size_t b = out.j.size();
+      const std::size_t b = oj.size();
       for (long z = std::max(0L, cz - 1); z <= std::min(grid.nz - 1, cz + 1); ++z)
         for (long y = std::max(0L, cy - 1); y <= std::min(grid.ny - 1, cy + 1); ++y)
           for (long xx = std::max(0L, cx - 1); xx <= std::min(grid.nx - 1, cx + 1); ++xx) {
@@ -97,8 +104,8 @@ void find_pairs(const std::vector<Vec3>& x, const std::vector<double>& radius, d
               const double d2 = (x[j] - xi).squaredNorm();
               const double listed = reach + margin;
               if (d2 < listed * listed) {
-                out.i.push_back(static_cast<std::uint32_t>(i));
-                out.j.push_back(j);
+                oi.push_back(static_cast<std::uint32_t>(i));
+                oj.push_back(j);
                 continue;
               }
               if (!clear) continue;
@@ -109,83 +116,69 @@ void find_pairs(const std::vector<Vec3>& x, const std::vector<double>& radius, d
               clear[j] = std::min(clear[j], gap);
             }
           }
-      std::sort(out.j.begin() + static_cast<long>(b), out.j.end());
+      std::sort(oj.begin() + static_cast<long>(b), oj.end());
     }
+  };
+
+  if (threads <= 1 || n <= 4000) {
+    double* clear = clearance ? clearance->data() : nullptr;
+    if (clear) clear_init(clear);
+    scan(0, n, out.i, out.j, clear);
     if (clear)
       for (std::size_t i = 0; i < n; ++i) clear[i] = std::max(clear[i], margin);
     return;
   }
-  if (clearance) {
-    // Every sphere outside the 3 x 3 x 3 cells around i is at least one cell width from x_i,
-    // hence at a clearance of at least cell - factor (r_i + r_max) >= margin; inside them the
-    // spheres are looked at one by one (all j != i, unlisted ones only).
-    const double cell = 1.0 / grid.inv_cell;
-    const long nn = static_cast<long>(n);
-    parallel_for_dynamic(nn, threads, [&](long il) {
-      const std::size_t i = static_cast<std::size_t>(il);
-      long cx, cy, cz;
-      grid.cell_of(x[i], cx, cy, cz);
-      const Vec3 xi = x[i];
-      const double fi = factor * radius[i];
-      double best = cell - factor * (radius[i] + rmax);
-      for (long z = std::max(0L, cz - 1); z <= std::min(grid.nz - 1, cz + 1); ++z)
-        for (long y = std::max(0L, cy - 1); y <= std::min(grid.ny - 1, cy + 1); ++y)
-          for (long xx = std::max(0L, cx - 1); xx <= std::min(grid.nx - 1, cx + 1); ++xx) {
-            const std::size_t c = static_cast<std::size_t>((z * grid.ny + y) * grid.nx + xx);
-            for (std::uint32_t k = grid.start[c]; k < grid.start[c + 1]; ++k) {
-              const std::uint32_t j = grid.items[k];
-              if (j == i) continue;
-              const double reach = fi + factor * radius[j];
-              const double d2 = (x[j] - xi).squaredNorm();
-              const double listed = reach + margin;
-              if (d2 < listed * listed) continue;  // listed: checked every step
-              const double far = reach + best;
-              if (d2 >= far * far) continue;
-              best = std::sqrt(d2) - reach;
-            }
-          }
-      (*clearance)[i] = std::max(best, margin);
-    });
+
+  // Several threads: the same scan over chunks of spheres, each chunk's pairs into its own list
+  // and each thread's clearances into its own array. The lists are joined in chunk order (the
+  // one-thread list) and the arrays by their minimum (exact and order-free): the same bits as on
+  // one thread, for every pair visited once.
+  constexpr std::size_t kChunkSpheres = 512;
+  const long chunks = static_cast<long>((n + kChunkSpheres - 1) / kChunkSpheres);
+  std::vector<PairIndexList> parts(static_cast<std::size_t>(chunks));
+  std::vector<std::vector<double>> own(static_cast<std::size_t>(threads));
+  std::vector<std::size_t> offset(static_cast<std::size_t>(chunks) + 1, 0);
+#pragma omp parallel num_threads(threads)
+  {
+    double* clear = nullptr;
+    if (clearance) {
+      int t = 0;
+#ifdef _OPENMP
+      t = omp_get_thread_num();
+#endif
+      own[static_cast<std::size_t>(t)].resize(n);
+      clear = own[static_cast<std::size_t>(t)].data();
+      clear_init(clear);
+    }
+#pragma omp for schedule(dynamic, 1)
+    for (long c = 0; c < chunks; ++c) {
+      const std::size_t i0 = static_cast<std::size_t>(c) * kChunkSpheres;
+      PairIndexList& p = parts[static_cast<std::size_t>(c)];
+      scan(i0, std::min(n, i0 + kChunkSpheres), p.i, p.j, clear);
+    }
+#pragma omp single
+    {
+      for (long c = 0; c < chunks; ++c)
+        offset[static_cast<std::size_t>(c) + 1] = offset[static_cast<std::size_t>(c)] + parts[static_cast<std::size_t>(c)].size();
+      out.i.resize(offset.back());
+      out.j.resize(offset.back());
+    }
+#pragma omp for schedule(static) nowait
+    for (long c = 0; c < chunks; ++c) {
+      const PairIndexList& p = parts[static_cast<std::size_t>(c)];
+      std::copy(p.i.begin(), p.i.end(), out.i.begin() + static_cast<long>(offset[static_cast<std::size_t>(c)]));
+      std::copy(p.j.begin(), p.j.end(), out.j.begin() + static_cast<long>(offset[static_cast<std::size_t>(c)]));
+    }
+    if (clearance) {
+#pragma omp for schedule(static)
+      for (long k = 0; k < static_cast<long>(n); ++k) {
+        double m = std::numeric_limits<double>::infinity();
+        for (const std::vector<double>& o : own)
+          if (!o.empty()) m = std::min(m, o[static_cast<std::size_t>(k)]);
+        (*clearance)[static_cast<std::size_t>(k)] = std::max(m, margin);
+      }
+    }
   }
-
-  // Visits each j > i within reach of i, in cell order.
-  auto visit = [&](std::size_t i, auto&& emit) {
-    long cx, cy, cz;
-    grid.cell_of(x[i], cx, cy, cz);
-    const Vec3 xi = x[i];
-    const double ri = radius[i] * factor + margin;
-    for (long z = std::max(0L, cz - 1); z <= std::min(grid.nz - 1, cz + 1); ++z)
-      for (long y = std::max(0L, cy - 1); y <= std::min(grid.ny - 1, cy + 1); ++y)
-        for (long xx = std::max(0L, cx - 1); xx <= std::min(grid.nx - 1, cx + 1); ++xx) {
-          const std::size_t c = static_cast<std::size_t>((z * grid.ny + y) * grid.nx + xx);
-          for (std::uint32_t k = grid.start[c]; k < grid.start[c + 1]; ++k) {
-            const std::uint32_t j = grid.items[k];
-            if (j <= i) continue;
-            const double reach = ri + radius[j] * factor;
-            if ((x[j] - xi).squaredNorm() < reach * reach) emit(j);
-          }
-        }
-  };
-
-  std::vector<std::uint32_t> count(n + 1, 0);
-  const long nn = static_cast<long>(n);
-  parallel_for_dynamic(nn, threads, [&](long i) {
-    std::uint32_t c = 0;
-    visit(static_cast<std::size_t>(i), [&](std::uint32_t) { ++c; });
-    count[static_cast<std::size_t>(i) + 1] = c;
-  });
-  for (std::size_t k = 0; k < n; ++k) count[k + 1] += count[k];
-  out.i.resize(count[n]);
-  out.j.resize(count[n]);
-  parallel_for_dynamic(nn, threads, [&](long i) {
-    const std::size_t b = count[static_cast<std::size_t>(i)];
-    std::size_t e = b;
-    visit(static_cast<std::size_t>(i), [&](std::uint32_t j) {
-      out.i[e] = static_cast<std::uint32_t>(i);
-      out.j[e++] = j;
-    });
-    std::sort(out.j.begin() + static_cast<long>(b), out.j.begin() + static_cast<long>(e));
-  });
 }
 
 PairIndexList pairs_within(const Spheres& s, double factor, double margin, int threads) {

@@ -3,9 +3,10 @@
 // closer than factor * (r_i + r_j) + margin, sorted by (i, j). Used for the Verlet neighbour
 // list (factor 1, margin = skin) and by bond formation (factor slightly above 1, margin 0).
 //
-// Deterministic and independent of the thread count: a first parallel pass counts each i's
-// partners, a prefix sum places them, a second pass writes each i's partners into its own slot
-// range, sorted by j.
+// Deterministic and independent of the thread count: one pass visits every pair of neighbouring
+// cells once (j > i). On several threads it runs over chunks of 512 spheres, each chunk's pairs
+// into its own list (joined in chunk order) and each thread's clearances into its own array
+// (joined by their minimum), so the result is the one-thread result bit for bit.
 #include <cstdint>
 #include <vector>
 

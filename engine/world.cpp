@@ -322,46 +322,57 @@ void build_pair_list(World& w) {
   std::vector<double> clearance;
   find_pairs(s.x, s.radius, w.params.search_radius_factor, w.skin, w.params.threads, fresh,
              &clearance);
+  const int threads = par(w, s.size()) ? w.params.threads : 1;
   w.move_allowance2.resize(s.size());
-  for (std::size_t k = 0; k < s.size(); ++k) {
-    const double a = 0.5 * std::max(w.skin, clearance[k]);
-    w.move_allowance2[k] = a * a;
-  }
+  parallel_for(static_cast<long>(s.size()), threads, [&](long k) {
+    const double a = 0.5 * std::max(w.skin, clearance[static_cast<std::size_t>(k)]);
+    w.move_allowance2[static_cast<std::size_t>(k)] = a * a;
+  });
 
-  // Carry history over: both lists are sorted by (i, j).
+  // Carry history over: both lists are sorted by (i, j), so each chunk of the new list finds its
+  // start in the old one by bisection and merges from there. A pair of the old list keeps its
+  // flags (exclude_pair and include_pair keep the listed flags up to date); only a pair new to
+  // the list asks the excluded set.
   const std::size_t np = fresh.size();
-  std::vector<Vec3> shear(np, Vec3::Zero()), damping(np, Vec3::Zero());
-  std::vector<std::uint8_t> flags(np, 0);
-  {
-    std::size_t a = 0;
-    for (std::size_t k = 0; k < np; ++k) {
+  std::vector<Vec3> shear(np), damping(np);
+  std::vector<std::uint8_t> flags(np);
+  p.geometry.resize(np);
+  const bool any_excluded = !w.excluded_pairs().empty();
+  const std::size_t nm = w.materials.size();
+  const auto before = [&](std::size_t a, std::uint32_t fi, std::uint32_t fj) {
+    return p.i[a] < fi || (p.i[a] == fi && p.j[a] < fj);
+  };
+  const long chunks = static_cast<long>((np + kChunk - 1) / kChunk);
+  parallel_for(chunks, threads, [&](long c) {
+    const std::size_t k0 = static_cast<std::size_t>(c) * kChunk, k1 = std::min(np, k0 + kChunk);
+    std::size_t a = 0, hi = p.size();
+    while (a < hi) {  // first old pair not before the chunk's first new pair
+      const std::size_t mid = (a + hi) / 2;
+      if (before(mid, fresh.i[k0], fresh.j[k0])) a = mid + 1;
+      else hi = mid;
+    }
+    for (std::size_t k = k0; k < k1; ++k) {
       const std::uint32_t fi = fresh.i[k], fj = fresh.j[k];
-      while (a < p.size() && (p.i[a] < fi || (p.i[a] == fi && p.j[a] < fj))) ++a;
+      while (a < p.size() && before(a, fi, fj)) ++a;
       if (a < p.size() && p.i[a] == fi && p.j[a] == fj) {
         shear[k] = p.shear[a];
         damping[k] = p.damping[a];
-        flags[k] = p.flags[a];
+        flags[k] = p.flags[a] & (PairContacts::excluded | PairContacts::touching);
+      } else {
+        shear[k].setZero();
+        damping[k].setZero();
+        flags[k] = any_excluded && w.is_excluded(fi, fj) ? PairContacts::excluded : 0;
       }
+      const double ra = s.radius[fi], rb = s.radius[fj];
+      p.geometry[k] = {ra + rb, ra * rb / (ra + rb), 1.0 / (s.inv_mass[fi] + s.inv_mass[fj]),
+                       static_cast<std::uint32_t>(s.material[fi] * nm + s.material[fj])};
     }
-  }
-  if (!w.excluded_pairs().empty())
-    for (std::size_t k = 0; k < np; ++k)
-      flags[k] = (w.is_excluded(fresh.i[k], fresh.j[k]) ? PairContacts::excluded : 0) |
-                 (flags[k] & PairContacts::touching);
-  else
-    for (std::size_t k = 0; k < np; ++k) flags[k] &= PairContacts::touching;
+  });
   p.i = std::move(fresh.i);
   p.j = std::move(fresh.j);
   p.shear = std::move(shear);
   p.damping = std::move(damping);
   p.flags = std::move(flags);
-  p.geometry.resize(np);
-  for (std::size_t k = 0; k < np; ++k) {
-    const std::uint32_t a = p.i[k], b = p.j[k];
-    const double ra = s.radius[a], rb = s.radius[b];
-    p.geometry[k] = {ra + rb, ra * rb / (ra + rb), 1.0 / (s.inv_mass[a] + s.inv_mass[b]),
-                     static_cast<std::uint32_t>(s.material[a] * w.materials.size() + s.material[b])};
-  }
   set_contact_passes(w);
   w.x_at_build = s.x;
   w.max_move = 0.0;
