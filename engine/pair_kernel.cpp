@@ -147,6 +147,7 @@ std::array<double, 4> pair_forces(const PairKernelArgs& a, long begin, long end)
   const double dt = a.dt;
   const bool rolling = a.rolling;
   const std::uint32_t j_begin = a.j_begin, j_end = a.j_end;
+  const std::uint32_t* __restrict index = a.index;
   std::array<double, 4> sum{};
   Batch b;
   int m = 0;
@@ -192,10 +193,13 @@ std::array<double, 4> pair_forces(const PairKernelArgs& a, long begin, long end)
     m = 0;
   };
 
-  for (long k = begin; k < end; ++k) {
+  for (long q = begin; q < end; ++q) {
+    const long k = index ? static_cast<long>(index[q]) : q;
     const std::uint8_t fl = flags[k];
-    if (fl & PairContacts::excluded) {  // (any pass may clear it: the same byte, never at once)
-      flags[k] = PairContacts::excluded;
+    if (fl & PairContacts::excluded) {
+      // (a bonded pair that touched when its bond formed loses the flag; the store only then,
+      // so the bed's many bonded pairs leave their cache lines clean)
+      if (fl != PairContacts::excluded) flags[k] = PairContacts::excluded;
       continue;
     }
     const std::uint32_t j = pj[k];

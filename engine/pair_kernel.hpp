@@ -36,9 +36,11 @@ struct PairKernelArgs {
   // Only the pairs whose j lies in [j_begin, j_end) are visited (stage_contacts's passes).
   std::uint32_t j_begin = 0;
   std::uint32_t j_end = 0xffffffffu;
+  // When set, the pairs visited are index[begin .. end) (ascending) instead of [begin, end).
+  const std::uint32_t* index = nullptr;
 };
 
-// Forces of the pairs in [begin, end) whose j is in [a.j_begin, a.j_end), added to a.f and a.t;
+// Forces of the pairs in [begin, end) (or index[begin .. end)) whose j is in [a.j_begin, a.j_end), added to a.f and a.t;
 // returns elastic energy (J), damping loss (J), friction loss (J) and the touching count, summed
 // in pair order.
 std::array<double, 4> pair_forces(const PairKernelArgs& a, long begin, long end);

@@ -308,6 +308,15 @@ void set_contact_passes(World& w) {
         std::lower_bound(p.i.begin(), p.i.end(), p.split_sphere) - p.i.begin());
   }
   const std::size_t ks = p.split_pair;
+  p.cross.clear();
+  p.cross_chunk.clear();
+  if (p.split) {
+    p.cross_chunk.push_back(0);
+    for (std::size_t k = 0; k < ks; ++k) {
+      if (p.j[k] >= p.split_sphere) p.cross.push_back(static_cast<std::uint32_t>(k));
+      if ((k + 1) % kChunk == 0 || k + 1 == ks) p.cross_chunk.push_back(static_cast<std::uint32_t>(p.cross.size()));
+    }
+  }
   const std::size_t chunks = (ks + kChunk - 1) / kChunk + (np - ks + kChunk - 1) / kChunk +
                              (p.split ? (ks + kChunk - 1) / kChunk : 0);
   p.chunk_energy.assign(4 * chunks, 0.0);
@@ -478,7 +487,19 @@ void stage_contacts(World& w) {
     pass(0, ks, 0, split ? cut : all, 0);
     pass(ks, np, 0, all, chunks_a);
   }
-  if (split) pass(0, ks, cut, all, chunks_a + chunks_b);  // C: the pairs across the cut
+  if (split) {
+    // C: the pairs across the cut, visited alone, chunk by chunk of pass A's range
+    PairKernelArgs a = args;
+    a.j_begin = cut;
+    a.j_end = all;
+    a.index = p.cross.data();
+    for (std::size_t c = 0; c < chunks_a; ++c) {
+      std::array<double, 4> e{};
+      if (p.cross_chunk[c + 1] > p.cross_chunk[c])
+        e = pair_forces(a, static_cast<long>(p.cross_chunk[c]), static_cast<long>(p.cross_chunk[c + 1]));
+      std::copy(e.begin(), e.end(), p.chunk_energy.begin() + static_cast<long>(4 * (chunks_a + chunks_b + c)));
+    }
+  }
 
   // Sphere-wall contacts (walls have infinite mass and radius), wall by wall.
   for (std::size_t wq = 0; wq < w.walls.size(); ++wq) {

@@ -86,6 +86,11 @@ struct PairContacts {
   bool split = false;
   std::uint32_t split_sphere = 0;
   std::size_t split_pair = 0;
+  // Pass C's pairs, so that it visits them alone instead of scanning pass A's range again: the
+  // pairs k < split_pair with j >= split_sphere, ascending; those of the range's chunk c (of
+  // kChunk pairs, the chunking of chunk_energy) are cross[cross_chunk[c] .. cross_chunk[c + 1]).
+  std::vector<std::uint32_t> cross;
+  std::vector<std::uint32_t> cross_chunk;
 
   std::size_t size() const { return i.size(); }
   long find(std::uint32_t a, std::uint32_t b) const;  // pair index, or -1
