@@ -152,7 +152,45 @@ std::array<double, 4> pair_forces(const PairKernelArgs& a, long begin, long end)
   Batch b;
   int m = 0;
 
-  auto flush = [&b, &m, &sum, geom, w, pi, pj, table, shear, damping, fo, to, dt, rolling] {
+  // Two passes per batch. The filter (below) visits every listed pair and appends each touching
+  // one to the batch without a branch on the outcome: a branch there mispredicts on about one
+  // pair in six in a settling bed, and each miss throws away the loads of the pairs after it,
+  // so the random reads of x[j] were paid one after another. The gather (here) then reads the
+  // rest of the touching pairs' inputs with no unpredictable branch at all.
+  auto flush = [&b, &m, &sum, geom, v, w, radius, pi, pj, table, shear, damping, fo, to, dt,
+                rolling] {
+    for (int q = 0; q < m; ++q) {
+      const long k = b.idx[q];
+      const std::uint32_t i = pi[k], j = pj[k];
+      const PairContacts::Geometry& g = geom[k];
+      const PairConstants& pc = table[g.pc];
+      b.rsum[q] = g.r_sum;
+      b.ra[q] = radius[i];
+      b.rb[q] = radius[j];
+      b.rstar[q] = g.r_star;
+      b.mstar[q] = g.m_star;
+      const Vec3 dv = v[i] - v[j];
+      b.dvx[q] = dv.x();
+      b.dvy[q] = dv.y();
+      b.dvz[q] = dv.z();
+      b.wax[q] = w[i].x();
+      b.way[q] = w[i].y();
+      b.waz[q] = w[i].z();
+      b.wbx[q] = w[j].x();
+      b.wby[q] = w[j].y();
+      b.wbz[q] = w[j].z();
+      b.sx[q] = shear[k].x();
+      b.sy[q] = shear[k].y();
+      b.sz[q] = shear[k].z();
+      b.pdx[q] = damping[k].x();
+      b.pdy[q] = damping[k].y();
+      b.pdz[q] = damping[k].z();
+      b.es[q] = pc.e_star;
+      b.gs[q] = pc.g_star;
+      b.cnf[q] = pc.damping_n;
+      b.ctf[q] = pc.damping_t;
+      b.mu[q] = pc.friction;
+    }
     batch_law(b, m, dt);
     for (int q = 0; q < m; ++q) {
       const long k = b.idx[q];
@@ -205,51 +243,29 @@ std::array<double, 4> pair_forces(const PairKernelArgs& a, long begin, long end)
     const std::uint32_t j = pj[k];
     if (j < j_begin || j >= j_end) continue;  // another pass's pair
     const std::uint32_t i = pi[k];
-    const PairContacts::Geometry& g = geom[k];
+    const double rs = geom[k].r_sum;
     const Vec3 d = x[i] - x[j];
     const double d2 = d.squaredNorm();
-    if (d2 >= g.r_sum * g.r_sum || d2 == 0.0) {
-      if (fl) {  // the contact just ended
-        flags[k] = 0;
-        shear[k].setZero();
-        damping[k].setZero();
-      }
-      continue;
+    const bool touch = !(d2 >= rs * rs || d2 == 0.0);
+    flags[k] = touch ? PairContacts::touching : std::uint8_t{0};
+    if (fl && !touch) {  // the contact just ended (rare: predicted)
+      shear[k].setZero();
+      damping[k].setZero();
     }
-    flags[k] = PairContacts::touching;
-    const PairConstants& pc = table[g.pc];
+    // The gather and the scatter will read j's velocities and loads: start those misses now,
+    // while the filter goes on (i's lie in order and stream in by themselves).
+    __builtin_prefetch(&v[j]);
+    __builtin_prefetch(&w[j]);
+    __builtin_prefetch(&fo[j], 1);
+    __builtin_prefetch(&to[j], 1);
+    // Written whatever the outcome; only a touching pair moves m on.
     b.idx[m] = k;
     b.dx[m] = d.x();
     b.dy[m] = d.y();
     b.dz[m] = d.z();
     b.d2[m] = d2;
-    b.rsum[m] = g.r_sum;
-    b.ra[m] = radius[i];
-    b.rb[m] = radius[j];
-    b.rstar[m] = g.r_star;
-    b.mstar[m] = g.m_star;
-    const Vec3 dv = v[i] - v[j];
-    b.dvx[m] = dv.x();
-    b.dvy[m] = dv.y();
-    b.dvz[m] = dv.z();
-    b.wax[m] = w[i].x();
-    b.way[m] = w[i].y();
-    b.waz[m] = w[i].z();
-    b.wbx[m] = w[j].x();
-    b.wby[m] = w[j].y();
-    b.wbz[m] = w[j].z();
-    b.sx[m] = shear[k].x();
-    b.sy[m] = shear[k].y();
-    b.sz[m] = shear[k].z();
-    b.pdx[m] = damping[k].x();
-    b.pdy[m] = damping[k].y();
-    b.pdz[m] = damping[k].z();
-    b.es[m] = pc.e_star;
-    b.gs[m] = pc.g_star;
-    b.cnf[m] = pc.damping_n;
-    b.ctf[m] = pc.damping_t;
-    b.mu[m] = pc.friction;
-    if (++m == B) flush();
+    m += touch ? 1 : 0;
+    if (m == B) flush();
   }
   if (m > 0) flush();
   return sum;

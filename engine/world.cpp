@@ -10,6 +10,7 @@
 #include "engine/pair_kernel.hpp"
 #include "engine/parallel_for.hpp"
 #include "engine/time_step.hpp"
+#include "engine/wall_kernel.hpp"
 
 namespace bpmcal::engine {
 
@@ -501,32 +502,18 @@ void stage_contacts(World& w) {
     }
   }
 
-  // Sphere-wall contacts (walls have infinite mass and radius), wall by wall.
+  // Sphere-wall contacts (walls have infinite mass and radius), wall by wall, in batches
+  // (wall_kernel.hpp); each entry writes its own slots, then the loads reach the spheres in list
+  // order.
   for (std::size_t wq = 0; wq < w.walls.size(); ++wq) {
-    const Wall& wl = w.walls[wq];
     WallContacts& c = w.wall_contacts[wq];
     const long m = static_cast<long>(c.sphere.size());
-    parallel_for(m, par(w, c.sphere.size()) ? w.params.threads : 1, [&](long e) {
-      const std::uint32_t k = c.sphere[e];
-      const WallProximity pr = wall_proximity(wl, c.patch[e], s.x[k]);
-      const double r = s.radius[k];
-      if (!(pr.gap < r) || s.inv_mass[k] == 0.0) {
-        c.touching[e] = 0;
-        c.shear[e].setZero();
-        c.damping[e].setZero();
-        return;
-      }
-      c.touching[e] = 1;
-      const double dn = r - pr.gap;
-      const double l = r - 0.5 * dn;
-      const Vec3 vrel = s.v[k] - l * s.w[k].cross(pr.n) - wl.velocity;
-      const PairConstants& pc = table[s.material[k] * nm + wl.material];
-      const HertzMindlinResult res = hertz_mindlin(pc, pr.n, dn, l, 0.0, r, s.mass[k], vrel,
-                                                   s.w[k], Vec3::Zero(), false, dt, c.shear[e],
-                                                   c.damping[e]);
-      c.force[e] = res.force;
-      c.torque[e] = res.torque_i;
-      c.energy[e] = Eigen::Vector3d(res.elastic_energy, res.damping_loss, res.friction_loss);
+    const WallKernelArgs wa{&w.walls[wq], x, v, om, radius, s.mass.data(), s.inv_mass.data(),
+                            s.material.data(), table, nm, dt};
+    constexpr long kWallBlock = 256;  // entries a task: any split gives the same slots
+    const long blocks = (m + kWallBlock - 1) / kWallBlock;
+    parallel_for(blocks, par(w, c.sphere.size()) ? w.params.threads : 1, [&](long q) {
+      wall_forces(wa, c, q * kWallBlock, std::min(m, (q + 1) * kWallBlock));
     });
     for (long e = 0; e < m; ++e) {
       if (!c.touching[e]) continue;

@@ -1,0 +1,189 @@
+#include "engine/wall_kernel.hpp"
+
+#include <cmath>
+
+#include "engine/world.hpp"
+
+namespace bpmcal::engine {
+
+namespace {
+
+constexpr int B = 64;  // batch of touching entries staged at once
+
+struct WallBatch {
+  // Inputs.
+  alignas(64) double nx[B], ny[B], nz[B], dn[B], l[B], r[B], m[B];
+  alignas(64) double vrx[B], vry[B], vrz[B], sx[B], sy[B], sz[B], pdx[B], pdy[B], pdz[B];
+  alignas(64) double es[B], gs[B], cnf[B], ctf[B], mu[B], nt[B];
+  // Outputs (sx.. and pdx.. are updated in place).
+  alignas(64) double fx[B], fy[B], fz[B], tx[B], ty[B], tz[B], fnv[B], eel[B], edm[B], efr[B];
+  long idx[B];
+};
+
+// hertz_mindlin() with has_j false, R* = r, m* = m, over m staged entries, branch-free (the
+// rolling torque is added by the caller).
+__attribute__((target_clones("avx512f", "avx2", "default")))
+void batch_wall_law(WallBatch& b, int m, double dt) {
+  for (int q = 0; q < m; ++q) {
+    const double nx = b.nx[q], ny = b.ny[q], nz = b.nz[q], dn = b.dn[q];
+    const double vrx = b.vrx[q], vry = b.vry[q], vrz = b.vrz[q];
+    const double sq = std::sqrt(b.r[q] * dn);
+    const double sn = 2.0 * b.es[q] * sq;  // thesis Eq. 8
+    const double st = 8.0 * b.gs[q] * sq;  // thesis Eq. 11
+    const double vn = vrx * nx + vry * ny + vrz * nz;
+    const double vtx = vrx - vn * nx, vty = vry - vn * ny, vtz = vrz - vn * nz;
+    const double fn_el = (2.0 / 3.0) * sn * dn;  // Eq. 2
+    const double root = std::sqrt(b.m[q] * sq);
+    const double cn = b.cnf[q] * root;
+    const double fn0 = fn_el - cn * vn;  // Eq. 3
+    // A non-adhesive wall does not pull: the damping then only cancels the elastic force.
+    const bool pull = b.nt[q] != 0.0 && fn0 < 0.0;
+    const double fn = pull ? 0.0 : fn0;
+    double fdx = pull ? (-fn_el) * nx : (-cn * vn) * nx;
+    double fdy = pull ? (-fn_el) * ny : (-cn * vn) * ny;
+    double fdz = pull ? (-fn_el) * nz : (-cn * vn) * nz;
+
+    // Rotate the spring into the tangent plane, keeping its length.
+    double sx = b.sx[q], sy = b.sy[q], sz = b.sz[q];
+    const double s2 = sx * sx + sy * sy + sz * sz;
+    const double sdn = sx * nx + sy * ny + sz * nz;
+    const double rx = sx - sdn * nx, ry = sy - sdn * ny, rz = sz - sdn * nz;
+    const double r2 = rx * rx + ry * ry + rz * rz;
+    const double scale = std::sqrt(s2 / (r2 > 0.0 ? r2 : 1.0));
+    sx = s2 > 0.0 ? (r2 > 0.0 ? rx * scale : rx) : sx;
+    sy = s2 > 0.0 ? (r2 > 0.0 ? ry * scale : ry) : sy;
+    sz = s2 > 0.0 ? (r2 > 0.0 ? rz * scale : rz) : sz;
+    sx += vtx * dt;
+    sy += vty * dt;
+    sz += vtz * dt;
+
+    const double ct = b.ctf[q] * root;
+    const double cap = b.mu[q] * (fn > 0.0 ? fn : 0.0);
+    const double fsx = -st * sx, fsy = -st * sy, fsz = -st * sz;  // Eq. 9
+    const double fs2 = fsx * fsx + fsy * fsy + fsz * fsz;
+    const bool sliding = fs2 > cap * cap;
+    // Sliding: the spring slips back to hold mu F_n.
+    const double fsn = std::sqrt(fs2);
+    const double keep = cap / (sliding ? fsn : 1.0);
+    const double loss_slide = cap * (1.0 - keep) * fsn / st;
+    // Sticking: spring + damping (Eq. 10), the sum capped.
+    double tx = fsx - ct * vtx, ty = fsy - ct * vty, tz = fsz - ct * vtz;
+    const double t2 = tx * tx + ty * ty + tz * tz;
+    const double tscale = t2 > cap * cap ? cap / std::sqrt(t2 > 0.0 ? t2 : 1.0) : 1.0;
+    tx = t2 > cap * cap ? tx * tscale : tx;
+    ty = t2 > cap * cap ? ty * tscale : ty;
+    tz = t2 > cap * cap ? tz * tscale : tz;
+    const double ftx = sliding ? fsx * keep : tx;
+    const double fty = sliding ? fsy * keep : ty;
+    const double ftz = sliding ? fsz * keep : tz;
+    sx = sliding ? sx * keep : sx;
+    sy = sliding ? sy * keep : sy;
+    sz = sliding ? sz * keep : sz;
+    fdx = sliding ? fdx : fdx + (tx - fsx);
+    fdy = sliding ? fdy : fdy + (ty - fsy);
+    fdz = sliding ? fdz : fdz + (tz - fsz);
+    b.efr[q] = sliding ? loss_slide : 0.0;
+    b.edm[q] = -0.5 * dt * ((fdx + b.pdx[q]) * vrx + (fdy + b.pdy[q]) * vry + (fdz + b.pdz[q]) * vrz);
+    b.pdx[q] = fdx;
+    b.pdy[q] = fdy;
+    b.pdz[q] = fdz;
+    b.sx[q] = sx;
+    b.sy[q] = sy;
+    b.sz[q] = sz;
+
+    b.fx[q] = fn * nx + ftx;
+    b.fy[q] = fn * ny + fty;
+    b.fz[q] = fn * nz + ftz;
+    const double nfx = ny * ftz - nz * fty, nfy = nz * ftx - nx * ftz, nfz = nx * fty - ny * ftx;
+    const double l = b.l[q];
+    b.tx[q] = -l * nfx;
+    b.ty[q] = -l * nfy;
+    b.tz[q] = -l * nfz;
+    b.fnv[q] = fn;
+    b.eel[q] = 0.4 * fn_el * dn + 0.5 * st * (sx * sx + sy * sy + sz * sz);
+  }
+}
+
+}  // namespace
+
+void wall_forces(const WallKernelArgs& a, WallContacts& c, long begin, long end) {
+  const Wall& wl = *a.wall;
+  const PairConstants* table = a.table;
+  const double dt = a.dt;
+  WallBatch b;
+  int m = 0;
+
+  auto flush = [&] {
+    batch_wall_law(b, m, dt);
+    for (int q = 0; q < m; ++q) {
+      const long e = b.idx[q];
+      const std::uint32_t k = c.sphere[static_cast<std::size_t>(e)];
+      Vec3 torque(b.tx[q], b.ty[q], b.tz[q]);
+      double loss_fric = b.efr[q];
+      const PairConstants& pc = table[a.material[k] * a.materials + wl.material];
+      const double fn = b.fnv[q];
+      if (pc.rolling > 0.0 && fn > 0.0) {
+        // Rolling resistance (hertz_mindlin.hpp) against the sphere's own spin.
+        const double wi2 = a.w[k].squaredNorm();
+        if (wi2 > 0.0) {
+          const double wn = std::sqrt(wi2);
+          torque -= (pc.rolling * fn * b.l[q] / wn) * a.w[k];
+          loss_fric += pc.rolling * fn * b.l[q] * wn * dt;
+        }
+      }
+      const auto s = static_cast<std::size_t>(e);
+      c.force[s] = Vec3(b.fx[q], b.fy[q], b.fz[q]);
+      c.torque[s] = torque;
+      c.energy[s] = Eigen::Vector3d(b.eel[q], b.edm[q], loss_fric);
+      c.shear[s] = Vec3(b.sx[q], b.sy[q], b.sz[q]);
+      c.damping[s] = Vec3(b.pdx[q], b.pdy[q], b.pdz[q]);
+    }
+    m = 0;
+  };
+
+  for (long e = begin; e < end; ++e) {
+    const auto s = static_cast<std::size_t>(e);
+    const std::uint32_t k = c.sphere[s];
+    const WallProximity pr = wall_proximity(wl, c.patch[s], a.x[k]);
+    const double r = a.radius[k];
+    if (!(pr.gap < r) || a.inv_mass[k] == 0.0) {
+      c.touching[s] = 0;
+      c.shear[s].setZero();
+      c.damping[s].setZero();
+      continue;
+    }
+    c.touching[s] = 1;
+    const double dn = r - pr.gap;
+    const double l = r - 0.5 * dn;
+    // (as one Eigen expression, the same operations as the scalar law's callers)
+    const Vec3 vrel = a.v[k] - l * a.w[k].cross(pr.n) - wl.velocity;
+    const PairConstants& pc = table[a.material[k] * a.materials + wl.material];
+    b.idx[m] = e;
+    b.nx[m] = pr.n.x();
+    b.ny[m] = pr.n.y();
+    b.nz[m] = pr.n.z();
+    b.dn[m] = dn;
+    b.l[m] = l;
+    b.r[m] = r;
+    b.m[m] = a.mass[k];
+    b.vrx[m] = vrel.x();
+    b.vry[m] = vrel.y();
+    b.vrz[m] = vrel.z();
+    b.sx[m] = c.shear[s].x();
+    b.sy[m] = c.shear[s].y();
+    b.sz[m] = c.shear[s].z();
+    b.pdx[m] = c.damping[s].x();
+    b.pdy[m] = c.damping[s].y();
+    b.pdz[m] = c.damping[s].z();
+    b.es[m] = pc.e_star;
+    b.gs[m] = pc.g_star;
+    b.cnf[m] = pc.damping_n;
+    b.ctf[m] = pc.damping_t;
+    b.mu[m] = pc.friction;
+    b.nt[m] = pc.no_tension ? 1.0 : 0.0;
+    if (++m == B) flush();
+  }
+  if (m > 0) flush();
+}
+
+}  // namespace bpmcal::engine
