@@ -256,6 +256,7 @@ std::array<double, 4> pair_forces(const PairKernelArgs& a, long begin, long end)
     // while the filter goes on (i's lie in order and stream in by themselves).
     __builtin_prefetch(&v[j]);
     __builtin_prefetch(&w[j]);
+    __builtin_prefetch(&radius[j]);
     __builtin_prefetch(&fo[j], 1);
     __builtin_prefetch(&to[j], 1);
     // Written whatever the outcome; only a touching pair moves m on.

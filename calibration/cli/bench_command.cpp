@@ -229,6 +229,11 @@ void run_bench(const BenchOptions& o) {
                   static_cast<double>(last_run.contacts) / static_cast<double>(recs.size()),
                   static_cast<unsigned long>(last_run.builds),
                   static_cast<unsigned long>(last_run.wall_builds), median(nshare), median(share));
+      // Each stage's cost per particle-step in the last run: which stage pays for the size.
+      std::printf("  %10s", "");
+      for (const auto& [name, sec] : last_run.stages)
+        std::printf(" %s %.1f", name.c_str(), 1e9 * sec / ps);
+      std::printf(" (ns per particle-step, wall, last run)\n");
     }
   }
 }
