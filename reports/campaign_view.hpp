@@ -13,7 +13,7 @@ namespace bpmcal::reports {
 // Targets whose value is a distance (zero at a perfect fit): the residual is the value itself and
 // the surrogate models it directly (calibration/calibrate/calibration_targets.hpp).
 inline bool is_distance_target(const std::string& name) {
-  return name == "strength_distance" || name == "bed_force_curve" || name == "bed_product_curve";
+  return name == "strength_distance" || name == "compression_distance" || name == "bed_force_curve" || name == "bed_product_curve";
 }
 
 struct CampaignParameter {

@@ -58,7 +58,8 @@ Shown shown(TargetKind k) {
     case TargetKind::weibull_scale: return {1e-6, "MPa"};
     case TargetKind::median_compression: return {100.0, "%"};
     case TargetKind::median_stiffness: return {1e-3, "N/mm"};
-    case TargetKind::strength_distance: return {1.0, "-"};
+    case TargetKind::strength_distance:
+    case TargetKind::compression_distance: return {1.0, "-"};
     case TargetKind::weibull_modulus: return {1.0, "-"};
     case TargetKind::bed_force_curve:
     case TargetKind::bed_product_curve: return {1.0, "-"};
@@ -577,6 +578,7 @@ int run_calibration(CalibrationSpec spec, const CalibrationRunOptions& o, const 
     if (target_is_distance(r.kind))
       std::snprintf(line, sizeof line, "  %-19s %9s %12.4f %7s  (%s)\n", target_name(r.kind), "0", r.achieved, "",
                     r.kind == TargetKind::strength_distance ? "W1 / measured mean"
+                    : r.kind == TargetKind::compression_distance ? "W1 / measured median"
                     : r.kind == TargetKind::bed_force_curve ? "RMS relative force at fixed strains"
                                                             : "RMS passing fraction at the lab sieves");
     else

@@ -22,6 +22,7 @@ constexpr TargetInfo kTargets[] = {
     {TargetKind::bed_force_curve, "bed_force_curve", "-"},
     {TargetKind::bed_product_curve, "bed_product_curve", "-"},
     {TargetKind::bed_t10, "bed_t10", "%"},
+    {TargetKind::compression_distance, "compression_distance", "-"},
 };
 
 double sd_of(const std::vector<double>& v, double mean) {
@@ -52,6 +53,8 @@ void fill(StrengthSample& s, const std::vector<double>& comp, const std::vector<
     sd = sd_of(v, m / static_cast<double>(v.size()));
   };
   med(comp, s.median_compression, s.sd_compression, s.n_compression);
+  s.compressions = comp;
+  std::sort(s.compressions.begin(), s.compressions.end());
   med(stiff, s.median_stiffness, s.sd_stiffness, s.n_stiffness);
 }
 
@@ -70,7 +73,7 @@ bool parse_target(const std::string& s, TargetKind& k) {
 }
 
 bool target_is_distance(TargetKind k) {
-  return k == TargetKind::strength_distance || k == TargetKind::bed_force_curve || k == TargetKind::bed_product_curve;
+  return k == TargetKind::strength_distance || k == TargetKind::compression_distance || k == TargetKind::bed_force_curve || k == TargetKind::bed_product_curve;
 }
 
 bool target_is_bed(TargetKind k) {
@@ -184,6 +187,14 @@ TargetEvaluation evaluate_targets(const StrengthSample& m, const StrengthSample&
         // Sampling error of W1 between two samples of one distribution scales as sd / sqrt(n).
         mse = se_mean(m.sd_strength, m.broken) / m.mean_strength;
         sse = s.broken > 1 ? se_mean(s.sd_strength, s.broken) / m.mean_strength : kNaN;
+        break;
+      case TargetKind::compression_distance:
+        row.measured = 0.0;
+        row.achieved = s.n_compression >= 3 && m.median_compression > 0.0
+                           ? wasserstein1(m.compressions, s.compressions) / m.median_compression
+                           : kNaN;
+        mse = se_mean(m.sd_compression, m.n_compression) / m.median_compression;
+        sse = s.n_compression > 1 ? se_mean(s.sd_compression, s.n_compression) / m.median_compression : kNaN;
         break;
       // One bed test per evaluation gives no sampling error of its own: se stays NaN and the
       // refinement's standardisation falls back to its fixed 5 % (refinement.cpp).

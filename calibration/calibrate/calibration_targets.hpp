@@ -8,6 +8,10 @@
 //   weibull_scale        Weibull scale (Pa)
 //   median_compression   median compression ratio at breakage (-), thesis 5.2
 //   median_stiffness     median secant stiffness to breakage (N/m)
+//   compression_distance Wasserstein-1 distance between the measured and simulated distributions
+//                        of the compression ratio at breakage, divided by the measured median (-):
+//                        a smooth stand-in for the median when the simulated distribution has
+//                        two humps (the median then jumps between them, README issue 6)
 //   strength_distance    Wasserstein-1 distance between the measured and simulated strength
 //                        distributions (broken rocks), divided by the measured mean (-)
 //   bed_force_curve      RMS relative piston-force error at fixed bed strains (-), a distance
@@ -29,8 +33,8 @@
 namespace bpmcal::calib {
 
 enum class TargetKind { mean_strength, weibull_modulus, weibull_scale, median_compression, median_stiffness,
-                        strength_distance, bed_force_curve, bed_product_curve, bed_t10 };
-inline constexpr int kTargetKinds = 9;
+                        strength_distance, bed_force_curve, bed_product_curve, bed_t10, compression_distance };
+inline constexpr int kTargetKinds = 10;
 const char* target_name(TargetKind k);
 const char* target_units(TargetKind k);   // of the value in SI ("Pa", "-", "N/m")
 bool parse_target(const std::string& s, TargetKind& k);
@@ -49,6 +53,7 @@ struct StrengthSample {
   double mean_strength = kNaN, sd_strength = kNaN;
   WeibullFit weibull;
   double median_compression = kNaN, sd_compression = kNaN;
+  std::vector<double> compressions;    // compression ratios at breakage (-), sorted
   double median_stiffness = kNaN, sd_stiffness = kNaN;
   int n_compression = 0, n_stiffness = 0;
 };

@@ -85,3 +85,27 @@ TEST_CASE("unbroken virtual rocks enter the Weibull fit as censored values") {
   REQUIRE(s.weibull.ok);
   CHECK(s.weibull.censored == 1);
 }
+
+TEST_CASE("compression distance: a scaled sample gives the shift of its quantiles over the median") {
+  const std::vector<double> s = {8e6, 10e6, 12e6, 15e6, 9e6, 11e6, 14e6, 7e6};
+  const std::vector<double> c = {0.03, 0.04, 0.05, 0.045, 0.035, 0.04, 0.05, 0.03};
+  const StrengthSample m = sample_of(outcomes(s, c));
+  const std::vector<TargetWeight> w = {{TargetKind::compression_distance, 2.0}};
+  CHECK(evaluate_targets(m, m, w).rows[0].residual == Approx(0.0).margin(1e-15));
+  // Every compression x 0.8 moves each quantile by 0.2 x itself: W1 = 0.2 x the mean (0.04),
+  // divided by the measured median (0.04): 0.2 exactly.
+  std::vector<double> c2 = c;
+  for (double& x : c2) x *= 0.8;
+  const TargetEvaluation e = evaluate_targets(m, sample_of(outcomes(s, c2)), w);
+  REQUIRE(target_is_distance(TargetKind::compression_distance));
+  CHECK(e.rows[0].measured == 0.0);
+  CHECK(e.rows[0].residual == Approx(0.2).epsilon(1e-9));
+  CHECK(e.objective == Approx(2.0 * 0.04).epsilon(1e-9));
+  // Two humps against one: the median of {0.02 x4, 0.08 x4} is 0.05 either way, yet the
+  // distance sees the split (each half moved by 0.03 from 0.05: W1 = 0.03, over 0.05).
+  const StrengthSample one = sample_of(outcomes(s, std::vector<double>(8, 0.05)));
+  const StrengthSample two = sample_of(outcomes(s, {0.02, 0.02, 0.02, 0.02, 0.08, 0.08, 0.08, 0.08}));
+  CHECK(evaluate_targets(one, two, w).rows[0].residual == Approx(0.6).epsilon(1e-9));
+  CHECK(evaluate_targets(one, two, {{TargetKind::median_compression, 1.0}}).rows[0].residual ==
+        Approx(0.0).margin(1e-12));
+}
