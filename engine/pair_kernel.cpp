@@ -19,7 +19,7 @@ struct PairLoad {
 
 struct Batch {
   // Inputs.
-  alignas(64) double dx[B], dy[B], dz[B], d2[B], rsum[B], ra[B], rb[B], rstar[B], mstar[B];
+  alignas(64) double dx[B], dy[B], dz[B], d2[B], rsum[B], ra[B], rb[B], ima[B], imb[B];
   alignas(64) double dvx[B], dvy[B], dvz[B], wax[B], way[B], waz[B], wbx[B], wby[B], wbz[B];
   alignas(64) double sx[B], sy[B], sz[B], pdx[B], pdy[B], pdz[B];
   alignas(64) double es[B], gs[B], cnf[B], ctf[B], mu[B];
@@ -37,6 +37,11 @@ void batch_law(Batch& b, int m, double dt) {
     const double inv = 1.0 / dist;
     const double nx = b.dx[q] * inv, ny = b.dy[q] * inv, nz = b.dz[q] * inv;
     const double dn = b.rsum[q] - dist;
+    // Equivalent radius and mass (thesis Eq. 5-6) from the spheres' own radii and inverse
+    // masses, in the same operations the pair list once stored them with: no per-pair record
+    // to stream from memory, and the divisions run vectorised here.
+    const double rstar = b.ra[q] * b.rb[q] / b.rsum[q];
+    const double mstar = 1.0 / (b.ima[q] + b.imb[q]);
     const double li = b.ra[q] - 0.5 * dn, lj = b.rb[q] - 0.5 * dn;
     // v_rel = (v_a - v_b) - (li w_a + lj w_b) x n
     const double cx = li * b.wax[q] + lj * b.wbx[q];
@@ -46,13 +51,13 @@ void batch_law(Batch& b, int m, double dt) {
     const double vry = b.dvy[q] - (cz * nx - cx * nz);
     const double vrz = b.dvz[q] - (cx * ny - cy * nx);
 
-    const double sq = std::sqrt(b.rstar[q] * dn);
+    const double sq = std::sqrt(rstar * dn);
     const double sn = 2.0 * b.es[q] * sq;  // thesis Eq. 8
     const double st = 8.0 * b.gs[q] * sq;  // thesis Eq. 11
     const double vn = vrx * nx + vry * ny + vrz * nz;
     const double vtx = vrx - vn * nx, vty = vry - vn * ny, vtz = vrz - vn * nz;
     const double fn_el = (2.0 / 3.0) * sn * dn;  // Eq. 2
-    const double root = std::sqrt(b.mstar[q] * sq);
+    const double root = std::sqrt(mstar * sq);
     const double cn = b.cnf[q] * root;
     const double fn = fn_el - cn * vn;  // Eq. 3
     double fdx = (-cn * vn) * nx, fdy = (-cn * vn) * ny, fdz = (-cn * vn) * nz;
@@ -131,7 +136,9 @@ std::array<double, 4> pair_forces(const PairKernelArgs& a, long begin, long end)
   // as the compiler can tell -- the flag stores are bytes, which alias anything), every one of
   // them would be reloaded after each store. The lambda below captures them by value for the
   // same reason.
-  const auto* __restrict geom = static_cast<const PairContacts::Geometry*>(a.geometry);
+  const double* __restrict inv_mass = a.inv_mass;
+  const std::uint32_t* __restrict material = a.material;
+  const std::size_t nm = a.materials;
   const Vec3* __restrict x = a.x;
   const Vec3* __restrict v = a.v;
   const Vec3* __restrict w = a.w;
@@ -157,18 +164,16 @@ std::array<double, 4> pair_forces(const PairKernelArgs& a, long begin, long end)
   // pair in six in a settling bed, and each miss throws away the loads of the pairs after it,
   // so the random reads of x[j] were paid one after another. The gather (here) then reads the
   // rest of the touching pairs' inputs with no unpredictable branch at all.
-  auto flush = [&b, &m, &sum, geom, v, w, radius, pi, pj, table, shear, damping, fo, to, dt,
+  auto flush = [&b, &m, &sum, inv_mass, material, nm, v, w, radius, pi, pj, table, shear, damping, fo, to, dt,
                 rolling] {
     for (int q = 0; q < m; ++q) {
       const long k = b.idx[q];
       const std::uint32_t i = pi[k], j = pj[k];
-      const PairContacts::Geometry& g = geom[k];
-      const PairConstants& pc = table[g.pc];
-      b.rsum[q] = g.r_sum;
+      const PairConstants& pc = table[material[i] * nm + material[j]];
       b.ra[q] = radius[i];
       b.rb[q] = radius[j];
-      b.rstar[q] = g.r_star;
-      b.mstar[q] = g.m_star;
+      b.ima[q] = inv_mass[i];
+      b.imb[q] = inv_mass[j];
       const Vec3 dv = v[i] - v[j];
       b.dvx[q] = dv.x();
       b.dvy[q] = dv.y();
@@ -200,7 +205,7 @@ std::array<double, 4> pair_forces(const PairKernelArgs& a, long begin, long end)
       double loss_fric = b.efr[q];
       if (rolling) {
         // Rolling resistance (hertz_mindlin.hpp), rare enough to stay scalar.
-        const PairConstants& pc = table[geom[k].pc];
+        const PairConstants& pc = table[material[i] * nm + material[j]];
         const double fn = b.fnv[q];
         if (pc.rolling > 0.0 && fn > 0.0) {
           const double wi2 = w[i].squaredNorm();
@@ -243,7 +248,7 @@ std::array<double, 4> pair_forces(const PairKernelArgs& a, long begin, long end)
     const std::uint32_t j = pj[k];
     if (j < j_begin || j >= j_end) continue;  // another pass's pair
     const std::uint32_t i = pi[k];
-    const double rs = geom[k].r_sum;
+    const double rs = radius[i] + radius[j];
     const Vec3 d = x[i] - x[j];
     const double d2 = d.squaredNorm();
     const bool touch = !(d2 >= rs * rs || d2 == 0.0);
@@ -265,6 +270,7 @@ std::array<double, 4> pair_forces(const PairKernelArgs& a, long begin, long end)
     b.dy[m] = d.y();
     b.dz[m] = d.z();
     b.d2[m] = d2;
+    b.rsum[m] = rs;
     m += touch ? 1 : 0;
     if (m == B) flush();
   }

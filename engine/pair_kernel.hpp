@@ -8,6 +8,7 @@
 // function is compiled for AVX-512, AVX2 and the baseline and picked at run time; with
 // floating-point contraction off (engine/CMakeLists.txt) every variant gives identical bits.
 #include <array>
+#include <cstddef>
 #include <cstdint>
 
 #include "engine/material.hpp"
@@ -22,7 +23,9 @@ struct PairKernelArgs {
   const double* radius;
   const std::uint32_t* pi;
   const std::uint32_t* pj;
-  const void* geometry;  // PairContacts::Geometry*
+  const double* inv_mass;          // 0 for a fixed sphere (1/kg)
+  const std::uint32_t* material;   // each sphere's index into the material table
+  std::size_t materials;           // the table's size: pair (a, b) is table[a * materials + b]
   const PairConstants* table;
   std::uint8_t* flags;
   Vec3* shear;

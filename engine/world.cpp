@@ -346,9 +346,7 @@ void build_pair_list(World& w) {
   const std::size_t np = fresh.size();
   std::vector<Vec3> shear(np), damping(np);
   std::vector<std::uint8_t> flags(np);
-  p.geometry.resize(np);
   const bool any_excluded = !w.excluded_pairs().empty();
-  const std::size_t nm = w.materials.size();
   const auto before = [&](std::size_t a, std::uint32_t fi, std::uint32_t fj) {
     return p.i[a] < fi || (p.i[a] == fi && p.j[a] < fj);
   };
@@ -373,9 +371,6 @@ void build_pair_list(World& w) {
         damping[k].setZero();
         flags[k] = any_excluded && w.is_excluded(fi, fj) ? PairContacts::excluded : 0;
       }
-      const double ra = s.radius[fi], rb = s.radius[fj];
-      p.geometry[k] = {ra + rb, ra * rb / (ra + rb), 1.0 / (s.inv_mass[fi] + s.inv_mass[fj]),
-                       static_cast<std::uint32_t>(s.material[fi] * nm + s.material[fj])};
     }
   });
   p.i = std::move(fresh.i);
@@ -449,7 +444,6 @@ void stage_contacts(World& w) {
   const double* __restrict radius = s.radius.data();
   const std::uint32_t* __restrict pi = p.i.data();
   const std::uint32_t* __restrict pj = p.j.data();
-  const PairContacts::Geometry* __restrict geom = p.geometry.data();
   std::uint8_t* __restrict flags = p.flags.data();
   Vec3* __restrict shear = p.shear.data();
   Vec3* __restrict damping = p.damping.data();
@@ -459,8 +453,8 @@ void stage_contacts(World& w) {
   // thread count, so the sums are bit-identical.
   std::fill(s.f.begin(), s.f.end(), Vec3::Zero());
   std::fill(s.t.begin(), s.t.end(), Vec3::Zero());
-  PairKernelArgs args{x, v, om, radius, pi, pj, geom, table, flags, shear, damping, dt, false,
-                      s.f.data(), s.t.data()};
+  PairKernelArgs args{x, v, om, radius, pi, pj, s.inv_mass.data(), s.material.data(), nm, table,
+                      flags, shear, damping, dt, false, s.f.data(), s.t.data()};
   for (const PairConstants& pc : w.materials.pair_table()) args.rolling = args.rolling || pc.rolling > 0.0;
   const std::size_t np = p.size(), ks = p.split_pair;
   const std::uint32_t cut = p.split_sphere, all = std::numeric_limits<std::uint32_t>::max();

@@ -66,14 +66,6 @@ struct PairContacts {
   std::vector<Vec3> shear;           // tangential spring (m)
   std::vector<Vec3> damping;         // damping force on i at the last step (N), energy account
   std::vector<std::uint8_t> flags;
-  // Constants of each listed pair, set when the list is built (a stream, not random access).
-  struct Geometry {
-    double r_sum;      // r_i + r_j (m)
-    double r_star;     // equivalent radius (m), thesis Eq. 5
-    double m_star;     // equivalent mass (kg), thesis Eq. 6
-    std::uint32_t pc;  // index into the material pair table
-  };
-  std::vector<Geometry> geometry;
   // Energy of the last contacts stage summed per fixed chunk of pairs within each pass (in
   // order, so the totals do not depend on the thread count): elastic (J), damping loss (J),
   // friction loss (J), touching count, four numbers a chunk.

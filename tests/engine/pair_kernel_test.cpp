@@ -31,9 +31,6 @@ TEST_CASE("batched pair kernel matches the scalar Hertz-Mindlin law", "[contact]
     p.flags.push_back(k % 17 == 0 ? PairContacts::excluded : 0);
     p.shear.push_back(Vec3(u(), u(), u()) * ((k % 2) ? 1e-4 : 1e-10));  // some slide, some stick
     p.damping.push_back(Vec3(u(), u(), u()) * 1e-3);
-    const double ra = s.radius[a], rb = s.radius[b];
-    p.geometry.push_back({ra + rb, ra * rb / (ra + rb), 1.0 / (s.inv_mass[a] + s.inv_mass[b]),
-                          static_cast<std::uint32_t>(s.material[a] * mt.size() + s.material[b])});
   }
   const PairContacts before = p;
   const double dt = 1e-7;
@@ -41,8 +38,8 @@ TEST_CASE("batched pair kernel matches the scalar Hertz-Mindlin law", "[contact]
   std::fill(s.f.begin(), s.f.end(), Vec3::Zero());
   std::fill(s.t.begin(), s.t.end(), Vec3::Zero());
   PairKernelArgs args{s.x.data(), s.v.data(), s.w.data(), s.radius.data(), p.i.data(), p.j.data(),
-                      p.geometry.data(), mt.pair_table().data(), p.flags.data(), p.shear.data(),
-                      p.damping.data(), dt, true, s.f.data(), s.t.data()};
+                      s.inv_mass.data(), s.material.data(), mt.size(), mt.pair_table().data(),
+                      p.flags.data(), p.shear.data(), p.damping.data(), dt, true, s.f.data(), s.t.data()};
   const auto sums = pair_forces(args, 0, n);
 
   double el = 0, dmp = 0, fr = 0;
@@ -63,11 +60,14 @@ TEST_CASE("batched pair kernel matches the scalar Hertz-Mindlin law", "[contact]
     const double li = s.radius[a] - 0.5 * dn, lj = s.radius[b] - 0.5 * dn;
     const Vec3 vrel = s.v[a] - s.v[b] - (li * s.w[a] + lj * s.w[b]).cross(nrm);
     Vec3 shear = before.shear[k], damping = before.damping[k];
+    // Equivalent radius and mass, thesis Eq. 5-6.
+    const PairConstants& pc = mt.pair(s.material[a], s.material[b]);
+    const double r_star = s.radius[a] * s.radius[b] / rs;
+    const double m_star = 1.0 / (s.inv_mass[a] + s.inv_mass[b]);
     const HertzMindlinResult r =
-        hertz_mindlin(mt.pair_table()[p.geometry[k].pc], nrm, dn, li, lj, p.geometry[k].r_star,
-                      p.geometry[k].m_star, vrel, s.w[a], s.w[b], true, dt, shear, damping);
+        hertz_mindlin(pc, nrm, dn, li, lj, r_star, m_star, vrel, s.w[a], s.w[b], true, dt, shear, damping);
     const double fn = r.force.dot(nrm);
-    if ((r.force - fn * nrm).norm() >= (1.0 - 1e-9) * mt.pair_table()[p.geometry[k].pc].friction * fn) ++sliding;
+    if ((r.force - fn * nrm).norm() >= (1.0 - 1e-9) * pc.friction * fn) ++sliding;
     const double scale = r.force.norm() + 1e-30;
     CHECK((s.f[a] - r.force).norm() < 1e-12 * scale);
     CHECK((s.f[b] + r.force).norm() < 1e-12 * scale);
