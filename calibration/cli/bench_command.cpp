@@ -105,15 +105,17 @@ std::vector<calib::SphereRecord> tiled(const std::vector<calib::SphereRecord>& u
   return out;
 }
 
-double cpu_seconds() {
+// Process CPU time, or on one thread this thread's alone: a short one-thread run otherwise also
+// counts an idle helper thread's spinning (seen on 25 ms runs as 10-25 % above the wall clock).
+double cpu_seconds(int threads) {
   timespec ts{};
-  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
+  clock_gettime(threads > 1 ? CLOCK_PROCESS_CPUTIME_ID : CLOCK_THREAD_CPUTIME_ID, &ts);
   return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
 }
 
 struct RunResult {
   double seconds;
-  double cpu;  // process CPU time (s): all threads, insensitive to other load on the machine
+  double cpu;  // CPU time (s): all threads (one thread: its own), insensitive to other load on the machine
   std::vector<std::pair<std::string, double>> stages;
   std::uint64_t builds;
   std::uint64_t wall_builds;
@@ -129,11 +131,11 @@ RunResult run_once(const std::vector<calib::SphereRecord>& recs, int copies, int
   if (!st.ok) throw InputError("bench settle: " + st.message);
   w.reset_stage_timers();
   const std::uint64_t b0 = w.neighbour_builds, wb0 = w.wall_builds;
-  const double c0 = cpu_seconds();
+  const double c0 = cpu_seconds(threads);
   const auto t0 = std::chrono::steady_clock::now();
   const engine::StepStatus s = w.advance(steps);
   const double sec = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  const double cpu = cpu_seconds() - c0;
+  const double cpu = cpu_seconds(threads) - c0;
   if (!s.ok) throw InputError("bench settle: " + s.message);
   RunResult r{sec, cpu, {}, w.neighbour_builds - b0, w.wall_builds - wb0, w.contact_count, w.energy.kinetic, w.pairs.size()};
   for (const auto& stg : w.stages) r.stages.emplace_back(stg.name, stg.seconds);
