@@ -2,6 +2,7 @@
 
 #include <cmath>
 
+#include "engine/coulomb_tangential.hpp"
 #include "engine/world.hpp"
 
 namespace bpmcal::engine {
@@ -80,30 +81,8 @@ void batch_law(Batch& b, int m, double dt) {
 
     const double ct = b.ctf[q] * root;
     const double cap = b.mu[q] * (fn > 0.0 ? fn : 0.0);
-    const double fsx = -st * sx, fsy = -st * sy, fsz = -st * sz;  // Eq. 9
-    const double fs2 = fsx * fsx + fsy * fsy + fsz * fsz;
-    const bool sliding = fs2 > cap * cap;
-    // Sliding: the spring slips back to hold mu F_n.
-    const double fsn = std::sqrt(fs2);
-    const double keep = cap / (sliding ? fsn : 1.0);
-    const double loss_slide = cap * (1.0 - keep) * fsn / st;
-    // Sticking: spring + damping (Eq. 10), the sum capped.
-    double tx = fsx - ct * vtx, ty = fsy - ct * vty, tz = fsz - ct * vtz;
-    const double t2 = tx * tx + ty * ty + tz * tz;
-    const double tscale = t2 > cap * cap ? cap / std::sqrt(t2 > 0.0 ? t2 : 1.0) : 1.0;
-    tx *= tscale;
-    ty *= tscale;
-    tz *= tscale;
-    const double ftx = sliding ? fsx * keep : tx;
-    const double fty = sliding ? fsy * keep : ty;
-    const double ftz = sliding ? fsz * keep : tz;
-    sx = sliding ? sx * keep : sx;
-    sy = sliding ? sy * keep : sy;
-    sz = sliding ? sz * keep : sz;
-    fdx = sliding ? fdx : fdx + (tx - fsx);
-    fdy = sliding ? fdy : fdy + (ty - fsy);
-    fdz = sliding ? fdz : fdz + (tz - fsz);
-    b.efr[q] = sliding ? loss_slide : 0.0;
+    double ftx, fty, ftz;
+    b.efr[q] = coulomb_tangential(st, ct, cap, vtx, vty, vtz, sx, sy, sz, ftx, fty, ftz, fdx, fdy, fdz);
     b.edm[q] = -0.5 * dt * ((fdx + b.pdx[q]) * vrx + (fdy + b.pdy[q]) * vry + (fdz + b.pdz[q]) * vrz);
     b.pdx[q] = fdx;
     b.pdy[q] = fdy;
