@@ -2,7 +2,7 @@
 
 #include <cmath>
 
-#include "engine/coulomb_tangential.hpp"
+#include "engine/hertz_mindlin_lane.hpp"
 #include "engine/world.hpp"
 
 namespace bpmcal::engine {
@@ -23,7 +23,7 @@ struct Batch {
   alignas(64) double dx[B], dy[B], dz[B], d2[B], rsum[B], ra[B], rb[B], ima[B], imb[B];
   alignas(64) double dvx[B], dvy[B], dvz[B], wax[B], way[B], waz[B], wbx[B], wby[B], wbz[B];
   alignas(64) double sx[B], sy[B], sz[B], pdx[B], pdy[B], pdz[B];
-  alignas(64) double es[B], gs[B], cnf[B], ctf[B], mu[B];
+  alignas(64) double es[B], gs[B], cnf[B], ctf[B], mu[B], nt[B];
   // Outputs.
   alignas(64) double fx[B], fy[B], fz[B], tix[B], tiy[B], tiz[B], tjx[B], tjy[B], tjz[B];
   alignas(64) double fnv[B], lia[B], ljb[B], eel[B], edm[B], efr[B];
@@ -52,48 +52,24 @@ void batch_law(Batch& b, int m, double dt) {
     const double vry = b.dvy[q] - (cz * nx - cx * nz);
     const double vrz = b.dvz[q] - (cx * ny - cy * nx);
 
-    const double sq = std::sqrt(rstar * dn);
-    const double sn = 2.0 * b.es[q] * sq;  // thesis Eq. 8
-    const double st = 8.0 * b.gs[q] * sq;  // thesis Eq. 11
-    const double vn = vrx * nx + vry * ny + vrz * nz;
-    const double vtx = vrx - vn * nx, vty = vry - vn * ny, vtz = vrz - vn * nz;
-    const double fn_el = (2.0 / 3.0) * sn * dn;  // Eq. 2
-    const double root = std::sqrt(mstar * sq);
-    const double cn = b.cnf[q] * root;
-    const double fn = fn_el - cn * vn;  // Eq. 3
-    double fdx = (-cn * vn) * nx, fdy = (-cn * vn) * ny, fdz = (-cn * vn) * nz;
-
-    // Rotate the spring into the tangent plane, keeping its length.
-    double sx = b.sx[q], sy = b.sy[q], sz = b.sz[q];
-    const double s2 = sx * sx + sy * sy + sz * sz;
-    const double sdn = sx * nx + sy * ny + sz * nz;
-    sx -= sdn * nx;
-    sy -= sdn * ny;
-    sz -= sdn * nz;
-    const double r2 = sx * sx + sy * sy + sz * sz;
-    const double scale = r2 > 0.0 ? std::sqrt(s2 / (r2 > 0.0 ? r2 : 1.0)) : 1.0;
-    sx *= scale;
-    sy *= scale;
-    sz *= scale;
-    sx += vtx * dt;
-    sy += vty * dt;
-    sz += vtz * dt;
-
-    const double ct = b.ctf[q] * root;
-    const double cap = b.mu[q] * (fn > 0.0 ? fn : 0.0);
-    double ftx, fty, ftz;
-    b.efr[q] = coulomb_tangential(st, ct, cap, vtx, vty, vtz, sx, sy, sz, ftx, fty, ftz, fdx, fdy, fdz);
-    b.edm[q] = -0.5 * dt * ((fdx + b.pdx[q]) * vrx + (fdy + b.pdy[q]) * vry + (fdz + b.pdz[q]) * vrz);
-    b.pdx[q] = fdx;
-    b.pdy[q] = fdy;
-    b.pdz[q] = fdz;
+    double sx = b.sx[q], sy = b.sy[q], sz = b.sz[q], pdx = b.pdx[q], pdy = b.pdy[q], pdz = b.pdz[q];
+    const LaneLoads o = hertz_mindlin_lane(nx, ny, nz, dn, rstar, mstar, vrx, vry, vrz, b.es[q], b.gs[q],
+                                           b.cnf[q], b.ctf[q], b.mu[q], b.nt[q] != 0.0, dt, sx, sy, sz,
+                                           pdx, pdy, pdz);
     b.sx[q] = sx;
     b.sy[q] = sy;
     b.sz[q] = sz;
-
-    b.fx[q] = fn * nx + ftx;
-    b.fy[q] = fn * ny + fty;
-    b.fz[q] = fn * nz + ftz;
+    b.pdx[q] = pdx;
+    b.pdy[q] = pdy;
+    b.pdz[q] = pdz;
+    b.fx[q] = o.fx;
+    b.fy[q] = o.fy;
+    b.fz[q] = o.fz;
+    b.fnv[q] = o.fn;
+    b.eel[q] = o.elastic;
+    b.edm[q] = o.damping_loss;
+    b.efr[q] = o.friction_loss;
+    const double ftx = o.ftx, fty = o.fty, ftz = o.ftz;
     const double nfx = ny * ftz - nz * fty, nfy = nz * ftx - nx * ftz, nfz = nx * fty - ny * ftx;
     b.tix[q] = -li * nfx;
     b.tiy[q] = -li * nfy;
@@ -101,10 +77,8 @@ void batch_law(Batch& b, int m, double dt) {
     b.tjx[q] = -lj * nfx;
     b.tjy[q] = -lj * nfy;
     b.tjz[q] = -lj * nfz;
-    b.fnv[q] = fn;
     b.lia[q] = li;
     b.ljb[q] = lj;
-    b.eel[q] = 0.4 * fn_el * dn + 0.5 * st * (sx * sx + sy * sy + sz * sz);
   }
 }
 
@@ -174,6 +148,7 @@ std::array<double, 4> pair_forces(const PairKernelArgs& a, long begin, long end)
       b.cnf[q] = pc.damping_n;
       b.ctf[q] = pc.damping_t;
       b.mu[q] = pc.friction;
+      b.nt[q] = pc.no_tension ? 1.0 : 0.0;
     }
     batch_law(b, m, dt);
     for (int q = 0; q < m; ++q) {

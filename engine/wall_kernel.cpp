@@ -2,7 +2,7 @@
 
 #include <cmath>
 
-#include "engine/coulomb_tangential.hpp"
+#include "engine/hertz_mindlin_lane.hpp"
 #include "engine/world.hpp"
 
 namespace bpmcal::engine {
@@ -28,58 +28,30 @@ void batch_wall_law(WallBatch& b, int m, double dt) {
   for (int q = 0; q < m; ++q) {
     const double nx = b.nx[q], ny = b.ny[q], nz = b.nz[q], dn = b.dn[q];
     const double vrx = b.vrx[q], vry = b.vry[q], vrz = b.vrz[q];
-    const double sq = std::sqrt(b.r[q] * dn);
-    const double sn = 2.0 * b.es[q] * sq;  // thesis Eq. 8
-    const double st = 8.0 * b.gs[q] * sq;  // thesis Eq. 11
-    const double vn = vrx * nx + vry * ny + vrz * nz;
-    const double vtx = vrx - vn * nx, vty = vry - vn * ny, vtz = vrz - vn * nz;
-    const double fn_el = (2.0 / 3.0) * sn * dn;  // Eq. 2
-    const double root = std::sqrt(b.m[q] * sq);
-    const double cn = b.cnf[q] * root;
-    const double fn0 = fn_el - cn * vn;  // Eq. 3
-    // A non-adhesive wall does not pull: the damping then only cancels the elastic force.
-    const bool pull = b.nt[q] != 0.0 && fn0 < 0.0;
-    const double fn = pull ? 0.0 : fn0;
-    double fdx = pull ? (-fn_el) * nx : (-cn * vn) * nx;
-    double fdy = pull ? (-fn_el) * ny : (-cn * vn) * ny;
-    double fdz = pull ? (-fn_el) * nz : (-cn * vn) * nz;
-
-    // Rotate the spring into the tangent plane, keeping its length.
-    double sx = b.sx[q], sy = b.sy[q], sz = b.sz[q];
-    const double s2 = sx * sx + sy * sy + sz * sz;
-    const double sdn = sx * nx + sy * ny + sz * nz;
-    const double rx = sx - sdn * nx, ry = sy - sdn * ny, rz = sz - sdn * nz;
-    const double r2 = rx * rx + ry * ry + rz * rz;
-    const double scale = std::sqrt(s2 / (r2 > 0.0 ? r2 : 1.0));
-    sx = s2 > 0.0 ? (r2 > 0.0 ? rx * scale : rx) : sx;
-    sy = s2 > 0.0 ? (r2 > 0.0 ? ry * scale : ry) : sy;
-    sz = s2 > 0.0 ? (r2 > 0.0 ? rz * scale : rz) : sz;
-    sx += vtx * dt;
-    sy += vty * dt;
-    sz += vtz * dt;
-
-    const double ct = b.ctf[q] * root;
-    const double cap = b.mu[q] * (fn > 0.0 ? fn : 0.0);
-    double ftx, fty, ftz;
-    b.efr[q] = coulomb_tangential(st, ct, cap, vtx, vty, vtz, sx, sy, sz, ftx, fty, ftz, fdx, fdy, fdz);
-    b.edm[q] = -0.5 * dt * ((fdx + b.pdx[q]) * vrx + (fdy + b.pdy[q]) * vry + (fdz + b.pdz[q]) * vrz);
-    b.pdx[q] = fdx;
-    b.pdy[q] = fdy;
-    b.pdz[q] = fdz;
+    double sx = b.sx[q], sy = b.sy[q], sz = b.sz[q], pdx = b.pdx[q], pdy = b.pdy[q], pdz = b.pdz[q];
+    // The wall is body j with infinite mass and radius: R* = r, m* = m.
+    const LaneLoads o = hertz_mindlin_lane(nx, ny, nz, dn, b.r[q], b.m[q], vrx, vry, vrz, b.es[q], b.gs[q],
+                                           b.cnf[q], b.ctf[q], b.mu[q], b.nt[q] != 0.0, dt, sx, sy, sz,
+                                           pdx, pdy, pdz);
     b.sx[q] = sx;
     b.sy[q] = sy;
     b.sz[q] = sz;
-
-    b.fx[q] = fn * nx + ftx;
-    b.fy[q] = fn * ny + fty;
-    b.fz[q] = fn * nz + ftz;
+    b.pdx[q] = pdx;
+    b.pdy[q] = pdy;
+    b.pdz[q] = pdz;
+    b.fx[q] = o.fx;
+    b.fy[q] = o.fy;
+    b.fz[q] = o.fz;
+    b.fnv[q] = o.fn;
+    b.eel[q] = o.elastic;
+    b.edm[q] = o.damping_loss;
+    b.efr[q] = o.friction_loss;
+    const double ftx = o.ftx, fty = o.fty, ftz = o.ftz;
     const double nfx = ny * ftz - nz * fty, nfy = nz * ftx - nx * ftz, nfz = nx * fty - ny * ftx;
     const double l = b.l[q];
     b.tx[q] = -l * nfx;
     b.ty[q] = -l * nfy;
     b.tz[q] = -l * nfz;
-    b.fnv[q] = fn;
-    b.eel[q] = 0.4 * fn_el * dn + 0.5 * st * (sx * sx + sy * sy + sz * sz);
   }
 }
 

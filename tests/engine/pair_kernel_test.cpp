@@ -10,6 +10,9 @@ using namespace bpmcal::engine;
 
 TEST_CASE("batched pair kernel matches the scalar Hertz-Mindlin law", "[contact][kernel]") {
   MaterialTable mt;  // rock, steel: Table 6 (with rolling friction)
+  Interaction plate = Interaction::rock_steel();
+  plate.no_tension = true;  // rock-steel pairs do not pull (the scalar law's clamp)
+  mt.set_interaction(0, 1, plate);
   std::mt19937_64 rng(42);
   auto u = [&] { return static_cast<double>(rng() >> 11) * 0x1.0p-53 - 0.5; };
   const int n = 300;  // several batches, pairs touching and not, sliding and sticking
@@ -22,6 +25,7 @@ TEST_CASE("batched pair kernel matches the scalar Hertz-Mindlin law", "[contact]
     const double calm = (k / 2) % 2 ? 1.0 : 1e-4;  // every other pair nearly at rest: it sticks
     s.v.back() = calm * Vec3(u(), u(), u());
     s.w.back() = calm * 300.0 * Vec3(u(), u(), u());
+    if (k % 2 == 1 && (k / 2) % 5 == 1) s.v.back().x() += 3.0;  // flying apart: damping would pull
   }
   PairContacts p;
   for (int k = 0; k < n; ++k) {
@@ -43,7 +47,7 @@ TEST_CASE("batched pair kernel matches the scalar Hertz-Mindlin law", "[contact]
   const auto sums = pair_forces(args, 0, n);
 
   double el = 0, dmp = 0, fr = 0;
-  int touching = 0, sliding = 0;
+  int touching = 0, sliding = 0, pulled = 0;
   for (int k = 0; k < n; ++k) {
     const std::uint32_t a = p.i[k], b = p.j[k];
     const Vec3 d = s.x[a] - s.x[b];
@@ -67,6 +71,7 @@ TEST_CASE("batched pair kernel matches the scalar Hertz-Mindlin law", "[contact]
     const HertzMindlinResult r =
         hertz_mindlin(pc, nrm, dn, li, lj, r_star, m_star, vrel, s.w[a], s.w[b], true, dt, shear, damping);
     const double fn = r.force.dot(nrm);
+    if (pc.no_tension && std::abs(fn) < 1e-300) ++pulled;
     if ((r.force - fn * nrm).norm() >= (1.0 - 1e-9) * pc.friction * fn) ++sliding;
     const double scale = r.force.norm() + 1e-30;
     CHECK((s.f[a] - r.force).norm() < 1e-12 * scale);
@@ -80,6 +85,7 @@ TEST_CASE("batched pair kernel matches the scalar Hertz-Mindlin law", "[contact]
     fr += r.friction_loss;
   }
   REQUIRE(touching > 100);
+  REQUIRE(pulled > 0);
   REQUIRE(sliding > 10);
   REQUIRE(touching - sliding > 10);
   CHECK(sums[3] == touching);
