@@ -8,24 +8,27 @@
 
 namespace bpmcal::engine {
 
-struct LaneLoads {
-  double fn;                // normal force, Eq. 3, clamped at 0 for a non-adhesive contact (N)
-  double fx, fy, fz;        // total force on body i (N)
-  double ftx, fty, ftz;     // its tangential part (N)
-  double elastic;           // stored elastic energy after the step (J)
-  double damping_loss;      // dissipated by damping this step (J), trapezoidal as the scalar law
-  double friction_loss;     // dissipated by Coulomb slip this step (J)
+// The tangential force on body i (N): the callers form the torques from it.
+struct Tangential {
+  double x, y, z;
 };
 
-// n: unit normal from j to i; dn > 0 overlap (m); r_star (m), m_star (kg); vr: velocity of i
-// relative to j at the contact point (m/s); es, gs: E*, G* (Pa); cnf, ctf: damping_n, damping_t
-// of PairConstants; mu: mu_s; no_tension: clamp the normal force at 0; dt (s). s: the
-// tangential spring (m) and pd: last step's damping force on i (N), both replaced.
-[[gnu::always_inline]] inline LaneLoads hertz_mindlin_lane(
-    double nx, double ny, double nz, double dn, double r_star, double m_star, double vrx, double vry,
-    double vrz, double es, double gs, double cnf, double ctf, double mu, bool no_tension, double dt,
-    double& sx, double& sy, double& sz, double& pdx, double& pdy, double& pdz) {
-  LaneLoads o;
+// Lane q of batch b (pair_kernel.cpp's and wall_kernel.cpp's batches: arrays of B doubles named
+// as below). In: n, the unit normal from j to i; dn > 0, the overlap (m); r_star (m), m_star
+// (kg); vr, the velocity of i relative to j at the contact point (m/s); dt (s); and from the
+// batch es, gs (E*, G*, Pa), cnf, ctf (PairConstants' damping_n, damping_t), mu (mu_s), nt
+// (non-zero: clamp the normal force at 0), sx.. (the tangential spring, m) and pdx.. (last
+// step's damping force on i, N). Out, into the batch: sx.. and pdx.. replaced; fx.. the force on
+// i (N), fnv the normal force (N), eel the stored elastic energy (J), edm the damping loss
+// (J, trapezoidal as the scalar law), efr the Coulomb slip loss (J).
+template <class Batch>
+[[gnu::always_inline]] inline Tangential hertz_mindlin_lane(Batch& b, int q, double nx, double ny, double nz,
+                                                            double dn, double r_star, double m_star, double vrx,
+                                                            double vry, double vrz, double dt) {
+  const double es = b.es[q], gs = b.gs[q], cnf = b.cnf[q], ctf = b.ctf[q], mu = b.mu[q];
+  const bool no_tension = b.nt[q] != 0.0;
+  double sx = b.sx[q], sy = b.sy[q], sz = b.sz[q];
+  const double pdx = b.pdx[q], pdy = b.pdy[q], pdz = b.pdz[q];
   const double sq = std::sqrt(r_star * dn);
   const double sn = 2.0 * es * sq;  // thesis Eq. 8
   const double st = 8.0 * gs * sq;  // thesis Eq. 11
@@ -71,26 +74,29 @@ struct LaneLoads {
   tx *= tscale;  // (x 1.0 when not capped: exact)
   ty *= tscale;
   tz *= tscale;
-  o.ftx = sliding ? fsx * keep : tx;
-  o.fty = sliding ? fsy * keep : ty;
-  o.ftz = sliding ? fsz * keep : tz;
+  const double ftx = sliding ? fsx * keep : tx;
+  const double fty = sliding ? fsy * keep : ty;
+  const double ftz = sliding ? fsz * keep : tz;
   sx = sliding ? sx * keep : sx;
   sy = sliding ? sy * keep : sy;
   sz = sliding ? sz * keep : sz;
   fdx = sliding ? fdx : fdx + (tx - fsx);
   fdy = sliding ? fdy : fdy + (ty - fsy);
   fdz = sliding ? fdz : fdz + (tz - fsz);
-  o.friction_loss = sliding ? loss_slide : 0.0;
-  o.damping_loss = -0.5 * dt * ((fdx + pdx) * vrx + (fdy + pdy) * vry + (fdz + pdz) * vrz);
-  pdx = fdx;
-  pdy = fdy;
-  pdz = fdz;
-  o.fn = fn;
-  o.fx = fn * nx + o.ftx;
-  o.fy = fn * ny + o.fty;
-  o.fz = fn * nz + o.ftz;
-  o.elastic = 0.4 * fn_el * dn + 0.5 * st * (sx * sx + sy * sy + sz * sz);
-  return o;
+  b.efr[q] = sliding ? loss_slide : 0.0;
+  b.edm[q] = -0.5 * dt * ((fdx + pdx) * vrx + (fdy + pdy) * vry + (fdz + pdz) * vrz);
+  b.pdx[q] = fdx;
+  b.pdy[q] = fdy;
+  b.pdz[q] = fdz;
+  b.sx[q] = sx;
+  b.sy[q] = sy;
+  b.sz[q] = sz;
+  b.fnv[q] = fn;
+  b.fx[q] = fn * nx + ftx;
+  b.fy[q] = fn * ny + fty;
+  b.fz[q] = fn * nz + ftz;
+  b.eel[q] = 0.4 * fn_el * dn + 0.5 * st * (sx * sx + sy * sy + sz * sz);
+  return {ftx, fty, ftz};
 }
 
 }  // namespace bpmcal::engine

@@ -52,24 +52,8 @@ void batch_law(Batch& b, int m, double dt) {
     const double vry = b.dvy[q] - (cz * nx - cx * nz);
     const double vrz = b.dvz[q] - (cx * ny - cy * nx);
 
-    double sx = b.sx[q], sy = b.sy[q], sz = b.sz[q], pdx = b.pdx[q], pdy = b.pdy[q], pdz = b.pdz[q];
-    const LaneLoads o = hertz_mindlin_lane(nx, ny, nz, dn, rstar, mstar, vrx, vry, vrz, b.es[q], b.gs[q],
-                                           b.cnf[q], b.ctf[q], b.mu[q], b.nt[q] != 0.0, dt, sx, sy, sz,
-                                           pdx, pdy, pdz);
-    b.sx[q] = sx;
-    b.sy[q] = sy;
-    b.sz[q] = sz;
-    b.pdx[q] = pdx;
-    b.pdy[q] = pdy;
-    b.pdz[q] = pdz;
-    b.fx[q] = o.fx;
-    b.fy[q] = o.fy;
-    b.fz[q] = o.fz;
-    b.fnv[q] = o.fn;
-    b.eel[q] = o.elastic;
-    b.edm[q] = o.damping_loss;
-    b.efr[q] = o.friction_loss;
-    const double ftx = o.ftx, fty = o.fty, ftz = o.ftz;
+    const Tangential ft = hertz_mindlin_lane(b, q, nx, ny, nz, dn, rstar, mstar, vrx, vry, vrz, dt);
+    const double ftx = ft.x, fty = ft.y, ftz = ft.z;
     const double nfx = ny * ftz - nz * fty, nfy = nz * ftx - nx * ftz, nfz = nx * fty - ny * ftx;
     b.tix[q] = -li * nfx;
     b.tiy[q] = -li * nfy;

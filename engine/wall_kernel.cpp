@@ -28,25 +28,9 @@ void batch_wall_law(WallBatch& b, int m, double dt) {
   for (int q = 0; q < m; ++q) {
     const double nx = b.nx[q], ny = b.ny[q], nz = b.nz[q], dn = b.dn[q];
     const double vrx = b.vrx[q], vry = b.vry[q], vrz = b.vrz[q];
-    double sx = b.sx[q], sy = b.sy[q], sz = b.sz[q], pdx = b.pdx[q], pdy = b.pdy[q], pdz = b.pdz[q];
     // The wall is body j with infinite mass and radius: R* = r, m* = m.
-    const LaneLoads o = hertz_mindlin_lane(nx, ny, nz, dn, b.r[q], b.m[q], vrx, vry, vrz, b.es[q], b.gs[q],
-                                           b.cnf[q], b.ctf[q], b.mu[q], b.nt[q] != 0.0, dt, sx, sy, sz,
-                                           pdx, pdy, pdz);
-    b.sx[q] = sx;
-    b.sy[q] = sy;
-    b.sz[q] = sz;
-    b.pdx[q] = pdx;
-    b.pdy[q] = pdy;
-    b.pdz[q] = pdz;
-    b.fx[q] = o.fx;
-    b.fy[q] = o.fy;
-    b.fz[q] = o.fz;
-    b.fnv[q] = o.fn;
-    b.eel[q] = o.elastic;
-    b.edm[q] = o.damping_loss;
-    b.efr[q] = o.friction_loss;
-    const double ftx = o.ftx, fty = o.fty, ftz = o.ftz;
+    const Tangential ft = hertz_mindlin_lane(b, q, nx, ny, nz, dn, b.r[q], b.m[q], vrx, vry, vrz, dt);
+    const double ftx = ft.x, fty = ft.y, ftz = ft.z;
     const double nfx = ny * ftz - nz * fty, nfy = nz * ftx - nx * ftz, nfz = nx * fty - ny * ftx;
     const double l = b.l[q];
     b.tx[q] = -l * nfx;
