@@ -2,9 +2,11 @@
 // The sphere-sphere Hertz–Mindlin stage in batches (the step's hot loop). The law is exactly
 // hertz_mindlin.hpp's (the same operations in the same order, so results agree with it to the
 // last bit up to the compiler's choice of instructions): this file only reorganises the work
-// so that the arithmetic vectorises. A scalar pass finds the touching pairs of a batch and
-// stages their inputs in structure-of-arrays form; a straight-line loop, branches turned into
-// selects, computes the forces for the whole batch; a scalar pass writes them back. The batch
+// so that the arithmetic vectorises. A filter appends the touching pairs to a batch without a
+// branch on the outcome, a gather stages their inputs in structure-of-arrays form, a
+// straight-line loop (hertz_mindlin_lane.hpp, branches turned into selects) computes the forces
+// for the whole batch, and a scalar pass writes them back. R* and m* (thesis Eq. 5-6) come from
+// the spheres' radii and inverse masses, so the list keeps no per-pair constants. The batch
 // function is compiled for AVX-512, AVX2 and the baseline and picked at run time; with
 // floating-point contraction off (engine/CMakeLists.txt) every variant gives identical bits.
 #include <array>

@@ -14,9 +14,11 @@
 //               move plus the largest wall move since their build reaches the sphere's clearance
 //               to the unlisted wall patches (at least the skin). Contact history is carried
 //               over by matching ordered pairs (i < j).
-//   contacts    Hertz–Mindlin forces: each sphere pair writes its own slot (in parallel), then
-//               every sphere sums its slots in a fixed order (pair order), then wall contacts
-//               are added, wall by wall in list order. f and t are overwritten here.
+//   contacts    Hertz–Mindlin forces in batches (pair_kernel.hpp): the pairs add their loads to
+//               the spheres directly, in passes that give every sphere its sum in pair order on
+//               any thread count (PairContacts, split); then the wall contacts
+//               (wall_kernel.hpp), each entry into its own slot (in parallel), are added wall by
+//               wall in list order. f and t are overwritten here.
 //   bonds       (present when a bond model is installed, see add_stage) adds to f and t.
 //   walls       sums the force and torque on each wall and the work walls do.
 //   integrate   second half kick with the new forces and gravity; speed caps; t += dt.
