@@ -6,7 +6,6 @@
 #include <cstdio>
 #include <limits>
 
-#include "engine/hertz_mindlin.hpp"
 #include "engine/pair_kernel.hpp"
 #include "engine/parallel_for.hpp"
 #include "engine/time_step.hpp"
