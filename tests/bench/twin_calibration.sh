@@ -13,7 +13,9 @@
 #    back within 10 %.
 #
 # Usage: bash tests/bench/twin_calibration.sh [BPMCAL_BINARY] [OUT_DIR] [LAB_SEED]   (from anywhere;
-#        LAB_SEED: the batch seed of the "lab" records, default 4242)
+#        LAB_SEED: the batch seed of the "lab" records, default 4242; SPEC=FILE in the environment:
+#        another spec than data/calibration/default.toml, kept in data/calibration/ so that its
+#        "../" paths resolve the same)
 set -euo pipefail
 root=$(cd "$(dirname "$0")/../.." && pwd)
 bin=$(realpath "${1:-$root/build/bpmcal}")
@@ -33,7 +35,7 @@ echo "1/2: 116 'lab' records from the material (batch seed $seed)"
 sed -e "s|^dataset = .*|dataset = \"$out/lab\"|" -e "s|\"\.\./|\"$root/data/|g" \
     -e "s|^base = \"base.toml\"|base = \"$root/data/calibration/base.toml\"|" \
     -e "s|^name = .*|name = \"twin\"|" \
-    "$root/data/calibration/default.toml" > "$out/spec.toml"
+    "${SPEC:-$root/data/calibration/default.toml}" > "$out/spec.toml"
 
 echo "2/2: calibrating them back with the default spec"
 "$bin" calibrate --spec "$out/spec.toml" --out "$out/calibration" --no-best --force > "$out/calibrate.log" 2>&1 \
