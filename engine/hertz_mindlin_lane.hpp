@@ -6,7 +6,20 @@
 // torques from the tangential force; rolling resistance stays scalar (in the callers).
 #include <cmath>
 
+#include "engine/material.hpp"
+
 namespace bpmcal::engine {
+
+// Lane q's material-pair constants, the inputs of hertz_mindlin_lane below besides the geometry.
+template <class Batch>
+[[gnu::always_inline]] inline void stage_pair_constants(Batch& b, int q, const PairConstants& pc) {
+  b.es[q] = pc.e_star;
+  b.gs[q] = pc.g_star;
+  b.cnf[q] = pc.damping_n;
+  b.ctf[q] = pc.damping_t;
+  b.mu[q] = pc.friction;
+  b.nt[q] = pc.no_tension ? 1.0 : 0.0;
+}
 
 // The tangential force on body i (N): the callers form the torques from it.
 struct Tangential {

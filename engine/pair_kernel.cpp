@@ -127,12 +127,7 @@ std::array<double, 4> pair_forces(const PairKernelArgs& a, long begin, long end)
       b.pdx[q] = damping[k].x();
       b.pdy[q] = damping[k].y();
       b.pdz[q] = damping[k].z();
-      b.es[q] = pc.e_star;
-      b.gs[q] = pc.g_star;
-      b.cnf[q] = pc.damping_n;
-      b.ctf[q] = pc.damping_t;
-      b.mu[q] = pc.friction;
-      b.nt[q] = pc.no_tension ? 1.0 : 0.0;
+      stage_pair_constants(b, q, pc);
     }
     batch_law(b, m, dt);
     for (int q = 0; q < m; ++q) {

@@ -110,12 +110,7 @@ void wall_forces(const WallKernelArgs& a, WallContacts& c, long begin, long end)
     b.pdx[m] = c.damping[s].x();
     b.pdy[m] = c.damping[s].y();
     b.pdz[m] = c.damping[s].z();
-    b.es[m] = pc.e_star;
-    b.gs[m] = pc.g_star;
-    b.cnf[m] = pc.damping_n;
-    b.ctf[m] = pc.damping_t;
-    b.mu[m] = pc.friction;
-    b.nt[m] = pc.no_tension ? 1.0 : 0.0;
+    stage_pair_constants(b, m, pc);
     if (++m == B) flush();
   }
   if (m > 0) flush();
