@@ -1,5 +1,6 @@
 #include "engine/pair_kernel.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 #include "engine/hertz_mindlin_lane.hpp"
@@ -10,6 +11,7 @@ namespace bpmcal::engine {
 namespace {
 
 constexpr int B = 64;  // batch of touching pairs staged at once
+constexpr std::uint32_t kAhead = 2048;  // look-ahead of the position prefetch (spheres)
 
 // One pair's loads: force on i (j gets its opposite), torques about the two centres.
 struct PairLoad {
@@ -95,6 +97,7 @@ std::array<double, 4> pair_forces(const PairKernelArgs& a, long begin, long end)
   std::array<double, 4> sum{};
   Batch b;
   int m = 0;
+  const std::uint32_t last = a.spheres > 0 ? a.spheres - 1 : 0;  // 0: no look-ahead
 
   // Two passes per batch. The filter (below) visits every listed pair and appends each touching
   // one to the batch without a branch on the outcome: a branch there mispredicts on about one
@@ -181,6 +184,16 @@ std::array<double, 4> pair_forces(const PairKernelArgs& a, long begin, long end)
     const std::uint32_t j = pj[k];
     if (j < j_begin || j >= j_end) continue;  // another pass's pair
     const std::uint32_t i = pi[k];
+    // The partners j of the pairs ahead lie up to a few thousand spheres beyond i (Morton
+    // order): the first read of their lines misses every cache once the state outgrows it, and
+    // the hardware prefetcher cannot foresee those reads. Fetching the position and radius
+    // lines kAhead spheres ahead of i (a plain sequential stream) has them in cache when the
+    // first pair reaches them (~4 % faster at 100k spheres; the other arrays gained nothing).
+    if (last > 0) {
+      const std::uint32_t ia = std::min(i + kAhead, last);
+      __builtin_prefetch(&x[ia]);
+      __builtin_prefetch(&radius[ia]);
+    }
     const double rs = radius[i] + radius[j];
     const Vec3 d = x[i] - x[j];
     const double d2 = d.squaredNorm();

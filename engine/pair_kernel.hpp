@@ -43,6 +43,8 @@ struct PairKernelArgs {
   std::uint32_t j_end = 0xffffffffu;
   // When set, the pairs visited are index[begin .. end) (ascending) instead of [begin, end).
   const std::uint32_t* index = nullptr;
+  // The sphere count, which bounds the look-ahead prefetch of x and radius; 0 turns it off.
+  std::uint32_t spheres = 0;
 };
 
 // Forces of the pairs in [begin, end) (or index[begin .. end)) whose j is in [a.j_begin, a.j_end), added to a.f and a.t;

@@ -454,6 +454,7 @@ void stage_contacts(World& w) {
   std::fill(s.t.begin(), s.t.end(), Vec3::Zero());
   PairKernelArgs args{x, v, om, radius, pi, pj, s.inv_mass.data(), s.material.data(), nm, table,
                       flags, shear, damping, dt, false, s.f.data(), s.t.data()};
+  args.spheres = static_cast<std::uint32_t>(s.size());
   for (const PairConstants& pc : w.materials.pair_table()) args.rolling = args.rolling || pc.rolling > 0.0;
   const std::size_t np = p.size(), ks = p.split_pair;
   const std::uint32_t cut = p.split_sphere, all = std::numeric_limits<std::uint32_t>::max();
