@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# The full twin experiment of issue 6 (a benchmark, not a ctest case: about 6 minutes on 2 cores).
+# The full twin experiment of issue 6 (a benchmark, not a ctest case: about 5 minutes on 2 cores).
 #
 # 1. "Lab" records at known parameters: the shipped calibrated material (data/materials/
 #    kallered-synthetic-bpm.toml: its pruned templates, resting poses, protocol and mass scale)
@@ -7,7 +7,7 @@
 #    another batch seed than the calibration's, so the calibration sees other rocks, sizes and
 #    poses than the records were made from.
 # 2. The main job's spec (data/calibration/default.toml, only the data set changed) calibrates
-#    those records back.
+#    those records back (TESTS and STIFFNESS below change its plan and targets).
 # 3. The table: each parameter's truth, its recovered value, the calibration's standard error,
 #    the error in per cent and in standard errors. The issue asks the identifiable parameters
 #    back within 10 %.
@@ -15,7 +15,9 @@
 # Usage: bash tests/bench/twin_calibration.sh [BPMCAL_BINARY] [OUT_DIR] [LAB_SEED]   (from anywhere;
 #        LAB_SEED: the batch seed of the "lab" records, default 4242; SPEC=FILE in the environment:
 #        another spec than data/calibration/default.toml, kept in data/calibration/ so that its
-#        "../" paths resolve the same)
+#        "../" paths resolve the same; TESTS=N: N virtual tests per parameter set instead of
+#        the spec's; STIFFNESS=W: the median secant stiffness as one more target, of weight W.
+#        README, issue 6, has the runs with TESTS=96 STIFFNESS=0.0625 for lab seeds 4242-4245)
 set -euo pipefail
 root=$(cd "$(dirname "$0")/../.." && pwd)
 bin=$(realpath "${1:-$root/build/bpmcal}")
@@ -36,8 +38,19 @@ sed -e "s|^dataset = .*|dataset = \"$out/lab\"|" -e "s|\"\.\./|\"$root/data/|g" 
     -e "s|^base = \"base.toml\"|base = \"$root/data/calibration/base.toml\"|" \
     -e "s|^name = .*|name = \"twin\"|" \
     "${SPEC:-$root/data/calibration/default.toml}" > "$out/spec.toml"
+if [ -n "${TESTS:-}" ]; then
+  sed -i "s|^tests = [0-9]*|tests = $TESTS|" "$out/spec.toml"
+  grep -q "^tests = $TESTS\b" "$out/spec.toml" || { echo "could not set tests = $TESTS in the spec" >&2; exit 1; }
+fi
+if [ -n "${STIFFNESS:-}" ]; then
+  grep -q '^median_stiffness' "$out/spec.toml" && { echo "the spec already weighs median_stiffness" >&2; exit 1; }
+  # after the last target of the shipped spec's table (the objective sums in the order measured)
+  anchor='^strength_distance'
+  grep -q "$anchor" "$out/spec.toml" || anchor='^\[targets\]'
+  sed -i "/$anchor/a median_stiffness = $STIFFNESS" "$out/spec.toml"
+fi
 
-echo "2/2: calibrating them back with the default spec"
+echo "2/2: calibrating them back with $out/spec.toml"
 "$bin" calibrate --spec "$out/spec.toml" --out "$out/calibration" --no-best --force > "$out/calibrate.log" 2>&1 \
   || { tail -5 "$out/calibrate.log"; exit 1; }
 sed -n '/^Calibrated/,/^  mass scale/p' "$out/calibrate.log"
