@@ -140,6 +140,17 @@ double wasserstein1(const std::vector<double>& a, const std::vector<double>& b) 
   return w;
 }
 
+double median_standard_error(const std::vector<double>& x) {
+  const std::size_t n = x.size();
+  if (n < 5) return kNaN;
+  const double h = 0.98 * std::sqrt(static_cast<double>(n));  // 1.96 / 2 sqrt(n)
+  const double mid = 0.5 * static_cast<double>(n);
+  // 0-based ranks of the interval's ends, clamped to the sample
+  const long lo = std::max(0L, static_cast<long>(std::floor(mid - h)));
+  const long hi = std::min(static_cast<long>(n) - 1, static_cast<long>(std::ceil(mid + h)) - 1);
+  return (x[static_cast<std::size_t>(hi)] - x[static_cast<std::size_t>(lo)]) / 3.92;
+}
+
 TargetEvaluation evaluate_targets(const StrengthSample& m, const StrengthSample& s,
                                   const std::vector<TargetWeight>& weights, const BedAchieved* bed) {
   TargetEvaluation ev;
@@ -172,8 +183,9 @@ TargetEvaluation evaluate_targets(const StrengthSample& m, const StrengthSample&
       case TargetKind::median_compression:
         row.measured = m.median_compression;
         row.achieved = s.n_compression >= 3 ? s.median_compression : kNaN;
-        mse = se_median(m.sd_compression, m.n_compression);
-        sse = se_median(s.sd_compression, s.n_compression);
+        // From the order statistics: the compressions may fall in two humps (see the header).
+        mse = median_standard_error(m.compressions);
+        sse = median_standard_error(s.compressions);
         break;
       case TargetKind::median_stiffness:
         row.measured = m.median_stiffness;

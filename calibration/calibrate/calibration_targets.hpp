@@ -65,6 +65,14 @@ StrengthSample sample_of(const std::vector<TestOutcome>& simulated);
 // |F1^-1(p) - F2^-1(p)| over p, exact for step quantile functions.
 double wasserstein1(const std::vector<double>& a_sorted, const std::vector<double>& b_sorted);
 
+// Standard error of the median of a sorted sample from its order statistics, distribution-free:
+// the half-width of the order-statistic 95 % interval, x[n/2 + 0.98 sqrt(n)] - x[n/2 - 0.98
+// sqrt(n)], over 2 x 1.96, which tends to the median's asymptotic 1 / (2 f(m) sqrt(n)) (f the
+// density at the median). Where a sample's median falls in the gap between two humps (the
+// virtual rocks' compressions at breakage, README issue 6) f(m) is small and this error large,
+// where the normal-theory sqrt(pi / 2) sd / sqrt(n) would make it small. NaN below 5 values.
+double median_standard_error(const std::vector<double>& sorted);
+
 struct TargetWeight {
   TargetKind kind;
   double weight = 1.0;

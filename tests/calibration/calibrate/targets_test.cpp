@@ -109,3 +109,44 @@ TEST_CASE("compression distance: a scaled sample gives the shift of its quantile
   CHECK(evaluate_targets(one, two, {{TargetKind::median_compression, 1.0}}).rows[0].residual ==
         Approx(0.0).margin(1e-12));
 }
+
+namespace {
+
+// The sample of n values at the mid-quantiles (k + 0.5) / n of a distribution with quantile
+// function q: sorted, and as regular as a sample can be, so that order-statistic estimates
+// meet their asymptotic values.
+template <class Q>
+std::vector<double> quantile_sample(int n, Q q) {
+  std::vector<double> x(static_cast<std::size_t>(n));
+  for (int k = 0; k < n; ++k) x[static_cast<std::size_t>(k)] = q((k + 0.5) / n);
+  return x;
+}
+
+}  // namespace
+
+TEST_CASE("median standard error from order statistics meets 1 / (2 f(m) sqrt(n))") {
+  const int n = 1001;
+  // Uniform on [0, 4]: f(m) = 1/4, so the median's asymptotic standard error is 2 / sqrt(n);
+  // normal theory, sqrt(pi / 2) sd / sqrt(n) with sd = 4 / sqrt(12), gives 1.447 / sqrt(n).
+  const auto uni = quantile_sample(n, [](double p) { return 4.0 * p; });
+  CHECK(median_standard_error(uni) == Approx(2.0 / std::sqrt(n)).epsilon(0.02));
+
+  // Two humps with a thin bridge: 0.45 on [2, 4], 0.1 on [4, 8], 0.45 on [8, 10]. The median
+  // (6) lies on the bridge, f(m) = 0.1 / 4 = 0.025: standard error 20 / sqrt(n), far above the
+  // normal-theory value of the same sample (its sd is about 2.9).
+  const auto humps = quantile_sample(n, [](double p) {
+    if (p < 0.45) return 2.0 + 2.0 * p / 0.45;
+    if (p < 0.55) return 4.0 + 4.0 * (p - 0.45) / 0.1;
+    return 8.0 + 2.0 * (p - 0.55) / 0.45;
+  });
+  const double se = median_standard_error(humps);
+  CHECK(se == Approx(20.0 / std::sqrt(n)).epsilon(0.02));
+  double mean = 0.0, ss = 0.0;
+  for (double x : humps) mean += x / n;
+  for (double x : humps) ss += (x - mean) * (x - mean);
+  const double normal_theory = 1.2533 * std::sqrt(ss / (n - 1)) / std::sqrt(n);
+  CHECK(se > 4.0 * normal_theory);
+
+  // Too few values: no estimate.
+  CHECK(std::isnan(median_standard_error({1, 2, 3, 4})));
+}
