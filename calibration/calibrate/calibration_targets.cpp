@@ -56,6 +56,8 @@ void fill(StrengthSample& s, const std::vector<double>& comp, const std::vector<
   s.compressions = comp;
   std::sort(s.compressions.begin(), s.compressions.end());
   med(stiff, s.median_stiffness, s.sd_stiffness, s.n_stiffness);
+  s.stiffnesses = stiff;
+  std::sort(s.stiffnesses.begin(), s.stiffnesses.end());
 }
 
 }  // namespace
@@ -156,8 +158,6 @@ TargetEvaluation evaluate_targets(const StrengthSample& m, const StrengthSample&
   TargetEvaluation ev;
   ev.objective = 0.0;
   auto se_mean = [](double sd, int n) { return n > 1 && std::isfinite(sd) ? sd / std::sqrt(n) : kNaN; };
-  // Standard error of a median of a roughly normal sample: sqrt(pi / 2) sd / sqrt(n).
-  auto se_median = [](double sd, int n) { return n > 1 && std::isfinite(sd) ? 1.2533 * sd / std::sqrt(n) : kNaN; };
   for (const auto& w : weights) {
     TargetRow row{w.kind, w.weight};
     double mse = kNaN, sse = kNaN;  // standard errors of measured and simulated values
@@ -183,15 +183,16 @@ TargetEvaluation evaluate_targets(const StrengthSample& m, const StrengthSample&
       case TargetKind::median_compression:
         row.measured = m.median_compression;
         row.achieved = s.n_compression >= 3 ? s.median_compression : kNaN;
-        // From the order statistics: the compressions may fall in two humps (see the header).
+        // Medians' errors from the order statistics: the compressions may fall in two humps
+        // (see the header), where normal theory would understate them.
         mse = median_standard_error(m.compressions);
         sse = median_standard_error(s.compressions);
         break;
       case TargetKind::median_stiffness:
         row.measured = m.median_stiffness;
         row.achieved = s.n_stiffness >= 3 ? s.median_stiffness : kNaN;
-        mse = se_median(m.sd_stiffness, m.n_stiffness);
-        sse = se_median(s.sd_stiffness, s.n_stiffness);
+        mse = median_standard_error(m.stiffnesses);
+        sse = median_standard_error(s.stiffnesses);
         break;
       case TargetKind::strength_distance:
         row.measured = 0.0;

@@ -55,6 +55,7 @@ struct StrengthSample {
   double median_compression = kNaN, sd_compression = kNaN;
   std::vector<double> compressions;    // compression ratios at breakage (-), sorted
   double median_stiffness = kNaN, sd_stiffness = kNaN;
+  std::vector<double> stiffnesses;     // secant stiffnesses to breakage (N/m), sorted
   int n_compression = 0, n_stiffness = 0;
 };
 
