@@ -188,7 +188,7 @@ std::array<double, 4> pair_forces(const PairKernelArgs& a, long begin, long end)
     // order): the first read of their lines misses every cache once the state outgrows it, and
     // the hardware prefetcher cannot foresee those reads. Fetching the position and radius
     // lines kAhead spheres ahead of i (a plain sequential stream) has them in cache when the
-    // first pair reaches them (~4 % faster at 100k spheres; the other arrays gained nothing).
+    // first pair reaches them (4-6 % faster at 100k spheres; the other arrays gained nothing).
     if (last > 0) {
       const std::uint32_t ia = std::min(i + kAhead, last);
       __builtin_prefetch(&x[ia]);
