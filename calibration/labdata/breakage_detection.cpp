@@ -1,6 +1,7 @@
 #include "calibration/labdata/breakage_detection.hpp"
 
 #include <algorithm>
+#include <limits>
 #include <cmath>
 #include <vector>
 
@@ -77,6 +78,14 @@ BreakageResult detect_breakage(const SpbRecord& r, const DetectionOptions& opt, 
   const double floor = std::max(opt.floor_threshold_multiple * opt.contact_threshold_N, opt.floor_rel * f[imax]);
   std::erase_if(res.drops, [&](const ForceDrop& dr) { return f[dr.peak] < floor; });
   auto shed = [&](const ForceDrop& dr) { return f[dr.peak] - f[dr.trough]; };
+  // Rule step 4's reload test: the highest force after each sample. A drop whose peak the rock
+  // later carries again (by more than the hysteresis, so noise does not count) was a chip that
+  // the rock was reloaded past (thesis 5.1's sequential fracture), not the main breakage.
+  std::vector<double> later_max(n + 1, -std::numeric_limits<double>::infinity());
+  for (std::size_t i = n; i-- > c;) later_max[i] = std::max(later_max[i + 1], f[i]);
+  auto reloaded = [&](const ForceDrop& dr) {
+    return later_max[dr.trough] > f[dr.peak] + opt.hysteresis_N + opt.hysteresis_rel * f[dr.peak];
+  };
   int main = -1;
   double largest_relative = 0.0;
   for (std::size_t k = 0; k < res.drops.size(); ++k) {
@@ -84,6 +93,7 @@ BreakageResult detect_breakage(const SpbRecord& r, const DetectionOptions& opt, 
     if (dr.unloading) continue;
     largest_relative = std::max(largest_relative, dr.relative);
     if (dr.relative < opt.min_break_drop) continue;
+    if (opt.reloaded_is_chip && reloaded(dr)) continue;
     if (main < 0 || shed(dr) > shed(res.drops[static_cast<std::size_t>(main)])) main = static_cast<int>(k);
   }
   double second = 0.0;  // the largest force shed by any other drop (rule step 6)

@@ -49,6 +49,7 @@ struct DetectionOptions {
   double chip_force_fraction = 0.40;   // (-) ... when its peak is at least this fraction of Fc
   double ambiguous_below = 0.30;       // (-) confidence below this: ambiguous
   double displacement_noise_m = 2e-5;  // (m) plate moving back more than this is unloading
+  bool reloaded_is_chip = true;        // a drop whose peak the rock later exceeds is not the main one
 };
 
 struct ForceDrop {

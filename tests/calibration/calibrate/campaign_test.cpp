@@ -186,8 +186,8 @@ TEST_CASE("slow: twin experiment recovers the bond strength within 10 percent an
   }
   const fs::path spec = write_spec(dir, ball, (dir / "lab").string(), 24,
                                    "[screening]\ncenter_points = 1\n[fitting]\nlhs_runs = 4\nmax_iterations = 4\n"
-                                   "tolerance = 0.001\n[refinement]\nenabled = true\nmax_iterations = 1\nstep = 0.05\n"
-                                   "[budget]\nevaluations = 24\n");
+                                   "tolerance = 0.001\n[refinement]\nenabled = true\nmax_iterations = 3\nstep = 0.05\n"
+                                   "[budget]\nevaluations = 36\n");
   CalibrationRunOptions o;
   o.out = dir / "cal";
   o.quiet = true;

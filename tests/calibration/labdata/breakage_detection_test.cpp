@@ -131,6 +131,44 @@ TEST_CASE("Detection: a chip above the main peak, unloading, two competing drops
     CHECK(b.confidence == Approx(1.0 - 2000.0 / (14000.0 - 1460.0)).epsilon(1e-9));
     CHECK_FALSE(b.ambiguous);
   }
+  SECTION("a chip that the rock is reloaded past is not the main breakage (thesis 5.1)") {
+    // Rise to 5 kN, a corner chips off to 1.5 kN (70 %, shedding 3.5 kN), reload to 6 kN, main
+    // fracture to 3.6 kN (40 %, shedding only 2.4 kN). The chip sheds more, but the rock later
+    // carries more than the chip's peak, so the chip was not its main breakage.
+    Curve c;
+    c.ramp(0, 5000, 50);
+    c.ramp(1500, 6000, 45);
+    c.ramp(3600, 3600, 5);
+    const BreakageResult b = detect_breakage(make(c.p), DetectionOptions{}, 25e-3);
+    REQUIRE(b.broken);
+    CHECK(b.critical_force_N == Approx(6000.0));
+    CHECK(b.peak_index == 95);
+    CHECK(b.mode == "sequential");
+    // The rule before (the most force shed among drops of 35 % or more) took the chip.
+    DetectionOptions old;
+    old.reloaded_is_chip = false;
+    CHECK(detect_breakage(make(c.p), old, 25e-3).critical_force_N == Approx(5000.0));
+  }
+  SECTION("a rock reloaded past its only large drop is unbroken: censored at its highest force") {
+    // Chip 2 kN -> 1 kN (50 %), then the rock carries 7 kN at the end of the record with only a
+    // 25 % drop on the way: as the lab reads it, not broken within the compression limit.
+    Curve c;
+    c.ramp(0, 2000, 20);
+    c.ramp(1000, 6000, 40);
+    c.ramp(4500, 7000, 20);
+    const BreakageResult b = detect_breakage(make(c.p), DetectionOptions{}, 25e-3);
+    CHECK_FALSE(b.broken);
+    CHECK(b.mode == "unbroken");
+    CHECK(b.critical_force_N == Approx(7000.0));
+    // A reload that stays within the hysteresis of the chip's peak (noise) does not clear it.
+    Curve n;
+    n.ramp(0, 5000, 50);
+    n.ramp(1500, 5100, 40);  // 5100 < 5000 + 30 + 1.5 % of 5000 = 5105 N
+    n.ramp(5100, 5100, 5);
+    const BreakageResult bn = detect_breakage(make(n.p), DetectionOptions{}, 25e-3);
+    REQUIRE(bn.broken);
+    CHECK(bn.critical_force_N == Approx(5000.0));
+  }
   SECTION("unloading by the operator is no breakage: censored at the highest force") {
     std::vector<std::pair<double, double>> p;
     for (int i = 0; i <= 100; ++i) p.push_back({0.025 * i, 50.0 * i});            // to 5 kN at 2.5 mm

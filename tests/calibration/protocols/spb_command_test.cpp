@@ -129,9 +129,11 @@ TEST_CASE("bpmcal spb: bad input gives one line and a non-zero exit and no outpu
 }
 
 // Unbreakable bonds make the rock an elastic body: squeezed to 10 % slowly, the force is the
-// elastic one whatever the speed; at 20 m/s (a plate crossing 10 % of a 30 mm rock in 0.15 ms,
-// a few elastic wave transits) inertia adds to it. The check must see both.
-TEST_CASE("bpmcal spb --quasi-static: an elastic rock passes at 1 m/s and fails at 20 m/s") {
+// elastic one whatever the speed; at 40 m/s (a plate crossing 10 % of a 30 mm rock in 75 us,
+// about two elastic wave transits) inertia more than doubles it. The check must see both. (At
+// 20 m/s the force at 10 % is within 2 % of 10 m/s's: this test once passed there only because
+// the ringing's drops, which the force later rose past, were read as breakage.)
+TEST_CASE("bpmcal spb --quasi-static: an elastic rock passes at 1 m/s and fails at 40 m/s") {
   const fs::path root = fs::path(BPMCAL_SOURCE_DIR);
   const std::string base = "spb --cluster " + (root / "data/clusters/coarse_rock_1.xyzr").string() + " --params " +
                            (root / "data/calibration/base.toml").string() +
@@ -141,7 +143,7 @@ TEST_CASE("bpmcal spb --quasi-static: an elastic rock passes at 1 m/s and fails 
   CHECK(slow.status == 0);
   CHECK(slow.output.find("(below 3 %)") != std::string::npos);
   CHECK(slow.output.find("(0 broken)") != std::string::npos);
-  const Run fast = run_cli(base + "20");
+  const Run fast = run_cli(base + "40");
   INFO(fast.output);
   CHECK(fast.status == 1);
   CHECK(fast.output.find("NOT below 3 %") != std::string::npos);
