@@ -14,8 +14,13 @@
 //     operator, not fracture, and is ignored; so is a drop from a peak below the floor
 //     max(2 * threshold, 10 % of the highest force): contact noise, not breakage.
 //  4. The main breakage is the peak before the drop that sheds the most force (Fp - Ft) among
-//     the drops of at least min_break_drop relative size; without such a drop the rock is
-//     unbroken within the record (right-censored at its highest force). The largest relative
+//     the drops of at least min_break_drop relative size whose peak the force never exceeds
+//     again (by more than h): a drop the rock is later reloaded past was a chip (thesis 5.1:
+//     "a sharp corner is chipped off and the particle is reloaded"), not its main breakage.
+//     Without such a drop the rock is unbroken within the record (right-censored at its
+//     highest force). Virtual rocks of ~126 spheres chip this way: one that lost a corner at
+//     1.8 kN and then carried 5.4 kN was called broken at 1.8 kN before, and half of a batch
+//     fell into a low-compression "hump" of chips. The largest relative
 //     drop was the rule before: it took the fragments' small reload falling to zero after a
 //     fracture (100 %) over the fracture itself (90 %), so on virtual rocks it often called a
 //     1.6 kN after-shock the breakage of a rock that had carried 14 kN.
@@ -49,7 +54,7 @@ struct DetectionOptions {
   double chip_force_fraction = 0.40;   // (-) ... when its peak is at least this fraction of Fc
   double ambiguous_below = 0.30;       // (-) confidence below this: ambiguous
   double displacement_noise_m = 2e-5;  // (m) plate moving back more than this is unloading
-  bool reloaded_is_chip = true;        // a drop whose peak the rock later exceeds is not the main one
+  bool reloaded_is_chip = true;        // a drop whose peak the rock later exceeds is no main breakage (rule 4)
 };
 
 struct ForceDrop {

@@ -135,6 +135,7 @@ std::string statistics_json(const Dataset& ds, const std::string& source, const 
   j.member("contact_threshold_N", d.contact_threshold_N).member("compression_limit", d.compression_limit);
   j.member("hysteresis_N", d.hysteresis_N).member("hysteresis_rel", d.hysteresis_rel);
   j.member("min_break_drop", d.min_break_drop).member("clear_break_drop", d.clear_break_drop);
+  j.member("reloaded_is_chip", d.reloaded_is_chip);
   j.member("floor_threshold_multiple", d.floor_threshold_multiple).member("floor_rel", d.floor_rel);
   j.member("chip_drop", d.chip_drop).member("chip_force_fraction", d.chip_force_fraction);
   j.member("ambiguous_below", d.ambiguous_below).member("displacement_noise_mm", d.displacement_noise_m * 1e3);

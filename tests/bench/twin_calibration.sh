@@ -17,7 +17,9 @@
 #        another spec than data/calibration/default.toml, kept in data/calibration/ so that its
 #        "../" paths resolve the same; TESTS=N: N virtual tests per parameter set instead of
 #        the spec's; STIFFNESS=W: the median secant stiffness as one more target, of weight W.
-#        README, issue 6, has the runs with TESTS=96 STIFFNESS=0.0625 for lab seeds 4242-4245)
+#        FIX_INACTIVE=1: the parameters the material's calibration fixed by screening are fixed
+#        at their true values, the others calibrated.
+#        README, issue 6, has the runs for lab seeds 4242-4245)
 set -euo pipefail
 root=$(cd "$(dirname "$0")/../.." && pwd)
 bin=$(realpath "${1:-$root/build/bpmcal}")
@@ -38,6 +40,18 @@ sed -e "s|^dataset = .*|dataset = \"$out/lab\"|" -e "s|\"\.\./|\"$root/data/|g" 
     -e "s|^base = \"base.toml\"|base = \"$root/data/calibration/base.toml\"|" \
     -e "s|^name = .*|name = \"twin\"|" \
     "${SPEC:-$root/data/calibration/default.toml}" > "$out/spec.toml"
+if [ -n "${FIX_INACTIVE:-}" ]; then
+  # The parameters the material's own calibration fixed by screening (standard error "unknown")
+  # are fixed at their true values: the twin then asks only whether the parameters the data
+  # identified come back, without the re-screening choosing others to compensate.
+  awk '/^## Calibrated parameters/ { on = 1; next } /^## / { on = 0 }
+       on && split($0, c, "|") >= 5 { gsub(/ /, "", c[2]); gsub(/ /, "", c[3]); gsub(/ /, "", c[4]);
+                                      if (c[4] == "unknown") print c[2], c[3] }' "$out/truth.txt" |
+  while read -r name value; do
+    grep -q "^$name = {" "$out/spec.toml" || { echo "the spec has no parameter $name" >&2; exit 1; }
+    sed -i "s|^$name = {[^}]*}|$name = { value = $value }|" "$out/spec.toml"
+  done
+fi
 if [ -n "${TESTS:-}" ]; then
   sed -i "s|^tests = [0-9]*|tests = $TESTS|" "$out/spec.toml"
   grep -q "^tests = $TESTS\b" "$out/spec.toml" || { echo "could not set tests = $TESTS in the spec" >&2; exit 1; }
