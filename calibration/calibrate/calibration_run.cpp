@@ -32,6 +32,17 @@ namespace fs = std::filesystem;
 
 namespace {
 
+// An active parameter that ends within 0.5 % of the range's width of one end (coded +-0.995)
+// sits at that end: the search wanted to go on, and its standard error, a symmetric
+// curvature estimate, does not say how far. Named so the user widens the range or reads the
+// value as a bound.
+const char* range_end(double coded) {
+  if (coded >= 0.995) return "upper";
+  if (coded <= -0.995) return "lower";
+  return nullptr;
+}
+
+
 std::string num(double v) { return std::isfinite(v) ? format_number(v) : std::string("nan"); }
 std::string fmt4(double v) {
   char b[32];
@@ -330,6 +341,8 @@ int run_calibration(CalibrationSpec spec, const CalibrationRunOptions& o, const 
       }
     w.member("standard_error", se);
     w.member("identifiable", ident);
+    const char* end = screening.active[j] ? range_end(best.coded[j]) : nullptr;
+    w.member("at_range_end", end ? end : "");
     w.end_object();
   }
   w.end_array();
@@ -594,10 +607,16 @@ int run_calibration(CalibrationSpec spec, const CalibrationRunOptions& o, const 
     char line[200], value[64], error[32];
     std::snprintf(value, sizeof value, "%.4g %s", best.natural[j], free[j]->factor.units.c_str());
     std::snprintf(error, sizeof error, std::isfinite(se) ? "%.2g" : "-", se);
-    std::snprintf(line, sizeof line, "  %-19s %-15s %-10s %s\n", free[j]->name.c_str(), value, error,
-                  screening.active[j] ? "active" : "fixed by screening");
+    const char* end = screening.active[j] ? range_end(best.coded[j]) : nullptr;
+    std::snprintf(line, sizeof line, "  %-19s %-15s %-10s %s%s%s%s\n", free[j]->name.c_str(), value, error,
+                  screening.active[j] ? "active" : "fixed by screening", end ? ", at the " : "", end ? end : "",
+                  end ? " end of its range" : "");
     out << line;
   }
+  for (std::size_t j = 0; j < free.size(); ++j)
+    if (const char* end = screening.active[j] ? range_end(best.coded[j]) : nullptr)
+      out << "  note: " << free[j]->name << " ended at the " << end
+          << " end of its range: widen the range, or read the value as a bound (its standard error assumes it could move on)\n";
   char ms[64];
   std::snprintf(ms, sizeof ms, "%.4g", mp.mass_scale);
   out << "  mass scale " << ms << " (wave-speed rule; density x this factor)\n";

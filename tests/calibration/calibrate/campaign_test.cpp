@@ -220,3 +220,54 @@ TEST_CASE("slow: twin experiment recovers the bond strength within 10 percent an
   CHECK(std::abs(kn - kn_true) < 2.0 * kn_se);
   CHECK(kn_se / kn > se_of("sigma_c") / value_of("sigma_c"));
 }
+
+TEST_CASE("slow: a parameter whose range stops short of the truth is flagged at the end of its range") {
+  // Twin records at sigma_c = 4e7 Pa, calibrated with sigma_c allowed only up to 2e7 Pa: the
+  // search must end at the upper end, and the result must say so (the standard error there
+  // is a curvature estimate that assumes the parameter could move on).
+  const fs::path dir = work_dir("range_end");
+  const fs::path ball = write_ball(dir);
+  {
+    BatchPlan plan;
+    plan.templates = {read_cluster_template(ball)};
+    plan.tests = 12;
+    plan.seed = 7;
+    plan.heights_m = {14e-3, 16e-3, 18e-3};
+    SpbConfig cfg;
+    read_spb_config(kRoot + "/data/calibration/base.toml", cfg);
+    CalibParameter s, k, g;
+    s.name = "sigma_c", s.fixed = true, s.value = 4.0e7;
+    k.name = "kn", k.fixed = true, k.value = 7.5e12;
+    g.name = "shear_modulus", g.fixed = true, g.value = 1e10;
+    const MaterialPoint mp = material_point({s, k, g}, {}, cfg.material, cfg.options, MassScaling{});
+    write_batch(run_batch(plan, mp.material, mp.options, 2), plan, mp.material, mp.options, dir / "lab", true);
+  }
+  const fs::path spec = write_spec(dir, ball, (dir / "lab").string(), 12, kTail);
+  std::string text = slurp(spec);
+  const std::string from = "sigma_c = { low = 2e7, high = 2e8";
+  REQUIRE(text.find(from) != std::string::npos);
+  text.replace(text.find(from), from.size(), "sigma_c = { low = 5e6, high = 2e7");
+  // kn in a narrow range around its truth (the screening then fixes it at the centre)
+  const std::string kn_from = "kn = { low = 2e12, high = 2e13";
+  REQUIRE(text.find(kn_from) != std::string::npos);
+  text.replace(text.find(kn_from), kn_from.size(), "kn = { low = 5e12, high = 1e13");
+  std::ofstream(spec) << text;
+  CalibrationRunOptions o;
+  o.out = dir / "cal";
+  o.quiet = true;
+  o.write_best = false;
+  o.threads = 2;
+  MpiContext mpi;
+  std::ostringstream log;
+  REQUIRE(run_calibration(read_calibration_spec(spec), o, mpi, log) == 0);
+  INFO(log.str());
+  const std::string j = slurp(dir / "cal" / "calibration.json");
+  const auto p = j.find("\"name\": \"sigma_c\"");
+  REQUIRE(p != std::string::npos);
+  CHECK(j.find("\"at_range_end\": \"upper\"", p) < j.find('}', p));
+  CHECK(log.str().find("sigma_c ended at the upper end of its range") != std::string::npos);
+  // kn, fixed at its centre, is not flagged.
+  const auto q = j.find("\"name\": \"kn\"");
+  REQUIRE(q != std::string::npos);
+  CHECK(j.find("\"at_range_end\": \"\"", q) < j.find('}', q));
+}
