@@ -76,6 +76,25 @@ int run(const std::string& cmd) {
   return WIFEXITED(s) ? WEXITSTATUS(s) : -1;
 }
 
+// "Lab" records of the ball made by the virtual SPB test at known bond strength and stiffness
+// (contact shear modulus 1e10 Pa, the base protocol), written as a lab-format data set.
+void write_twin_lab(const fs::path& out, const fs::path& ball, int tests, std::uint64_t seed, double sigma_c,
+                    double kn) {
+  BatchPlan plan;
+  plan.templates = {read_cluster_template(ball)};
+  plan.tests = tests;
+  plan.seed = seed;
+  plan.heights_m = {14e-3, 16e-3, 18e-3};
+  SpbConfig cfg;
+  read_spb_config(kRoot + "/data/calibration/base.toml", cfg);
+  CalibParameter s, k, g;
+  s.name = "sigma_c", s.fixed = true, s.value = sigma_c;
+  k.name = "kn", k.fixed = true, k.value = kn;
+  g.name = "shear_modulus", g.fixed = true, g.value = 1e10;
+  const MaterialPoint mp = material_point({s, k, g}, {}, cfg.material, cfg.options, MassScaling{});
+  write_batch(run_batch(plan, mp.material, mp.options, 2), plan, mp.material, mp.options, out, true);
+}
+
 const char* kTail = "[screening]\ncenter_points = 1\n[fitting]\nlhs_runs = 2\nmax_iterations = 2\n"
                     "[refinement]\nenabled = false\n[budget]\nevaluations = 10\n";
 
@@ -168,22 +187,7 @@ TEST_CASE("slow: twin experiment recovers the bond strength within 10 percent an
   const fs::path dir = work_dir("twin");
   const fs::path ball = write_ball(dir);
   const double sigma_true = 4.0e7, kn_true = 7.5e12;
-  {
-    BatchPlan plan;
-    plan.templates = {read_cluster_template(ball)};
-    plan.tests = 24;
-    plan.seed = 99;
-    plan.heights_m = {14e-3, 16e-3, 18e-3};
-    SpbConfig cfg;
-    read_spb_config(kRoot + "/data/calibration/base.toml", cfg);
-    CalibParameter s, k, g;
-    s.name = "sigma_c", s.fixed = true, s.value = sigma_true;
-    k.name = "kn", k.fixed = true, k.value = kn_true;
-    g.name = "shear_modulus", g.fixed = true, g.value = 1e10;
-    const MaterialPoint mp = material_point({s, k, g}, {}, cfg.material, cfg.options, MassScaling{});
-    const BatchResult br = run_batch(plan, mp.material, mp.options, 2);
-    write_batch(br, plan, mp.material, mp.options, dir / "lab", true);
-  }
+  write_twin_lab(dir / "lab", ball, 24, 99, sigma_true, kn_true);
   const fs::path spec = write_spec(dir, ball, (dir / "lab").string(), 24,
                                    "[screening]\ncenter_points = 1\n[fitting]\nlhs_runs = 4\nmax_iterations = 4\n"
                                    "tolerance = 0.001\n[refinement]\nenabled = true\nmax_iterations = 3\nstep = 0.05\n"
@@ -227,21 +231,7 @@ TEST_CASE("slow: a parameter whose range stops short of the truth is flagged at 
   // is a curvature estimate that assumes the parameter could move on).
   const fs::path dir = work_dir("range_end");
   const fs::path ball = write_ball(dir);
-  {
-    BatchPlan plan;
-    plan.templates = {read_cluster_template(ball)};
-    plan.tests = 12;
-    plan.seed = 7;
-    plan.heights_m = {14e-3, 16e-3, 18e-3};
-    SpbConfig cfg;
-    read_spb_config(kRoot + "/data/calibration/base.toml", cfg);
-    CalibParameter s, k, g;
-    s.name = "sigma_c", s.fixed = true, s.value = 4.0e7;
-    k.name = "kn", k.fixed = true, k.value = 7.5e12;
-    g.name = "shear_modulus", g.fixed = true, g.value = 1e10;
-    const MaterialPoint mp = material_point({s, k, g}, {}, cfg.material, cfg.options, MassScaling{});
-    write_batch(run_batch(plan, mp.material, mp.options, 2), plan, mp.material, mp.options, dir / "lab", true);
-  }
+  write_twin_lab(dir / "lab", ball, 12, 7, 4.0e7, 7.5e12);
   const fs::path spec = write_spec(dir, ball, (dir / "lab").string(), 12, kTail);
   std::string text = slurp(spec);
   const std::string from = "sigma_c = { low = 2e7, high = 2e8";
