@@ -17,6 +17,7 @@
 #        another spec than data/calibration/default.toml, kept in data/calibration/ so that its
 #        "../" paths resolve the same; TESTS=N: N virtual tests per parameter set instead of
 #        the spec's; STIFFNESS=W: the median secant stiffness as one more target, of weight W.
+#        LIBRARY=DIR: the truth is DIR's kallered-synthetic-bpm record instead of the shipped one;
 #        FIX_INACTIVE=1: the parameters the material's calibration fixed by screening are fixed
 #        at their true values, the others calibrated.
 #        README, issue 6, has the runs for lab seeds 4242-4245)
@@ -24,15 +25,15 @@ set -euo pipefail
 root=$(cd "$(dirname "$0")/../.." && pwd)
 bin=$(realpath "${1:-$root/build/bpmcal}")
 out=$(realpath -m "${2:-$root/out/twin}")
-material="$root/data/materials/kallered-synthetic-bpm.toml"
+library="$(realpath "${LIBRARY:-$root/data/materials}")"  # LIBRARY=DIR: another truth of that name
 seed="${3:-4242}"
 mkdir -p "$out"
 
 # Truth: the material record's [parameters] values (name = value lines of its calibrated set).
-"$bin" library show kallered-synthetic-bpm --library "$root/data/materials" > "$out/truth.txt"
+"$bin" library show kallered-synthetic-bpm --library "$library" > "$out/truth.txt"
 
 echo "1/2: 116 'lab' records from the material (batch seed $seed)"
-"$bin" spb --material kallered-synthetic-bpm --library "$root/data/materials" --tests 116 --seed "$seed" \
+"$bin" spb --material kallered-synthetic-bpm --library "$library" --tests 116 --seed "$seed" \
   --heights-from "$root/data/spb/kallered-synthetic" --out "$out/lab" --force --quiet
 
 # The default spec with the twin records as its data set; its other paths made absolute.
