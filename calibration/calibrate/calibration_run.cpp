@@ -42,7 +42,6 @@ const char* range_end(double coded) {
   return nullptr;
 }
 
-
 std::string num(double v) { return std::isfinite(v) ? format_number(v) : std::string("nan"); }
 std::string fmt4(double v) {
   char b[32];

@@ -1,8 +1,8 @@
 #include "calibration/labdata/breakage_detection.hpp"
 
 #include <algorithm>
-#include <limits>
 #include <cmath>
+#include <limits>
 #include <vector>
 
 namespace bpmcal::calib {
