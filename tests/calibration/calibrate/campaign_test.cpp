@@ -95,6 +95,17 @@ void write_twin_lab(const fs::path& out, const fs::path& ball, int tests, std::u
   write_batch(run_batch(plan, mp.material, mp.options, 2), plan, mp.material, mp.options, out, true);
 }
 
+// The calibration of `spec` in this process (2 threads, no best/), its log into `log`.
+int calibrate_in_process(const fs::path& spec, const fs::path& out, std::ostringstream& log) {
+  CalibrationRunOptions o;
+  o.out = out;
+  o.quiet = true;
+  o.write_best = false;
+  o.threads = 2;
+  MpiContext mpi;
+  return run_calibration(read_calibration_spec(spec), o, mpi, log);
+}
+
 const char* kTail = "[screening]\ncenter_points = 1\n[fitting]\nlhs_runs = 2\nmax_iterations = 2\n"
                     "[refinement]\nenabled = false\n[budget]\nevaluations = 10\n";
 
@@ -192,14 +203,8 @@ TEST_CASE("slow: twin experiment recovers the bond strength within 10 percent an
                                    "[screening]\ncenter_points = 1\n[fitting]\nlhs_runs = 4\nmax_iterations = 4\n"
                                    "tolerance = 0.001\n[refinement]\nenabled = true\nmax_iterations = 3\nstep = 0.05\n"
                                    "[budget]\nevaluations = 36\n");
-  CalibrationRunOptions o;
-  o.out = dir / "cal";
-  o.quiet = true;
-  o.write_best = false;
-  o.threads = 2;
-  MpiContext mpi;
   std::ostringstream log;
-  REQUIRE(run_calibration(read_calibration_spec(spec), o, mpi, log) == 0);
+  REQUIRE(calibrate_in_process(spec, dir / "cal", log) == 0);
   const std::string j = slurp(dir / "cal" / "calibration.json");
   auto value_of = [&](const std::string& name) {
     const auto p = j.find("\"name\": \"" + name + "\"");
@@ -242,14 +247,8 @@ TEST_CASE("slow: a parameter whose range stops short of the truth is flagged at 
   REQUIRE(text.find(kn_from) != std::string::npos);
   text.replace(text.find(kn_from), kn_from.size(), "kn = { low = 5e12, high = 1e13");
   std::ofstream(spec) << text;
-  CalibrationRunOptions o;
-  o.out = dir / "cal";
-  o.quiet = true;
-  o.write_best = false;
-  o.threads = 2;
-  MpiContext mpi;
   std::ostringstream log;
-  REQUIRE(run_calibration(read_calibration_spec(spec), o, mpi, log) == 0);
+  REQUIRE(calibrate_in_process(spec, dir / "cal", log) == 0);
   INFO(log.str());
   const std::string j = slurp(dir / "cal" / "calibration.json");
   const auto p = j.find("\"name\": \"sigma_c\"");
