@@ -15,6 +15,7 @@
 #include "calibration/calibrate/refinement.hpp"
 #include "calibration/calibrate/screening.hpp"
 #include "calibration/calibrate/surrogate_search.hpp"
+#include "calibration/calibrate/validation.hpp"
 #include "calibration/input_error.hpp"
 #include "calibration/bed/bed_output.hpp"
 #include "calibration/io/atomic_file.hpp"
@@ -185,7 +186,8 @@ int run_calibration(CalibrationSpec spec, const CalibrationRunOptions& o, const 
   const int k = static_cast<int>(spec.free_parameters().size());
   // Planned: the design, the fitting rounds and the refinement's reserve, within the budget.
   ev.planned = std::min(spec.budget, planned_design_evaluations(spec) + spec.fitting.max_iterations +
-                                         refinement_evaluations(k, spec.refinement));
+                                         refinement_evaluations(k, spec.refinement)) +
+               validation_runs(spec);
 
   // Progress: stage, evaluations, tests, best objective, ETA from the simulated tests' pace.
   const bool tty = isatty(2);
@@ -236,10 +238,12 @@ int run_calibration(CalibrationSpec spec, const CalibrationRunOptions& o, const 
   for (bool a : screening.active) active_count += a ? 1 : 0;
   const int reserve = refinement_evaluations(active_count, spec.refinement);
   const FittingResult fitting = run_fitting(ev, spec, screening, reserve);
-  const RefinementResult refinement = run_refinement(ev, spec, fitting.active);
+  RefinementResult refinement = run_refinement(ev, spec, fitting.active);
+  const ValidationResult validation = run_validation(ev, spec);
+  const EvaluationResult best = validation.chosen;
+  compute_covariance(ev, spec, best, refinement);
   if (!o.quiet && mpi.root() && tty) std::fprintf(stderr, "\n");
 
-  const EvaluationResult best = *ev.best();
   const MaterialPoint mp = ev.material_of(best.coded);
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   if (!mpi.root()) return 0;
@@ -303,6 +307,9 @@ int run_calibration(CalibrationSpec spec, const CalibrationRunOptions& o, const 
   w.member("bpmcal_version", BPMCAL_VERSION);
   w.member("seed", std::to_string(spec.seed));
   w.member("tests_per_evaluation", spec.tests);
+  w.member("validation_seed", validation.ran ? std::to_string(validation.seed) : std::string());
+  w.member("validation_tests_per_candidate", validation.tests);
+  w.member("validation_evaluations", ev.validation_evaluations());
   std::string tnames;
   for (const auto& t : spec.templates) tnames += (tnames.empty() ? "" : ", ") + t.name;
   w.member("templates", tnames);
@@ -383,6 +390,7 @@ int run_calibration(CalibrationSpec spec, const CalibrationRunOptions& o, const 
   w.end_array();
   w.member("objective", best.objective);
   w.member("best_evaluation", best.seq);
+  w.member("tests_behind_targets", static_cast<int>(best.outcomes.size()));
   if (spec.bed.enabled) {
     // The bed targets' measured and simulated curves at the best set (the report's figures).
     const BedMeasured& bm = spec.bed.measured;
@@ -470,6 +478,7 @@ int run_calibration(CalibrationSpec spec, const CalibrationRunOptions& o, const 
     w.member("r2", m.r2);
     w.member("r2_pred", m.r2_pred);
     w.member("points", m.points);
+    w.member("order", m.order);
     w.key("terms").begin_array();
     for (std::size_t c = 0; c < m.terms.size(); ++c) {
       w.begin_object();
@@ -478,6 +487,22 @@ int run_calibration(CalibrationSpec spec, const CalibrationRunOptions& o, const 
       w.end_object();
     }
     w.end_array();
+    w.end_object();
+  }
+  w.end_array();
+  w.end_object();
+  w.key("validation").begin_object();
+  w.member("ran", validation.ran);
+  w.member("tests_per_candidate", validation.tests);
+  w.key("candidates").begin_array();
+  for (const auto& c : validation.candidates) {
+    w.begin_object();
+    w.member("evaluation", c.seq);
+    w.member("stage", c.stage);
+    w.member("plan_objective", c.plan_objective);
+    w.member("validation_objective", c.validation_objective);
+    w.member("pooled_objective", c.pooled_objective);
+    w.member("chosen", c.chosen);
     w.end_object();
   }
   w.end_array();
@@ -525,6 +550,7 @@ int run_calibration(CalibrationSpec spec, const CalibrationRunOptions& o, const 
       cm.provenance.date = buf;
     }
     cm.provenance.seeds = {{"plan", spec.seed}};
+    if (validation.ran) cm.provenance.seeds.push_back({"validation", validation.seed});
     const std::size_t kf = free.size();
     std::vector<double> se(kf, kNaN);
     std::vector<int> slot(kf, -1);
@@ -582,7 +608,12 @@ int run_calibration(CalibrationSpec spec, const CalibrationRunOptions& o, const 
       << " evaluations, " << ev.simulated_tests() << " virtual tests"
       << (spec.bed.enabled ? " and " + std::to_string(ev.simulated_beds()) + " bed tests" : std::string()) << " simulated"
       << (ev.simulated_tests() < static_cast<int>(ev.history().size()) * spec.tests ? ", the rest from the store" : "")
-      << "); best: evaluation " << best.seq << " (" << best.stage << "), objective " << fmt4(best.objective) << "\n\n";
+      << "); best: evaluation " << best.seq << " (" << best.stage << "), objective " << fmt4(best.objective);
+  if (validation.ran)
+    out << " on " << best.outcomes.size() << " rocks: the best of " << validation.candidates.size()
+        << " candidates re-run on " << validation.tests << " other rocks (validation seed " << validation.seed
+        << "), achieved targets of both";
+  out << "\n\n";
   out << "  target               measured     achieved   error\n";
   for (const auto& r : best.targets.rows) {
     const Shown s = shown(r.kind);

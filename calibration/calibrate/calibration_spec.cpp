@@ -79,7 +79,7 @@ CalibrationSpec read_calibration_spec(const fs::path& path) {
   auto resolve = [&](const std::string& p) { return fs::path(p).is_absolute() ? fs::path(p) : dir / p; };
   io::reject_unknown_keys(s.file, root, "",
                           {"name", "description", "dataset", "base", "seed", "plan", "mass_scaling", "parameters",
-                           "targets", "screening", "fitting", "refinement", "budget", "bed"});
+                           "targets", "screening", "fitting", "refinement", "validation", "budget", "bed"});
   rd.text(root, "name", "", s.name);
   if (s.name.empty() || s.name.find_first_of("/\\ \t") != std::string::npos)
     rd.fail(root.get("name"), "name", "expected a material name without spaces or slashes");
@@ -329,6 +329,20 @@ CalibrationSpec read_calibration_spec(const fs::path& path) {
     if (rd.number(*t, "step", "refinement.", s.refinement.step) && !(s.refinement.step > 0.0 && s.refinement.step < 0.5))
       rd.fail(t->get("step"), "refinement.step", "expected a coded step between 0 and 0.5");
     rd.integer(*t, "max_iterations", "refinement.", s.refinement.max_iterations, 0);
+  }
+  if (const toml::table* t = rd.table(root, "validation")) {
+    io::reject_unknown_keys(s.file, *t, "validation.", {"candidates", "tests", "seed"});
+    rd.integer(*t, "candidates", "validation.", s.validation.candidates, 0);
+    rd.integer(*t, "tests", "validation.", s.validation.tests, 1);
+    if (const toml::node* n = t->get("seed")) {
+      if (!n->is_integer() || n->value<long long>().value() < 0)
+        rd.fail(n, "validation.seed", "expected a non-negative integer");
+      s.validation.seed = static_cast<std::uint64_t>(n->value<long long>().value());
+      s.validation.seed_given = true;
+      if (s.validation.seed == s.seed)
+        rd.fail(n, "validation.seed", "expected another seed than the plan's (" + std::to_string(s.seed) +
+                                          "): the validation rocks must be other rocks");
+    }
   }
   if (const toml::table* t = rd.table(root, "budget")) {
     io::reject_unknown_keys(s.file, *t, "budget.", {"evaluations"});

@@ -15,6 +15,7 @@
 //   [screening]   enabled, center_points, alpha
 //   [fitting]     lhs_runs, max_iterations, trust_shrink, tolerance, min_r2
 //   [refinement]  enabled, step, max_iterations
+//   [validation]  candidates, tests, seed
 //   [budget]      evaluations
 //   [bed]         spec = "bed.toml", dataset = "lab-bed-folder", record = "id", strains = [...],
 //                 energy_J_kg = ...   (only with a bed_* target; see BedCalibration)
@@ -57,6 +58,17 @@ struct RefinementOptions {
   int max_iterations = 2;   // Ceres Levenberg-Marquardt iterations
 };
 
+// Stage 4, the choice of the result (validation.hpp): the `candidates` best evaluations are
+// re-run on `tests` other rocks (the validation plan, seed `seed`; default: the plan's test
+// count and the spec's seed + 1), and the result is the candidate with the lowest objective of
+// the pooled sample. 0 candidates: the lowest objective of the plan's rocks, as before.
+struct ValidationOptions {
+  int candidates = 4;
+  int tests = 0;              // 0: the plan's `tests`
+  std::uint64_t seed = 0;     // 0: the spec's seed + 1
+  bool seed_given = false;
+};
+
 // Bed-test targets (issue 8): one virtual bed test per evaluation, run from a `bpmcal bed` spec
 // with the evaluation's material in place of the spec's own (feed, seed, die, piston and
 // settling unchanged: the same particles for every parameter set, common random numbers), and
@@ -97,10 +109,12 @@ struct CalibrationSpec {
   ScreeningOptions screening;
   FittingOptions fitting;
   RefinementOptions refinement;
+  ValidationOptions validation;
   int budget = 80;                   // evaluations (parameter sets), each `tests` virtual tests
   BedCalibration bed;                // [bed]: enabled with a bed_* target
 
   std::vector<const CalibParameter*> free_parameters() const;
+  std::uint64_t validation_seed() const { return validation.seed_given ? validation.seed : seed + 1; }
 };
 
 // Reads and validates the spec: parse errors, unknown keys and parameters, ranges outside the

@@ -91,6 +91,11 @@ Evaluator::Evaluator(const CalibrationSpec& spec, const StrengthSample& measured
   plan_.heights_m = spec.heights_m;
   tests_ = plan_tests(plan_);
   if (threads_ <= 0) threads_ = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  // The validation plan: other rocks (another seed), the same templates, heights and poses rule.
+  BatchPlan vp = plan_;
+  vp.tests = spec.validation.tests > 0 ? spec.validation.tests : spec.tests;
+  vp.seed = spec.validation_seed();
+  validation_tests_ = plan_tests(vp);
 }
 
 std::vector<double> Evaluator::natural_of(const std::vector<double>& coded) const {
@@ -105,41 +110,32 @@ MaterialPoint Evaluator::material_of(const std::vector<double>& coded) const {
                         spec_.mass_scaling);
 }
 
+bool Evaluator::in_subspace(const EvaluationResult& e) const {
+  for (std::size_t j = 0; j < active_.size() && j < e.coded.size(); ++j)
+    if (!active_[j] && e.coded[j] != 0.0) return false;
+  return true;
+}
+
 const EvaluationResult* Evaluator::best() const {
-  auto in_subspace = [&](const EvaluationResult& e) {
-    for (std::size_t j = 0; j < active_.size() && j < e.coded.size(); ++j)
-      if (!active_[j] && e.coded[j] != 0.0) return false;
-    return true;
-  };
   const EvaluationResult* b = nullptr;
   for (const auto& e : history_)
     if (in_subspace(e) && (!b || e.objective < b->objective)) b = &e;
   return b;
 }
 
-EvaluationResult Evaluator::evaluate(const std::vector<double>& coded_in, const std::string& stage) {
-  std::vector<double> coded = coded_in;
-  for (double& c : coded) c = std::clamp(c, -1.0, 1.0);
-  EvaluationResult r;
-  r.coded = coded;
-  r.natural = natural_of(coded);
-  r.key = evaluation_key(r.natural);
-  for (const auto& h : history_)
-    if (h.key == r.key) return h;
-  r.stage = stage;
-  const MaterialPoint mp = material_of(coded);
-  r.mass_scale = mp.mass_scale;
-  const int n = static_cast<int>(tests_.size());
-
+std::vector<OutcomeArray> Evaluator::run_tests(const std::string& key, const std::vector<BatchTest>& tests,
+                                               const MaterialPoint& mp, const std::string& stage,
+                                               std::vector<double>& cached, bool& all_stored) {
   // What the store already holds (rank 0 reads it, every rank learns it).
-  std::vector<double> cached;
+  cached.clear();
   if (mpi_.root() && store_) {
-    for (const auto& [k, a] : store_->tests_of(r.key)) {
+    for (const auto& [k, a] : store_->tests_of(key)) {
       cached.push_back(k);
       cached.insert(cached.end(), a.begin(), a.end());
     }
   }
   mpi_.broadcast(cached);
+  const int n = static_cast<int>(tests.size());
   std::vector<OutcomeArray> out(static_cast<std::size_t>(n));
   std::vector<bool> have(static_cast<std::size_t>(n), false);
   const std::size_t stride = TestOutcome::kFields + 1;
@@ -153,7 +149,7 @@ EvaluationResult Evaluator::evaluate(const std::vector<double>& coded_in, const 
   std::vector<int> missing;
   for (int k = 0; k < n; ++k)
     if (!have[static_cast<std::size_t>(k)]) missing.push_back(k);
-  r.from_store = missing.empty();
+  all_stored = missing.empty();
 
   // This rank's share, on a thread pool.
   std::vector<int> mine;
@@ -175,11 +171,11 @@ EvaluationResult Evaluator::evaluate(const std::vector<double>& coded_in, const 
       if (j >= mine.size()) return;
       const int k = mine[j];
       try {
-        const BatchTest& t = tests_[static_cast<std::size_t>(k)];
+        const BatchTest& t = tests[static_cast<std::size_t>(k)];
         const SpbResult res = run_spb_test(plan_.templates[t.template_index], mp.material, mp.options, t.placement);
         const OutcomeArray a = outcome_of(res, detection_).to_array();
         out[static_cast<std::size_t>(k)] = a;
-        if (mpi_.root() && store_) store_->put_test(r.key, k, a);
+        if (mpi_.root() && store_) store_->put_test(key, k, a);
         const int d = done.fetch_add(1) + 1;
         std::lock_guard<std::mutex> lock(mu);
         if (progress && mpi_.root()) {
@@ -221,9 +217,29 @@ EvaluationResult Evaluator::evaluate(const std::vector<double>& coded_in, const 
       std::copy(all.begin() + static_cast<long>(i + 1), all.begin() + static_cast<long>(i + stride),
                 out[static_cast<std::size_t>(k)].begin());
       if (mpi_.root() && store_ && std::find(mine.begin(), mine.end(), k) == mine.end())
-        store_->put_test(r.key, k, out[static_cast<std::size_t>(k)]);
+        store_->put_test(key, k, out[static_cast<std::size_t>(k)]);
     }
   }
+
+  return out;
+}
+
+EvaluationResult Evaluator::evaluate(const std::vector<double>& coded_in, const std::string& stage) {
+  std::vector<double> coded = coded_in;
+  for (double& c : coded) c = std::clamp(c, -1.0, 1.0);
+  EvaluationResult r;
+  r.coded = coded;
+  r.natural = natural_of(coded);
+  r.key = evaluation_key(r.natural);
+  for (const auto& h : history_)
+    if (h.key == r.key) return h;
+  r.stage = stage;
+  const MaterialPoint mp = material_of(coded);
+  r.mass_scale = mp.mass_scale;
+  std::vector<double> cached;
+  const std::vector<OutcomeArray> out = run_tests(r.key, tests_, mp, stage, cached, r.from_store);
+  const int n = static_cast<int>(tests_.size());
+  const std::size_t stride = TestOutcome::kFields + 1;
 
   for (const auto& a : out) r.outcomes.push_back(TestOutcome::from_array(a));
   r.sample = sample_of(r.outcomes);
@@ -275,6 +291,41 @@ EvaluationResult Evaluator::evaluate(const std::vector<double>& coded_in, const 
   }
   history_.push_back(std::move(r));
   return history_.back();
+}
+
+EvaluationResult Evaluator::validate(const EvaluationResult& e) {
+  const std::string key = "validation " + e.key;
+  for (const auto& v : validated_)
+    if (v.key == e.key) return v;
+  const MaterialPoint mp = material_of(e.coded);
+  std::vector<double> cached;
+  bool stored = false;
+  const std::vector<OutcomeArray> out = run_tests(key, validation_tests_, mp, "validation", cached, stored);
+  std::vector<TestOutcome> fresh;
+  for (const auto& a : out) fresh.push_back(TestOutcome::from_array(a));
+  BedAchieved bed;
+  if (e.has_bed) bed = bed_achieved(e.bed, spec_.bed.measured);
+  const BedAchieved* bp = spec_.bed.enabled ? &bed : nullptr;
+  EvaluationResult r = e;
+  r.validation_tests = static_cast<int>(fresh.size());
+  r.validation_objective = evaluate_targets(measured_, sample_of(fresh), spec_.targets, bp).objective;
+  r.outcomes.insert(r.outcomes.end(), fresh.begin(), fresh.end());
+  r.sample = sample_of(r.outcomes);
+  r.targets = evaluate_targets(measured_, r.sample, spec_.targets, bp);
+  r.objective = r.targets.objective;
+  r.from_store = e.from_store && stored;
+  if (mpi_.root() && store_) {
+    EvaluationRow row;
+    row.key = key;
+    row.stage = "validation";
+    row.coded = r.coded;
+    row.natural = r.natural;
+    row.objective = r.objective;
+    row.targets_json = targets_json(r.targets);
+    store_->put_evaluation(row);
+  }
+  validated_.push_back(r);
+  return r;
 }
 
 }  // namespace bpmcal::calib

@@ -40,6 +40,10 @@ struct EvaluationResult {
   double objective = 0.0;
   double mass_scale = 1.0;
   bool from_store = false;        // every test was already in the store
+  // After Evaluator::validate: the plan's tests followed by the validation plan's in `outcomes`,
+  // `sample`, `targets` and `objective` (pooled); the validation tests' own objective here.
+  int validation_tests = 0;
+  double validation_objective = kNaN;
 };
 
 struct ProgressInfo {
@@ -56,6 +60,12 @@ public:
 
   // Clamps coded values into [-1, 1]. An evaluation already done returns the same result.
   EvaluationResult evaluate(const std::vector<double>& coded, const std::string& stage);
+  // Evaluation `e` (from history()) re-run on the validation plan: the same templates and
+  // height rule, other rocks, sizes, poses and bond strengths (spec.validation_seed()). Returns
+  // e with its outcomes pooled with the validation tests' and its targets and objective of the
+  // pooled sample. Stored under "validation " + e.key (resumed like any test), not in history().
+  EvaluationResult validate(const EvaluationResult& e);
+  int validation_evaluations() const { return static_cast<int>(validated_.size()); }
 
   std::vector<double> natural_of(const std::vector<double>& coded) const;
   MaterialPoint material_of(const std::vector<double>& coded) const;
@@ -63,6 +73,8 @@ public:
   // The lowest objective so far; after fix_inactive, only among the evaluations whose inactive
   // parameters sit at their centre (coded 0), null when there is none.
   const EvaluationResult* best() const;
+  // Whether e's inactive parameters (after fix_inactive) sit at their centre.
+  bool in_subspace(const EvaluationResult& e) const;
   // After screening: parameters with active[j] false are fixed at their centre from here on, so
   // the best point the later stages start from and report lies in that subspace. A screening
   // corner with a lower objective is a point of another model (its inactive parameters at
@@ -70,6 +82,7 @@ public:
   void fix_inactive(const std::vector<bool>& active) { active_ = active; }
   int budget_left() const { return spec_.budget - static_cast<int>(history_.size()); }
   const std::vector<BatchTest>& plan() const { return tests_; }
+  const std::vector<BatchTest>& validation_plan() const { return validation_tests_; }
   const BatchPlan& batch_plan() const { return plan_; }
   int simulated_tests() const { return simulated_; }
   int simulated_beds() const { return simulated_beds_; }
@@ -78,6 +91,13 @@ public:
   std::function<void(const ProgressInfo&)> progress;
 
 private:
+  // The outcomes of `tests` for `mp` under store key `key`: the stored ones read back, the
+  // missing ones simulated (ranks, threads) and stored. `cached` gets the store's rows
+  // (index, outcome fields...) for the caller's own extra rows (the bed test's).
+  std::vector<OutcomeArray> run_tests(const std::string& key, const std::vector<BatchTest>& tests,
+                                      const MaterialPoint& mp, const std::string& stage,
+                                      std::vector<double>& cached, bool& all_stored);
+
   const CalibrationSpec& spec_;
   StrengthSample measured_;
   DetectionOptions detection_;
@@ -85,8 +105,8 @@ private:
   const MpiContext& mpi_;
   int threads_;
   BatchPlan plan_;
-  std::vector<BatchTest> tests_;
-  std::vector<EvaluationResult> history_;
+  std::vector<BatchTest> tests_, validation_tests_;
+  std::vector<EvaluationResult> history_, validated_;
   std::vector<bool> active_;  // empty: every parameter free (before screening ends)
   int simulated_ = 0;
   int simulated_beds_ = 0;

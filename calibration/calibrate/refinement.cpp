@@ -136,13 +136,19 @@ RefinementResult run_refinement(Evaluator& ev, const CalibrationSpec& spec, cons
     rr.summary = summary.BriefReport();
     rr.iterations = static_cast<int>(summary.iterations.size());
   }
-  rr.end = best.coded;
-  for (int a = 0; a < p; ++a) rr.end[static_cast<std::size_t>(active[static_cast<std::size_t>(a)])] = u[static_cast<std::size_t>(a)];
-  // The best point of the campaign (inactive parameters at their centre) is what the covariance describes.
+  // The best point of the campaign after the steps (inactive parameters at their centre).
   const EvaluationResult now_best = *ev.best();
   rr.end = now_best.coded;
   rr.end_objective = now_best.objective;
-  u.clear();
+  return rr;
+}
+
+void compute_covariance(Evaluator& ev, const CalibrationSpec& spec, const EvaluationResult& point, RefinementResult& rr) {
+  const std::vector<int>& active = rr.active;
+  const int p = static_cast<int>(active.size());
+  if (!rr.ran || p == 0) return;
+  const EvaluationResult& now_best = point;
+  std::vector<double> u;
   for (int a : active) u.push_back(now_best.coded[static_cast<std::size_t>(a)]);
 
   // Covariance on the standardised residuals at the best point: their Jacobian by central
@@ -193,7 +199,6 @@ RefinementResult run_refinement(Evaluator& ev, const CalibrationSpec& spec, cons
               "determine every active parameter";
     rr.identifiable.assign(static_cast<std::size_t>(p), false);
   }
-  return rr;
 }
 
 }  // namespace bpmcal::calib

@@ -34,6 +34,12 @@ struct RefinementResult {
 // Evaluations the refinement needs at most (for the budget reserve).
 int refinement_evaluations(int active, const RefinementOptions& o);
 
+// The Levenberg-Marquardt steps from the best point so far (start, end, summary).
 RefinementResult run_refinement(Evaluator& ev, const CalibrationSpec& spec, const std::vector<int>& active);
+
+// The covariance of the active parameters at `point` (the campaign's result, validation.hpp),
+// from the plan's rocks: the Jacobian of its standardised residuals by central differences.
+// Only after a refinement that ran.
+void compute_covariance(Evaluator& ev, const CalibrationSpec& spec, const EvaluationResult& point, RefinementResult& rr);
 
 }  // namespace bpmcal::calib

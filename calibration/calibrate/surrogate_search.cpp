@@ -33,56 +33,82 @@ struct FittedTarget {
   bool ok = false;
 };
 
-// Second-order model (interactions dropped when the points are too few for them).
+// Second-order model in the p active parameters (interactions dropped when the points are too
+// few for them), plus a main effect of each of the q inactive ones. The screening corners hold
+// the inactive parameters at their extremes: fitted without those terms, their effects (small,
+// but over a decade of range not nil) were noise to the active parameters' surface, whose
+// predicted R^2 then fell below min_r2 and sent the search to direct BOBYQA on the rough
+// simulations (the twin experiment, README). The model kept is the one at the inactive
+// parameters' centre (coded 0), where the later stages hold them: the active terms alone.
+// order: 2 second-order, 1 linear, 0 constant (in the active parameters).
 FittedTarget fit_target(const std::string& name, const std::vector<std::vector<double>>& u,
-                        const std::vector<double>& y, int p) {
+                        const std::vector<std::vector<double>>& z, const std::vector<double>& y, int p, int order) {
   FittedTarget f;
   f.model.target = name;
+  const int q = z.empty() ? 0 : static_cast<int>(z.front().size());
+  const int d = p + q;
   std::vector<std::size_t> rows;
   for (std::size_t i = 0; i < y.size(); ++i)
     if (std::isfinite(y[i])) rows.push_back(i);
+  // An inactive parameter that does not vary over the rows has no column.
+  std::vector<doe::Term> inactive_terms;
+  for (int j = 0; j < q; ++j) {
+    bool varies = false;
+    for (std::size_t r : rows) varies = varies || z[r][static_cast<std::size_t>(j)] != z[rows.front()][static_cast<std::size_t>(j)];
+    if (varies) inactive_terms.push_back(doe::main_effect(d, p + j));
+  }
   std::vector<doe::Term> terms;
-  for (int j = 0; j < p; ++j) terms.push_back(doe::main_effect(p, j));
+  for (int j = 0; j < p; ++j) terms.push_back(doe::main_effect(d, j));
   const std::size_t linear = terms.size();
+  std::vector<doe::Term> second;
   for (int i = 0; i < p; ++i)
-    for (int j = i + 1; j < p; ++j) terms.push_back(doe::interaction(p, i, j));
-  for (int j = 0; j < p; ++j) terms.push_back(doe::square(p, j));
-  if (rows.size() < terms.size() + 3) {
-    std::vector<doe::Term> t(terms.begin(), terms.begin() + static_cast<long>(linear));
-    for (int j = 0; j < p; ++j) t.push_back(doe::square(p, j));
-    terms = t;
-  }
-  if (rows.size() < terms.size() + 2) {
-    terms.resize(linear);
-  }
+    for (int j = i + 1; j < p; ++j) second.push_back(doe::interaction(d, i, j));
+  std::vector<doe::Term> squares;
+  for (int j = 0; j < p; ++j) squares.push_back(doe::square(d, j));
+  auto with = [&](bool interactions, bool sq) {
+    std::vector<doe::Term> t(terms.begin(), terms.begin() + static_cast<long>(order >= 1 ? linear : 0));
+    if (interactions) t.insert(t.end(), second.begin(), second.end());
+    if (sq) t.insert(t.end(), squares.begin(), squares.end());
+    t.insert(t.end(), inactive_terms.begin(), inactive_terms.end());
+    return t;
+  };
+  terms = with(order >= 2, order >= 2);
+  if (order >= 2 && rows.size() < terms.size() + 3) terms = with(false, true);
+  if (rows.size() < terms.size() + 2) terms = with(false, false);
   if (rows.size() < terms.size() + 2) return f;
   doe::FitRequest req;
-  req.coded.resize(static_cast<long>(rows.size()), p);
+  req.coded.resize(static_cast<long>(rows.size()), d);
   req.y.resize(static_cast<long>(rows.size()));
   for (std::size_t r = 0; r < rows.size(); ++r) {
     for (int j = 0; j < p; ++j) req.coded(static_cast<long>(r), j) = u[rows[r]][static_cast<std::size_t>(j)];
+    for (int j = 0; j < q; ++j) req.coded(static_cast<long>(r), p + j) = z[rows[r]][static_cast<std::size_t>(j)];
     req.y(static_cast<long>(r)) = y[rows[r]];
   }
   req.terms = terms;
   const doe::LinearFit fit = doe::fit_linear_model(req);
   for (std::size_t c = 0; c < fit.columns.size(); ++c) {
     const auto& col = fit.columns[c];
+    doe::Term kept;
     if (col.kind == doe::ColumnKind::intercept) {
+      kept = doe::Term{std::vector<int>(static_cast<std::size_t>(p), 0)};
       f.model.terms.push_back("1");
-      f.terms.push_back(doe::Term{std::vector<int>(static_cast<std::size_t>(p), 0)});
-      f.model.powers.push_back(f.terms.back().power);
     } else if (col.kind == doe::ColumnKind::term) {
+      bool inactive = false;
+      for (int j = p; j < d; ++j) inactive = inactive || col.term.power[static_cast<std::size_t>(j)] > 0;
+      if (inactive) continue;  // zero at the inactive parameters' centre
+      kept = doe::Term{std::vector<int>(col.term.power.begin(), col.term.power.begin() + p)};
       f.model.terms.push_back(col.label);
-      f.terms.push_back(col.term);
-      f.model.powers.push_back(col.term.power);
     } else {
       continue;
     }
+    f.terms.push_back(kept);
+    f.model.powers.push_back(kept.power);
     f.model.coef.push_back(fit.beta(static_cast<long>(c)));
   }
   f.model.r2 = fit.r2;
   f.model.r2_pred = std::isfinite(fit.r2_pred) ? fit.r2_pred : 0.0;
   f.model.points = static_cast<int>(rows.size());
+  f.model.order = order >= 2 ? "quadratic" : order == 1 ? "linear" : "constant";
   f.ok = true;
   return f;
 }
@@ -136,6 +162,9 @@ FittingResult run_fitting(Evaluator& ev, const CalibrationSpec& spec, const Scre
   for (int j = 0; j < k; ++j)
     if (screening.active[static_cast<std::size_t>(j)]) fr.active.push_back(j);
   const int p = static_cast<int>(fr.active.size());
+  std::vector<int> inactive;
+  for (int j = 0; j < k; ++j)
+    if (!screening.active[static_cast<std::size_t>(j)]) inactive.push_back(j);
   std::vector<double> measured;
   {
     // The measured value of each target (the surrogate objective needs them).
@@ -182,16 +211,35 @@ FittingResult run_fitting(Evaluator& ev, const CalibrationSpec& spec, const Scre
     std::vector<std::size_t> use;
     for (std::size_t i : order)
       if (dist(i) <= 2.0 * radius || use.size() < quad_terms + 4) use.push_back(i);
-    std::vector<std::vector<double>> us;
-    for (std::size_t i : use) us.push_back(to_active(ev.history()[i].coded, fr.active));
+    std::vector<std::vector<double>> us, zs;
+    for (std::size_t i : use) {
+      us.push_back(to_active(ev.history()[i].coded, fr.active));
+      zs.push_back(to_active(ev.history()[i].coded, inactive));
+    }
+    // Per target: the second-order surface; if it predicts badly, the linear one; if that too,
+    // the target is noise at this scale (a Weibull modulus of 32 rocks, whose rocks flip
+    // between chip, fracture and no breakage) and enters the surrogate as its mean, leaving
+    // the verification runs to judge it. The surrogate is used while the targets it models
+    // carry at least half the weight; else direct search.
     std::vector<FittedTarget> fits;
     bool adequate = true;
+    double modelled = 0.0, total = 0.0;
     for (std::size_t t = 0; t < spec.targets.size(); ++t) {
       std::vector<double> y;
       for (std::size_t i : use) y.push_back(response_of(ev.history()[i].targets.rows[t]));
-      fits.push_back(fit_target(target_name(spec.targets[t].kind), us, y, p));
-      if (!fits.back().ok || fits.back().model.r2_pred < spec.fitting.min_r2) adequate = false;
+      const std::string name = target_name(spec.targets[t].kind);
+      FittedTarget f = fit_target(name, us, zs, y, p, 2);
+      if (f.ok && f.model.r2_pred < spec.fitting.min_r2) {
+        FittedTarget g = fit_target(name, us, zs, y, p, 1);
+        if (g.ok && g.model.r2_pred > f.model.r2_pred) f = g;
+      }
+      if (f.ok && f.model.r2_pred < spec.fitting.min_r2) f = fit_target(name, us, zs, y, p, 0);
+      if (!f.ok) adequate = false;
+      total += spec.targets[t].weight;
+      if (f.ok && f.model.order != "constant") modelled += spec.targets[t].weight;
+      fits.push_back(f);
     }
+    if (!(modelled >= 0.5 * total)) adequate = false;
     fr.models.clear();
     for (const auto& f : fits) fr.models.push_back(f.model);
     SearchRound round;
@@ -200,8 +248,9 @@ FittingResult run_fitting(Evaluator& ev, const CalibrationSpec& spec, const Scre
     round.radius = radius;
     if (!adequate) {
       fr.direct = true;
-      fr.note = "surrogate inadequate (predicted R^2 below " + std::to_string(spec.fitting.min_r2) +
-                " or too few points) in round " + std::to_string(it) + ": direct BOBYQA on the simulations";
+      fr.note = "surrogate inadequate (the targets with predicted R^2 of at least " + std::to_string(spec.fitting.min_r2) +
+                " carry less than half the weight, or too few points) in round " + std::to_string(it) +
+                ": direct BOBYQA on the simulations";
       break;
     }
     auto surrogate = [&](const std::vector<double>& u) {

@@ -4,15 +4,19 @@
 //
 //  1. A maximin Latin hypercube (doe/latin_hypercube) over the active parameters, the inactive
 //     ones at their centre, adds space-filling runs to the screening runs.
-//  2. Each round fits, per target, a second-order polynomial in the active coded parameters to
+//  2. Each round fits, per target, a second-order polynomial in the active coded parameters,
+//     plus a main effect of each inactive one (the screening corners hold them at extremes), to
 //     the log of the achieved value (the distance as it is), on the evaluated points nearest
-//     the trust region's centre, and builds the surrogate objective from the predictions.
+//     the trust region's centre, and builds the surrogate objective from the predictions at
+//     the inactive parameters' centre.
 //  3. NLopt minimises the surrogate inside the trust region: CRS2 with local mutation (Kaelo &
 //     Ali 2006, global) then BOBYQA (Powell 2009, local polish). The candidate is verified by
 //     real virtual tests (same common random numbers). Progress keeps the region and moves its
 //     centre; a round without progress shrinks it.
-//  4. When a surrogate fits badly (predicted R^2 below fitting.min_r2 on a target), the search
-//     falls back to BOBYQA directly on the simulations from the best point.
+//     A target whose second-order and linear surfaces both predict worse than fitting.min_r2
+//     (leave-one-out R^2) is noise at this scale and enters as its mean ("constant").
+//  4. When the targets modelled carry less than half the weight, the search falls back to
+//     BOBYQA directly on the simulations from the best point.
 // Stops when the region has shrunk below 0.05 coded units, after max_iterations rounds, or when
 // only the refinement's reserve of the budget is left.
 #include <string>
@@ -30,6 +34,7 @@ struct SurrogateModel {
   std::vector<double> coef;
   double r2 = 0.0, r2_pred = 0.0;
   int points = 0;
+  std::string order = "quadratic";  // "linear" or "constant" when the second order predicted badly
 };
 
 struct SearchRound {

@@ -12,6 +12,7 @@
 #include "calibration/calibrate/calibration_run.hpp"
 #include "calibration/calibrate/campaign_store.hpp"
 #include "calibration/calibrate/evaluator.hpp"
+#include "calibration/calibrate/validation.hpp"
 #include "calibration/labdata/dataset_folder.hpp"
 #include "calibration/protocols/cluster_source.hpp"
 #include "calibration/protocols/spb_batch.hpp"
@@ -140,7 +141,10 @@ TEST_CASE("slow: a campaign killed with SIGKILL resumes to the same result witho
   };
   const int total = field(ja, "virtual_tests_simulated");
   const int resumed = field(jb, "virtual_tests_simulated");
-  CHECK(total == field(ja, "evaluations") * 6);
+  // Every evaluation's 6 tests, and the validation's 6 other rocks for each of its candidates
+  // (stage 4, resumed like the rest).
+  CHECK(field(ja, "validation_evaluations") == 4);
+  CHECK(total == (field(ja, "evaluations") + field(ja, "validation_evaluations")) * 6);
   const int at_start = field(jb, "tests_in_store_at_start");
   CHECK(at_start > 0);
   CHECK(resumed < total);
@@ -173,6 +177,74 @@ TEST_CASE("after screening the best point keeps the inactive parameters at their
   CHECK(in_subspace->coded[0] == 0.0);
   CHECK(in_subspace->objective == std::min(a.objective, b.objective));
   CHECK(in_subspace->objective > global.objective);
+}
+
+TEST_CASE("validation: the result is the candidate best on the plan's and other rocks together") {
+  // Five parameter sets on the plan's 6 rocks; the 3 best are re-run on the validation plan. The
+  // checks against an independent computation: the validation rocks are the batch runner's
+  // tests at the validation seed (other rocks than the plan's), the chosen set's targets are
+  // those of the 12 outcomes pooled, and it is the candidate with the lowest pooled objective.
+  const fs::path dir = work_dir("validation");
+  const fs::path spec_file =
+      write_spec(dir, write_ball(dir), kRoot + "/data/spb/kallered-synthetic", 6, "[validation]\ncandidates = 3\n");
+  const CalibrationSpec spec = read_calibration_spec(spec_file);
+  const Dataset ds = read_dataset_folder(spec.dataset);
+  const DatasetAnalysis an = analyse_dataset(ds, analysis_options_for(ds.info));
+  const DetectionOptions detection = analysis_options_for(ds.info).detection;
+  MpiContext mpi;
+  Evaluator ev(spec, sample_of(an), detection, nullptr, mpi, 2);
+  for (double sc : {-1.0, -0.5, 0.0, 0.5, 1.0}) ev.evaluate({0.0, sc}, "fitting");
+  const ValidationResult v = run_validation(ev, spec);
+  REQUIRE(v.ran);
+  REQUIRE(v.candidates.size() == 3);
+  CHECK(v.seed == spec.seed + 1);
+
+  // The candidates: the three lowest plan objectives, in that order.
+  std::vector<double> objectives;
+  for (const auto& e : ev.history()) objectives.push_back(e.objective);
+  std::sort(objectives.begin(), objectives.end());
+  for (std::size_t c = 0; c < 3; ++c) CHECK(v.candidates[c].plan_objective == objectives[c]);
+
+  // The validation rocks: the batch runner's plan at the validation seed, not the plan's rocks.
+  BatchPlan vp = spec.base_config.plan;
+  vp.templates = spec.templates;
+  vp.tests = 6;
+  vp.seed = spec.seed + 1;
+  vp.random_orientation = spec.random_orientation;
+  vp.resting_orientation = spec.resting_orientation;
+  vp.heights_m = spec.heights_m;
+  int same_height = 0;
+  for (std::size_t t = 0; t < 6; ++t)
+    same_height += ev.plan()[t].placement.height_m == ev.validation_plan()[t].placement.height_m &&
+                   ev.plan()[t].placement.strength_seed == ev.validation_plan()[t].placement.strength_seed;
+  CHECK(same_height < 6);
+  const EvaluationResult& chosen = v.chosen;
+  REQUIRE(chosen.outcomes.size() == 12);
+  CHECK(chosen.validation_tests == 6);
+  const MaterialPoint mp = ev.material_of(chosen.coded);
+  const BatchResult br = run_batch(vp, mp.material, mp.options, 2);
+  std::vector<TestOutcome> pooled;
+  for (const auto& e : ev.history())
+    if (e.seq == chosen.seq) pooled = e.outcomes;
+  REQUIRE(pooled.size() == 6);
+  for (std::size_t t = 0; t < br.results.size(); ++t) {
+    const TestOutcome o = outcome_of(br.results[t], detection);
+    const double stored = chosen.outcomes[6 + t].critical_force_N;
+    CHECK((o.critical_force_N == stored || (std::isnan(o.critical_force_N) && std::isnan(stored))));
+    pooled.push_back(o);
+  }
+  const TargetEvaluation te = evaluate_targets(sample_of(an), sample_of(pooled), spec.targets, nullptr);
+  CHECK(te.objective == chosen.objective);
+  // The choice: the lowest pooled objective of the candidates.
+  double lowest = v.candidates[0].pooled_objective;
+  for (const auto& c : v.candidates) lowest = std::min(lowest, c.pooled_objective);
+  CHECK(chosen.objective == lowest);
+  int chosen_flags = 0;
+  for (const auto& c : v.candidates) chosen_flags += c.chosen && c.seq == chosen.seq ? 1 : 0;
+  CHECK(chosen_flags == 1);
+  // Asking again runs nothing new: the same pooled result.
+  CHECK(ev.validate(ev.history()[static_cast<std::size_t>(chosen.seq - 1)]).objective == chosen.objective);
+  CHECK(ev.validation_evaluations() == 3);
 }
 
 TEST_CASE("slow: a two-rank MPI campaign equals the single-process one") {

@@ -84,6 +84,17 @@ TEST_CASE("a bad spec fails before any simulation with file line and key") {
     CHECK(e.find("expected a non-negative effect") != std::string::npos);
     CHECK(read_calibration_spec(write_spec("min_ok", "", "[screening]\nmin_effect = 0.2\nmax_active = 1\n")).screening.max_active == 1);
   }
+  SECTION("a validation plan on the plan's own rocks") {
+    const auto e = error_of(write_spec("vseed", "", "[validation]\nseed = 2012\n"));
+    CHECK(e.find("vseed.toml:") != std::string::npos);
+    CHECK(e.find("validation.seed") != std::string::npos);
+    CHECK(e.find("must be other rocks") != std::string::npos);
+    CHECK(error_of(write_spec("vkey", "", "[validation]\nrocks = 3\n")).find("validation.rocks: unknown key") != std::string::npos);
+    const CalibrationSpec ok = read_calibration_spec(write_spec("vok", "", "[validation]\ncandidates = 2\ntests = 9\n"));
+    CHECK(ok.validation.candidates == 2);
+    CHECK(ok.validation.tests == 9);
+    CHECK(ok.validation_seed() == ok.seed + 1);
+  }
   SECTION("log scale with a non-positive low") {
     const auto e = error_of(write_spec("log", "tau_ratio = { low = 0.0, high = 1.0, scale = \"log\" }\n", ""));
     CHECK(e.find("parameters.tau_ratio") != std::string::npos);
