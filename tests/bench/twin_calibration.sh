@@ -19,7 +19,8 @@
 #        the spec's; STIFFNESS=W: the median secant stiffness as one more target, of weight W.
 #        LIBRARY=DIR: the truth is DIR's kallered-synthetic-bpm record instead of the shipped one;
 #        FIX_INACTIVE=1: the parameters the material's calibration fixed by screening are fixed
-#        at their true values, the others calibrated.
+#        at their true values, the others calibrated. MIN_EFFECT=X: the screening's threshold
+#        (0 with FIX_INACTIVE=1: the material's active parameters all fitted).
 #        README, issue 6, has the runs for lab seeds 4242-4245)
 set -euo pipefail
 root=$(cd "$(dirname "$0")/../.." && pwd)
@@ -52,6 +53,12 @@ if [ -n "${FIX_INACTIVE:-}" ]; then
     grep -q "^$name = {" "$out/spec.toml" || { echo "the spec has no parameter $name" >&2; exit 1; }
     sed -i "s|^$name = {[^}]*}|$name = { value = $value }|" "$out/spec.toml"
   done
+fi
+if [ -n "${MIN_EFFECT:-}" ]; then
+  # MIN_EFFECT=0 with FIX_INACTIVE=1: every parameter the material's calibration identified is
+  # fitted, whatever this screening's verdict (the fit stages' twin, without model selection).
+  sed -i "s|^min_effect = [0-9.e+-]*|min_effect = $MIN_EFFECT|" "$out/spec.toml"
+  grep -q "^min_effect = $MIN_EFFECT\b" "$out/spec.toml" || { echo "could not set min_effect = $MIN_EFFECT in the spec" >&2; exit 1; }
 fi
 if [ -n "${TESTS:-}" ]; then
   sed -i "s|^tests = [0-9]*|tests = $TESTS|" "$out/spec.toml"
