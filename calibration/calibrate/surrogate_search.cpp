@@ -220,7 +220,10 @@ FittingResult run_fitting(Evaluator& ev, const CalibrationSpec& spec, const Scre
     // the target is noise at this scale (a Weibull modulus of 32 rocks, whose rocks flip
     // between chip, fracture and no breakage) and enters the surrogate as its mean, leaving
     // the verification runs to judge it. The surrogate is used while the targets it models
-    // carry at least half the weight; else direct search.
+    // carry at least 80 % of the weight; else direct search. (At half, the ctest twin's
+    // surrogate dropped its median compression, a third of its weight, and the twin failed on
+    // five lab seeds of six: kn beyond two standard errors, or sigma_c 12 % low; at 80 % it
+    // goes to direct search, as before, and passes on four of six.)
     std::vector<FittedTarget> fits;
     bool adequate = true;
     double modelled = 0.0, total = 0.0;
@@ -239,7 +242,7 @@ FittingResult run_fitting(Evaluator& ev, const CalibrationSpec& spec, const Scre
       if (f.ok && f.model.order != "constant") modelled += spec.targets[t].weight;
       fits.push_back(f);
     }
-    if (!(modelled >= 0.5 * total)) adequate = false;
+    if (!(modelled >= 0.8 * total)) adequate = false;
     fr.models.clear();
     for (const auto& f : fits) fr.models.push_back(f.model);
     SearchRound round;
@@ -249,7 +252,7 @@ FittingResult run_fitting(Evaluator& ev, const CalibrationSpec& spec, const Scre
     if (!adequate) {
       fr.direct = true;
       fr.note = "surrogate inadequate (the targets with predicted R^2 of at least " + std::to_string(spec.fitting.min_r2) +
-                " carry less than half the weight, or too few points) in round " + std::to_string(it) +
+                " carry less than 80 % of the weight, or too few points) in round " + std::to_string(it) +
                 ": direct BOBYQA on the simulations";
       break;
     }

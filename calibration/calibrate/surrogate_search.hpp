@@ -15,7 +15,7 @@
 //     centre; a round without progress shrinks it.
 //     A target whose second-order and linear surfaces both predict worse than fitting.min_r2
 //     (leave-one-out R^2) is noise at this scale and enters as its mean ("constant").
-//  4. When the targets modelled carry less than half the weight, the search falls back to
+//  4. When the targets modelled carry less than 80 % of the weight, the search falls back to
 //     BOBYQA directly on the simulations from the best point.
 // Stops when the region has shrunk below 0.05 coded units, after max_iterations rounds, or when
 // only the refinement's reserve of the budget is left.
