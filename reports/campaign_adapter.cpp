@@ -410,6 +410,27 @@ CampaignView read_campaign(const fs::path& folder) {
     c.covariance = r.boolean(*re, "covariance", R);
   }
 
+  if (const JsonValue* va = doc.find("validation")) {
+    const std::string V = "validation";
+    r.typed(*va, Type::object, V);
+    c.validation_ran = r.boolean(*va, "ran", V);
+    c.validation_tests = r.integer(*va, "tests_per_candidate", V);
+    const JsonValue& cands = r.array(*va, "candidates", V);
+    for (std::size_t i = 0; i < cands.items.size(); ++i) {
+      const std::string at = Reader::index("validation.candidates", i);
+      const JsonValue& o = r.typed(cands.items[i], Type::object, at);
+      CampaignView::ValidationCandidateView v;
+      v.evaluation = r.integer(o, "evaluation", at);
+      v.stage = r.text(o, "stage", at);
+      v.plan_objective = r.number(o, "plan_objective", at);
+      v.validation_objective = r.number(o, "validation_objective", at);
+      v.pooled_objective = r.number(o, "pooled_objective", at);
+      v.chosen = r.boolean(o, "chosen", at);
+      c.validation.push_back(std::move(v));
+    }
+    if (doc.find("tests_behind_targets")) c.tests_behind_targets = r.integer(doc, "tests_behind_targets", "");
+  }
+
   const JsonValue& hist = r.array(doc, "history", "");
   for (std::size_t i = 0; i < hist.items.size(); ++i) {
     const std::string at = Reader::index("history", i);

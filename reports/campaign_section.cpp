@@ -241,7 +241,10 @@ void add_campaign_overview(HtmlReport& r, const CampaignView& c, const std::stri
                       "statistics of the measured data set " + (c.dataset_name.empty() ? c.dataset : c.dataset_name) +
                       ". It ran " + std::to_string(c.evaluations) + " evaluations of " +
                       std::to_string(c.tests_per_evaluation) + " virtual tests each; the best was evaluation " +
-                      std::to_string(c.best_evaluation) + " with objective Σ w r² = " + fmt(c.objective, 4) + ".";
+                      std::to_string(c.best_evaluation) + " with objective Σ w r² = " + fmt(c.objective, 4) +
+                      (c.tests_behind_targets > 0 ? " on " + std::to_string(c.tests_behind_targets) +
+                                                        " rocks (the plan's and stage 4's validation rocks)"
+                                                  : std::string()) + ".";
   if (!c.description.empty()) intro += " " + c.description;
   r.paragraph(intro);
   Table t;
@@ -383,6 +386,25 @@ void add_campaign_search(HtmlReport& r, const CampaignView& c) {
     r.paragraph("Refinement (Ceres, least squares on the residuals of the simulations): objective " + fmt(c.refinement_start, 4) + " → " +
                 fmt(c.refinement_end, 4) + (c.covariance ? "; covariance computed." : "; no covariance."));
     if (!c.refinement_summary.empty()) r.note(c.refinement_summary, "info");
+  }
+  if (c.validation_ran && !c.validation.empty()) {
+    r.paragraph("Validation (stage 4): the " + std::to_string(c.validation.size()) +
+                " sets with the lowest objective were run again on " + std::to_string(c.validation_tests) +
+                " other rocks (another seed of the same plan), and the result is the set with the lowest objective "
+                "of both sets of rocks pooled: the lowest of many noisy objectives is the luckiest draw of the "
+                "plan's rocks, and rocks that took no part in the search judge the candidates without that bias. "
+                "The achieved targets above are those of the pooled rocks" +
+                (c.tests_behind_targets > 0 ? " (" + std::to_string(c.tests_behind_targets) + ")" : std::string()) + ".");
+    Table t;
+    t.caption = "Stage 4: the candidates' objectives Σ w r² on the plan's rocks, on the validation rocks, and pooled.";
+    t.columns = {{"Evaluation", "", true}, {"Stage", "", false},  {"Plan's rocks", "", true},
+                 {"Other rocks", "", true}, {"Pooled", "", true}, {"Chosen", "", false}};
+    for (const auto& v : c.validation) {
+      t.rows.push_back({std::to_string(v.evaluation), v.stage, fmt(v.plan_objective, 4), fmt(v.validation_objective, 4),
+                        fmt(v.pooled_objective, 4), v.chosen ? "yes" : "no"});
+      t.row_classes.push_back(v.chosen ? "best" : "");
+    }
+    r.table(t);
   }
 
   const auto obj = objective_surface_figure(c);

@@ -106,6 +106,18 @@ struct CampaignView {
   std::string refinement_summary;
   double refinement_start = 0, refinement_end = 0;
 
+  // Stage 4 (calibration/calibrate/validation.hpp), absent in older campaigns.
+  struct ValidationCandidateView {
+    int evaluation = 0;
+    std::string stage;
+    double plan_objective = 0, validation_objective = 0, pooled_objective = 0;
+    bool chosen = false;
+  };
+  bool validation_ran = false;
+  int validation_tests = 0;
+  int tests_behind_targets = 0;  // 0: the plan's tests
+  std::vector<ValidationCandidateView> validation;
+
   std::vector<HistoryEntry> history;
   bool history_has_parameters = false;  // history.csv was read
 

@@ -36,6 +36,7 @@ td.num, th.num { text-align: right; font-variant-numeric: tabular-nums; white-sp
 tbody tr:nth-child(even) { background: #fafafa; }
 tr.error td { background: #fde8e6; }
 tr.warning td { background: #fff5dc; }
+tr.best td { background: #e6f4ea; }
 .figures { display: grid; grid-template-columns: repeat(auto-fit, minmax(520px, 1fr)); gap: 12px 24px;
   align-items: start; }
 figure { margin: 10px 0; }

@@ -328,3 +328,36 @@ TEST_CASE("campaign sections: a bare campaign (one parameter and no screening or
   CHECK_FALSE(objective_surface_figure(c));
   CHECK(target_surface_figures(c).empty());
 }
+
+TEST_CASE("campaign reader: stage 4's candidates are read and tabled, the chosen one marked") {
+  test::TempDir dir("campaign_validation");
+  const fs::path d = mutated(dir.path / "c", "\"history\": [",
+                             "\"validation\": {\"ran\": true, \"tests_per_candidate\": 32, \"candidates\": ["
+                             "{\"evaluation\": 35, \"stage\": \"direct search\", \"plan_objective\": 0.00194, "
+                             "\"validation_objective\": 0.00739, \"pooled_objective\": 0.00341, \"chosen\": false}, "
+                             "{\"evaluation\": 32, \"stage\": \"direct search\", \"plan_objective\": 0.00285, "
+                             "\"validation_objective\": 0.00097, \"pooled_objective\": 0.001, \"chosen\": true}]}, "
+                             "\"tests_behind_targets\": 64, \"history\": [");
+  const CampaignView c = read_campaign(d);
+  REQUIRE(c.validation_ran);
+  CHECK(c.validation_tests == 32);
+  CHECK(c.tests_behind_targets == 64);
+  REQUIRE(c.validation.size() == 2);
+  CHECK(c.validation[0].evaluation == 35);
+  CHECK(c.validation[0].validation_objective == 0.00739);
+  CHECK_FALSE(c.validation[0].chosen);
+  CHECK(c.validation[1].chosen);
+  CHECK(c.validation[1].pooled_objective == 0.001);
+  HtmlReport r("t");
+  add_campaign_search(r, c);
+  const std::string html = r.html();
+  const auto check = test::check_xml(html, true);
+  INFO(check.error.value_or(""));
+  REQUIRE_FALSE(check.error);
+  CHECK(html.find("run again on 32 other rocks") != std::string::npos);
+  CHECK(html.find("those of the pooled rocks (64)") != std::string::npos);
+  CHECK(html.find("<tr class=\"best\"><td class=\"num\">32</td><td>direct search</td><td class=\"num\">0.00285</td>") !=
+        std::string::npos);
+  // The fixture without stage 4 reads as before.
+  CHECK_FALSE(read_campaign(kFixture).validation_ran);
+}
