@@ -448,9 +448,11 @@ int run_calibration(CalibrationSpec spec, const CalibrationRunOptions& o, const 
     w.member("total", screening.total_effect[j]);
     w.member("unexplained", screening.unique_effect[j]);
     w.member("active", static_cast<bool>(screening.active[j]));
+    if (j < screening.bootstrap_fraction.size()) w.member("bootstrap_fraction", screening.bootstrap_fraction[j]);
     w.end_object();
   }
   w.end_object();
+  w.member("bootstrap_resamples", screening.bootstrap_resamples);
   w.end_object();
   w.key("fitting").begin_object();
   w.member("direct_search", fitting.direct);
@@ -647,6 +649,19 @@ int run_calibration(CalibrationSpec spec, const CalibrationRunOptions& o, const 
     if (const char* end = screening.active[j] ? range_end(best.coded[j]) : nullptr)
       out << "  note: " << free[j]->name << " ended at the " << end
           << " end of its range: widen the range, or read the value as a bound (its standard error assumes it could move on)\n";
+  // A screening decision that a resample of the plan's rocks would often reverse.
+  for (std::size_t j = 0; j < free.size() && j < screening.bootstrap_fraction.size(); ++j) {
+    const double f = screening.bootstrap_fraction[j];
+    if (!(f > 0.2 && f < 0.8)) continue;
+    char pct[16];
+    std::snprintf(pct, sizeof pct, "%.0f", 100.0 * (screening.active[j] ? 1.0 - f : f));
+    out << "  note: the screening " << (screening.active[j] ? "freed " : "fixed ") << free[j]->name << ", yet "
+        << (screening.active[j] ? "fixes" : "frees") << " it in " << pct << " % of " << screening.bootstrap_resamples
+        << " bootstrap resamples of the rocks: a decision of these rocks more than of the data;"
+        << (screening.active[j] ? " its value may trade with another's"
+                                : " held at its centre, it may bias the active ones")
+        << " (fix it from other knowledge, or run more tests per set)\n";
+  }
   char ms[64];
   std::snprintf(ms, sizeof ms, "%.4g", mp.mass_scale);
   out << "  mass scale " << ms << " (wave-speed rule; density x this factor)\n";

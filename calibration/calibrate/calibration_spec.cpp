@@ -303,7 +303,7 @@ CalibrationSpec read_calibration_spec(const fs::path& path) {
   }
 
   if (const toml::table* t = rd.table(root, "screening")) {
-    io::reject_unknown_keys(s.file, *t, "screening.", {"enabled", "center_points", "alpha", "min_effect", "max_active"});
+    io::reject_unknown_keys(s.file, *t, "screening.", {"enabled", "center_points", "alpha", "min_effect", "max_active", "bootstrap"});
     rd.boolean(*t, "enabled", "screening.", s.screening.enabled);
     rd.integer(*t, "center_points", "screening.", s.screening.center_points, 0);
     if (rd.number(*t, "alpha", "screening.", s.screening.alpha) &&
@@ -312,6 +312,7 @@ CalibrationSpec read_calibration_spec(const fs::path& path) {
     if (rd.number(*t, "min_effect", "screening.", s.screening.min_effect) && !(s.screening.min_effect >= 0.0))
       rd.fail(t->get("min_effect"), "screening.min_effect", "expected a non-negative effect (weighted residual)");
     rd.integer(*t, "max_active", "screening.", s.screening.max_active, 0);
+    rd.integer(*t, "bootstrap", "screening.", s.screening.bootstrap, 0);
   }
   if (const toml::table* t = rd.table(root, "fitting")) {
     io::reject_unknown_keys(s.file, *t, "fitting.", {"lhs_runs", "max_iterations", "trust_shrink", "tolerance", "min_r2"});

@@ -42,6 +42,7 @@ struct ScreeningOptions {
   // cost it a miss of one tolerance (half its range-wide effect).
   double min_effect = 0.1;
   int max_active = 0;     // at most this many active; 0: as many as there are targets
+  int bootstrap = 200;    // resamples of the rocks for the decision's stability (0: off)
 };
 
 struct FittingOptions {

@@ -42,7 +42,7 @@ void fill(StrengthSample& s, const std::vector<double>& comp, const std::vector<
     s.mean_strength = m / s.broken;
     s.sd_strength = sd_of(s.strengths_Pa, s.mean_strength);
   }
-  if (s.broken >= 3) s.weibull = fit_weibull(s.strengths_Pa, s.censored_Pa);
+  if (s.broken >= 3) s.weibull = fit_weibull(s.strengths_Pa, s.censored_Pa, 0.95, false);  // targets read no intervals
   auto med = [](std::vector<double> v, double& median, double& sd, int& n) {
     n = static_cast<int>(v.size());
     if (v.empty()) return;

@@ -85,6 +85,7 @@ public:
   const std::vector<BatchTest>& validation_plan() const { return validation_tests_; }
   const BatchPlan& batch_plan() const { return plan_; }
   int simulated_tests() const { return simulated_; }
+  const StrengthSample& measured() const { return measured_; }
   int simulated_beds() const { return simulated_beds_; }
 
   int planned = 0;  // for the progress line, set by the driver

@@ -6,6 +6,7 @@
 #include <sstream>
 
 #include "calibration/labdata/number_text.hpp"
+#include "calibration/labdata/random_stream.hpp"
 #include "doe/design.hpp"
 #include "doe/fractional_factorial.hpp"
 #include "doe/missing_runs.hpp"
@@ -31,7 +32,85 @@ double response_value(const TargetRow& r) {
   return r.achieved > 0.0 ? std::log(r.achieved) : kNaN;
 }
 
+// Main effect of each factor of a two-level design (centre points have no level): mean at +1
+// minus mean at -1, as doe::analyze gives it for an orthogonal fraction.
+std::vector<double> level_mean_effects(const doe::Design& d, const Eigen::VectorXd& y, int k) {
+  std::vector<double> e(static_cast<std::size_t>(k), 0.0);
+  for (int j = 0; j < k; ++j) {
+    double sp = 0.0, sm = 0.0;
+    int np = 0, nm = 0;
+    for (int i = 0; i < d.runs(); ++i) {
+      const double x = d.coded(i, j);
+      if (x > 0.5) sp += y(i), ++np;
+      else if (x < -0.5) sm += y(i), ++nm;
+    }
+    if (np > 0 && nm > 0) e[static_cast<std::size_t>(j)] = sp / np - sm / nm;
+  }
+  return e;
+}
+
+// The sensitivity matrix sqrt(w_t) x main effect of the runs' targets (targets mostly not
+// computable left out), for the bootstrap.
+Eigen::MatrixXd weighted_effects(const doe::Design& d, const std::vector<TargetEvaluation>& te,
+                                 const CalibrationSpec& spec, int k) {
+  const int n = d.runs();
+  std::vector<std::vector<double>> rows;
+  for (std::size_t t = 0; t < spec.targets.size(); ++t) {
+    Eigen::VectorXd y(n);
+    int m = 0;
+    for (int i = 0; i < n; ++i) {
+      y(i) = response_value(te[static_cast<std::size_t>(i)].rows[t]);
+      m += std::isfinite(y(i)) ? 1 : 0;
+    }
+    if (m < n / 2) continue;
+    const doe::MissingRunFill filled = doe::fill_missing_runs(d, y);
+    std::vector<double> e = level_mean_effects(d, filled.y, k);
+    for (double& v : e) v *= std::sqrt(spec.targets[t].weight);
+    rows.push_back(std::move(e));
+  }
+  Eigen::MatrixXd S = Eigen::MatrixXd::Zero(static_cast<Eigen::Index>(rows.size()), k);
+  for (std::size_t a = 0; a < rows.size(); ++a)
+    for (int j = 0; j < k; ++j) S(static_cast<Eigen::Index>(a), j) = rows[a][static_cast<std::size_t>(j)];
+  return S;
+}
+
 }  // namespace
+
+std::vector<double> screening_bootstrap(const doe::Design& design, const std::vector<EvaluationResult>& runs,
+                                        const StrengthSample& measured, const CalibrationSpec& spec, int resamples,
+                                        std::uint64_t seed) {
+  const int k = design.k;
+  std::vector<double> fraction(static_cast<std::size_t>(k), 0.0);
+  if (resamples <= 0 || runs.empty()) return fraction;
+  const std::size_t nt = runs.front().outcomes.size();
+  for (const auto& r : runs)
+    if (r.outcomes.size() != nt) return fraction;
+  RandomStream rs(seed);
+  std::vector<int> count(static_cast<std::size_t>(k), 0);
+  std::vector<std::size_t> idx(nt);
+  for (int b = 0; b < resamples; ++b) {
+    for (std::size_t t = 0; t < nt; ++t)
+      idx[t] = std::min(nt - 1, static_cast<std::size_t>(rs.uniform() * static_cast<double>(nt)));
+    // The same resample of the rocks in every run: the runs stay common-random-number pairs.
+    std::vector<TargetEvaluation> te;
+    for (const auto& r : runs) {
+      std::vector<TestOutcome> o;
+      o.reserve(nt);
+      for (std::size_t t = 0; t < nt; ++t) o.push_back(r.outcomes[idx[t]]);
+      BedAchieved bed;
+      if (r.has_bed) bed = bed_achieved(r.bed, spec.bed.measured);
+      te.push_back(evaluate_targets(measured, sample_of(o), spec.targets, spec.bed.enabled ? &bed : nullptr));
+    }
+    const Eigen::MatrixXd S = weighted_effects(design, te, spec, k);
+    if (S.rows() == 0) continue;
+    // As the screening: at most max_active, or as many as there are target rows.
+    const int cap = spec.screening.max_active > 0 ? spec.screening.max_active : static_cast<int>(S.rows());
+    const doe::SubsetSelection sel = doe::select_columns(S, spec.screening.min_effect, std::max(cap, 1));
+    for (int j : sel.chosen) ++count[static_cast<std::size_t>(j)];
+  }
+  for (int j = 0; j < k; ++j) fraction[static_cast<std::size_t>(j)] = static_cast<double>(count[static_cast<std::size_t>(j)]) / resamples;
+  return fraction;
+}
 
 ScreeningResult run_screening(Evaluator& ev, const CalibrationSpec& spec) {
   ScreeningResult s;
@@ -134,6 +213,9 @@ ScreeningResult run_screening(Evaluator& ev, const CalibrationSpec& spec) {
   }
   const int cap = spec.screening.max_active > 0 ? spec.screening.max_active : static_cast<int>(rows_t.size());
   const doe::SubsetSelection sel = doe::select_columns(S, spec.screening.min_effect, std::max(cap, 1));
+  s.bootstrap_resamples = spec.screening.bootstrap;
+  s.bootstrap_fraction = screening_bootstrap(s.design, runs, ev.measured(), spec, spec.screening.bootstrap,
+                                             spec.seed ^ 0x9e3779b97f4a7c15ULL);
   s.unique_effect = sel.unique;
   s.total_effect = sel.norm;
   s.active.assign(static_cast<std::size_t>(k), false);
@@ -146,6 +228,9 @@ ScreeningResult run_screening(Evaluator& ev, const CalibrationSpec& spec) {
     if (!before.empty()) os << ", " << short_number(sel.unique[j]) << " of it not explained by " << before;
     os << " (threshold " << short_number(spec.screening.min_effect) << ")";
     if (!best_on[j].empty()) os << "; largest on " << best_on[j] << ", " << short_number(best_ratio[j]) << " x Lenth's margin";
+    if (s.bootstrap_resamples > 0)
+      os << "; chosen in " << short_number(100.0 * s.bootstrap_fraction[j]) << " % of " << s.bootstrap_resamples
+         << " bootstrap resamples of the rocks";
     s.reason[j] = os.str();
     before += (before.empty() ? "" : ", ") + free[j]->name;
   }
@@ -160,6 +245,9 @@ ScreeningResult run_screening(Evaluator& ev, const CalibrationSpec& spec) {
       os << " (already " << cap << " active: as many as the targets can determine)";
     else
       os << " (threshold " << short_number(spec.screening.min_effect) << ")";
+    if (s.bootstrap_resamples > 0)
+      os << "; chosen in " << short_number(100.0 * s.bootstrap_fraction[jj]) << " % of " << s.bootstrap_resamples
+         << " bootstrap resamples of the rocks";
     s.reason[jj] = os.str();
   }
   if (sel.chosen.empty()) {

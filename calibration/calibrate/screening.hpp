@@ -44,8 +44,23 @@ struct ScreeningResult {
   std::vector<std::string> reason;  // per free parameter: why active or fixed
   std::vector<double> total_effect;  // per free parameter: norm of its effects on the weighted residuals
   std::vector<double> unique_effect; // per free parameter: the part the chosen others do not explain
+  // Stability of the decision: the fraction of bootstrap resamples of the rocks in which the
+  // same selection chooses each parameter ([screening] bootstrap resamples; empty when 0).
+  int bootstrap_resamples = 0;
+  std::vector<double> bootstrap_fraction;
 };
 
 ScreeningResult run_screening(Evaluator& ev, const CalibrationSpec& spec);
+
+// Is the screening's decision a property of the rocks or of the parameters? The runs' rocks are
+// resampled with replacement (Efron & Tibshirani 1993), the same resample in every run so that
+// the runs stay common-random-number pairs; each resample's targets give main effects (mean at
+// +1 minus mean at -1) and the same subset selection. Returns, per factor, the fraction of the
+// `resamples` in which it was chosen. A parameter chosen in, say, 20-80 % is a coin flip of the
+// plan's rocks: fixing it may bias the others (the twin experiment's failure, README). No
+// simulation: the runs' stored outcomes only. Deterministic for a seed.
+std::vector<double> screening_bootstrap(const doe::Design& design, const std::vector<EvaluationResult>& runs,
+                                        const StrengthSample& measured, const CalibrationSpec& spec, int resamples,
+                                        std::uint64_t seed);
 
 }  // namespace bpmcal::calib

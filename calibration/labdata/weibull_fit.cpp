@@ -59,7 +59,8 @@ double bisect(const std::function<double(double)>& g, double lo, double hi) {
 
 }  // namespace
 
-WeibullFit fit_weibull(const std::vector<double>& failures, const std::vector<double>& censored, double confidence) {
+WeibullFit fit_weibull(const std::vector<double>& failures, const std::vector<double>& censored, double confidence,
+                       bool likelihood_ratio) {
   WeibullFit w;
   w.failures = static_cast<int>(failures.size());
   w.censored = static_cast<int>(censored.size());
@@ -142,6 +143,10 @@ WeibullFit fit_weibull(const std::vector<double>& failures, const std::vector<do
   w.scale_wald_lo = s * std::exp(-z * w.scale_se / s);
   w.scale_wald_hi = s * std::exp(z * w.scale_se / s);
 
+  if (!likelihood_ratio) {
+    w.shape_lr_lo = w.shape_lr_hi = w.scale_lr_lo = w.scale_lr_hi = std::nan("");
+    return w;
+  }
   // Likelihood-ratio intervals: 2 (l_max - l_profile) = z^2 (the chi-square(1) quantile).
   const double crit = 0.5 * z * z;
   auto prof_k = [&](double kk) { return weibull_log_likelihood(failures, censored, kk, weibull_scale_for_shape(failures, censored, kk)); };

@@ -37,7 +37,11 @@ double weibull_log_likelihood(const std::vector<double>& failures, const std::ve
 // Closed-form MLE of the scale for a known shape (with censoring).
 double weibull_scale_for_shape(const std::vector<double>& failures, const std::vector<double>& censored, double shape);
 
-WeibullFit fit_weibull(const std::vector<double>& failures, const std::vector<double>& censored, double confidence = 0.95);
+// likelihood_ratio = false skips the profile-likelihood intervals (left NaN): the calibration's
+// targets read the estimates and their observed-information errors only, and the profiles cost
+// most of a fit (bootstrap of the screening: 3,600 fits).
+WeibullFit fit_weibull(const std::vector<double>& failures, const std::vector<double>& censored, double confidence = 0.95,
+                       bool likelihood_ratio = true);
 
 // Standard normal quantile (inverse of Phi), by bisection on erfc: accurate to ~1e-14.
 double normal_quantile(double p);
