@@ -31,4 +31,19 @@ SubsetSelection select_columns(const Eigen::MatrixXd& S, double min_norm, int ma
   return r;
 }
 
+Eigen::MatrixXd left_out_compensation(const Eigen::MatrixXd& S, const std::vector<int>& chosen) {
+  const auto p = S.cols();
+  const auto a = static_cast<Eigen::Index>(chosen.size());
+  Eigen::MatrixXd C = Eigen::MatrixXd::Zero(a, p);
+  if (a == 0 || S.rows() == 0) return C;
+  Eigen::MatrixXd SA(S.rows(), a);
+  for (Eigen::Index c = 0; c < a; ++c) SA.col(c) = S.col(chosen[static_cast<std::size_t>(c)]);
+  const Eigen::CompleteOrthogonalDecomposition<Eigen::MatrixXd> cod(SA);
+  std::vector<bool> taken(static_cast<std::size_t>(p), false);
+  for (int j : chosen) taken[static_cast<std::size_t>(j)] = true;
+  for (Eigen::Index j = 0; j < p; ++j)
+    if (!taken[static_cast<std::size_t>(j)]) C.col(j) = -cod.solve(S.col(j));
+  return C;
+}
+
 }  // namespace bpmcal::doe

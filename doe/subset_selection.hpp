@@ -23,4 +23,13 @@ struct SubsetSelection {
 
 SubsetSelection select_columns(const Eigen::MatrixXd& S, double min_norm, int max_columns);
 
+// What leaving a column out costs the chosen ones. With the left-out parameter j held at its
+// centre, a fit of the chosen parameters A absorbs whatever j's true value does to the responses:
+// were j at coded u instead of 0, the chosen ones would move by C.col(j) * u to keep the responses
+// (least squares, S_A C_j = -S_j in the least-squares sense: C_j = -pinv(S_A) S_j; the linear
+// model of the screening, so a first-order estimate). C is chosen.size() x S.cols(), rows in the
+// order of `chosen`; the columns of chosen parameters are zero. A chosen set with dependent
+// columns gets the minimum-norm solution.
+Eigen::MatrixXd left_out_compensation(const Eigen::MatrixXd& S, const std::vector<int>& chosen);
+
 }  // namespace bpmcal::doe

@@ -44,6 +44,25 @@ const char* range_end(double coded) {
 }
 
 std::string num(double v) { return std::isfinite(v) ? format_number(v) : std::string("nan"); }
+
+// d(natural)/d(coded) of a factor at a natural value (the refinement's conversion of standard errors).
+double natural_per_coded(const doe::Factor& f, double value) {
+  return f.scale == doe::Scale::log ? value * 0.5 * (std::log(f.high) - std::log(f.low)) : 0.5 * (f.high - f.low);
+}
+
+// The spread an active parameter owes to the fixed ones: each fixed parameter's truth taken as
+// uniform over its range (variance 1/3 in coded units), moving the active one by its screening
+// dependence (ScreeningResult::dependence), the contributions independent. Natural units.
+double fixed_range_error(const ScreeningResult& s, const std::vector<const CalibParameter*>& free,
+                         std::size_t a, double value) {
+  if (a >= s.dependence.size() || !s.active[a]) return kNaN;
+  double var = 0.0;
+  for (std::size_t j = 0; j < free.size() && j < s.dependence[a].size(); ++j) {
+    const double d = s.dependence[a][j];
+    var += d * d / 3.0;
+  }
+  return std::sqrt(var) * natural_per_coded(free[a]->factor, value);
+}
 std::string fmt4(double v) {
   char b[32];
   std::snprintf(b, sizeof b, "%.4g", v);
@@ -349,6 +368,23 @@ int run_calibration(CalibrationSpec spec, const CalibrationRunOptions& o, const 
     w.member("identifiable", ident);
     const char* end = screening.active[j] ? range_end(best.coded[j]) : nullptr;
     w.member("at_range_end", end ? end : "");
+    if (screening.active[j] && j < screening.dependence.size()) {
+      // The value holds with the fixed parameters at their centres: where it would be with each
+      // one at an end of its range (ScreeningResult::dependence), and the spread that makes.
+      w.member("fixed_range_error", fixed_range_error(screening, free, j, best.natural[j]));
+      w.key("depends_on").begin_array();
+      for (std::size_t f = 0; f < free.size(); ++f) {
+        if (screening.active[f]) continue;
+        const double d = screening.dependence[j][f];
+        w.begin_object();
+        w.member("parameter", free[f]->name);
+        w.member("coded_per_coded", d);
+        w.member("at_low", doe::to_natural(free[j]->factor, best.coded[j] - d));
+        w.member("at_high", doe::to_natural(free[j]->factor, best.coded[j] + d));
+        w.end_object();
+      }
+      w.end_array();
+    }
     w.end_object();
   }
   w.end_array();
@@ -631,19 +667,51 @@ int run_calibration(CalibrationSpec spec, const CalibrationRunOptions& o, const 
                     r.achieved * s.factor, 100.0 * r.residual, s.unit);
     out << line;
   }
-  out << "\n  parameter           value           std error  screening\n";
+  // "fixed ranges": the spread the fixed parameters' ranges put on an active value (fixed_range_error).
+  out << "\n  parameter           value           std error  fixed ranges  screening\n";
   for (std::size_t j = 0; j < free.size(); ++j) {
     double se = kNaN;
     for (std::size_t a = 0; a < refinement.active.size(); ++a)
       if (refinement.active[a] == static_cast<int>(j) && a < refinement.se_natural.size()) se = refinement.se_natural[a];
-    char line[200], value[64], error[32];
+    char line[240], value[64], error[32], ranges[32];
     std::snprintf(value, sizeof value, "%.4g %s", best.natural[j], free[j]->factor.units.c_str());
     std::snprintf(error, sizeof error, std::isfinite(se) ? "%.2g" : "-", se);
+    const double fr = screening.ran ? fixed_range_error(screening, free, j, best.natural[j]) : kNaN;
+    std::snprintf(ranges, sizeof ranges, std::isfinite(fr) ? "%.2g" : "-", fr);
     const char* end = screening.active[j] ? range_end(best.coded[j]) : nullptr;
-    std::snprintf(line, sizeof line, "  %-19s %-15s %-10s %s%s%s%s\n", free[j]->name.c_str(), value, error,
+    std::snprintf(line, sizeof line, "  %-19s %-15s %-10s %-13s %s%s%s%s\n", free[j]->name.c_str(), value, error, ranges,
                   screening.active[j] ? "active" : "fixed by screening", end ? ", at the " : "", end ? end : "",
                   end ? " end of its range" : "");
     out << line;
+  }
+  // What the fixed parameters' centres hold up: where the active values would be with a fixed one
+  // at either end of its range, where that moves them by 5 % or more.
+  {
+    std::ostringstream dep;
+    for (std::size_t f = 0; f < free.size() && screening.ran; ++f) {
+      if (screening.active[f]) continue;
+      std::string moved;
+      for (std::size_t a = 0; a < free.size() && a < screening.dependence.size(); ++a) {
+        if (!screening.active[a]) continue;
+        const double d = screening.dependence[a][f];
+        const double lo = doe::to_natural(free[a]->factor, best.coded[a] - d);
+        const double hi = doe::to_natural(free[a]->factor, best.coded[a] + d);
+        const double v = best.natural[a];
+        if (!(v != 0.0) || !(std::max(std::abs(lo - v), std::abs(hi - v)) >= 0.05 * std::abs(v))) continue;
+        char b[160];
+        std::snprintf(b, sizeof b, "%s%s %.3g .. %.3g %s (%+.0f %% .. %+.0f %%)", moved.empty() ? "" : ", ",
+                      free[a]->name.c_str(), lo, hi, free[a]->factor.units.c_str(), 100.0 * (lo / v - 1.0),
+                      100.0 * (hi / v - 1.0));
+        moved += b;
+      }
+      if (moved.empty()) continue;
+      dep << "    " << free[f]->name << " " << fmt4(free[f]->factor.low) << " .. " << fmt4(free[f]->factor.high) << " "
+          << free[f]->factor.units << ": " << moved << "\n";
+    }
+    if (!dep.str().empty())
+      out << "  the active values hold with the fixed ones at their centres; with one at the ends of its range\n"
+          << "  they would be (the screening's linear model; calibration.json: depends_on, fixed_range_error):\n"
+          << dep.str();
   }
   for (std::size_t j = 0; j < free.size(); ++j)
     if (const char* end = screening.active[j] ? range_end(best.coded[j]) : nullptr)

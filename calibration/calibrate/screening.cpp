@@ -256,6 +256,14 @@ ScreeningResult run_screening(Evaluator& ev, const CalibrationSpec& spec) {
     s.reason[j] = "active: no effect reached the threshold " + short_number(spec.screening.min_effect) +
                   "; kept the largest (" + short_number(sel.norm[j]) + ")";
   }
+  std::vector<int> act;
+  for (int j = 0; j < k; ++j)
+    if (s.active[static_cast<std::size_t>(j)]) act.push_back(j);
+  const Eigen::MatrixXd C = doe::left_out_compensation(S, act);
+  s.dependence.assign(static_cast<std::size_t>(k), std::vector<double>(static_cast<std::size_t>(k), 0.0));
+  for (std::size_t a = 0; a < act.size(); ++a)
+    for (int j = 0; j < k; ++j)
+      s.dependence[static_cast<std::size_t>(act[a])][static_cast<std::size_t>(j)] = C(static_cast<Eigen::Index>(a), j);
   return s;
 }
 

@@ -48,6 +48,12 @@ struct ScreeningResult {
   // same selection chooses each parameter ([screening] bootstrap resamples; empty when 0).
   int bootstrap_resamples = 0;
   std::vector<double> bootstrap_fraction;
+  // What the calibrated values owe to the fixed parameters (doe::left_out_compensation on the same
+  // weighted effects): dependence[a][j], for active a and fixed j (free-parameter indices; zero
+  // elsewhere), is how far a moves, coded, per coded unit that j's truth lies from its centre
+  // (bond strength against its spread: a wider spread weakens the rock, so a higher strength
+  // gives the same targets). Linear model of the screening: a first-order estimate.
+  std::vector<std::vector<double>> dependence;
 };
 
 ScreeningResult run_screening(Evaluator& ev, const CalibrationSpec& spec);

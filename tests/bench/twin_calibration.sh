@@ -9,8 +9,10 @@
 # 2. The main job's spec (data/calibration/default.toml, only the data set changed) calibrates
 #    those records back (TESTS and STIFFNESS below change its plan and targets).
 # 3. The table: each parameter's truth, its recovered value, the calibration's standard error,
-#    the error in per cent and in standard errors. The issue asks the identifiable parameters
-#    back within 10 %.
+#    the error in per cent and in standard errors, and in the total error that adds the spread
+#    the fixed parameters' ranges put on each active value (the calibration's fixed_range_error:
+#    a parameter the screening fixed at its centre may sit anywhere in its range, and the active
+#    ones trade with it). The issue asks the identifiable parameters back within 10 %.
 #
 # Usage: bash tests/bench/twin_calibration.sh [BPMCAL_BINARY] [OUT_DIR] [LAB_SEED]   (from anywhere;
 #        LAB_SEED: the batch seed of the "lab" records, default 4242; SPEC=FILE in the environment:
@@ -80,7 +82,7 @@ sed -n '/^Calibrated/,/^  mass scale/p' "$out/calibrate.log"
 # Recovered values and standard errors from the calibration's table; truth from the record's
 # "Calibrated parameters" table (| name | value | standard error | unit |).
 echo
-printf '%-18s %12s %12s %10s %8s %8s\n' parameter truth recovered "std err" "error" "err/se"
+printf '%-18s %12s %12s %10s %8s %8s %10s %9s\n' parameter truth recovered "std err" "error" "err/se" "fixed rng" "err/total"
 awk -v truth="$out/truth.txt" '
   BEGIN {
     while ((getline l < truth) > 0) {
@@ -90,11 +92,15 @@ awk -v truth="$out/truth.txt" '
     }
   }
   /^  parameter/ { on = 1; next }
-  /^  mass scale/ { on = 0 }
+  /^  mass scale/ || /^  the active values/ || /^  note:/ { on = 0 }
   on && ($1 in t) {
-    # columns: name value unit std_error screening...
-    name = $1; val = $2; se = $4
+    # columns: name value unit std_error fixed_ranges screening...; total: both errors together
+    name = $1; val = $2; se = $4; fr = $5
     err = 100 * (val - t[name]) / t[name]
-    if (se == "-") printf "%-18s %12.4g %12.4g %10s %7.1f%% %8s  fixed\n", name, t[name], val, "-", err, "-"
-    else printf "%-18s %12.4g %12.4g %10.2g %7.1f%% %8.2f  active\n", name, t[name], val, se, err, (val - t[name]) / se
+    if (se == "-") printf "%-18s %12.4g %12.4g %10s %7.1f%% %8s %10s %9s  fixed\n", name, t[name], val, "-", err, "-", "-", "-"
+    else {
+      tot = (fr == "-") ? se : sqrt(se * se + fr * fr)
+      printf "%-18s %12.4g %12.4g %10.2g %7.1f%% %8.2f %10s %9.2f  active\n", name, t[name], val, se, err, (val - t[name]) / se, fr, (val - t[name]) / tot
+    }
   }' "$out/calibrate.log"
+

@@ -27,3 +27,40 @@ TEST_CASE("subset selection takes the largest column then the largest part the c
   CHECK(select_columns(S, 0.0, 2).chosen == std::vector<int>{0, 2});
   CHECK(select_columns(S, 5.0, 4).chosen.empty());
 }
+
+TEST_CASE("left-out compensation: how far the chosen parameters move to absorb a left-out one",
+          "[subset_selection]") {
+  // The matrix above, columns 0 and 2 chosen. Column 1 (a bond radius beside the bond strength,
+  // column 0) moves response 0 by half of column 0's effect: with it held at its centre and its
+  // truth at +1, column 0 must move by -0.5 to give the same response 0, and column 2 not at all;
+  // the 0.03 along response 2 that neither chosen column has stays unexplained.
+  Eigen::MatrixXd S(3, 4);
+  S << 2.0, 1.0, 0.1, 0.01,
+       0.0, 0.0, 0.4, 0.0,
+       0.0, 0.03, 0.0, 0.02;
+  const Eigen::MatrixXd C = left_out_compensation(S, {0, 2});
+  REQUIRE(C.rows() == 2);
+  REQUIRE(C.cols() == 4);
+  CHECK(C(0, 1) == Approx(-0.5));
+  CHECK(C(1, 1) == Approx(0.0).margin(1e-12));
+  CHECK(C(0, 3) == Approx(-0.005));
+  CHECK(C(1, 3) == Approx(0.0).margin(1e-12));
+  // Chosen columns compensate nothing.
+  CHECK(C(0, 0) == 0.0);
+  CHECK(C(1, 2) == 0.0);
+
+  // Over-determined: both chosen columns move two of three responses, the left-out one only the
+  // first. Normal equations by hand: [[2,1],[1,2]] c = -(1, 0), so c = (-2/3, 1/3), leaving the
+  // residual (1/3, -1/3, 1/3), orthogonal to both chosen columns.
+  Eigen::MatrixXd T(3, 3);
+  T << 1.0, 0.0, 1.0,
+       1.0, 1.0, 0.0,
+       0.0, 1.0, 0.0;
+  const Eigen::MatrixXd D = left_out_compensation(T, {0, 1});
+  CHECK(D(0, 2) == Approx(-2.0 / 3.0));
+  CHECK(D(1, 2) == Approx(1.0 / 3.0));
+  const Eigen::Vector3d residual = T.col(0) * D(0, 2) + T.col(1) * D(1, 2) + T.col(2);
+  CHECK(T.col(0).dot(residual) == Approx(0.0).margin(1e-12));
+  CHECK(T.col(1).dot(residual) == Approx(0.0).margin(1e-12));
+  CHECK(left_out_compensation(T, {}).size() == 0);
+}
