@@ -410,6 +410,21 @@ int run_calibration(CalibrationSpec spec, const CalibrationRunOptions& o, const 
   }
   w.end_array();
   w.member("note", refinement.note);
+  // Strongly correlated pairs: the combination a x b^exponent the data fix (parameter_ridge.hpp).
+  w.key("ridges").begin_array();
+  for (const auto& g : refinement.ridges) {
+    w.begin_object();
+    w.member("a", free[static_cast<std::size_t>(refinement.active[static_cast<std::size_t>(g.a)])]->name);
+    w.member("b", free[static_cast<std::size_t>(refinement.active[static_cast<std::size_t>(g.b)])]->name);
+    w.member("correlation", g.correlation);
+    w.member("exponent", g.exponent);
+    w.member("value", g.value);
+    w.member("relative_standard_error", g.relative_se);
+    w.member("relative_standard_error_a", g.relative_se_a);
+    w.member("relative_standard_error_b", g.relative_se_b);
+    w.end_object();
+  }
+  w.end_array();
   w.end_object();
   w.key("targets").begin_array();
   for (const auto& r : best.targets.rows) {
@@ -682,6 +697,17 @@ int run_calibration(CalibrationSpec spec, const CalibrationRunOptions& o, const 
     std::snprintf(line, sizeof line, "  %-19s %-15s %-10s %-13s %s%s%s%s\n", free[j]->name.c_str(), value, error, ranges,
                   screening.active[j] ? "active" : "fixed by screening", end ? ", at the " : "", end ? end : "",
                   end ? " end of its range" : "");
+    out << line;
+  }
+  for (const auto& g : refinement.ridges) {
+    const std::string& a = free[static_cast<std::size_t>(refinement.active[static_cast<std::size_t>(g.a)])]->name;
+    const std::string& b = free[static_cast<std::size_t>(refinement.active[static_cast<std::size_t>(g.b)])]->name;
+    char line[320];
+    std::snprintf(line, sizeof line,
+                  "  ridge: %s and %s (correlation %+.2f): the data fix %s x %s^%.3g = %.4g within %.1f %%, each alone "
+                  "only within %.0f %% and %.0f %% (one standard error)\n",
+                  a.c_str(), b.c_str(), g.correlation, a.c_str(), b.c_str(), g.exponent, g.value, 100.0 * g.relative_se,
+                  100.0 * g.relative_se_a, 100.0 * g.relative_se_b);
     out << line;
   }
   // What the fixed parameters' centres hold up: where the active values would be with a fixed one

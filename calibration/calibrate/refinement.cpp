@@ -178,6 +178,7 @@ void compute_covariance(Evaluator& ev, const CalibrationSpec& spec, const Evalua
     rr.covariance_ok = true;
     const auto free = spec.free_parameters();
     rr.correlation.assign(static_cast<std::size_t>(p), std::vector<double>(static_cast<std::size_t>(p), 0.0));
+    std::vector<double> values;
     for (int i = 0; i < p; ++i) {
       const double var = c[static_cast<std::size_t>(i * p + i)];
       const double se = var > 0 ? std::sqrt(var) : 0.0;
@@ -187,6 +188,7 @@ void compute_covariance(Evaluator& ev, const CalibrationSpec& spec, const Evalua
       const double dv = f.scale == doe::Scale::log ? v * 0.5 * (std::log(f.high) - std::log(f.low))
                                                    : 0.5 * (f.high - f.low);
       rr.se_natural.push_back(se * dv);
+      values.push_back(v);
       rr.identifiable.push_back(var > 0 && se < 1.0);
       for (int j = 0; j < p; ++j) {
         const double vi = c[static_cast<std::size_t>(i * p + i)], vj = c[static_cast<std::size_t>(j * p + j)];
@@ -194,6 +196,7 @@ void compute_covariance(Evaluator& ev, const CalibrationSpec& spec, const Evalua
             vi > 0 && vj > 0 ? c[static_cast<std::size_t>(i * p + j)] / std::sqrt(vi * vj) : 0.0;
       }
     }
+    rr.ridges = parameter_ridges(values, rr.se_natural, rr.correlation);
   } else {
     rr.note = "the covariance could not be computed (the Jacobian is rank deficient): the targets do not "
               "determine every active parameter";

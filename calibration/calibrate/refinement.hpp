@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "calibration/calibrate/evaluator.hpp"
+#include "calibration/calibrate/parameter_ridge.hpp"
 
 namespace bpmcal::calib {
 
@@ -28,6 +29,7 @@ struct RefinementResult {
   std::vector<double> se_natural;   // per active parameter (SI)
   std::vector<std::vector<double>> correlation;  // active x active
   std::vector<bool> identifiable;   // per active parameter
+  std::vector<ParameterRidge> ridges;  // correlated pairs (|r| >= 0.9): the combination the data fix; indices into active
   std::string note;
 };
 

@@ -102,5 +102,25 @@ awk -v truth="$out/truth.txt" '
       tot = (fr == "-") ? se : sqrt(se * se + fr * fr)
       printf "%-18s %12.4g %12.4g %10.2g %7.1f%% %8.2f %10s %9.2f  active\n", name, t[name], val, se, err, (val - t[name]) / se, fr, (val - t[name]) / tot
     }
+  }
+  # "  ridge: A and B (correlation R): the data fix A x B^E = V within S %, ...": the combination
+  # the calibration says the data fix, against the same combination of the truths.
+  /^  ridge:/ {
+    a = $2; b = $4; e = ""; v = ""; rs = ""
+    for (i = 1; i <= NF; ++i) {
+      if ($i ~ /\^/) { split($i, q, "^"); e = q[2] }
+      if ($i == "=") v = $(i + 1)
+      if ($i == "within" && rs == "") rs = $(i + 1)
+    }
+    if ((a in t) && (b in t) && e != "") {
+      tv = t[a] * t[b] ^ e
+      ridge[++nr] = sprintf("%-40s %12.4g %12.4g %7.1f%% %8s%%", a " x " b "^" e, tv, v, 100 * (v / tv - 1), rs)
+    }
+  }
+  END {
+    if (nr > 0) {
+      printf "\n%-40s %12s %12s %8s %9s\n", "ridge (the combination the data fix)", "truth", "recovered", "error", "rel se"
+      for (i = 1; i <= nr; ++i) print ridge[i]
+    }
   }' "$out/calibrate.log"
 
