@@ -23,6 +23,10 @@ double to_natural(const Factor& f, double x) {
   return 0.5 * (f.high + f.low) + 0.5 * x * (f.high - f.low);
 }
 
+double natural_per_coded(const Factor& f, double natural) {
+  return f.scale == Scale::log ? natural * 0.5 * (std::log(f.high) - std::log(f.low)) : 0.5 * (f.high - f.low);
+}
+
 void validate(const Factor& f) {
   if (f.name.empty()) throw std::invalid_argument("factor name must not be empty");
   if (!std::isfinite(f.low) || !std::isfinite(f.high))

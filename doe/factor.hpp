@@ -23,6 +23,9 @@ struct Factor {
 
 double to_coded(const Factor& f, double natural);
 double to_natural(const Factor& f, double coded);
+// d(natural)/d(coded) at a natural value: (high - low) / 2, or v (ln high - ln low) / 2 on the
+// log scale (for carrying a coded standard error or shift into natural units).
+double natural_per_coded(const Factor& f, double natural);
 
 // Throws std::invalid_argument naming the rule broken (low < high, log needs low > 0, ...).
 void validate(const Factor& f);

@@ -45,11 +45,6 @@ const char* range_end(double coded) {
 
 std::string num(double v) { return std::isfinite(v) ? format_number(v) : std::string("nan"); }
 
-// d(natural)/d(coded) of a factor at a natural value (the refinement's conversion of standard errors).
-double natural_per_coded(const doe::Factor& f, double value) {
-  return f.scale == doe::Scale::log ? value * 0.5 * (std::log(f.high) - std::log(f.low)) : 0.5 * (f.high - f.low);
-}
-
 // The spread an active parameter owes to the fixed ones: each fixed parameter's truth taken as
 // uniform over its range (variance 1/3 in coded units), moving the active one by its screening
 // dependence (ScreeningResult::dependence), the contributions independent. Natural units.
@@ -61,7 +56,7 @@ double fixed_range_error(const ScreeningResult& s, const std::vector<const Calib
     const double d = s.dependence[a][j];
     var += d * d / 3.0;
   }
-  return std::sqrt(var) * natural_per_coded(free[a]->factor, value);
+  return std::sqrt(var) * doe::natural_per_coded(free[a]->factor, value);
 }
 std::string fmt4(double v) {
   char b[32];

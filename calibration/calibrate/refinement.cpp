@@ -185,9 +185,7 @@ void compute_covariance(Evaluator& ev, const CalibrationSpec& spec, const Evalua
       rr.se_coded.push_back(se);
       const doe::Factor& f = free[static_cast<std::size_t>(active[static_cast<std::size_t>(i)])]->factor;
       const double v = doe::to_natural(f, u[static_cast<std::size_t>(i)]);
-      const double dv = f.scale == doe::Scale::log ? v * 0.5 * (std::log(f.high) - std::log(f.low))
-                                                   : 0.5 * (f.high - f.low);
-      rr.se_natural.push_back(se * dv);
+      rr.se_natural.push_back(se * doe::natural_per_coded(f, v));
       values.push_back(v);
       rr.identifiable.push_back(var > 0 && se < 1.0);
       for (int j = 0; j < p; ++j) {

@@ -176,6 +176,12 @@ TEST_CASE("coding between natural and coded units, linear and log", "[coding]") 
   CHECK(to_natural(lg, 0.5) == Approx(std::pow(10.0, 10.5)).epsilon(1e-12));
   CHECK(to_coded(lg, 1e11) == Approx(1.0).epsilon(1e-12));
   for (double x : {-1.7, -1.0, 0.3, 1.0}) CHECK(to_coded(lg, to_natural(lg, x)) == Approx(x).margin(1e-12));
+  // The slope of the coding against a central difference of to_natural.
+  for (const Factor* f : {&lin, &lg})
+    for (double x : {-0.6, 0.0, 0.8}) {
+      const double h = 1e-5, v = to_natural(*f, x);
+      CHECK(natural_per_coded(*f, v) == Approx((to_natural(*f, x + h) - to_natural(*f, x - h)) / (2 * h)).epsilon(1e-8));
+    }
   Factor bad{"x", 0.0, 1.0, "", Scale::log, 2};
   CHECK_THROWS(validate(bad));
 }
