@@ -426,7 +426,23 @@ CampaignView read_campaign(const fs::path& folder) {
       v.validation_objective = r.number(o, "validation_objective", at);
       v.pooled_objective = r.number(o, "pooled_objective", at);
       v.chosen = r.boolean(o, "chosen", at);
+      if (o.find("model")) v.model = r.integer(o, "model", at);
       c.validation.push_back(std::move(v));
+    }
+    if (va->find("models")) {
+      const JsonValue& ms = r.array(*va, "models", V);
+      for (std::size_t i = 0; i < ms.items.size(); ++i) {
+        const std::string at = Reader::index("validation.models", i);
+        const JsonValue& o = r.typed(ms.items[i], Type::object, at);
+        CampaignView::ModelView m;
+        const JsonValue& names = r.array(o, "active", at);
+        for (std::size_t j = 0; j < names.items.size(); ++j)
+          m.active.push_back(r.typed(names.items[j], Type::string, Reader::index(at + ".active", j)).text);
+        m.bootstrap_fraction = r.number(o, "bootstrap_fraction", at);
+        m.best_pooled_objective = r.number(o, "best_pooled_objective", at);
+        m.chosen = r.boolean(o, "chosen", at);
+        c.models.push_back(std::move(m));
+      }
     }
     if (doc.find("tests_behind_targets")) c.tests_behind_targets = r.integer(doc, "tests_behind_targets", "");
   }

@@ -399,12 +399,32 @@ void add_campaign_search(HtmlReport& r, const CampaignView& c) {
     t.caption = "Stage 4: the candidates' objectives Σ w r² on the plan's rocks, on the validation rocks, and pooled.";
     t.columns = {{"Evaluation", "", true}, {"Stage", "", false},  {"Plan's rocks", "", true},
                  {"Other rocks", "", true}, {"Pooled", "", true}, {"Chosen", "", false}};
+    const bool several = c.models.size() > 1;
+    if (several) t.columns.insert(t.columns.begin() + 2, {"Model", "", true});
     for (const auto& v : c.validation) {
-      t.rows.push_back({std::to_string(v.evaluation), v.stage, fmt(v.plan_objective, 4), fmt(v.validation_objective, 4),
-                        fmt(v.pooled_objective, 4), v.chosen ? "yes" : "no"});
+      std::vector<std::string> row = {std::to_string(v.evaluation), v.stage, fmt(v.plan_objective, 4),
+                                      fmt(v.validation_objective, 4), fmt(v.pooled_objective, 4), v.chosen ? "yes" : "no"};
+      if (several) row.insert(row.begin() + 2, std::to_string(v.model + 1));
+      t.rows.push_back(std::move(row));
       t.row_classes.push_back(v.chosen ? "best" : "");
     }
     r.table(t);
+    if (several) {
+      // Model selection on the pooled rocks among the bootstrap's active sets.
+      Table mt;
+      mt.caption = "The models fitted: active sets the screening's bootstrap chose (model 1: the choice on all the "
+                   "rocks), each fitted with its own budget; the result is the best candidate on the pooled rocks.";
+      mt.columns = {{"Model", "", true}, {"Active parameters", "", false}, {"Bootstrap resamples", "%", true},
+                    {"Best pooled objective", "", true}, {"Chosen", "", false}};
+      for (std::size_t m = 0; m < c.models.size(); ++m) {
+        std::string names;
+        for (const auto& a : c.models[m].active) names += (names.empty() ? "" : ", ") + a;
+        mt.rows.push_back({std::to_string(m + 1), names, fmt(100.0 * c.models[m].bootstrap_fraction, 3),
+                           fmt(c.models[m].best_pooled_objective, 4), c.models[m].chosen ? "yes" : "no"});
+        mt.row_classes.push_back(c.models[m].chosen ? "best" : "");
+      }
+      r.table(mt);
+    }
   }
 
   const auto obj = objective_surface_figure(c);

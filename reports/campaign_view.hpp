@@ -112,7 +112,15 @@ struct CampaignView {
     std::string stage;
     double plan_objective = 0, validation_objective = 0, pooled_objective = 0;
     bool chosen = false;
+    int model = 0;  // index into models
   };
+  // The active sets fitted ([screening] models; one unless the spec asks for more).
+  struct ModelView {
+    std::vector<std::string> active;
+    double bootstrap_fraction = 0, best_pooled_objective = 0;
+    bool chosen = false;
+  };
+  std::vector<ModelView> models;
   bool validation_ran = false;
   int validation_tests = 0;
   int tests_behind_targets = 0;  // 0: the plan's tests

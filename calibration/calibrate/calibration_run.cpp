@@ -45,6 +45,14 @@ const char* range_end(double coded) {
 
 std::string num(double v) { return std::isfinite(v) ? format_number(v) : std::string("nan"); }
 
+// A model's best candidate on the pooled rocks (stage 4), NaN when it had none.
+double model_best_pooled(const ValidationResult& v, int m) {
+  double b = kNaN;
+  for (const auto& c : v.candidates)
+    if (c.model == m && !(c.pooled_objective >= b)) b = c.pooled_objective;
+  return b;
+}
+
 // The spread an active parameter owes to the fixed ones: each fixed parameter's truth taken as
 // uniform over its range (variance 1/3 in coded units), moving the active one by its screening
 // dependence (ScreeningResult::dependence), the contributions independent. Natural units.
@@ -245,15 +253,33 @@ int run_calibration(CalibrationSpec spec, const CalibrationRunOptions& o, const 
     out.flush();
   }
 
-  // --- The three stages. ---
-  const ScreeningResult screening = run_screening(ev, spec);
-  ev.fix_inactive(screening.active);  // the later stages, and the result, keep them at their centre
-  int active_count = 0;
-  for (bool a : screening.active) active_count += a ? 1 : 0;
-  const int reserve = refinement_evaluations(active_count, spec.refinement);
-  const FittingResult fitting = run_fitting(ev, spec, screening, reserve);
-  RefinementResult refinement = run_refinement(ev, spec, fitting.active);
-  const ValidationResult validation = run_validation(ev, spec);
+  // --- The stages. ---
+  const ScreeningResult screened = run_screening(ev, spec);
+  // The models to fit: the screening's active set, and with [screening] models > 1 the
+  // bootstrap's next most frequent sets, each with the budget the first has after screening.
+  std::vector<std::vector<bool>> models = screened.models;
+  if (models.empty()) models.push_back(screened.active);
+  const int after_screening = ev.budget_left();
+  std::vector<FittingResult> fittings;
+  std::vector<RefinementResult> refinements;
+  for (std::size_t m = 0; m < models.size(); ++m) {
+    if (m > 0) {
+      ev.add_budget(after_screening - ev.budget_left());
+      ev.planned += after_screening;
+    }
+    ev.fix_inactive(models[m]);  // the later stages, and the result, keep the others at their centre
+    int active_count = 0;
+    for (bool a : models[m]) active_count += a ? 1 : 0;
+    const int reserve = refinement_evaluations(active_count, spec.refinement);
+    fittings.push_back(run_fitting(ev, spec, screening_for_model(screened, m, spec), reserve));
+    refinements.push_back(run_refinement(ev, spec, fittings.back().active));
+  }
+  if (models.size() > 1) ev.planned += validation_runs(spec, static_cast<int>(models.size())) - validation_runs(spec);
+  const ValidationResult validation = run_validation(ev, spec, models);
+  const std::size_t chosen_model = static_cast<std::size_t>(validation.chosen_model);
+  const ScreeningResult screening = screening_for_model(screened, chosen_model, spec);
+  const FittingResult& fitting = fittings[chosen_model];
+  RefinementResult refinement = refinements[chosen_model];
   const EvaluationResult best = validation.chosen;
   compute_covariance(ev, spec, best, refinement);
   if (!o.quiet && mpi.root() && tty) std::fprintf(stderr, "\n");
@@ -499,6 +525,16 @@ int run_calibration(CalibrationSpec spec, const CalibrationRunOptions& o, const 
   }
   w.end_object();
   w.member("bootstrap_resamples", screening.bootstrap_resamples);
+  w.key("bootstrap_sets").begin_array();
+  for (const auto& [set, n] : screening.bootstrap_sets) {
+    w.begin_object();
+    w.key("active").begin_array();
+    for (int j : set) w.value(free[static_cast<std::size_t>(j)]->name);
+    w.end_array();
+    w.member("fraction", static_cast<double>(n) / std::max(1, screening.bootstrap_resamples));
+    w.end_object();
+  }
+  w.end_array();
   w.end_object();
   w.key("fitting").begin_object();
   w.member("direct_search", fitting.direct);
@@ -551,6 +587,22 @@ int run_calibration(CalibrationSpec spec, const CalibrationRunOptions& o, const 
     w.member("validation_objective", c.validation_objective);
     w.member("pooled_objective", c.pooled_objective);
     w.member("chosen", c.chosen);
+    w.member("model", c.model);
+    w.end_object();
+  }
+  w.end_array();
+  // The models fitted ([screening] models): each one's active set, how often the bootstrap
+  // chose it, and its best candidate on the pooled rocks.
+  w.key("models").begin_array();
+  for (std::size_t m = 0; m < models.size(); ++m) {
+    w.begin_object();
+    w.key("active").begin_array();
+    for (std::size_t j = 0; j < models[m].size(); ++j)
+      if (models[m][j]) w.value(free[j]->name);
+    w.end_array();
+    w.member("bootstrap_fraction", m < screened.model_fraction.size() ? screened.model_fraction[m] : kNaN);
+    w.member("best_pooled_objective", model_best_pooled(validation, static_cast<int>(m)));
+    w.member("chosen", m == chosen_model);
     w.end_object();
   }
   w.end_array();
@@ -661,7 +713,22 @@ int run_calibration(CalibrationSpec spec, const CalibrationRunOptions& o, const 
     out << " on " << best.outcomes.size() << " rocks: the best of " << validation.candidates.size()
         << " candidates re-run on " << validation.tests << " other rocks (validation seed " << validation.seed
         << "), achieved targets of both";
-  out << "\n\n";
+  out << "\n";
+  if (models.size() > 1) {
+    // Model selection on the pooled rocks: the active sets fitted and the best of each.
+    out << "  models fitted (active sets of the screening's bootstrap; the result is the best on the pooled rocks):\n";
+    for (std::size_t m = 0; m < models.size(); ++m) {
+      std::string names;
+      for (std::size_t j = 0; j < models[m].size(); ++j)
+        if (models[m][j]) names += (names.empty() ? "" : ", ") + free[j]->name;
+      char line[320];
+      std::snprintf(line, sizeof line, "    {%s}: %s of resamples, best pooled objective %s%s\n", names.c_str(),
+                    (fmt4(100.0 * screened.model_fraction[m]) + " %").c_str(), fmt4(model_best_pooled(validation, static_cast<int>(m))).c_str(),
+                    m == chosen_model ? "  <- chosen" : m == 0 ? "  (the screening's choice)" : "");
+      out << line;
+    }
+  }
+  out << "\n";
   out << "  target               measured     achieved   error\n";
   for (const auto& r : best.targets.rows) {
     const Shown s = shown(r.kind);
@@ -744,7 +811,7 @@ int run_calibration(CalibrationSpec spec, const CalibrationRunOptions& o, const 
     if (!(f > 0.2 && f < 0.8)) continue;
     char pct[16];
     std::snprintf(pct, sizeof pct, "%.0f", 100.0 * (screening.active[j] ? 1.0 - f : f));
-    out << "  note: the screening " << (screening.active[j] ? "freed " : "fixed ") << free[j]->name << ", yet "
+    out << "  note: the result " << (screening.active[j] ? "frees " : "fixes ") << free[j]->name << ", yet the screening "
         << (screening.active[j] ? "fixes" : "frees") << " it in " << pct << " % of " << screening.bootstrap_resamples
         << " bootstrap resamples of the rocks: a decision of these rocks more than of the data;"
         << (screening.active[j] ? " its value may trade with another's"

@@ -303,7 +303,8 @@ CalibrationSpec read_calibration_spec(const fs::path& path) {
   }
 
   if (const toml::table* t = rd.table(root, "screening")) {
-    io::reject_unknown_keys(s.file, *t, "screening.", {"enabled", "center_points", "alpha", "min_effect", "max_active", "bootstrap"});
+    io::reject_unknown_keys(s.file, *t, "screening.", {"enabled", "center_points", "alpha", "min_effect", "max_active", "bootstrap",
+                                                          "models", "model_fraction"});
     rd.boolean(*t, "enabled", "screening.", s.screening.enabled);
     rd.integer(*t, "center_points", "screening.", s.screening.center_points, 0);
     if (rd.number(*t, "alpha", "screening.", s.screening.alpha) &&
@@ -313,7 +314,13 @@ CalibrationSpec read_calibration_spec(const fs::path& path) {
       rd.fail(t->get("min_effect"), "screening.min_effect", "expected a non-negative effect (weighted residual)");
     rd.integer(*t, "max_active", "screening.", s.screening.max_active, 0);
     rd.integer(*t, "bootstrap", "screening.", s.screening.bootstrap, 0);
+    rd.integer(*t, "models", "screening.", s.screening.models, 1);
+    if (rd.number(*t, "model_fraction", "screening.", s.screening.model_fraction) &&
+        !(s.screening.model_fraction > 0.0 && s.screening.model_fraction <= 1.0))
+      rd.fail(t->get("model_fraction"), "screening.model_fraction", "expected a fraction of the resamples in (0, 1]");
   }
+  if (s.screening.models > 1 && s.screening.bootstrap <= 0)
+    rd.fail(root.get("screening"), "screening.models", "more than one model needs the bootstrap (screening.bootstrap > 0)");
   if (const toml::table* t = rd.table(root, "fitting")) {
     io::reject_unknown_keys(s.file, *t, "fitting.", {"lhs_runs", "max_iterations", "trust_shrink", "tolerance", "min_r2"});
     rd.integer(*t, "lhs_runs", "fitting.", s.fitting.lhs_runs, 0);

@@ -43,6 +43,13 @@ struct ScreeningOptions {
   double min_effect = 0.1;
   int max_active = 0;     // at most this many active; 0: as many as there are targets
   int bootstrap = 200;    // resamples of the rocks for the decision's stability (0: off)
+  // Model selection on other rocks: besides the active set chosen on all the rocks, the most
+  // frequent other sets of the bootstrap (each chosen in at least model_fraction of the
+  // resamples) are fitted too, up to `models` sets in all; each gets the budget the first one
+  // has after the screening, and stage 4 chooses among all their candidates (validation.hpp).
+  // 1: the screening's set only.
+  int models = 1;
+  double model_fraction = 0.1;
 };
 
 struct FittingOptions {

@@ -80,7 +80,11 @@ public:
   // corner with a lower objective is a point of another model (its inactive parameters at
   // extremes): starting there made the twin experiment fit sigma_c 66 % low to compensate.
   void fix_inactive(const std::vector<bool>& active) { active_ = active; }
-  int budget_left() const { return spec_.budget - static_cast<int>(history_.size()); }
+  int budget_left() const { return spec_.budget + extra_budget_ - static_cast<int>(history_.size()); }
+  // More evaluations for the next model's stages ([screening] models).
+  void add_budget(int n) { extra_budget_ += n; }
+  // The active set of fix_inactive (empty before it).
+  const std::vector<bool>& active() const { return active_; }
   const std::vector<BatchTest>& plan() const { return tests_; }
   const std::vector<BatchTest>& validation_plan() const { return validation_tests_; }
   const BatchPlan& batch_plan() const { return plan_; }
@@ -111,6 +115,7 @@ private:
   std::vector<bool> active_;  // empty: every parameter free (before screening ends)
   int simulated_ = 0;
   int simulated_beds_ = 0;
+  int extra_budget_ = 0;
 };
 
 // The bed test of material `mp` against the lab record, with the spec's setup (the CLI and the

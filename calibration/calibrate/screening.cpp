@@ -74,11 +74,30 @@ Eigen::MatrixXd weighted_effects(const doe::Design& d, const std::vector<TargetE
   return S;
 }
 
+std::vector<int> act_indices(const std::vector<bool>& active) {
+  std::vector<int> a;
+  for (std::size_t j = 0; j < active.size(); ++j)
+    if (active[j]) a.push_back(static_cast<int>(j));
+  return a;
+}
+
+// ScreeningResult::dependence for an active set: doe::left_out_compensation, spread to k x k.
+std::vector<std::vector<double>> dependence_of(const Eigen::MatrixXd& S, const std::vector<bool>& active) {
+  const auto k = active.size();
+  const std::vector<int> act = act_indices(active);
+  std::vector<std::vector<double>> d(k, std::vector<double>(k, 0.0));
+  if (S.cols() != static_cast<Eigen::Index>(k)) return d;
+  const Eigen::MatrixXd C = doe::left_out_compensation(S, act);
+  for (std::size_t a = 0; a < act.size(); ++a)
+    for (std::size_t j = 0; j < k; ++j) d[static_cast<std::size_t>(act[a])][j] = C(static_cast<Eigen::Index>(a), static_cast<Eigen::Index>(j));
+  return d;
+}
+
 }  // namespace
 
 std::vector<double> screening_bootstrap(const doe::Design& design, const std::vector<EvaluationResult>& runs,
                                         const StrengthSample& measured, const CalibrationSpec& spec, int resamples,
-                                        std::uint64_t seed) {
+                                        std::uint64_t seed, std::vector<std::pair<std::vector<int>, int>>* sets) {
   const int k = design.k;
   std::vector<double> fraction(static_cast<std::size_t>(k), 0.0);
   if (resamples <= 0 || runs.empty()) return fraction;
@@ -107,7 +126,20 @@ std::vector<double> screening_bootstrap(const doe::Design& design, const std::ve
     const int cap = spec.screening.max_active > 0 ? spec.screening.max_active : static_cast<int>(S.rows());
     const doe::SubsetSelection sel = doe::select_columns(S, spec.screening.min_effect, std::max(cap, 1));
     for (int j : sel.chosen) ++count[static_cast<std::size_t>(j)];
+    if (sets) {
+      std::vector<int> key = sel.chosen;
+      std::sort(key.begin(), key.end());
+      auto it = std::find_if(sets->begin(), sets->end(), [&](const auto& e) { return e.first == key; });
+      if (it == sets->end()) sets->emplace_back(key, 1);
+      else ++it->second;
+    }
   }
+  if (sets)
+    std::stable_sort(sets->begin(), sets->end(), [](const auto& a, const auto& b) {
+      if (a.second != b.second) return a.second > b.second;
+      if (a.first.size() != b.first.size()) return a.first.size() < b.first.size();
+      return a.first < b.first;
+    });
   for (int j = 0; j < k; ++j) fraction[static_cast<std::size_t>(j)] = static_cast<double>(count[static_cast<std::size_t>(j)]) / resamples;
   return fraction;
 }
@@ -215,7 +247,7 @@ ScreeningResult run_screening(Evaluator& ev, const CalibrationSpec& spec) {
   const doe::SubsetSelection sel = doe::select_columns(S, spec.screening.min_effect, std::max(cap, 1));
   s.bootstrap_resamples = spec.screening.bootstrap;
   s.bootstrap_fraction = screening_bootstrap(s.design, runs, ev.measured(), spec, spec.screening.bootstrap,
-                                             spec.seed ^ 0x9e3779b97f4a7c15ULL);
+                                             spec.seed ^ 0x9e3779b97f4a7c15ULL, &s.bootstrap_sets);
   s.unique_effect = sel.unique;
   s.total_effect = sel.norm;
   s.active.assign(static_cast<std::size_t>(k), false);
@@ -256,15 +288,58 @@ ScreeningResult run_screening(Evaluator& ev, const CalibrationSpec& spec) {
     s.reason[j] = "active: no effect reached the threshold " + short_number(spec.screening.min_effect) +
                   "; kept the largest (" + short_number(sel.norm[j]) + ")";
   }
-  std::vector<int> act;
-  for (int j = 0; j < k; ++j)
-    if (s.active[static_cast<std::size_t>(j)]) act.push_back(j);
-  const Eigen::MatrixXd C = doe::left_out_compensation(S, act);
-  s.dependence.assign(static_cast<std::size_t>(k), std::vector<double>(static_cast<std::size_t>(k), 0.0));
-  for (std::size_t a = 0; a < act.size(); ++a)
-    for (int j = 0; j < k; ++j)
-      s.dependence[static_cast<std::size_t>(act[a])][static_cast<std::size_t>(j)] = C(static_cast<Eigen::Index>(a), j);
+  s.weighted = S;
+  s.dependence = dependence_of(S, s.active);
+  s.models.push_back(s.active);
+  s.model_fraction.push_back(0.0);
+  for (const auto& [set, n] : s.bootstrap_sets)
+    if (set == std::vector<int>(act_indices(s.active))) s.model_fraction[0] = static_cast<double>(n) / s.bootstrap_resamples;
+  for (const auto& [set, n] : s.bootstrap_sets) {
+    if (static_cast<int>(s.models.size()) >= spec.screening.models) break;
+    const double f = static_cast<double>(n) / s.bootstrap_resamples;
+    if (set.empty() || set == act_indices(s.active) || !(f >= spec.screening.model_fraction)) continue;
+    std::vector<bool> m(static_cast<std::size_t>(k), false);
+    for (int j : set) m[static_cast<std::size_t>(j)] = true;
+    s.models.push_back(m);
+    s.model_fraction.push_back(f);
+  }
   return s;
+}
+
+ScreeningResult screening_for_model(const ScreeningResult& s, std::size_t m, const CalibrationSpec& spec) {
+  if (m == 0 || m >= s.models.size()) return s;
+  ScreeningResult r = s;
+  r.active = s.models[m];
+  const auto free = spec.free_parameters();
+  const auto k = static_cast<int>(r.active.size());
+  const std::vector<int> act = act_indices(r.active);
+  std::string names;
+  for (int j : act) names += (names.empty() ? "" : ", ") + free[static_cast<std::size_t>(j)]->name;
+  const std::string model = "the bootstrap's other model {" + names + "} (chosen in " +
+                            short_number(100.0 * s.model_fraction[m]) + " % of " +
+                            std::to_string(s.bootstrap_resamples) + " resamples), best on the validation rocks";
+  for (int j = 0; j < k; ++j) {
+    const auto jj = static_cast<std::size_t>(j);
+    // The part of j's column that the model's other active parameters do not explain.
+    std::vector<int> others;
+    for (int a : act)
+      if (a != j) others.push_back(a);
+    const Eigen::MatrixXd C = doe::left_out_compensation(s.weighted, others);
+    Eigen::VectorXd rest = s.weighted.col(j);
+    for (std::size_t a = 0; a < others.size(); ++a) rest += s.weighted.col(others[a]) * C(static_cast<Eigen::Index>(a), j);
+    r.unique_effect[jj] = rest.norm();
+    std::ostringstream os;
+    if (r.active[jj]) os << "active in " << model;
+    else
+      os << "fixed at the centre " << short_number(doe::to_natural(free[jj]->factor, 0.0)) << " "
+         << free[jj]->factor.units << " in " << model;
+    os << ": its effect on the weighted residuals is " << short_number(s.total_effect[jj]) << ", "
+       << short_number(r.unique_effect[jj]) << " of it not explained by the model's "
+       << (r.active[jj] ? "other active parameters" : "active parameters");
+    r.reason[jj] = os.str();
+  }
+  r.dependence = dependence_of(s.weighted, r.active);
+  return r;
 }
 
 }  // namespace bpmcal::calib

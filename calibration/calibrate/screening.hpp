@@ -48,15 +48,26 @@ struct ScreeningResult {
   // same selection chooses each parameter ([screening] bootstrap resamples; empty when 0).
   int bootstrap_resamples = 0;
   std::vector<double> bootstrap_fraction;
+  std::vector<std::pair<std::vector<int>, int>> bootstrap_sets;  // active sets chosen, and how often
   // What the calibrated values owe to the fixed parameters (doe::left_out_compensation on the same
   // weighted effects): dependence[a][j], for active a and fixed j (free-parameter indices; zero
   // elsewhere), is how far a moves, coded, per coded unit that j's truth lies from its centre
   // (bond strength against its spread: a wider spread weakens the rock, so a higher strength
   // gives the same targets). Linear model of the screening: a first-order estimate.
   std::vector<std::vector<double>> dependence;
+  // The sensitivity matrix of the decision: sqrt(w_t) x main effect, targets x free parameters.
+  Eigen::MatrixXd weighted;
+  // The models to fit ([screening] models): models[0] is `active`, the others the bootstrap's
+  // most frequent other sets; model_fraction[m]: the fraction of resamples that chose each.
+  std::vector<std::vector<bool>> models;
+  std::vector<double> model_fraction;
 };
 
 ScreeningResult run_screening(Evaluator& ev, const CalibrationSpec& spec);
+
+// The screening result as model m would have it: its active set, reasons that say so, the
+// unexplained effects and the dependence recomputed for that set. Model 0 is `s` itself.
+ScreeningResult screening_for_model(const ScreeningResult& s, std::size_t m, const CalibrationSpec& spec);
 
 // Is the screening's decision a property of the rocks or of the parameters? The runs' rocks are
 // resampled with replacement (Efron & Tibshirani 1993), the same resample in every run so that
@@ -65,8 +76,11 @@ ScreeningResult run_screening(Evaluator& ev, const CalibrationSpec& spec);
 // `resamples` in which it was chosen. A parameter chosen in, say, 20-80 % is a coin flip of the
 // plan's rocks: fixing it may bias the others (the twin experiment's failure, README). No
 // simulation: the runs' stored outcomes only. Deterministic for a seed.
+// With `sets`, also every active set the resamples chose (sorted parameter indices) and how
+// many resamples chose it, the most frequent first (ties: the smaller set, then lexicographic).
 std::vector<double> screening_bootstrap(const doe::Design& design, const std::vector<EvaluationResult>& runs,
                                         const StrengthSample& measured, const CalibrationSpec& spec, int resamples,
-                                        std::uint64_t seed);
+                                        std::uint64_t seed,
+                                        std::vector<std::pair<std::vector<int>, int>>* sets = nullptr);
 
 }  // namespace bpmcal::calib

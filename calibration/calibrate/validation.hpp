@@ -30,6 +30,7 @@ struct ValidationCandidate {
   double validation_objective = 0.0;  // on the validation rocks alone
   double pooled_objective = 0.0;      // on both: the choice
   bool chosen = false;
+  int model = 0;                      // index into the models (ScreeningResult::models)
 };
 
 struct ValidationResult {
@@ -38,13 +39,22 @@ struct ValidationResult {
   std::uint64_t seed = 0;
   std::vector<ValidationCandidate> candidates;  // in the order of their plan objective
   EvaluationResult chosen;            // pooled outcomes and targets when ran, else ev.best()
+  int chosen_model = 0;
 };
 
 // Evaluations this stage runs (for the progress line): one validation run per candidate.
 int validation_runs(const CalibrationSpec& spec);
 
+// Evaluations this stage runs with several models: the candidates of each.
+int validation_runs(const CalibrationSpec& spec, int models);
+
 // The result of the campaign. Without candidates (spec.validation.candidates = 0) it is the
 // lowest objective of the plan (ev.best()). A tie goes to the lower plan objective.
-ValidationResult run_validation(Evaluator& ev, const CalibrationSpec& spec);
+// With `models` (active sets, ScreeningResult::models), the candidates are the best of each
+// model's subspace, model by model, less the evaluations an earlier model took (a point in
+// several subspaces, the centre, is a candidate once); the evaluator is left fixed to the
+// chosen model (Evaluator::fix_inactive).
+ValidationResult run_validation(Evaluator& ev, const CalibrationSpec& spec,
+                                const std::vector<std::vector<bool>>& models = {});
 
 }  // namespace bpmcal::calib

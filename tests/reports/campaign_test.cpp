@@ -361,3 +361,34 @@ TEST_CASE("campaign reader: stage 4's candidates are read and tabled, the chosen
   // The fixture without stage 4 reads as before.
   CHECK_FALSE(read_campaign(kFixture).validation_ran);
 }
+
+TEST_CASE("campaign reader: several models are read, each candidate's model column and the models table") {
+  test::TempDir dir("campaign_models");
+  const fs::path d = mutated(dir.path / "c", "\"history\": [",
+                             "\"validation\": {\"ran\": true, \"tests_per_candidate\": 32, \"candidates\": ["
+                             "{\"evaluation\": 35, \"stage\": \"fitting\", \"plan_objective\": 0.00194, "
+                             "\"validation_objective\": 0.00739, \"pooled_objective\": 0.00341, \"chosen\": false, \"model\": 0}, "
+                             "{\"evaluation\": 70, \"stage\": \"direct search\", \"plan_objective\": 0.00285, "
+                             "\"validation_objective\": 0.00097, \"pooled_objective\": 0.0003, \"chosen\": true, \"model\": 1}], "
+                             "\"models\": [{\"active\": [\"kn\", \"sigma_c\"], \"bootstrap_fraction\": 0.335, "
+                             "\"best_pooled_objective\": 0.00341, \"chosen\": false}, {\"active\": [\"sigma_c\"], "
+                             "\"bootstrap_fraction\": 0.305, \"best_pooled_objective\": 0.0003, \"chosen\": true}]}, "
+                             "\"tests_behind_targets\": 64, \"history\": [");
+  const CampaignView c = read_campaign(d);
+  REQUIRE(c.models.size() == 2);
+  CHECK(c.models[0].active == std::vector<std::string>{"kn", "sigma_c"});
+  CHECK(c.models[1].bootstrap_fraction == 0.305);
+  CHECK(c.models[1].chosen);
+  CHECK(c.validation[1].model == 1);
+  HtmlReport r("t");
+  add_campaign_search(r, c);
+  const std::string html = r.html();
+  const auto check = test::check_xml(html, true);
+  INFO(check.error.value_or(""));
+  REQUIRE_FALSE(check.error);
+  // The candidate row carries its model (1-based), and the models table marks the chosen one.
+  CHECK(html.find("<tr class=\"best\"><td class=\"num\">70</td><td>direct search</td><td class=\"num\">2</td>") !=
+        std::string::npos);
+  CHECK(html.find("<tr class=\"best\"><td class=\"num\">2</td><td>sigma_c</td><td class=\"num\">30.5</td>") !=
+        std::string::npos);
+}

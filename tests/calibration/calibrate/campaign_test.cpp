@@ -247,6 +247,64 @@ TEST_CASE("validation: the result is the candidate best on the plan's and other 
   CHECK(ev.validation_evaluations() == 3);
 }
 
+TEST_CASE("validation over several models: each model's best in its own subspace, the result the best pooled") {
+  // Two models of two free parameters (kn, sigma_c): sigma_c alone and kn alone. Points on each
+  // model's line (the other parameter at its centre) and the centre itself; two candidates a
+  // model. Checked: each model's candidates are its own lowest plan objectives (less those an
+  // earlier model took: the centre is in both subspaces), the result is the lowest pooled one,
+  // and the evaluator is left fixed to the chosen model.
+  const fs::path dir = work_dir("validation_models");
+  const fs::path spec_file =
+      write_spec(dir, write_ball(dir), kRoot + "/data/spb/kallered-synthetic", 6, "[validation]\ncandidates = 2\n");
+  const CalibrationSpec spec = read_calibration_spec(spec_file);
+  REQUIRE(spec.free_parameters()[0]->name == "kn");
+  const Dataset ds = read_dataset_folder(spec.dataset);
+  const DatasetAnalysis an = analyse_dataset(ds, analysis_options_for(ds.info));
+  MpiContext mpi;
+  Evaluator ev(spec, sample_of(an), analysis_options_for(ds.info).detection, nullptr, mpi, 2);
+  ev.evaluate({0.0, 0.0}, "screening");
+  for (double x : {-0.8, -0.3, 0.4}) ev.evaluate({0.0, x}, "fitting");  // model 0: sigma_c free
+  for (double x : {-0.6, 0.5, 0.9}) ev.evaluate({x, 0.0}, "fitting");   // model 1: kn free
+  const std::vector<std::vector<bool>> models = {{false, true}, {true, false}};
+  const ValidationResult v = run_validation(ev, spec, models);
+  REQUIRE(v.ran);
+  REQUIRE(v.candidates.size() == 4);
+  for (int m = 0; m < 2; ++m) {
+    // The model's own points, lowest plan objectives first, less those model 0 took (the
+    // centre lies in both subspaces).
+    std::vector<double> own;
+    for (const auto& e : ev.history()) {
+      bool taken = false;
+      for (const auto& c : v.candidates) taken = taken || (m == 1 && c.model == 0 && c.seq == e.seq);
+      if ((m == 0 ? e.coded[0] == 0.0 : e.coded[1] == 0.0) && !taken) own.push_back(e.objective);
+    }
+    std::sort(own.begin(), own.end());
+    std::vector<double> got;
+    for (const auto& c : v.candidates)
+      if (c.model == m) {
+        got.push_back(c.plan_objective);
+        const EvaluationResult& e = ev.history()[static_cast<std::size_t>(c.seq - 1)];
+        CHECK(e.coded[m == 0 ? 0 : 1] == 0.0);  // in the model's subspace
+      }
+    std::sort(got.begin(), got.end());
+    REQUIRE(got.size() == 2);
+    CHECK(got[0] == own[0]);
+    CHECK(got[1] == own[1]);
+  }
+  double lowest = v.candidates[0].pooled_objective;
+  int lowest_model = v.candidates[0].model;
+  for (const auto& c : v.candidates)
+    if (c.pooled_objective < lowest) lowest = c.pooled_objective, lowest_model = c.model;
+  CHECK(v.chosen.objective == lowest);
+  CHECK(v.chosen_model == lowest_model);
+  CHECK(ev.active() == models[static_cast<std::size_t>(lowest_model)]);
+  // One model, as before: the lowest plan objectives of the evaluator's own subspace.
+  ev.fix_inactive(models[0]);
+  const ValidationResult one = run_validation(ev, spec);
+  REQUIRE(one.candidates.size() == 2);
+  for (const auto& c : one.candidates) CHECK(c.model == 0);
+}
+
 TEST_CASE("slow: a two-rank MPI campaign equals the single-process one") {
   const fs::path dir = work_dir("mpi");
   const fs::path spec = write_spec(dir, write_ball(dir), kRoot + "/data/spb/kallered-synthetic", 6, kTail);

@@ -95,6 +95,16 @@ TEST_CASE("a bad spec fails before any simulation with file line and key") {
     CHECK(ok.validation.tests == 9);
     CHECK(ok.validation_seed() == ok.seed + 1);
   }
+  SECTION("several models without the bootstrap, or a fraction out of range") {
+    const auto e = error_of(write_spec("models", "", "[screening]\nmodels = 3\nbootstrap = 0\n"));
+    CHECK(e.find("models.toml:") != std::string::npos);
+    CHECK(e.find("screening.models") != std::string::npos);
+    CHECK(e.find("needs the bootstrap") != std::string::npos);
+    CHECK(error_of(write_spec("mfrac", "", "[screening]\nmodels = 2\nmodel_fraction = 1.5\n")).find("screening.model_fraction") !=
+          std::string::npos);
+    CHECK(error_of(write_spec("mzero", "", "[screening]\nmodels = 0\n")).find("screening.models") != std::string::npos);
+    CHECK(read_calibration_spec(write_spec("mok", "", "[screening]\nmodels = 2\nmodel_fraction = 0.2\n")).screening.models == 2);
+  }
   SECTION("log scale with a non-positive low") {
     const auto e = error_of(write_spec("log", "tau_ratio = { low = 0.0, high = 1.0, scale = \"log\" }\n", ""));
     CHECK(e.find("parameters.tau_ratio") != std::string::npos);
