@@ -57,8 +57,10 @@ void setup(CLI::App& app) {
   c->add_flag("--no-best", o->no_best, "do not re-run the best parameter set into best/");
   c->add_option("--library", o->library, "also add the calibrated material to this library folder (replacing it)");
   c->footer(
-      "Stages: screening (resolution IV fraction, Lenth), fitting (response surfaces + NLopt CRS2/BOBYQA in a\n"
-      "trust region, verified by virtual tests), refinement (Ceres, covariance). Every virtual test is recorded\n"
+      "Stages: screening (resolution IV fraction, subset selection, bootstrap over the rocks), fitting of each\n"
+      "model (the screening's active set and the bootstrap's next most frequent ones: response surfaces + NLopt\n"
+      "CRS2/BOBYQA in a trust region, verified by virtual tests), refinement (Ceres), validation (each model's\n"
+      "best sets re-run on other rocks; the best pooled is the result), covariance. Every virtual test is recorded\n"
       "in OUT/campaign.sqlite as it finishes; a killed campaign continues with --resume and ends the same.\n"
       "Across machines: mpirun -n K bpmcal calibrate ... (rank 0 owns the store).\n\n"
       "Example:\n"
