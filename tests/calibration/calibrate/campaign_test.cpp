@@ -305,6 +305,47 @@ TEST_CASE("validation over several models: each model's best in its own subspace
   for (const auto& c : one.candidates) CHECK(c.model == 0);
 }
 
+TEST_CASE("slow: a campaign with two models reports both and keeps the one best on the pooled rocks") {
+  // The tiny campaign with [screening] models = 2: the bootstrap's second set is fitted too.
+  // From the table: two model lines, the chosen one the lowest best pooled objective, and the
+  // parameter table's active set that model's.
+  const fs::path dir = work_dir("models");
+  const fs::path spec = write_spec(dir, write_ball(dir), kRoot + "/data/spb/kallered-synthetic", 6,
+                                   "[screening]\ncenter_points = 1\nmodels = 2\nmodel_fraction = 0.01\n"
+                                   "[fitting]\nlhs_runs = 2\nmax_iterations = 2\n[refinement]\nenabled = false\n"
+                                   "[budget]\nevaluations = 10\n");
+  std::ostringstream log;
+  REQUIRE(calibrate_in_process(spec, dir / "cal", log) == 0);
+  std::istringstream in(log.str());
+  std::string line;
+  std::vector<std::pair<std::string, double>> models;  // active set text, best pooled objective
+  std::string chosen, table_active;
+  while (std::getline(in, line)) {
+    if (line.rfind("    {", 0) == 0) {
+      const auto close = line.find('}');
+      const auto at = line.find("best pooled objective ");
+      REQUIRE(close != std::string::npos);
+      REQUIRE(at != std::string::npos);
+      models.emplace_back(line.substr(5, close - 5), std::atof(line.c_str() + at + 22));
+      if (line.find("<- chosen") != std::string::npos) chosen = models.back().first;
+    }
+    for (const char* name : {"kn", "sigma_c"})
+      if (line.rfind(std::string("  ") + name + " ", 0) == 0 && line.find(" active") != std::string::npos)
+        table_active += (table_active.empty() ? "" : ", ") + std::string(name);
+  }
+  INFO(log.str());
+  REQUIRE(models.size() == 2);
+  CHECK(models[0].first != models[1].first);
+  const auto lowest = models[0].second <= models[1].second ? models[0] : models[1];
+  CHECK(chosen == lowest.first);
+  CHECK(table_active == chosen);
+  const std::string json = slurp(dir / "cal" / "calibration.json");
+  int listed = 0;
+  for (auto p = json.find("\"best_pooled_objective\""); p != std::string::npos; p = json.find("\"best_pooled_objective\"", p + 1))
+    ++listed;
+  CHECK(listed == 2);
+}
+
 TEST_CASE("slow: a two-rank MPI campaign equals the single-process one") {
   const fs::path dir = work_dir("mpi");
   const fs::path spec = write_spec(dir, write_ball(dir), kRoot + "/data/spb/kallered-synthetic", 6, kTail);
