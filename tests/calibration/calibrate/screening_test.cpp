@@ -85,3 +85,64 @@ TEST_CASE("screening bootstrap: more rocks make the rock-borne effect rarer") {
   CHECK(f[1] < 0.25 * fs[1]);
   CHECK(f[2] == 0.0);
 }
+
+TEST_CASE("screening bootstrap: the sets it chose agree with the per-parameter fractions") {
+  Setup s(40);
+  std::vector<std::pair<std::vector<int>, int>> sets;
+  const std::vector<double> f = screening_bootstrap(s.design, s.runs, s.measured, s.spec, 200, 17, &sets);
+  // A is always chosen, C never: the sets are {A} and {A, B}, the more frequent first, and the
+  // share of {A, B} is B's fraction.
+  REQUIRE(sets.size() == 2);
+  CHECK(sets[0].second >= sets[1].second);
+  CHECK(sets[0].second + sets[1].second == 200);
+  for (const auto& [set, n] : sets) {
+    CHECK(set.front() == 0);
+    if (set.size() == 2) {
+      CHECK(set[1] == 1);
+      CHECK(static_cast<double>(n) / 200 == f[1]);
+    } else {
+      CHECK(set.size() == 1);
+    }
+  }
+}
+
+TEST_CASE("screening for another model: its active set, unexplained effects and dependence") {
+  // Three parameters, the screening's model {A} and another {A, B}, on a hand-made weighted
+  // effects matrix (the subset-selection test's columns 0, 1 and 2).
+  CalibrationSpec spec;
+  for (const char* n : {"a", "b", "c"}) {
+    CalibParameter p;
+    p.name = n;
+    p.factor = {n, 1.0, 3.0, "-", doe::Scale::linear, 2};
+    spec.parameters.push_back(p);
+  }
+  ScreeningResult s;
+  s.ran = true;
+  s.weighted = Eigen::MatrixXd(3, 3);
+  s.weighted << 2.0, 1.0, 0.1,
+                0.0, 0.0, 0.4,
+                0.0, 0.03, 0.0;
+  s.active = {true, false, false};
+  s.total_effect = {2.0, std::sqrt(1.0009), std::sqrt(0.17)};
+  s.unique_effect = s.total_effect;
+  s.reason.assign(3, "");
+  s.bootstrap_resamples = 200;
+  s.models = {{true, false, false}, {true, true, false}};
+  s.model_fraction = {0.6, 0.3};
+  const ScreeningResult m = screening_for_model(s, 1, spec);
+  CHECK(m.active == std::vector<bool>{true, true, false});
+  // B with A chosen: only its 0.03 along the third response is its own; A with B chosen: the
+  // part of (2, 0, 0) orthogonal to (1, 0, 0.03).
+  CHECK(m.unique_effect[1] == Approx(0.03));
+  const double along = 2.0 / std::sqrt(1.0009);
+  CHECK(m.unique_effect[0] == Approx(std::sqrt(4.0 - along * along)));
+  // C, fixed: A and B absorb its (0.1, 0.4, 0) only along the first response (A's column alone
+  // there, B's 0.03 held at zero by the third): A moves by -0.05, B not at all.
+  CHECK(m.dependence[0][2] == Approx(-0.05));
+  CHECK(m.dependence[1][2] == Approx(0.0).margin(1e-12));
+  CHECK(m.dependence[2][2] == 0.0);
+  CHECK(m.reason[1].find("active in the bootstrap's other model {a, b} (chosen in 30 % of 200 resamples)") == 0);
+  CHECK(m.reason[2].find("fixed at the centre 2 - in the bootstrap's other model") == 0);
+  // Model 0 is the screening result itself.
+  CHECK(screening_for_model(s, 0, spec).active == s.active);
+}
