@@ -613,6 +613,16 @@ int run_calibration(CalibrationSpec spec, const CalibrationRunOptions& o, const 
   w.member("start_objective", refinement.start_objective);
   w.member("end_objective", refinement.end_objective);
   w.member("covariance", refinement.covariance_ok);
+  w.key("jacobian").begin_object();
+  w.member("method", refinement.jacobian);
+  w.member("points", refinement.jacobian_points);
+  w.member("radius_coded", refinement.jacobian_radius);
+  w.member("scatter_standard_errors", refinement.jitter);
+  w.key("central_difference_standard_errors").begin_object();
+  for (std::size_t a = 0; a < refinement.active.size() && a < refinement.se_natural_central.size(); ++a)
+    w.member(free[static_cast<std::size_t>(refinement.active[a])]->name, refinement.se_natural_central[a]);
+  w.end_object();
+  w.end_object();
   w.end_object();
   w.key("history").begin_array();
   for (const auto& e : ev.history()) {
@@ -771,6 +781,28 @@ int run_calibration(CalibrationSpec spec, const CalibrationRunOptions& o, const 
                   a.c_str(), b.c_str(), g.correlation, a.c_str(), b.c_str(), g.exponent, g.value, 100.0 * g.relative_se,
                   100.0 * g.relative_se_a, 100.0 * g.relative_se_b);
     out << line;
+  }
+  // Where the standard errors come from (regression_jacobian.hpp), and what central differences
+  // alone would have said.
+  if (refinement.covariance_ok) {
+    if (refinement.jacobian == "regression") {
+      std::string cd;
+      for (std::size_t a = 0; a < refinement.active.size() && a < refinement.se_natural_central.size(); ++a) {
+        char b[96];
+        std::snprintf(b, sizeof b, "%s%s %.2g", cd.empty() ? "" : ", ",
+                      free[static_cast<std::size_t>(refinement.active[a])]->name.c_str(), refinement.se_natural_central[a]);
+        cd += b;
+      }
+      char line[200];
+      std::snprintf(line, sizeof line,
+                    "  standard errors: slopes of a plane through %d evaluations within %.2g coded units of the result "
+                    "(scatter about it %.2g target standard errors)",
+                    refinement.jacobian_points, refinement.jacobian_radius, refinement.jitter);
+      out << line << "; central differences alone: " << (cd.empty() ? "-" : cd) << "\n";
+    } else if (spec.refinement.jacobian_radius > 0.0) {
+      out << "  standard errors: central differences (" << refinement.jacobian_points << " evaluations within "
+          << fmt4(spec.refinement.jacobian_radius) << " coded units of the result: too few for a plane)\n";
+    }
   }
   // What the fixed parameters' centres hold up: where the active values would be with a fixed one
   // at either end of its range, where that moves them by 5 % or more.

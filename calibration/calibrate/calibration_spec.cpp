@@ -332,11 +332,14 @@ CalibrationSpec read_calibration_spec(const fs::path& path) {
     rd.number(*t, "min_r2", "fitting.", s.fitting.min_r2);
   }
   if (const toml::table* t = rd.table(root, "refinement")) {
-    io::reject_unknown_keys(s.file, *t, "refinement.", {"enabled", "step", "max_iterations"});
+    io::reject_unknown_keys(s.file, *t, "refinement.", {"enabled", "step", "max_iterations", "jacobian_radius"});
     rd.boolean(*t, "enabled", "refinement.", s.refinement.enabled);
     if (rd.number(*t, "step", "refinement.", s.refinement.step) && !(s.refinement.step > 0.0 && s.refinement.step < 0.5))
       rd.fail(t->get("step"), "refinement.step", "expected a coded step between 0 and 0.5");
     rd.integer(*t, "max_iterations", "refinement.", s.refinement.max_iterations, 0);
+    if (rd.number(*t, "jacobian_radius", "refinement.", s.refinement.jacobian_radius) &&
+        !(s.refinement.jacobian_radius >= 0.0 && s.refinement.jacobian_radius <= 2.0))
+      rd.fail(t->get("jacobian_radius"), "refinement.jacobian_radius", "expected a coded radius between 0 and 2 (0: central differences)");
   }
   if (const toml::table* t = rd.table(root, "validation")) {
     io::reject_unknown_keys(s.file, *t, "validation.", {"candidates", "tests", "seed"});

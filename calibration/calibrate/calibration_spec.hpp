@@ -64,6 +64,10 @@ struct RefinementOptions {
   bool enabled = true;
   double step = 0.08;       // central-difference step (coded units)
   int max_iterations = 2;   // Ceres Levenberg-Marquardt iterations
+  // The covariance's Jacobian: a plane through the evaluations within this coded radius of the
+  // result (regression_jacobian.hpp: the virtual rocks' breakage jumps with the parameters, so
+  // central differences alone overstate the slopes of weak parameters); 0: central differences.
+  double jacobian_radius = 0.3;
 };
 
 // Stage 4, the choice of the result (validation.hpp): the `candidates` best evaluations are

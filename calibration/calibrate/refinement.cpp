@@ -1,5 +1,7 @@
 #include "calibration/calibrate/refinement.hpp"
 
+#include "calibration/calibrate/regression_jacobian.hpp"
+
 #include <ceres/ceres.h>
 #include <ceres/covariance.h>
 
@@ -162,21 +164,58 @@ void compute_covariance(Evaluator& ev, const CalibrationSpec& spec, const Evalua
     double* jacs[] = {jac.data()};
     if (!sr.Evaluate(params, r0.data(), jacs)) jac.assign(jac.size(), 0.0);
   }
-  bool finite = true;
-  for (double x : jac) finite = finite && std::isfinite(x);
-  ceres::Problem cp;
-  cp.AddResidualBlock(new LinearResiduals(jac, r0, u), nullptr, u.data());
-  ceres::Covariance::Options co;
-  co.algorithm_type = ceres::DENSE_SVD;
-  co.null_space_rank = -1;
-  co.min_reciprocal_condition_number = 1e-12;
-  ceres::Covariance cov(co);
-  std::vector<std::pair<const double*, const double*>> blocks = {{u.data(), u.data()}};
-  if (finite && cov.Compute(blocks, &cp)) {
-    std::vector<double> c(static_cast<std::size_t>(p * p));
-    cov.GetCovarianceBlock(u.data(), u.data(), c.data());
+  // (J' J)^-1 of a Jacobian, by Ceres (SVD: a rank-deficient J fails instead of inverting noise).
+  const auto covariance_of = [&](const std::vector<double>& J, std::vector<double>& c) {
+    bool finite = true;
+    for (double x : J) finite = finite && std::isfinite(x);
+    if (!finite) return false;
+    std::vector<double> uu = u;
+    ceres::Problem cp;
+    cp.AddResidualBlock(new LinearResiduals(J, r0, uu), nullptr, uu.data());
+    ceres::Covariance::Options co;
+    co.algorithm_type = ceres::DENSE_SVD;
+    co.null_space_rank = -1;
+    co.min_reciprocal_condition_number = 1e-12;
+    ceres::Covariance cov(co);
+    std::vector<std::pair<const double*, const double*>> blocks = {{uu.data(), uu.data()}};
+    if (!cov.Compute(blocks, &cp)) return false;
+    c.assign(static_cast<std::size_t>(p * p), 0.0);
+    cov.GetCovarianceBlock(uu.data(), uu.data(), c.data());
+    return true;
+  };
+  const auto free = spec.free_parameters();
+  const auto se_natural_of = [&](const std::vector<double>& c, int i) {
+    const double var = c[static_cast<std::size_t>(i * p + i)];
+    const doe::Factor& f = free[static_cast<std::size_t>(active[static_cast<std::size_t>(i)])]->factor;
+    const double v = doe::to_natural(f, u[static_cast<std::size_t>(i)]);
+    return (var > 0 ? std::sqrt(var) : 0.0) * doe::natural_per_coded(f, v);
+  };
+
+  std::vector<double> c;
+  bool ok = covariance_of(jac, c);
+  if (ok)
+    for (int i = 0; i < p; ++i) rr.se_natural_central.push_back(se_natural_of(c, i));
+  rr.jacobian = "central differences";
+  if (spec.refinement.jacobian_radius > 0.0) {
+    // The plane through the evaluations near the result, the stencil above among them.
+    const EvaluationResult centre = ev.evaluate(now_best.coded, "refinement");  // the plan's rocks (stored)
+    std::vector<bool> distance;
+    for (const TargetWeight& w : spec.targets) distance.push_back(target_is_distance(w.kind));
+    const RegressionJacobian rj =
+        regression_jacobian(ev.history(), centre, active, distance, spec.refinement.jacobian_radius);
+    rr.jacobian_points = rj.points;
+    rr.jacobian_radius = rj.radius;
+    std::vector<double> cr;
+    if (rj.ok && covariance_of(rj.jac, cr)) {
+      rr.jacobian = "regression";
+      rr.jitter = rj.jitter;
+      jac = rj.jac;
+      c = cr;
+      ok = true;
+    }
+  }
+  if (ok) {
     rr.covariance_ok = true;
-    const auto free = spec.free_parameters();
     rr.correlation.assign(static_cast<std::size_t>(p), std::vector<double>(static_cast<std::size_t>(p), 0.0));
     std::vector<double> values;
     for (int i = 0; i < p; ++i) {
@@ -184,9 +223,8 @@ void compute_covariance(Evaluator& ev, const CalibrationSpec& spec, const Evalua
       const double se = var > 0 ? std::sqrt(var) : 0.0;
       rr.se_coded.push_back(se);
       const doe::Factor& f = free[static_cast<std::size_t>(active[static_cast<std::size_t>(i)])]->factor;
-      const double v = doe::to_natural(f, u[static_cast<std::size_t>(i)]);
-      rr.se_natural.push_back(se * doe::natural_per_coded(f, v));
-      values.push_back(v);
+      values.push_back(doe::to_natural(f, u[static_cast<std::size_t>(i)]));
+      rr.se_natural.push_back(se_natural_of(c, i));
       rr.identifiable.push_back(var > 0 && se < 1.0);
       for (int j = 0; j < p; ++j) {
         const double vi = c[static_cast<std::size_t>(i * p + i)], vj = c[static_cast<std::size_t>(j * p + j)];

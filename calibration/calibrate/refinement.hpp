@@ -5,7 +5,8 @@
 // the covariance of the parameters from Ceres' Covariance on the standardised residuals
 // r / se (se: the measured and simulated targets' sampling errors combined):
 //     Cov(u) = (J' J)^-1,   J = d(r / se) / du   (coded units)
-// mapped to natural units by the factor coding (log scale: d ln v / du = (ln high - ln low) / 2).
+// (J: central differences, then, where enough evaluations lie near the result, a plane through
+// them: regression_jacobian.hpp), mapped to natural units by the factor coding (log scale: d ln v / du = (ln high - ln low) / 2).
 // A parameter is reported not identifiable when the covariance is rank deficient in its
 // direction or its standard error exceeds the half-width of its range (the data cannot tell
 // its value within the range searched).
@@ -30,6 +31,13 @@ struct RefinementResult {
   std::vector<std::vector<double>> correlation;  // active x active
   std::vector<bool> identifiable;   // per active parameter
   std::vector<ParameterRidge> ridges;  // correlated pairs (|r| >= 0.9): the combination the data fix; indices into active
+  // The covariance's Jacobian: "regression" (regression_jacobian.hpp) or "central differences"
+  // (the radius 0, or too few evaluations near the result).
+  std::string jacobian = "central differences";
+  int jacobian_points = 0;
+  double jacobian_radius = 0.0;   // coded
+  double jitter = kNaN;           // rms residual of the regression planes, in target standard errors
+  std::vector<double> se_natural_central;  // per active parameter: the standard errors central differences alone give
   std::string note;
 };
 

@@ -22,8 +22,16 @@
 #        LIBRARY=DIR: the truth is DIR's kallered-synthetic-bpm record instead of the shipped one;
 #        FIX_INACTIVE=1: the parameters the material's calibration fixed by screening are fixed
 #        at their true values, the others calibrated. MIN_EFFECT=X: the screening's threshold
-#        (0 with FIX_INACTIVE=1: the material's active parameters all fitted).
+#        (0 with FIX_INACTIVE=1: the material's active parameters all fitted). LAB=N: N "lab"
+#        records instead of the lab set's 116 (how the recovery improves with more data).
+#        TABLE_ONLY=1: print the table and verdict of the finished run in OUT_DIR again.
 #        README, issue 6, has the runs for lab seeds 4242-4245)
+#
+# Verdict (the last line; exit status 2 when it fails): an active parameter whose total error
+# (the standard error and the fixed-range spread together) puts its 95 % interval within
+# +-10 % (1.96 total / value <= 0.10) is identifiable to 10 % by the calibration's own account,
+# and must come back within 10 % of the truth; every other active parameter must lie within two
+# of its total errors of the truth (else the calibration understated its uncertainty).
 set -euo pipefail
 root=$(cd "$(dirname "$0")/../.." && pwd)
 bin=$(realpath "${1:-$root/build/bpmcal}")
@@ -32,11 +40,13 @@ library="$(realpath "${LIBRARY:-$root/data/materials}")"  # LIBRARY=DIR: another
 seed="${3:-4242}"
 mkdir -p "$out"
 
+if [ -z "${TABLE_ONLY:-}" ]; then  # TABLE_ONLY=1: only the table and verdict of a finished OUT_DIR
 # Truth: the material record's [parameters] values (name = value lines of its calibrated set).
 "$bin" library show kallered-synthetic-bpm --library "$library" > "$out/truth.txt"
 
-echo "1/2: 116 'lab' records from the material (batch seed $seed)"
-"$bin" spb --material kallered-synthetic-bpm --library "$library" --tests 116 --seed "$seed" \
+lab_tests="${LAB:-116}"
+echo "1/2: $lab_tests 'lab' records from the material (batch seed $seed)"
+"$bin" spb --material kallered-synthetic-bpm --library "$library" --tests "$lab_tests" --seed "$seed" \
   --heights-from "$root/data/spb/kallered-synthetic" --out "$out/lab" --force --quiet
 
 # The default spec with the twin records as its data set; its other paths made absolute.
@@ -77,6 +87,7 @@ fi
 echo "2/2: calibrating them back with $out/spec.toml"
 "$bin" calibrate --spec "$out/spec.toml" --out "$out/calibration" --no-best --force > "$out/calibrate.log" 2>&1 \
   || { tail -5 "$out/calibrate.log"; exit 1; }
+fi
 sed -n '/^Calibrated/,/^  mass scale/p' "$out/calibrate.log"
 
 # Recovered values and standard errors from the calibration's table; truth from the record's
@@ -101,6 +112,17 @@ awk -v truth="$out/truth.txt" '
     else {
       tot = (fr == "-") ? se : sqrt(se * se + fr * fr)
       printf "%-18s %12.4g %12.4g %10.2g %7.1f%% %8.2f %10s %9.2f  active\n", name, t[name], val, se, err, (val - t[name]) / se, fr, (val - t[name]) / tot
+      rel = 1.96 * tot / (val < 0 ? -val : val)
+      aerr = err < 0 ? -err : err
+      z = (val - t[name]) / tot; z = z < 0 ? -z : z
+      if (rel <= 0.10) {
+        ++n_id
+        if (aerr > 10) { ++n_fail; ++n_miss; why = why sprintf("; %s is identifiable to 10 %% (95 %% within %.1f %%) but missed by %.1f %%", name, 100 * rel, err) }
+      } else {
+        ++n_other
+        others = others sprintf(" %s (95 %% within %.0f %%)", name, 100 * rel)
+        if (z > 2) { ++n_fail; why = why sprintf("; %s missed by %.1f total errors", name, (val - t[name]) / tot) }
+      }
     }
   }
   # "  ridge: A and B (correlation R): the data fix A x B^E = V within S %, ...": the combination
@@ -122,5 +144,11 @@ awk -v truth="$out/truth.txt" '
       printf "\n%-40s %12s %12s %8s %9s\n", "ridge (the combination the data fix)", "truth", "recovered", "error", "rel se"
       for (i = 1; i <= nr; ++i) print ridge[i]
     }
-  }' "$out/calibrate.log"
+    printf "\ntwin verdict: %s: %d active parameter(s) identifiable to 10 %%, recovered within 10 %%: %d;", \
+           n_fail ? "FAIL" : "PASS", n_id + 0, n_id - n_miss
+    printf " %d not identifiable to 10 %%%s, within two total errors: %s%s\n", n_other + 0, \
+           n_other ? ":" others : "", n_fail ? "not all" : "all", why
+    exit n_fail ? 2 : 0
+  }
+  ' "$out/calibrate.log"
 

@@ -105,6 +105,14 @@ TEST_CASE("a bad spec fails before any simulation with file line and key") {
     CHECK(error_of(write_spec("mzero", "", "[screening]\nmodels = 0\n")).find("screening.models") != std::string::npos);
     CHECK(read_calibration_spec(write_spec("mok", "", "[screening]\nmodels = 2\nmodel_fraction = 0.2\n")).screening.models == 2);
   }
+  SECTION("a Jacobian radius out of range") {
+    const auto e = error_of(write_spec("jrad", "", "[refinement]\njacobian_radius = -0.1\n"));
+    CHECK(e.find("jrad.toml:") != std::string::npos);
+    CHECK(e.find("refinement.jacobian_radius") != std::string::npos);
+    CHECK(e.find("between 0 and 2") != std::string::npos);
+    CHECK(read_calibration_spec(write_spec("jrad0", "", "[refinement]\njacobian_radius = 0\n")).refinement.jacobian_radius == 0.0);
+    CHECK(read_calibration_spec(write_spec("jraddef", "", "")).refinement.jacobian_radius == 0.3);
+  }
   SECTION("log scale with a non-positive low") {
     const auto e = error_of(write_spec("log", "tau_ratio = { low = 0.0, high = 1.0, scale = \"log\" }\n", ""));
     CHECK(e.find("parameters.tau_ratio") != std::string::npos);
