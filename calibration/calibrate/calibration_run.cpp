@@ -72,6 +72,14 @@ std::string fmt4(double v) {
   return b;
 }
 
+// The factor by which every sample (lab and virtual) would have to grow for a standard error
+// `se` of a value `v` to shrink to 10 % / 1.96 of it (standard errors scale as 1 / sqrt(n)).
+double rocks_factor_for_10_percent(double se, double v) {
+  if (!(std::isfinite(se) && se > 0.0 && std::isfinite(v) && v != 0.0)) return kNaN;
+  const double rel = 1.96 * se / std::abs(v) / 0.10;
+  return rel * rel;
+}
+
 std::string duration_text(double s) {
   if (!std::isfinite(s) || s < 0) return "?";
   char buf[32];
@@ -387,6 +395,9 @@ int run_calibration(CalibrationSpec spec, const CalibrationRunOptions& o, const 
       }
     w.member("standard_error", se);
     w.member("identifiable", ident);
+    // How many times the rocks (lab and virtual alike: every standard error of the targets
+    // scales as 1 / sqrt(n)) would put the 95 % interval within +-10 %, the fixed ones known.
+    w.member("rocks_factor_for_10_percent", rocks_factor_for_10_percent(se, best.natural[j]));
     const char* end = screening.active[j] ? range_end(best.coded[j]) : nullptr;
     w.member("at_range_end", end ? end : "");
     if (screening.active[j] && j < screening.dependence.size()) {
@@ -803,6 +814,21 @@ int run_calibration(CalibrationSpec spec, const CalibrationRunOptions& o, const 
       out << "  standard errors: central differences (" << refinement.jacobian_points << " evaluations within "
           << fmt4(spec.refinement.jacobian_radius) << " coded units of the result: too few for a plane)\n";
     }
+  }
+  // How much more data each active parameter needs to be known within 10 % (95 %).
+  {
+    std::string more;
+    for (std::size_t a = 0; a < refinement.active.size() && a < refinement.se_natural.size(); ++a) {
+      const auto j = static_cast<std::size_t>(refinement.active[a]);
+      const double k = rocks_factor_for_10_percent(refinement.se_natural[a], best.natural[j]);
+      if (!std::isfinite(k)) continue;
+      char b[96];
+      std::snprintf(b, sizeof b, "%s%s %s", more.empty() ? "" : ", ", free[j]->name.c_str(),
+                    k <= 1.0 ? "now" : ("x" + fmt4(std::ceil(k * 10.0) / 10.0)).c_str());
+      more += b;
+    }
+    if (!more.empty())
+      out << "  rocks to know each within 10 % (95 %, the fixed ones known; lab and per set alike): " << more << "\n";
   }
   // What the fixed parameters' centres hold up: where the active values would be with a fixed one
   // at either end of its range, where that moves them by 5 % or more.

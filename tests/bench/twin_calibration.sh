@@ -25,6 +25,7 @@
 #        (0 with FIX_INACTIVE=1: the material's active parameters all fitted). LAB=N: N "lab"
 #        records instead of the lab set's 116 (how the recovery improves with more data).
 #        TABLE_ONLY=1: print the table and verdict of the finished run in OUT_DIR again.
+#        FIX=a,b: parameters a and b fixed at their true values as well (known from elsewhere).
 #        README, issue 6, has the runs for lab seeds 4242-4245)
 #
 # Verdict (the last line; exit status 2 when it fails): an active parameter whose total error
@@ -62,6 +63,16 @@ if [ -n "${FIX_INACTIVE:-}" ]; then
        on && split($0, c, "|") >= 5 { gsub(/ /, "", c[2]); gsub(/ /, "", c[3]); gsub(/ /, "", c[4]);
                                       if (c[4] == "unknown") print c[2], c[3] }' "$out/truth.txt" |
   while read -r name value; do
+    grep -q "^$name = {" "$out/spec.toml" || { echo "the spec has no parameter $name" >&2; exit 1; }
+    sed -i "s|^$name = {[^}]*}|$name = { value = $value }|" "$out/spec.toml"
+  done
+fi
+if [ -n "${FIX:-}" ]; then
+  # FIX=a,b: these parameters are fixed at their true values too (known from elsewhere).
+  for name in ${FIX//,/ }; do
+    value=$(awk -v n="$name" '/^## Calibrated parameters/ { on = 1; next } /^## / { on = 0 }
+            on && split($0, c, "|") >= 5 { gsub(/ /, "", c[2]); gsub(/ /, "", c[3]); if (c[2] == n) print c[3] }' "$out/truth.txt")
+    [ -n "$value" ] || { echo "the truth has no parameter $name" >&2; exit 1; }
     grep -q "^$name = {" "$out/spec.toml" || { echo "the spec has no parameter $name" >&2; exit 1; }
     sed -i "s|^$name = {[^}]*}|$name = { value = $value }|" "$out/spec.toml"
   done

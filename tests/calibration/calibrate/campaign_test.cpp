@@ -399,6 +399,19 @@ TEST_CASE("slow: twin experiment recovers the bond strength within 10 percent an
   CHECK(kn_se > 0.0);
   CHECK(std::abs(kn - kn_true) < 2.0 * kn_se);
   CHECK(kn_se / kn > se_of("sigma_c") / value_of("sigma_c"));
+  // The standard errors come from the plane through the evaluations near the result
+  // (regression_jacobian.hpp), with what central differences alone gave beside them; and the
+  // data factor that would put each within 10 % (95 %): (1.96 se / value / 0.10)^2.
+  CHECK(j.find("\"method\": \"regression\"") != std::string::npos);
+  CHECK(j.find("\"central_difference_standard_errors\"") != std::string::npos);
+  auto factor_of = [&](const std::string& name) {
+    const auto p = j.find("\"name\": \"" + name + "\"");
+    const auto v = j.find("\"rocks_factor_for_10_percent\": ", p);
+    return std::strtod(j.c_str() + v + 31, nullptr);
+  };
+  const double rel = 1.96 * se_of("sigma_c") / value_of("sigma_c") / 0.10;
+  CHECK(factor_of("sigma_c") == Approx(rel * rel).epsilon(1e-6));
+  CHECK(log.str().find("rocks to know each within 10 %") != std::string::npos);
 }
 
 TEST_CASE("slow: a parameter whose range stops short of the truth is flagged at the end of its range") {
