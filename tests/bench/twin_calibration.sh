@@ -32,7 +32,8 @@
 # (the standard error and the fixed-range spread together) puts its 95 % interval within
 # +-10 % (1.96 total / value <= 0.10) is identifiable to 10 % by the calibration's own account,
 # and must come back within 10 % of the truth; every other active parameter must lie within two
-# of its total errors of the truth (else the calibration understated its uncertainty).
+# of its total errors of the truth (else the calibration understated its uncertainty). A value
+# at an end of its range counts as the latter (a bound, not an estimate).
 set -euo pipefail
 root=$(cd "$(dirname "$0")/../.." && pwd)
 bin=$(realpath "${1:-$root/build/bpmcal}")
@@ -126,7 +127,8 @@ awk -v truth="$out/truth.txt" '
       rel = 1.96 * tot / (val < 0 ? -val : val)
       aerr = err < 0 ? -err : err
       z = (val - t[name]) / tot; z = z < 0 ? -z : z
-      if (rel <= 0.10) {
+      # a value at the end of its range is a bound: its standard error assumes it could move on
+      if (rel <= 0.10 && $0 !~ /end of its range/) {
         ++n_id
         if (aerr > 10) { ++n_fail; ++n_miss; why = why sprintf("; %s is identifiable to 10 %% (95 %% within %.1f %%) but missed by %.1f %%", name, 100 * rel, err) }
       } else {
