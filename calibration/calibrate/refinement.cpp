@@ -209,7 +209,6 @@ void compute_covariance(Evaluator& ev, const CalibrationSpec& spec, const Evalua
     if (rj.ok && covariance_of(rj.jac, cr)) {
       rr.jacobian = "regression";
       rr.jitter = rj.jitter;
-      jac = rj.jac;
       c = cr;
       ok = true;
     }
