@@ -282,6 +282,7 @@ CampaignView read_campaign(const fs::path& folder) {
     p.screening = r.text(o, "screening", at);
     p.standard_error = r.number(o, "standard_error", at);
     p.identifiable = r.boolean(o, "identifiable", at);
+    if (o.find("rocks_factor_for_10_percent")) p.rocks_factor = r.number(o, "rocks_factor_for_10_percent", at);
     c.parameters.push_back(std::move(p));
   }
   if (const JsonValue* fx = doc.find("fixed")) {
@@ -408,6 +409,14 @@ CampaignView read_campaign(const fs::path& folder) {
     c.refinement_start = r.number(*re, "start_objective", R);
     c.refinement_end = r.number(*re, "end_objective", R);
     c.covariance = r.boolean(*re, "covariance", R);
+    if (const JsonValue* jb = re->find("jacobian")) {
+      const std::string J = R + ".jacobian";
+      r.typed(*jb, Type::object, J);
+      c.jacobian_method = r.text(*jb, "method", J);
+      c.jacobian_points = r.integer(*jb, "points", J);
+      c.jacobian_radius = r.number(*jb, "radius_coded", J);
+      c.jacobian_scatter = r.number(*jb, "scatter_standard_errors", J);
+    }
   }
 
   if (const JsonValue* va = doc.find("validation")) {

@@ -277,16 +277,31 @@ void add_campaign_overview(HtmlReport& r, const CampaignView& c, const std::stri
               "refinement's covariance (Ceres, from the Jacobian of the residuals at the optimum); a parameter is "
               "identifiable when its variance is positive and its standard error is below half its range "
               "(one coded unit). The screening decision says why a "
-              "parameter stayed free or was held.");
+              "parameter stayed free or was held. \"Rocks for ±10 %\" is the factor by which every sample "
+              "(lab and virtual) would have to grow to put the parameter's 95 % interval within ±10 %, the "
+              "fixed parameters known.");
+  if (c.jacobian_method == "regression")
+    r.note("The Jacobian behind the standard errors is a plane through the " + std::to_string(c.jacobian_points) +
+               " evaluations within " + fmt(c.jacobian_radius, 3) +
+               " coded units of the result, not central differences alone: a rock's breakage jumps with the "
+               "parameters, and the evaluations scatter about the plane by " +
+               fmt(c.jacobian_scatter, 3) + " target standard errors.",
+           "info");
+  else if (!c.jacobian_method.empty())
+    r.note("The Jacobian behind the standard errors is by central differences (" + std::to_string(c.jacobian_points) +
+               " evaluations near the result: too few for a plane).",
+           "info");
   Table p;
   p.caption = "Calibrated parameters with their standard errors and the screening decision.";
   p.columns = {{"Parameter", "", false}, {"Value", "", true},       {"Std. error", "", true},
                {"Rel. error", "%", true}, {"Units", "", false},     {"Range (low – high)", "", false},
-               {"Scale", "", false},      {"Identifiable", "", false}, {"Screening decision", "", false}};
+               {"Scale", "", false},      {"Identifiable", "", false}, {"Rocks for ±10 %", "×", true},
+               {"Screening decision", "", false}};
   for (const auto& q : c.parameters) {
     const double rel = std::isfinite(q.standard_error) && q.value != 0 ? 100.0 * q.standard_error / std::abs(q.value) : std::nan("");
     p.rows.push_back({q.name, fmt(q.value, 4), fmt(q.standard_error, 3), fmt(rel, 3), unit_or_dash(q.units),
-                      fmt(q.low, 3) + " – " + fmt(q.high, 3), q.scale, q.identifiable ? "yes" : "no", q.screening});
+                      fmt(q.low, 3) + " – " + fmt(q.high, 3), q.scale, q.identifiable ? "yes" : "no",
+                      fmt(q.rocks_factor, 3), q.screening});
     p.row_classes.push_back(q.identifiable ? "" : "warning");
   }
   r.table(p);

@@ -4,6 +4,7 @@
 // writes them). Values stay in the file's units (SI: Pa, N/m3, ...); the campaign section picks
 // display units. Filled by campaign_adapter.hpp, or by hand in tests.
 #include <optional>
+#include <cmath>
 #include <string>
 #include <utility>
 #include <vector>
@@ -26,6 +27,9 @@ struct CampaignParameter {
   std::string screening;    // the screening decision, as text
   double standard_error = 0;  // NaN when the refinement gave none
   bool identifiable = false;
+  // How many times all the rocks would put the 95 % interval within +-10 % (NaN: not given,
+  // as in files from before 2026-12-21 night).
+  double rocks_factor = std::nan("");
 };
 
 struct CampaignTarget {
@@ -104,6 +108,11 @@ struct CampaignView {
 
   bool refinement_ran = false, covariance = false;
   std::string refinement_summary;
+  // The covariance's Jacobian (calibration/calibrate/regression_jacobian.hpp); empty method when
+  // the file does not say.
+  std::string jacobian_method;
+  int jacobian_points = 0;
+  double jacobian_radius = std::nan(""), jacobian_scatter = std::nan("");
   double refinement_start = 0, refinement_end = 0;
 
   // Stage 4 (calibration/calibrate/validation.hpp), absent in older campaigns.

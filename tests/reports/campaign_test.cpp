@@ -392,3 +392,39 @@ TEST_CASE("campaign reader: several models are read, each candidate's model colu
   CHECK(html.find("<tr class=\"best\"><td class=\"num\">2</td><td>sigma_c</td><td class=\"num\">30.5</td>") !=
         std::string::npos);
 }
+
+TEST_CASE("campaign reader: the Jacobian behind the standard errors and the rocks each value needs") {
+  test::TempDir dir("campaign_jacobian");
+  const fs::path d = mutated(dir.path / "c", "\"covariance\": true\n",
+                             "\"covariance\": true, \"jacobian\": {\"method\": \"regression\", \"points\": 23, "
+                             "\"radius_coded\": 0.3, \"scatter_standard_errors\": 0.64, "
+                             "\"central_difference_standard_errors\": {\"kn\": 1e12, \"sigma_c\": 9e6}}\n");
+  {
+    std::string text = test::read_all(d / "calibration.json");
+    const std::string from = "\"standard_error\": 11593738.363547,\n      \"identifiable\": true";
+    const auto at = text.find(from);
+    REQUIRE(at != std::string::npos);
+    text.replace(at, from.size(), from + ", \"rocks_factor_for_10_percent\": 12.8");
+    std::ofstream(d / "calibration.json") << text;
+  }
+  const CampaignView c = read_campaign(d);
+  CHECK(c.jacobian_method == "regression");
+  CHECK(c.jacobian_points == 23);
+  CHECK(c.jacobian_scatter == 0.64);
+  REQUIRE(c.parameters.size() == 2);
+  CHECK(std::isnan(c.parameters[0].rocks_factor));  // not given for kn
+  CHECK(c.parameters[1].rocks_factor == 12.8);
+  HtmlReport r("t");
+  add_campaign_overview(r, c, "");
+  const std::string html = r.html();
+  const auto check = test::check_xml(html, true);
+  INFO(check.error.value_or(""));
+  REQUIRE_FALSE(check.error);
+  CHECK(html.find("a plane through the 23 evaluations within 0.3 coded units") != std::string::npos);
+  CHECK(html.find("by 0.64 target standard errors") != std::string::npos);
+  CHECK(html.find("<td class=\"num\">12.8</td><td>active: the 5-run design") != std::string::npos);
+  // The fixture, from before these fields, reads as before: no note, a dash in the column.
+  const CampaignView old = read_campaign(kFixture);
+  CHECK(old.jacobian_method.empty());
+  CHECK(std::isnan(old.parameters[1].rocks_factor));
+}
