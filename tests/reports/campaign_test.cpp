@@ -44,6 +44,15 @@ fs::path mutated(const fs::path& dir, const std::string& from, const std::string
   return dir;
 }
 
+// The report's HTML, checked to be well-formed XML first (the failure names the error).
+std::string well_formed_html(const HtmlReport& r) {
+  const std::string html = r.html();
+  const auto check = test::check_xml(html, true);
+  INFO(check.error.value_or(""));
+  REQUIRE_FALSE(check.error);
+  return html;
+}
+
 long line_of(const std::string& text, const std::string& what) {
   const auto at = text.find(what);
   return at == std::string::npos ? -1 : 1 + static_cast<long>(std::count(text.begin(), text.begin() + static_cast<long>(at), '\n'));
@@ -304,10 +313,7 @@ TEST_CASE("campaign sections: a bare campaign (one parameter and no screening or
   HtmlReport r("t");
   add_campaign_overview(r, c, "");
   add_campaign_search(r, c);
-  const std::string html = r.html();
-  const auto check = test::check_xml(html, true);
-  INFO(check.error.value_or(""));
-  REQUIRE_FALSE(check.error);
+  const std::string html = well_formed_html(r);
   CHECK(r.figure_count() == 1);  // convergence only: no screening, no surfaces with one parameter
   // No standard error: a dash, and the row flagged as not identifiable.
   CHECK(html.find("<tr class=\"warning\"><td>sigma_c</td><td class=\"num\">5e+07</td><td class=\"num\">\xE2\x80\x93</td>") !=
@@ -350,10 +356,7 @@ TEST_CASE("campaign reader: stage 4's candidates are read and tabled, the chosen
   CHECK(c.validation[1].pooled_objective == 0.001);
   HtmlReport r("t");
   add_campaign_search(r, c);
-  const std::string html = r.html();
-  const auto check = test::check_xml(html, true);
-  INFO(check.error.value_or(""));
-  REQUIRE_FALSE(check.error);
+  const std::string html = well_formed_html(r);
   CHECK(html.find("run again on 32 other rocks") != std::string::npos);
   CHECK(html.find("those of the pooled rocks (64)") != std::string::npos);
   CHECK(html.find("<tr class=\"best\"><td class=\"num\">32</td><td>direct search</td><td class=\"num\">0.00285</td>") !=
@@ -382,10 +385,7 @@ TEST_CASE("campaign reader: several models are read, each candidate's model colu
   CHECK(c.validation[1].model == 1);
   HtmlReport r("t");
   add_campaign_search(r, c);
-  const std::string html = r.html();
-  const auto check = test::check_xml(html, true);
-  INFO(check.error.value_or(""));
-  REQUIRE_FALSE(check.error);
+  const std::string html = well_formed_html(r);
   // The candidate row carries its model (1-based), and the models table marks the chosen one.
   CHECK(html.find("<tr class=\"best\"><td class=\"num\">70</td><td>direct search</td><td class=\"num\">2</td>") !=
         std::string::npos);
@@ -416,10 +416,7 @@ TEST_CASE("campaign reader: the Jacobian behind the standard errors and the rock
   CHECK(c.parameters[1].rocks_factor == 12.8);
   HtmlReport r("t");
   add_campaign_overview(r, c, "");
-  const std::string html = r.html();
-  const auto check = test::check_xml(html, true);
-  INFO(check.error.value_or(""));
-  REQUIRE_FALSE(check.error);
+  const std::string html = well_formed_html(r);
   CHECK(html.find("a plane through the 23 evaluations within 0.3 coded units") != std::string::npos);
   CHECK(html.find("by 0.64 target standard errors") != std::string::npos);
   CHECK(html.find("<td class=\"num\">12.8</td><td>active: the 5-run design") != std::string::npos);
