@@ -453,6 +453,19 @@ CampaignView read_campaign(const fs::path& folder) {
         c.models.push_back(std::move(m));
       }
     }
+    if (const JsonValue* su = va->find("surface")) {
+      const std::string S = "validation.surface";
+      r.typed(*su, Type::object, S);
+      c.surface_present = true;
+      c.surface_computed = r.boolean(*su, "computed", S);
+      c.surface_used = r.boolean(*su, "used", S);
+      c.surface_reason = r.text(*su, "reason", S);
+      c.surface_points = r.integer(*su, "points", S);
+      c.surface_predicted = r.number(*su, "predicted_objective", S);
+      c.surface_pooled = r.number(*su, "pooled_objective", S);
+      c.surface_candidate = r.integer(*su, "candidate_evaluation", S);
+      c.surface_candidate_pooled = r.number(*su, "candidate_pooled_objective", S);
+    }
     if (doc.find("tests_behind_targets")) c.tests_behind_targets = r.integer(doc, "tests_behind_targets", "");
   }
 

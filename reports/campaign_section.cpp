@@ -424,6 +424,16 @@ void add_campaign_search(HtmlReport& r, const CampaignView& c) {
       t.row_classes.push_back(v.chosen ? "best" : "");
     }
     r.table(t);
+    if (c.surface_present && c.surface_used)
+      r.paragraph("The result is not the best candidate but the minimum of planes fitted to the logarithms of the "
+                  "targets through " + std::to_string(c.surface_points) +
+                  " evaluations of the chosen model (predicted objective " + fmt(c.surface_predicted, 4) +
+                  "), run on both sets of rocks: objective " + fmt(c.surface_pooled, 4) + " pooled, against the best candidate's " +
+                  fmt(c.surface_candidate_pooled, 4) + " (evaluation " + std::to_string(c.surface_candidate) +
+                  "). A rock's breakage jumps with the parameters, so the best of many evaluations is the luckiest "
+                  "draw; the planes average the jumps over all of them.");
+    else if (c.surface_present && !c.surface_reason.empty())
+      r.note("The result is the best candidate, not the minimum of the targets' planes: " + c.surface_reason + ".", "info");
     if (several) {
       // Model selection on the pooled rocks among the bootstrap's active sets.
       Table mt;

@@ -134,6 +134,12 @@ struct CampaignView {
   int validation_tests = 0;
   int tests_behind_targets = 0;  // 0: the plan's tests
   std::vector<ValidationCandidateView> validation;
+  // The result as the minimum of the targets' planes (calibration/calibrate/surface_minimum.hpp),
+  // absent in older campaigns (surface_present false).
+  bool surface_present = false, surface_computed = false, surface_used = false;
+  std::string surface_reason;
+  int surface_points = 0, surface_candidate = 0;
+  double surface_predicted = std::nan(""), surface_pooled = std::nan(""), surface_candidate_pooled = std::nan("");
 
   std::vector<HistoryEntry> history;
   bool history_has_parameters = false;  // history.csv was read

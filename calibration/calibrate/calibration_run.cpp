@@ -14,6 +14,7 @@
 #include "calibration/calibrate/evaluator.hpp"
 #include "calibration/calibrate/refinement.hpp"
 #include "calibration/calibrate/screening.hpp"
+#include "calibration/calibrate/surface_minimum.hpp"
 #include "calibration/calibrate/surrogate_search.hpp"
 #include "calibration/calibrate/validation.hpp"
 #include "calibration/input_error.hpp"
@@ -288,7 +289,43 @@ int run_calibration(CalibrationSpec spec, const CalibrationRunOptions& o, const 
   const ScreeningResult screening = screening_for_model(screened, chosen_model, spec);
   const FittingResult& fitting = fittings[chosen_model];
   RefinementResult refinement = refinements[chosen_model];
-  const EvaluationResult best = validation.chosen;
+  // The result: the minimum of the planes through the chosen model's evaluations, run on both
+  // plans (surface_minimum.hpp); the stage-4 choice when the surface cannot be used.
+  EvaluationResult best = validation.chosen;
+  SurfaceMinimum surface;
+  bool surface_used = false;
+  double surface_pooled = kNaN;
+  if (validation.ran && spec.validation.surface) {
+    std::vector<int> act;
+    for (std::size_t j = 0; j < models[chosen_model].size(); ++j)
+      if (models[chosen_model][j]) act.push_back(static_cast<int>(j));
+    std::vector<double> weights;
+    std::vector<bool> distance;
+    for (const TargetWeight& w : spec.targets) weights.push_back(w.weight), distance.push_back(target_is_distance(w.kind));
+    SurfaceMinimumOptions so;
+    so.tie_break = spec.validation.surface_tie_break;
+    surface = surface_minimum(ev.history(), validation.chosen, act, weights, distance, so);
+    if (surface.edge_parameter >= 0)
+      surface.reason = "the planes' minimum puts " + spec.free_parameters()[static_cast<std::size_t>(surface.edge_parameter)]->name +
+                       " at the edge of the model's evaluations, inside its range and where the candidate is not: the"
+                       " targets barely tilt that direction, and the planes would run on";
+    if (surface.ok) {
+      ev.planned += 2;
+      const EvaluationResult at = ev.validate(ev.evaluate(surface.coded, "surface"));
+      surface_pooled = at.objective;
+      // Kept unless the rocks say the planes were wrong there (surface_minimum.hpp): by more
+      // than the 95 % point of an exact point's objective from the jitter alone.
+      const double margin = kSurfaceMarginChi2 * surface.scatter_objective;
+      if (at.objective <= validation.chosen.objective + margin) {
+        best = at;
+        surface_used = true;
+      } else {
+        surface.reason = "its objective on the pooled rocks, " + fmt4(at.objective) + ", exceeds the candidate's " +
+                         fmt4(validation.chosen.objective) + " by more than the planes' scatter allows (" +
+                         fmt4(margin) + ")";
+      }
+    }
+  }
   compute_covariance(ev, spec, best, refinement);
   if (!o.quiet && mpi.root() && tty) std::fprintf(stderr, "\n");
 
@@ -602,6 +639,21 @@ int run_calibration(CalibrationSpec spec, const CalibrationRunOptions& o, const 
     w.end_object();
   }
   w.end_array();
+  // The surface's minimum (surface_minimum.hpp): the result when used.
+  w.key("surface").begin_object();
+  w.member("computed", surface.ok);
+  w.member("used", surface_used);
+  w.member("reason", surface.reason);
+  w.member("points", surface.points);
+  w.member("tie_break", spec.validation.surface_tie_break);
+  w.member("scatter_log", surface.scatter);
+  w.member("scatter_objective", surface.scatter_objective);
+  w.member("predicted_objective", surface.predicted_objective);
+  w.member("candidate_predicted_objective", surface.start_predicted_objective);
+  w.member("pooled_objective", surface_pooled);
+  w.member("candidate_evaluation", validation.chosen.seq);
+  w.member("candidate_pooled_objective", validation.ran ? validation.chosen.objective : kNaN);
+  w.end_object();
   // The models fitted ([screening] models): each one's active set, how often the bootstrap
   // chose it, and its best candidate on the pooled rocks.
   w.key("models").begin_array();
@@ -730,10 +782,17 @@ int run_calibration(CalibrationSpec spec, const CalibrationRunOptions& o, const 
       << (spec.bed.enabled ? " and " + std::to_string(ev.simulated_beds()) + " bed tests" : std::string()) << " simulated"
       << (ev.simulated_tests() < static_cast<int>(ev.history().size()) * spec.tests ? ", the rest from the store" : "")
       << "); best: evaluation " << best.seq << " (" << best.stage << "), objective " << fmt4(best.objective);
-  if (validation.ran)
+  if (surface_used)
+    out << " on " << best.outcomes.size() << " rocks (the plan's and " << validation.tests
+        << " others, validation seed " << validation.seed << "), achieved targets of both:\n  the minimum of the targets' planes"
+        << " through " << surface.points << " evaluations of the model (predicted objective " << fmt4(surface.predicted_objective)
+        << ", scatter " << fmt4(surface.scatter) << " in log(achieved / measured)), not the best single evaluation: evaluation "
+        << validation.chosen.seq << ", the best of " << validation.candidates.size() << " candidates on the pooled rocks, "
+        << fmt4(validation.chosen.objective);
+  else if (validation.ran)
     out << " on " << best.outcomes.size() << " rocks: the best of " << validation.candidates.size()
         << " candidates re-run on " << validation.tests << " other rocks (validation seed " << validation.seed
-        << "), achieved targets of both";
+        << "), achieved targets of both" << (spec.validation.surface ? ";\n  not the minimum of the targets' planes: " + surface.reason : std::string());
   out << "\n";
   if (models.size() > 1) {
     // Model selection on the pooled rocks: the active sets fitted and the best of each.

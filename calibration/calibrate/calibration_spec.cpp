@@ -342,7 +342,11 @@ CalibrationSpec read_calibration_spec(const fs::path& path) {
       rd.fail(t->get("jacobian_radius"), "refinement.jacobian_radius", "expected a coded radius between 0 and 2 (0: central differences)");
   }
   if (const toml::table* t = rd.table(root, "validation")) {
-    io::reject_unknown_keys(s.file, *t, "validation.", {"candidates", "tests", "seed"});
+    io::reject_unknown_keys(s.file, *t, "validation.", {"candidates", "tests", "seed", "surface", "surface_tie_break"});
+    rd.boolean(*t, "surface", "validation.", s.validation.surface);
+    if (rd.number(*t, "surface_tie_break", "validation.", s.validation.surface_tie_break) &&
+        !(s.validation.surface_tie_break >= 0.0 && s.validation.surface_tie_break <= 1.0))
+      rd.fail(t->get("surface_tie_break"), "validation.surface_tie_break", "expected an objective per coded unit squared between 0 and 1");
     rd.integer(*t, "candidates", "validation.", s.validation.candidates, 0);
     rd.integer(*t, "tests", "validation.", s.validation.tests, 1);
     if (const toml::node* n = t->get("seed")) {

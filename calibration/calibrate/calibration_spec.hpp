@@ -74,11 +74,15 @@ struct RefinementOptions {
 // re-run on `tests` other rocks (the validation plan, seed `seed`; default: the plan's test
 // count and the spec's seed + 1), and the result is the candidate with the lowest objective of
 // the pooled sample. 0 candidates: the lowest objective of the plan's rocks, as before.
+// With `surface` (the default), the result is then the minimum of the planes through the chosen
+// model's evaluations (surface_minimum.hpp), run on both plans; the candidate anchors it.
 struct ValidationOptions {
   int candidates = 4;
   int tests = 0;              // 0: the plan's `tests`
   std::uint64_t seed = 0;     // 0: the spec's seed + 1
   bool seed_given = false;
+  bool surface = true;
+  double surface_tie_break = 1e-4;  // objective per coded unit^2 from the candidate (along ridges)
 };
 
 // Bed-test targets (issue 8): one virtual bed test per evaluation, run from a `bpmcal bed` spec

@@ -425,3 +425,45 @@ TEST_CASE("campaign reader: the Jacobian behind the standard errors and the rock
   CHECK(old.jacobian_method.empty());
   CHECK(std::isnan(old.parameters[1].rocks_factor));
 }
+
+TEST_CASE("campaign reader: the result as the minimum of the targets' planes, used or refused with its reason") {
+  test::TempDir dir("campaign_surface");
+  auto with_surface = [&](const std::string& name, const std::string& surface) {
+    return mutated(dir.path / name, "\"history\": [",
+                   "\"validation\": {\"ran\": true, \"tests_per_candidate\": 32, \"candidates\": ["
+                   "{\"evaluation\": 32, \"stage\": \"direct search\", \"plan_objective\": 0.00285, "
+                   "\"validation_objective\": 0.00097, \"pooled_objective\": 0.001, \"chosen\": true}], \"surface\": " +
+                       surface + "}, \"tests_behind_targets\": 64, \"history\": [");
+  };
+  const CampaignView used = read_campaign(with_surface(
+      "used", "{\"computed\": true, \"used\": true, \"reason\": \"\", \"points\": 39, \"tie_break\": 0.0001, "
+              "\"scatter_log\": 0.15, \"scatter_objective\": 0.0158, \"predicted_objective\": 2.3e-07, "
+              "\"candidate_predicted_objective\": 0.0011, \"pooled_objective\": 0.0036, \"candidate_evaluation\": 32, "
+              "\"candidate_pooled_objective\": 0.001}"));
+  CHECK(used.surface_present);
+  CHECK(used.surface_used);
+  CHECK(used.surface_points == 39);
+  CHECK(used.surface_pooled == 0.0036);
+  CHECK(used.surface_candidate == 32);
+  HtmlReport r("t");
+  add_campaign_search(r, used);
+  const std::string html = well_formed_html(r);
+  CHECK(html.find("through 39 evaluations of the chosen model") != std::string::npos);
+  CHECK(html.find("objective 0.0036 pooled, against the best candidate&#39;s 0.001 (evaluation 32)") != std::string::npos);
+
+  const CampaignView refused = read_campaign(with_surface(
+      "refused", "{\"computed\": true, \"used\": false, \"reason\": \"the planes' minimum puts radius_multiplier at an end "
+                 "of its range\", \"points\": 74, \"tie_break\": 0.0001, \"scatter_log\": 0.14, \"scatter_objective\": 0.0077, "
+                 "\"predicted_objective\": 0.00099, \"candidate_predicted_objective\": 0.002, \"pooled_objective\": null, "
+                 "\"candidate_evaluation\": 96, \"candidate_pooled_objective\": 0.000226}"));
+  CHECK_FALSE(refused.surface_used);
+  CHECK(std::isnan(refused.surface_pooled));
+  HtmlReport q("t");
+  add_campaign_search(q, refused);
+  const std::string note = well_formed_html(q);
+  CHECK(note.find("not the minimum of the targets&#39; planes: the planes&#39; minimum puts radius_multiplier at an end of its range.") !=
+        std::string::npos);
+  CHECK(note.find("through 74 evaluations") == std::string::npos);
+  // Older campaigns have no surface.
+  CHECK_FALSE(read_campaign(kFixture).surface_present);
+}

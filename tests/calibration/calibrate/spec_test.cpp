@@ -94,6 +94,14 @@ TEST_CASE("a bad spec fails before any simulation with file line and key") {
     CHECK(ok.validation.candidates == 2);
     CHECK(ok.validation.tests == 9);
     CHECK(ok.validation_seed() == ok.seed + 1);
+    CHECK(ok.validation.surface);  // the surface's minimum is the result by default
+    const CalibrationSpec off = read_calibration_spec(write_spec("voff", "", "[validation]\nsurface = false\nsurface_tie_break = 0.01\n"));
+    CHECK_FALSE(off.validation.surface);
+    CHECK(off.validation.surface_tie_break == 0.01);
+    const auto t = error_of(write_spec("vtie", "", "[validation]\nsurface_tie_break = -1\n"));
+    CHECK(t.find("vtie.toml:") != std::string::npos);
+    CHECK(t.find("validation.surface_tie_break") != std::string::npos);
+    CHECK(t.find("expected an objective per coded unit squared between 0 and 1") != std::string::npos);
   }
   SECTION("several models without the bootstrap, or a fraction out of range") {
     const auto e = error_of(write_spec("models", "", "[screening]\nmodels = 3\nbootstrap = 0\n"));
