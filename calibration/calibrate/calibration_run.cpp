@@ -685,6 +685,15 @@ int run_calibration(CalibrationSpec spec, const CalibrationRunOptions& o, const 
   for (std::size_t a = 0; a < refinement.active.size() && a < refinement.se_natural_central.size(); ++a)
     w.member(free[static_cast<std::size_t>(refinement.active[a])]->name, refinement.se_natural_central[a]);
   w.end_object();
+  w.member("region_points", refinement.region_points);
+  w.key("near_standard_errors").begin_object();
+  for (std::size_t a = 0; a < refinement.active.size() && a < refinement.se_natural_near.size(); ++a)
+    w.member(free[static_cast<std::size_t>(refinement.active[a])]->name, refinement.se_natural_near[a]);
+  w.end_object();
+  w.key("region_standard_errors").begin_object();
+  for (std::size_t a = 0; a < refinement.active.size() && a < refinement.se_natural_region.size(); ++a)
+    w.member(free[static_cast<std::size_t>(refinement.active[a])]->name, refinement.se_natural_region[a]);
+  w.end_object();
   w.end_object();
   w.end_object();
   w.key("history").begin_array();
@@ -869,6 +878,20 @@ int run_calibration(CalibrationSpec spec, const CalibrationRunOptions& o, const 
                     "(scatter about it %.2g target standard errors)",
                     refinement.jacobian_points, refinement.jacobian_radius, refinement.jitter);
       out << line << "; central differences alone: " << (cd.empty() ? "-" : cd) << "\n";
+      if (!refinement.se_natural_region.empty()) {
+        std::string near, region;
+        for (std::size_t a = 0; a < refinement.active.size() && a < refinement.se_natural_region.size(); ++a) {
+          char b[96], g[96];
+          const char* name = free[static_cast<std::size_t>(refinement.active[a])]->name.c_str();
+          std::snprintf(b, sizeof b, "%s%s %.2g", near.empty() ? "" : ", ", name, refinement.se_natural_near[a]);
+          std::snprintf(g, sizeof g, "%s%s %.2g", region.empty() ? "" : ", ", name, refinement.se_natural_region[a]);
+          near += b;
+          region += g;
+        }
+        out << "    the larger of that plane's (" << near << ") and the plane's through all " << refinement.region_points
+            << " evaluations of the model after screening (" << region << ") is given: where a ridge bends, the near plane"
+            << " sees only its local direction\n";
+      }
     } else if (spec.refinement.jacobian_radius > 0.0) {
       out << "  standard errors: central differences (" << refinement.jacobian_points << " evaluations within "
           << fmt4(spec.refinement.jacobian_radius) << " coded units of the result: too few for a plane)\n";

@@ -212,6 +212,27 @@ void compute_covariance(Evaluator& ev, const CalibrationSpec& spec, const Evalua
       c = cr;
       ok = true;
     }
+    // The plane through all of the model's evaluations after screening. Where a ridge bends
+    // (a twin with the spread of bond strengths free, 464 lab rocks), the near plane saw the
+    // ridge's local direction and claimed `sigma_c` to 4 %; it was 23 % off, and the slopes
+    // over all 43 evaluations give 17 %. Where the targets are nearly planes the region's
+    // standard errors are the smaller ones (the same twins with the spread known: 2.9 against
+    // 4.2 %). A standard error is a claim; the larger of the two is the one made.
+    if (ok && rr.jacobian == "regression") {
+      std::vector<EvaluationResult> after;
+      for (const EvaluationResult& e : ev.history())
+        if (e.stage != "screening") after.push_back(e);
+      const RegressionJacobian rg = regression_jacobian(after, centre, active, distance, 1e9);
+      std::vector<double> cg;
+      if (rg.ok && covariance_of(rg.jac, cg)) {
+        rr.region_points = rg.points;
+        for (int i = 0; i < p; ++i) {
+          rr.se_natural_near.push_back(se_natural_of(c, i));
+          rr.se_natural_region.push_back(se_natural_of(cg, i));
+        }
+        c = with_larger_variances(c, cg, p);
+      }
+    }
   }
   if (ok) {
     rr.covariance_ok = true;

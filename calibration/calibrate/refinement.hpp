@@ -38,6 +38,11 @@ struct RefinementResult {
   double jacobian_radius = 0.0;   // coded
   double jitter = kNaN;           // rms residual of the regression planes, in target standard errors
   std::vector<double> se_natural_central;  // per active parameter: the standard errors central differences alone give
+  // The same plane through all the model's evaluations after screening (the surface's points,
+  // surface_minimum.hpp): the slopes averaged over where the campaign went. Each standard
+  // error reported is the larger of the two; the correlations are the near plane's.
+  int region_points = 0;
+  std::vector<double> se_natural_near, se_natural_region;  // per active parameter; empty when not computed
   std::string note;
 };
 

@@ -103,4 +103,17 @@ RegressionJacobian regression_jacobian(const std::vector<EvaluationResult>& hist
   return out;
 }
 
+std::vector<double> with_larger_variances(const std::vector<double>& near, const std::vector<double>& region, int p) {
+  std::vector<double> out = near;
+  std::vector<double> scale(static_cast<std::size_t>(p), 1.0);
+  for (int i = 0; i < p; ++i) {
+    const double vn = near[static_cast<std::size_t>(i * p + i)], vg = region[static_cast<std::size_t>(i * p + i)];
+    if (vn > 0 && vg > vn) scale[static_cast<std::size_t>(i)] = std::sqrt(vg / vn);
+  }
+  for (int i = 0; i < p; ++i)
+    for (int j = 0; j < p; ++j)
+      out[static_cast<std::size_t>(i * p + j)] *= scale[static_cast<std::size_t>(i)] * scale[static_cast<std::size_t>(j)];
+  return out;
+}
+
 }  // namespace bpmcal::calib

@@ -41,4 +41,11 @@ RegressionJacobian regression_jacobian(const std::vector<EvaluationResult>& hist
                                        const std::vector<int>& active, const std::vector<bool>& distance,
                                        double radius);
 
+// The covariance `near` (p x p, row-major) with each variance raised to `region`'s where that is
+// larger, its correlations kept: D R D with D the larger standard errors and R near's
+// correlations (positive semi-definite whenever near is). The covariance's two planes, the one
+// near the result and the one through all the model's evaluations (refinement.cpp), each miss
+// what the other sees; a standard error is a claim, and the larger one is made.
+std::vector<double> with_larger_variances(const std::vector<double>& near, const std::vector<double>& region, int p);
+
 }  // namespace bpmcal::calib

@@ -405,6 +405,20 @@ TEST_CASE("slow: twin experiment recovers the bond strength within 10 percent an
   // data factor that would put each within 10 % (95 %): (1.96 se / value / 0.10)^2.
   CHECK(j.find("\"method\": \"regression\"") != std::string::npos);
   CHECK(j.find("\"central_difference_standard_errors\"") != std::string::npos);
+  // Each standard error is the larger of the near plane's and the plane's through all the
+  // model's evaluations after screening.
+  auto se_in = [&](const std::string& block, const std::string& name) {
+    const auto b = j.find("\"" + block + "\": {");
+    REQUIRE(b != std::string::npos);
+    const auto v = j.find("\"" + name + "\": ", b);
+    return std::strtod(j.c_str() + v + name.size() + 4, nullptr);
+  };
+  for (const std::string name : {"kn", "sigma_c"}) {
+    const double near = se_in("near_standard_errors", name), region = se_in("region_standard_errors", name);
+    CHECK(near > 0.0);
+    CHECK(region > 0.0);
+    CHECK(se_of(name) == Approx(std::max(near, region)).epsilon(1e-5));
+  }
   auto factor_of = [&](const std::string& name) {
     const auto p = j.find("\"name\": \"" + name + "\"");
     const auto v = j.find("\"rocks_factor_for_10_percent\": ", p);

@@ -132,3 +132,18 @@ TEST_CASE("regression Jacobian: too few points, or points that do not span every
   CHECK(j.points == 5);
   CHECK_FALSE(j.ok);
 }
+
+TEST_CASE("the larger of two covariances' variances, with the first one's correlations") {
+  // near: se 0.1 and 0.2, correlation 0.5; region: se 0.3 and 0.1, correlation -0.9.
+  const std::vector<double> near = {0.01, 0.5 * 0.1 * 0.2, 0.5 * 0.1 * 0.2, 0.04};
+  const std::vector<double> region = {0.09, -0.9 * 0.3 * 0.1, -0.9 * 0.3 * 0.1, 0.01};
+  const std::vector<double> c = with_larger_variances(near, region, 2);
+  CHECK(c[0] == Approx(0.09).epsilon(1e-12));  // region's, the larger
+  CHECK(c[3] == Approx(0.04).epsilon(1e-12));  // near's, the larger
+  CHECK(c[1] / std::sqrt(c[0] * c[3]) == Approx(0.5).epsilon(1e-12));
+  CHECK(c[1] == c[2]);
+  // Positive definite still: the determinant of a 2 x 2 with |r| < 1.
+  CHECK(c[0] * c[3] - c[1] * c[2] > 0.0);
+  // Nothing raised when near is the larger everywhere.
+  CHECK(with_larger_variances(region, std::vector<double>(4, 0.0), 2) == region);
+}
