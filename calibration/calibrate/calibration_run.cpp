@@ -291,41 +291,11 @@ int run_calibration(CalibrationSpec spec, const CalibrationRunOptions& o, const 
   RefinementResult refinement = refinements[chosen_model];
   // The result: the minimum of the planes through the chosen model's evaluations, run on both
   // plans (surface_minimum.hpp); the stage-4 choice when the surface cannot be used.
-  EvaluationResult best = validation.chosen;
-  SurfaceMinimum surface;
-  bool surface_used = false;
-  double surface_pooled = kNaN;
-  if (validation.ran && spec.validation.surface) {
-    std::vector<int> act;
-    for (std::size_t j = 0; j < models[chosen_model].size(); ++j)
-      if (models[chosen_model][j]) act.push_back(static_cast<int>(j));
-    std::vector<double> weights;
-    std::vector<bool> distance;
-    for (const TargetWeight& w : spec.targets) weights.push_back(w.weight), distance.push_back(target_is_distance(w.kind));
-    SurfaceMinimumOptions so;
-    so.tie_break = spec.validation.surface_tie_break;
-    surface = surface_minimum(ev.history(), validation.chosen, act, weights, distance, so);
-    if (surface.edge_parameter >= 0)
-      surface.reason = "the planes' minimum puts " + spec.free_parameters()[static_cast<std::size_t>(surface.edge_parameter)]->name +
-                       " at the edge of the model's evaluations, inside its range and where the candidate is not: the"
-                       " targets barely tilt that direction, and the planes would run on";
-    if (surface.ok) {
-      ev.planned += 2;
-      const EvaluationResult at = ev.validate(ev.evaluate(surface.coded, "surface"));
-      surface_pooled = at.objective;
-      // Kept unless the rocks say the planes were wrong there (surface_minimum.hpp): by more
-      // than the 95 % point of an exact point's objective from the jitter alone.
-      const double margin = kSurfaceMarginChi2 * surface.scatter_objective;
-      if (at.objective <= validation.chosen.objective + margin) {
-        best = at;
-        surface_used = true;
-      } else {
-        surface.reason = "its objective on the pooled rocks, " + fmt4(at.objective) + ", exceeds the candidate's " +
-                         fmt4(validation.chosen.objective) + " by more than the planes' scatter allows (" +
-                         fmt4(margin) + ")";
-      }
-    }
-  }
+  const SurfaceChoice chosen = choose_by_surface(ev, spec, validation, models[chosen_model]);
+  const SurfaceMinimum& surface = chosen.surface;
+  const bool surface_used = chosen.used;
+  const double surface_pooled = chosen.pooled_objective;
+  const EvaluationResult& best = chosen.result;
   compute_covariance(ev, spec, best, refinement);
   if (!o.quiet && mpi.root() && tty) std::fprintf(stderr, "\n");
 

@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <functional>
 
 namespace bpmcal::calib {
@@ -168,6 +169,51 @@ SurfaceMinimum surface_minimum(const std::vector<EvaluationResult>& history, con
   }
   out.ok = true;
   return out;
+}
+
+namespace {
+
+std::string fmt4(double v) {
+  char b[32];
+  std::snprintf(b, sizeof b, "%.4g", v);
+  return b;
+}
+
+}  // namespace
+
+SurfaceChoice choose_by_surface(Evaluator& ev, const CalibrationSpec& spec, const ValidationResult& validation,
+                                const std::vector<bool>& active) {
+  SurfaceChoice c;
+  c.result = validation.chosen;
+  if (!validation.ran || !spec.validation.surface) return c;
+  std::vector<int> act;
+  for (std::size_t j = 0; j < active.size(); ++j)
+    if (active[j]) act.push_back(static_cast<int>(j));
+  std::vector<double> weights;
+  std::vector<bool> distance;
+  for (const TargetWeight& w : spec.targets) weights.push_back(w.weight), distance.push_back(target_is_distance(w.kind));
+  SurfaceMinimumOptions so;
+  so.tie_break = spec.validation.surface_tie_break;
+  c.surface = surface_minimum(ev.history(), validation.chosen, act, weights, distance, so);
+  if (c.surface.edge_parameter >= 0)
+    c.surface.reason = "the planes' minimum puts " + spec.free_parameters()[static_cast<std::size_t>(c.surface.edge_parameter)]->name +
+                       " at the edge of the model's evaluations, inside its range and where the candidate is not: the"
+                       " targets barely tilt that direction, and the planes would run on";
+  if (!c.surface.ok) return c;
+  ev.planned += 2;
+  const EvaluationResult at = ev.validate(ev.evaluate(c.surface.coded, "surface"));
+  c.pooled_objective = at.objective;
+  // Kept unless the rocks say the planes were wrong there: by more than the 95 % point of an
+  // exact point's objective from the jitter alone.
+  const double margin = kSurfaceMarginChi2 * c.surface.scatter_objective;
+  if (at.objective <= validation.chosen.objective + margin) {
+    c.result = at;
+    c.used = true;
+  } else {
+    c.surface.reason = "its objective on the pooled rocks, " + fmt4(at.objective) + ", exceeds the candidate's " +
+                       fmt4(validation.chosen.objective) + " by more than the planes' scatter allows (" + fmt4(margin) + ")";
+  }
+  return c;
 }
 
 }  // namespace bpmcal::calib

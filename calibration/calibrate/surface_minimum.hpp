@@ -55,6 +55,7 @@
 #include <vector>
 
 #include "calibration/calibrate/evaluator.hpp"
+#include "calibration/calibrate/validation.hpp"
 
 namespace bpmcal::calib {
 
@@ -89,5 +90,17 @@ struct SurfaceMinimum {
 SurfaceMinimum surface_minimum(const std::vector<EvaluationResult>& history, const EvaluationResult& start,
                                const std::vector<int>& active, const std::vector<double>& weights,
                                const std::vector<bool>& distance, const SurfaceMinimumOptions& options = {});
+
+// The campaign's result (the driver's step after stage 4): the surface's minimum of the model
+// `active` (free-parameter flags), run on both plans and kept unless refused as above, else
+// the stage-4 candidate. `reason` in `surface` names the refusal, with the parameter's name.
+struct SurfaceChoice {
+  SurfaceMinimum surface;
+  bool used = false;
+  double pooled_objective = kNaN;   // of the minimum on both plans, when it was run
+  EvaluationResult result;          // pooled outcomes and targets
+};
+SurfaceChoice choose_by_surface(Evaluator& ev, const CalibrationSpec& spec, const ValidationResult& validation,
+                                const std::vector<bool>& active);
 
 }  // namespace bpmcal::calib
