@@ -9,6 +9,10 @@ parameters, through every evaluation of the chosen model except the screening's,
 spec's weighted objective of the planes on a grid of 0.05 coded units. Then it prints both
 estimates' errors against the twin's truth.
 
+Since the late night of 2026-12-21 bpmcal does this itself, within the evaluations' span and with
+a tie-break and two refusals (calibration/calibrate/surface_minimum.hpp); this script stays as the
+study that measured the idea, on the grid, without them.
+
 Usage: python3 tests/bench/surface_estimate.py OUT [OUT ...]
   OUT: a folder written by tests/bench/twin_calibration.sh (truth.txt, calibration/).
 Only the Python standard library is used.
