@@ -67,11 +67,7 @@ double fixed_range_error(const ScreeningResult& s, const std::vector<const Calib
   }
   return std::sqrt(var) * doe::natural_per_coded(free[a]->factor, value);
 }
-std::string fmt4(double v) {
-  char b[32];
-  std::snprintf(b, sizeof b, "%.4g", v);
-  return b;
-}
+std::string fmt4(double v) { return format_significant(v, 4); }
 
 // The factor by which every sample (lab and virtual) would have to grow for a standard error
 // `se` of a value `v` to shrink to 10 % / 1.96 of it (standard errors scale as 1 / sqrt(n)).

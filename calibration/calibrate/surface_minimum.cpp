@@ -5,8 +5,9 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstdio>
 #include <functional>
+
+#include "calibration/labdata/number_text.hpp"
 
 namespace bpmcal::calib {
 
@@ -171,16 +172,6 @@ SurfaceMinimum surface_minimum(const std::vector<EvaluationResult>& history, con
   return out;
 }
 
-namespace {
-
-std::string fmt4(double v) {
-  char b[32];
-  std::snprintf(b, sizeof b, "%.4g", v);
-  return b;
-}
-
-}  // namespace
-
 SurfaceChoice choose_by_surface(Evaluator& ev, const CalibrationSpec& spec, const ValidationResult& validation,
                                 const std::vector<bool>& active) {
   SurfaceChoice c;
@@ -210,8 +201,8 @@ SurfaceChoice choose_by_surface(Evaluator& ev, const CalibrationSpec& spec, cons
     c.result = at;
     c.used = true;
   } else {
-    c.surface.reason = "its objective on the pooled rocks, " + fmt4(at.objective) + ", exceeds the candidate's " +
-                       fmt4(validation.chosen.objective) + " by more than the planes' scatter allows (" + fmt4(margin) + ")";
+    c.surface.reason = "its objective on the pooled rocks, " + format_significant(at.objective) + ", exceeds the candidate's " +
+                       format_significant(validation.chosen.objective) + " by more than the planes' scatter allows (" + format_significant(margin) + ")";
   }
   return c;
 }

@@ -3,6 +3,7 @@
 #include <array>
 #include <charconv>
 #include <cmath>
+#include <cstdio>
 #include <string>
 
 namespace bpmcal::calib {
@@ -26,6 +27,12 @@ std::string format_fixed(double v, int decimals) {
   std::string s(buf.data(), end);
   if (s.find_first_not_of("-0.") == std::string::npos && s.front() == '-') s.erase(0, 1);  // "-0.00"
   return s;
+}
+
+std::string format_significant(double v, int digits) {
+  char b[64];
+  std::snprintf(b, sizeof b, "%.*g", digits, v);
+  return b;
 }
 
 std::string_view trim(std::string_view s) {

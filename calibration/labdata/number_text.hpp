@@ -16,6 +16,9 @@ std::string format_number(double v);
 // Fixed number of decimals (tables for people: statistics, reports).
 std::string format_fixed(double v, int decimals);
 
+// printf's "%.<digits>g": a few significant digits for messages and terminal tables.
+std::string format_significant(double v, int digits = 4);
+
 // Parses a whole cell as a finite or non-finite double ("nan" is accepted: the checks report
 // it with its place). decimal_comma: a single ',' is the decimal mark (Swedish rig software
 // writes "12,5"). Leading/trailing blanks are ignored. nullopt when the cell is not a number.
