@@ -14,4 +14,16 @@ namespace bpmcal::engine {
 // grid of `cell` (m). Ties keep the input order (stable).
 std::vector<std::uint32_t> morton_order(const std::vector<Vec3>& positions, double cell);
 
+// Cuthill–McKee order of the neighbour graph (spheres i, j joined when their centres are closer
+// than r_i + r_j + margin): a breadth-first sweep from a pseudo-peripheral sphere of each
+// connected group (George & Liu 1979), each sphere's unvisited neighbours taken by ascending
+// degree. Every pair's two spheres then lie within about two sweep levels of each other in the
+// order (a few thousand spheres for a bed of 100,000, N^(2/3)), where the Morton order leaves a
+// tail of pairs split across its curve's folds; each group is contiguous, and the groups follow
+// the Morton order of their first sphere. Ties go by Morton rank on a grid of `cell` (m), so the
+// order is a pure function of the input.
+std::vector<std::uint32_t> neighbour_order(const std::vector<Vec3>& positions,
+                                           const std::vector<double>& radius, double margin,
+                                           double cell);
+
 }  // namespace bpmcal::engine
