@@ -7,7 +7,12 @@
 // size, in cylinders side by side, so each sphere does the same work at every size and only the
 // memory footprint grows (a column cut from the bed relaxes once its outer ring is gone and
 // keeps fewer contacts per sphere than the whole bed, so trimming the bed to each size would
-// compare unlike work).
+// compare unlike work). The spheres of all copies are Morton-ordered as one set
+// (--scaling-order whole), or copy by copy (copies: each copy's spheres contiguous, in the unit's
+// Morton order), or by engine::neighbour_order over the whole set (neighbour, which finds the
+// copies as separate groups by itself), and --scaling-worlds also times each size as that many separate one-copy
+// Worlds stepped in turn, one step each: the same memory footprint with every pair's partner
+// within one copy, the bound a cache-blocked step could reach.
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -38,6 +43,8 @@ struct BenchOptions {
   int threads = 1;
   std::string scaling;  // comma-separated sphere counts
   unsigned long scaling_steps = 1000;
+  std::string scaling_order = "whole";  // or "copies"
+  bool scaling_worlds = false;
 };
 
 constexpr double kCylinderRadius = 0.06;  // (m): 0.12 m across
@@ -51,8 +58,10 @@ Vec3 tile_offset(int c, int copies, double pitch) {
 
 // Builds the settle World from sphere records, Morton-ordered as a whole, with `copies`
 // cylinders of `cylinder_radius` side by side (tile_offset, pitch 2 radius + kTileGap).
+// With per_copy, recs is `copies` runs of one unit (tiled()), and each run is ordered on its own.
 engine::World settle_world(const std::vector<calib::SphereRecord>& recs, int copies, int threads,
-                           double cylinder_radius = kCylinderRadius) {
+                           double cylinder_radius = kCylinderRadius, bool per_copy = false,
+                           bool neighbour = false) {
   engine::World w;
   w.materials.clear();
   // thesis Table 6 rock with the benchmark's e = 0.5, mu = 0.5, no rolling friction; the walls
@@ -60,7 +69,20 @@ engine::World settle_world(const std::vector<calib::SphereRecord>& recs, int cop
   w.materials.add(engine::Material::rock(), engine::Interaction{0.5, 0.5, 0.0});
   std::vector<Vec3> pos(recs.size());
   for (std::size_t k = 0; k < recs.size(); ++k) pos[k] = recs[k].x;
-  const auto order = engine::morton_order(pos, 0.004);
+  std::vector<std::uint32_t> order;
+  if (per_copy) {
+    const std::size_t unit = recs.size() / static_cast<std::size_t>(copies);
+    const std::vector<Vec3> first(pos.begin(), pos.begin() + static_cast<long>(unit));
+    const auto in_copy = engine::morton_order(first, 0.004);
+    for (int c = 0; c < copies; ++c)
+      for (std::uint32_t k : in_copy) order.push_back(static_cast<std::uint32_t>(c * unit + k));
+  } else if (neighbour) {
+    std::vector<double> radii(recs.size());
+    for (std::size_t k = 0; k < recs.size(); ++k) radii[k] = recs[k].r;
+    order = engine::neighbour_order(pos, radii, 0.1 * *std::min_element(radii.begin(), radii.end()), 0.004);
+  } else {
+    order = engine::morton_order(pos, 0.004);
+  }
   for (std::uint32_t k : order)
     w.spheres.add(recs[k].x, recs[k].r, 2630.0, 0, static_cast<std::uint64_t>(recs[k].line));
   for (int c = 0; c < copies; ++c) {
@@ -125,8 +147,9 @@ struct RunResult {
 };
 
 RunResult run_once(const std::vector<calib::SphereRecord>& recs, int copies, int threads,
-                   unsigned long steps, double radius = kCylinderRadius) {
-  engine::World w = settle_world(recs, copies, threads, radius);
+                   unsigned long steps, double radius = kCylinderRadius, bool per_copy = false,
+                   bool neighbour = false) {
+  engine::World w = settle_world(recs, copies, threads, radius, per_copy, neighbour);
   const engine::StepStatus st = w.initialise();
   if (!st.ok) throw InputError("bench settle: " + st.message);
   w.reset_stage_timers();
@@ -142,6 +165,26 @@ RunResult run_once(const std::vector<calib::SphereRecord>& recs, int copies, int
   return r;
 }
 
+// `copies` separate Worlds of `unit` stepped in turn, one step each, `steps` rounds: the CPU
+// seconds of the rounds.
+double run_worlds(const std::vector<calib::SphereRecord>& unit, int copies, int threads, unsigned long steps,
+                  double radius) {
+  std::vector<engine::World> worlds;
+  worlds.reserve(static_cast<std::size_t>(copies));
+  for (int c = 0; c < copies; ++c) {
+    worlds.push_back(settle_world(tiled(unit, 1, radius), 1, threads, radius));
+    const engine::StepStatus st = worlds.back().initialise();
+    if (!st.ok) throw InputError("bench settle: " + st.message);
+  }
+  const double c0 = cpu_seconds(threads);
+  for (unsigned long k = 0; k < steps; ++k)
+    for (engine::World& w : worlds) {
+      const engine::StepStatus s = w.step();
+      if (!s.ok) throw InputError("bench settle: " + s.message);
+    }
+  return cpu_seconds(threads) - c0;
+}
+
 double median(std::vector<double> v) {
   std::sort(v.begin(), v.end());
   const std::size_t n = v.size();
@@ -152,6 +195,8 @@ void run_bench(const BenchOptions& o) {
   if (o.steps == 0) throw InputError("", 0, "--steps", "expected at least 1 step");
   if (o.repeat < 1) throw InputError("", 0, "--repeat", "expected at least 1 run");
   if (o.threads < 1) throw InputError("", 0, "--threads", "expected at least 1 thread");
+  if (o.scaling_order != "whole" && o.scaling_order != "copies" && o.scaling_order != "neighbour")
+    throw InputError("", 0, "--scaling-order", "expected 'whole', 'copies' or 'neighbour', found '" + o.scaling_order + "'");
   const auto bed = calib::read_sphere_file(o.particles);
   const std::size_t n = bed.size();
 
@@ -191,17 +236,23 @@ void run_bench(const BenchOptions& o) {
         throw InputError("", 0, "--scaling", "expected comma-separated sphere counts >= 100, found '" + item + "'");
       sizes.push_back(v);
     }
+    const bool per_copy = o.scaling_order == "copies", neighbour = o.scaling_order == "neighbour";
     double radius = kCylinderRadius;
     const auto unit = bed_column(bed, *std::min_element(sizes.begin(), sizes.end()), radius);
     std::printf("scaling (%lu steps, %d thread(s), median of %d): time per particle-step (contacts per "
-                "sphere and list builds of the last run); every size is copies of the bed's central %zu spheres in cylinders of radius %.4g m\n",
-                o.scaling_steps, o.threads, o.repeat, unit.size(), radius);
+                "sphere and list builds of the last run); every size is copies of the bed's central %zu spheres in cylinders of radius %.4g m, "
+                "Morton-ordered %s%s\n",
+                o.scaling_steps, o.threads, o.repeat, unit.size(), radius,
+                per_copy ? "copy by copy" : "as one set",
+                o.scaling_worlds ? "; 'worlds': the same copies as separate Worlds stepped in turn" : "");
     // contacts/sphere says whether two sizes do the same work per sphere; the list builds and
     // the stages' shares say where a size's extra time goes.
-    std::printf("  %10s %7s %10s %14s %10s %10s %14s %12s %11s\n", "spheres", "copies", "CPU ns",
+    std::printf("  %10s %7s %10s %14s %10s %10s %14s %12s %11s", "spheres", "copies", "CPU ns",
                 "wall ns x thr", "CPU vs 1st", "contacts", "builds (walls)", "neighbours %",
                 "contacts %");
-    double first = 0.0;
+    if (o.scaling_worlds) std::printf(" %10s %10s", "worlds ns", "vs 1st");
+    std::printf("\n");
+    double first = 0.0, first_worlds = 0.0;
     for (std::size_t target : sizes) {
       const int copies = std::max(1, static_cast<int>(std::lround(static_cast<double>(target) /
                                                                    static_cast<double>(unit.size()))));
@@ -209,7 +260,7 @@ void run_bench(const BenchOptions& o) {
       std::vector<double> t, c, share, nshare;
       RunResult last_run{};
       for (int k = 0; k < o.repeat; ++k) {
-        const RunResult r = run_once(recs, copies, o.threads, o.scaling_steps, radius);
+        const RunResult r = run_once(recs, copies, o.threads, o.scaling_steps, radius, per_copy, neighbour);
         t.push_back(r.seconds);
         c.push_back(r.cpu);
         double all = 0.0, in_contacts = 0.0, in_neighbours = 0.0;
@@ -226,11 +277,19 @@ void run_bench(const BenchOptions& o) {
       const double cpu_ns = 1e9 * median(c) / ps;
       const double wall_ns = 1e9 * median(t) / ps * o.threads;
       if (first == 0.0) first = cpu_ns;
-      std::printf("  %10zu %7d %10.1f %14.1f %9.2fx %10.2f %8lu (%3lu) %11.1f%% %10.1f%%\n",
+      std::printf("  %10zu %7d %10.1f %14.1f %9.2fx %10.2f %8lu (%3lu) %11.1f%% %10.1f%%",
                   recs.size(), copies, cpu_ns, wall_ns, cpu_ns / first,
                   static_cast<double>(last_run.contacts) / static_cast<double>(recs.size()),
                   static_cast<unsigned long>(last_run.builds),
                   static_cast<unsigned long>(last_run.wall_builds), median(nshare), median(share));
+      if (o.scaling_worlds) {
+        std::vector<double> cw;
+        for (int k = 0; k < o.repeat; ++k) cw.push_back(run_worlds(unit, copies, o.threads, o.scaling_steps, radius));
+        const double worlds_ns = 1e9 * median(cw) / ps;
+        if (first_worlds == 0.0) first_worlds = worlds_ns;
+        std::printf(" %10.1f %9.2fx", worlds_ns, worlds_ns / first_worlds);
+      }
+      std::printf("\n");
       // Each stage's cost per particle-step in the last run: which stage pays for the size.
       std::printf("  %10s", "");
       for (const auto& [name, sec] : last_run.stages)
@@ -251,6 +310,11 @@ void setup(CLI::App& app) {
   settle->add_option("--threads", opts->threads, "OpenMP threads inside the simulation");
   settle->add_option("--scaling", opts->scaling, "also time these sphere counts, e.g. 1000,10000,100000");
   settle->add_option("--scaling-steps", opts->scaling_steps, "steps per run of the scaling table");
+  settle->add_option("--scaling-order", opts->scaling_order,
+                     "whole: the copies' spheres Morton-ordered as one set; copies: copy by copy; "
+                     "neighbour: engine::neighbour_order (Cuthill-McKee) of the whole set");
+  settle->add_flag("--scaling-worlds", opts->scaling_worlds,
+                   "also time each size as separate one-copy Worlds stepped in turn");
   settle->callback([opts] { run_bench(*opts); });
 }
 
