@@ -421,7 +421,6 @@ void build_wall_lists(World& w) {
     nw.force.assign(m, Vec3::Zero());
     nw.torque.assign(m, Vec3::Zero());
     nw.energy.assign(m, Eigen::Vector3d::Zero());
-    nw.contact_point.assign(m, Vec3::Zero());
     old = std::move(nw);
     w.wall_disp_at_build[q] = wl.displacement;
   }

@@ -99,7 +99,6 @@ struct WallContacts {
   std::vector<std::uint8_t> touching;
   std::vector<Vec3> force, torque;    // on the sphere (N, N m)
   std::vector<Eigen::Vector3d> energy;
-  std::vector<Vec3> contact_point;    // (m) for the wall torque
 };
 
 struct StepStatus {
