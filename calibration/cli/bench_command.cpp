@@ -43,7 +43,7 @@ struct BenchOptions {
   int threads = 1;
   std::string scaling;  // comma-separated sphere counts
   unsigned long scaling_steps = 1000;
-  std::string scaling_order = "whole";  // or "copies"
+  std::string scaling_order = "whole";  // or "copies", "neighbour"
   bool scaling_worlds = false;
 };
 
@@ -58,10 +58,19 @@ Vec3 tile_offset(int c, int copies, double pitch) {
 
 // Builds the settle World from sphere records, Morton-ordered as a whole, with `copies`
 // cylinders of `cylinder_radius` side by side (tile_offset, pitch 2 radius + kTileGap).
-// With per_copy, recs is `copies` runs of one unit (tiled()), and each run is ordered on its own.
+// How settle_world orders the spheres (--scaling-order).
+enum class SphereOrder { whole, copies, neighbour };
+
+SphereOrder sphere_order(const std::string& name) {
+  if (name == "whole") return SphereOrder::whole;
+  if (name == "copies") return SphereOrder::copies;
+  if (name == "neighbour") return SphereOrder::neighbour;
+  throw InputError("", 0, "--scaling-order", "expected 'whole', 'copies' or 'neighbour', found '" + name + "'");
+}
+
+// With SphereOrder::copies, recs is `copies` runs of one unit (tiled()), each ordered on its own.
 engine::World settle_world(const std::vector<calib::SphereRecord>& recs, int copies, int threads,
-                           double cylinder_radius = kCylinderRadius, bool per_copy = false,
-                           bool neighbour = false) {
+                           double cylinder_radius = kCylinderRadius, SphereOrder how = SphereOrder::whole) {
   engine::World w;
   w.materials.clear();
   // thesis Table 6 rock with the benchmark's e = 0.5, mu = 0.5, no rolling friction; the walls
@@ -70,13 +79,13 @@ engine::World settle_world(const std::vector<calib::SphereRecord>& recs, int cop
   std::vector<Vec3> pos(recs.size());
   for (std::size_t k = 0; k < recs.size(); ++k) pos[k] = recs[k].x;
   std::vector<std::uint32_t> order;
-  if (per_copy) {
+  if (how == SphereOrder::copies) {
     const std::size_t unit = recs.size() / static_cast<std::size_t>(copies);
     const std::vector<Vec3> first(pos.begin(), pos.begin() + static_cast<long>(unit));
     const auto in_copy = engine::morton_order(first, 0.004);
     for (int c = 0; c < copies; ++c)
       for (std::uint32_t k : in_copy) order.push_back(static_cast<std::uint32_t>(c * unit + k));
-  } else if (neighbour) {
+  } else if (how == SphereOrder::neighbour) {
     std::vector<double> radii(recs.size());
     for (std::size_t k = 0; k < recs.size(); ++k) radii[k] = recs[k].r;
     order = engine::neighbour_order(pos, radii, 0.1 * *std::min_element(radii.begin(), radii.end()), 0.004);
@@ -147,9 +156,8 @@ struct RunResult {
 };
 
 RunResult run_once(const std::vector<calib::SphereRecord>& recs, int copies, int threads,
-                   unsigned long steps, double radius = kCylinderRadius, bool per_copy = false,
-                   bool neighbour = false) {
-  engine::World w = settle_world(recs, copies, threads, radius, per_copy, neighbour);
+                   unsigned long steps, double radius = kCylinderRadius, SphereOrder how = SphereOrder::whole) {
+  engine::World w = settle_world(recs, copies, threads, radius, how);
   const engine::StepStatus st = w.initialise();
   if (!st.ok) throw InputError("bench settle: " + st.message);
   w.reset_stage_timers();
@@ -195,8 +203,7 @@ void run_bench(const BenchOptions& o) {
   if (o.steps == 0) throw InputError("", 0, "--steps", "expected at least 1 step");
   if (o.repeat < 1) throw InputError("", 0, "--repeat", "expected at least 1 run");
   if (o.threads < 1) throw InputError("", 0, "--threads", "expected at least 1 thread");
-  if (o.scaling_order != "whole" && o.scaling_order != "copies" && o.scaling_order != "neighbour")
-    throw InputError("", 0, "--scaling-order", "expected 'whole', 'copies' or 'neighbour', found '" + o.scaling_order + "'");
+  const SphereOrder how = sphere_order(o.scaling_order);  // refused before any run
   const auto bed = calib::read_sphere_file(o.particles);
   const std::size_t n = bed.size();
 
@@ -236,14 +243,15 @@ void run_bench(const BenchOptions& o) {
         throw InputError("", 0, "--scaling", "expected comma-separated sphere counts >= 100, found '" + item + "'");
       sizes.push_back(v);
     }
-    const bool per_copy = o.scaling_order == "copies", neighbour = o.scaling_order == "neighbour";
     double radius = kCylinderRadius;
     const auto unit = bed_column(bed, *std::min_element(sizes.begin(), sizes.end()), radius);
     std::printf("scaling (%lu steps, %d thread(s), median of %d): time per particle-step (contacts per "
                 "sphere and list builds of the last run); every size is copies of the bed's central %zu spheres in cylinders of radius %.4g m, "
-                "Morton-ordered %s%s\n",
+                "%s%s\n",
                 o.scaling_steps, o.threads, o.repeat, unit.size(), radius,
-                per_copy ? "copy by copy" : "as one set",
+                how == SphereOrder::copies ? "Morton-ordered copy by copy"
+                : how == SphereOrder::neighbour ? "in engine::neighbour_order as one set"
+                                                : "Morton-ordered as one set",
                 o.scaling_worlds ? "; 'worlds': the same copies as separate Worlds stepped in turn" : "");
     // contacts/sphere says whether two sizes do the same work per sphere; the list builds and
     // the stages' shares say where a size's extra time goes.
@@ -260,7 +268,7 @@ void run_bench(const BenchOptions& o) {
       std::vector<double> t, c, share, nshare;
       RunResult last_run{};
       for (int k = 0; k < o.repeat; ++k) {
-        const RunResult r = run_once(recs, copies, o.threads, o.scaling_steps, radius, per_copy, neighbour);
+        const RunResult r = run_once(recs, copies, o.threads, o.scaling_steps, radius, how);
         t.push_back(r.seconds);
         c.push_back(r.cpu);
         double all = 0.0, in_contacts = 0.0, in_neighbours = 0.0;

@@ -97,14 +97,8 @@ TEST_CASE("neighbour order: a chain's spheres in chain order, whatever the input
 TEST_CASE("neighbour order: separate groups each contiguous", "[spatial_order]") {
   // Three 8 x 8 lattices 5 apart, interleaved in the input.
   Layout all;
-  std::vector<int> group;
-  for (int g = 0; g < 3; ++g) {
-    const Layout one = lattice(8);
-    for (const Vec3& p : one.x) {
-      all.x.push_back(p + Vec3(13.0 * g, 0.0, 0.0));
-      group.push_back(g);
-    }
-  }
+  for (int g = 0; g < 3; ++g)
+    for (const Vec3& p : lattice(8).x) all.x.push_back(p + Vec3(13.0 * g, 0.0, 0.0));
   const Layout l = shuffled(all, 11);
   std::vector<int> group_of(l.x.size());
   for (std::size_t k = 0; k < l.x.size(); ++k) group_of[k] = static_cast<int>(l.x[k].x() / 13.0);
