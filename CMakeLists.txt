@@ -41,6 +41,7 @@ add_subdirectory(engine)
 add_subdirectory(doe)
 add_subdirectory(calibration)
 add_subdirectory(reports)
+add_subdirectory(app)
 
 if(BPMCAL_BUILD_TESTS)
   enable_testing()

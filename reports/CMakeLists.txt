@@ -1,1 +1,1 @@
-bpmcal_layer(bpm_reports DEPS bpm_calibration)
+bpmcal_layer(bpm_reports DEPS bpm_calibrate bpm_design_io)

@@ -7,8 +7,8 @@
 #include <map>
 #include <sstream>
 
-#include "calibration/bed/bed_dataset.hpp"
-#include "calibration/input_error.hpp"
+#include "calibration/labdata/bed_dataset.hpp"
+#include "calibration/util/input_error.hpp"
 #include "reports/colour.hpp"
 #include "reports/number_format.hpp"
 

@@ -5,7 +5,7 @@
 #include <fstream>
 #include <sstream>
 
-#include "calibration/input_error.hpp"
+#include "calibration/util/input_error.hpp"
 #include "doe/factor.hpp"
 #include "reports/json_value.hpp"
 

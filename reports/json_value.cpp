@@ -3,7 +3,7 @@
 #include <charconv>
 #include <cmath>
 
-#include "calibration/input_error.hpp"
+#include "calibration/util/input_error.hpp"
 
 namespace bpmcal::reports {
 namespace {

@@ -4,10 +4,10 @@
 #include <fstream>
 #include <sstream>
 
-#include "calibration/input_error.hpp"
-#include "calibration/doe/design_csv.hpp"
-#include "calibration/io/atomic_file.hpp"
-#include "calibration/io/sha256.hpp"
+#include "calibration/util/input_error.hpp"
+#include "calibration/design_io/design_csv.hpp"
+#include "calibration/util/atomic_file.hpp"
+#include "calibration/util/sha256.hpp"
 #include "calibration/labdata/dataset_checks.hpp"
 #include "calibration/labdata/dataset_import.hpp"
 #include "calibration/labdata/dataset_statistics.hpp"

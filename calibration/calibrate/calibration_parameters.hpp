@@ -25,7 +25,7 @@
 #include <string>
 #include <vector>
 
-#include "calibration/protocols/spb_test.hpp"
+#include "calibration/protocols/spb_protocol.hpp"
 #include "doe/factor.hpp"
 
 namespace bpmcal::calib {

@@ -5,10 +5,10 @@
 #include <sstream>
 #include <toml++/toml.h>
 
-#include "calibration/input_error.hpp"
-#include "calibration/io/toml_keys.hpp"
-#include "calibration/io/sha256.hpp"
-#include "calibration/io/toml_reader.hpp"
+#include "calibration/util/input_error.hpp"
+#include "calibration/util/toml_keys.hpp"
+#include "calibration/util/sha256.hpp"
+#include "calibration/util/toml_reader.hpp"
 #include "calibration/calibrate/template_pruning.hpp"
 #include "calibration/protocols/cluster_source.hpp"
 #include "doe/fractional_factorial.hpp"

@@ -24,8 +24,8 @@
 #include <string>
 #include <vector>
 
-#include "calibration/bed/bed_spec.hpp"
-#include "calibration/bed/bed_target.hpp"
+#include "calibration/protocols/bed_spec.hpp"
+#include "calibration/calibrate/bed_target.hpp"
 #include "calibration/calibrate/calibration_parameters.hpp"
 #include "calibration/calibrate/calibration_targets.hpp"
 #include "calibration/protocols/spb_config.hpp"
@@ -88,7 +88,7 @@ struct ValidationOptions {
 // Bed-test targets (issue 8): one virtual bed test per evaluation, run from a `bpmcal bed` spec
 // with the evaluation's material in place of the spec's own (feed, seed, die, piston and
 // settling unchanged: the same particles for every parameter set, common random numbers), and
-// compared with one record of a lab bed data set (calibration/bed/bed_dataset.hpp).
+// compared with one record of a lab bed data set (calibration/labdata/bed_dataset.hpp).
 struct BedCalibration {
   bool enabled = false;
   std::filesystem::path spec_file;   // resolved

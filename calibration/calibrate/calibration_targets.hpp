@@ -17,7 +17,7 @@
 //   bed_force_curve      RMS relative piston-force error at fixed bed strains (-), a distance
 //   bed_product_curve    RMS error of the product's passing fraction at the lab sieves (-), a distance
 //   bed_t10              t10 (%) at the lab bed record's specific energy
-// The bed targets compare one virtual bed test (the spec's [bed] table, calibration/bed/
+// The bed targets compare one virtual bed test (the spec's [bed] table, calibration/protocols/
 // bed_target.hpp) with one lab bed record; the evaluator supplies them as a BedAchieved.
 //
 // Residuals: relative, r = (simulated - measured) / measured (the distance is its own residual),
@@ -96,7 +96,7 @@ struct TargetEvaluation {
 // A target that cannot be computed (fewer than 3 broken rocks) counts as this residual.
 inline constexpr double kFailedResidual = 3.0;
 
-// The bed test's share of one evaluation (calibration/bed/bed_target.hpp's BedComparison).
+// The bed test's share of one evaluation (calibration/calibrate/bed_target.hpp's BedComparison).
 struct BedAchieved {
   double force_distance = kNaN, product_distance = kNaN;
   double t10_percent = kNaN;           // simulated, at the lab energy

@@ -7,8 +7,8 @@
 #include <sstream>
 #include <stdexcept>
 
-#include "calibration/input_error.hpp"
-#include "calibration/io/sha256.hpp"
+#include "calibration/util/input_error.hpp"
+#include "calibration/util/sha256.hpp"
 
 namespace bpmcal::calib {
 

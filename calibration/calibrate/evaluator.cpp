@@ -8,7 +8,7 @@
 #include <stdexcept>
 #include <thread>
 
-#include "calibration/labdata/number_text.hpp"
+#include "calibration/util/number_text.hpp"
 
 namespace bpmcal::calib {
 

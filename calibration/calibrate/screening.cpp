@@ -5,8 +5,8 @@
 #include <cstdio>
 #include <sstream>
 
-#include "calibration/labdata/number_text.hpp"
-#include "calibration/labdata/random_stream.hpp"
+#include "calibration/util/number_text.hpp"
+#include "calibration/util/random_stream.hpp"
 #include "doe/design.hpp"
 #include "doe/fractional_factorial.hpp"
 #include "doe/missing_runs.hpp"

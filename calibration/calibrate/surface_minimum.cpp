@@ -7,7 +7,7 @@
 #include <cmath>
 #include <functional>
 
-#include "calibration/labdata/number_text.hpp"
+#include "calibration/util/number_text.hpp"
 
 namespace bpmcal::calib {
 

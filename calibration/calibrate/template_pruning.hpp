@@ -7,7 +7,7 @@
 // would-be bonds, repeatedly until none is left (removing one can weaken another), keeps
 // every remaining sphere held in at least that many directions (cf. the "floater" removal of
 // Potyondy & Cundall 2004, section 3.1).
-#include "calibration/protocols/spb_test.hpp"
+#include "calibration/protocols/spb_protocol.hpp"
 
 namespace bpmcal::calib {
 

@@ -7,7 +7,7 @@
 #include <cstddef>
 
 #include "calibration/labdata/breakage_detection.hpp"
-#include "calibration/protocols/spb_test.hpp"
+#include "calibration/protocols/spb_protocol.hpp"
 
 namespace bpmcal::calib {
 

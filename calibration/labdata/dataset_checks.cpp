@@ -5,7 +5,7 @@
 #include <sstream>
 
 #include "calibration/labdata/hiramatsu_oka.hpp"
-#include "calibration/labdata/number_text.hpp"
+#include "calibration/util/number_text.hpp"
 
 namespace bpmcal::calib {
 

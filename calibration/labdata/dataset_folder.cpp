@@ -8,10 +8,10 @@
 #include <sstream>
 #include <toml++/toml.h>
 
-#include "calibration/input_error.hpp"
-#include "calibration/io/atomic_file.hpp"
-#include "calibration/labdata/json_writer.hpp"
-#include "calibration/labdata/number_text.hpp"
+#include "calibration/util/input_error.hpp"
+#include "calibration/util/atomic_file.hpp"
+#include "calibration/util/json_writer.hpp"
+#include "calibration/util/number_text.hpp"
 
 namespace bpmcal::calib {
 namespace fs = std::filesystem;

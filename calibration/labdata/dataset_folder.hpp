@@ -8,7 +8,7 @@
 #include <filesystem>
 #include <string>
 
-#include "calibration/labdata/csv_table.hpp"
+#include "calibration/util/csv_table.hpp"
 #include "calibration/labdata/spb_record.hpp"
 
 namespace bpmcal::calib {

@@ -3,11 +3,11 @@
 #include <map>
 #include <toml++/toml.h>
 
-#include "calibration/input_error.hpp"
-#include "calibration/labdata/csv_table.hpp"
+#include "calibration/util/input_error.hpp"
+#include "calibration/util/csv_table.hpp"
 #include "calibration/labdata/dataset_folder.hpp"
 #include "calibration/labdata/hdf5_bundle.hpp"
-#include "calibration/labdata/number_text.hpp"
+#include "calibration/util/number_text.hpp"
 
 namespace bpmcal::calib {
 namespace fs = std::filesystem;

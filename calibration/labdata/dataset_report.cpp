@@ -3,8 +3,8 @@
 #include <cmath>
 #include <sstream>
 
-#include "calibration/labdata/json_writer.hpp"
-#include "calibration/labdata/number_text.hpp"
+#include "calibration/util/json_writer.hpp"
+#include "calibration/util/number_text.hpp"
 
 namespace bpmcal::calib {
 

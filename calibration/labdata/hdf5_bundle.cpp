@@ -8,7 +8,7 @@
 #include <unistd.h>
 #include <vector>
 
-#include "calibration/input_error.hpp"
+#include "calibration/util/input_error.hpp"
 
 namespace bpmcal::calib {
 namespace fs = std::filesystem;

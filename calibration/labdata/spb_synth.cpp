@@ -7,8 +7,8 @@
 
 #include "calibration/labdata/dataset_checks.hpp"
 #include "calibration/labdata/hiramatsu_oka.hpp"
-#include "calibration/labdata/number_text.hpp"
-#include "calibration/labdata/random_stream.hpp"
+#include "calibration/util/number_text.hpp"
+#include "calibration/util/random_stream.hpp"
 
 namespace bpmcal::calib {
 

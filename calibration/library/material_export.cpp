@@ -6,10 +6,10 @@
 #include <set>
 #include <tuple>
 
-#include "calibration/input_error.hpp"
-#include "calibration/io/sha256.hpp"
-#include "calibration/labdata/json_writer.hpp"
-#include "calibration/labdata/number_text.hpp"
+#include "calibration/util/input_error.hpp"
+#include "calibration/util/sha256.hpp"
+#include "calibration/util/json_writer.hpp"
+#include "calibration/util/number_text.hpp"
 
 namespace bpmcal::calib {
 

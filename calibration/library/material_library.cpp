@@ -8,8 +8,8 @@
 #include <sys/file.h>
 #include <unistd.h>
 
-#include "calibration/input_error.hpp"
-#include "calibration/io/atomic_file.hpp"
+#include "calibration/util/input_error.hpp"
+#include "calibration/util/atomic_file.hpp"
 
 namespace bpmcal::calib {
 

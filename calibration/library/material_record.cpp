@@ -7,10 +7,10 @@
 #include <sstream>
 #include <toml++/toml.h>
 
-#include "calibration/input_error.hpp"
-#include "calibration/io/sha256.hpp"
-#include "calibration/io/toml_keys.hpp"
-#include "calibration/labdata/json_writer.hpp"
+#include "calibration/util/input_error.hpp"
+#include "calibration/util/sha256.hpp"
+#include "calibration/util/toml_keys.hpp"
+#include "calibration/util/json_writer.hpp"
 #include "calibration/protocols/cluster_source.hpp"
 
 namespace bpmcal::calib {

@@ -34,7 +34,7 @@
 #include <vector>
 
 #include "calibration/protocols/spb_config.hpp"
-#include "calibration/protocols/spb_test.hpp"
+#include "calibration/protocols/spb_protocol.hpp"
 
 namespace bpmcal::calib {
 

@@ -5,7 +5,7 @@
 #include <fstream>
 #include <sstream>
 
-#include "calibration/input_error.hpp"
+#include "calibration/util/input_error.hpp"
 #include "engine/geometry/cluster_io.hpp"
 #include "engine/geometry/format_error.hpp"
 #include "engine/geometry/radius_growth_packing.hpp"

@@ -6,7 +6,7 @@
 #include <cstdint>
 #include <filesystem>
 
-#include "calibration/protocols/spb_test.hpp"
+#include "calibration/protocols/spb_protocol.hpp"
 
 namespace bpmcal::calib {
 

@@ -2,8 +2,8 @@
 
 #include <sstream>
 
-#include "calibration/io/atomic_file.hpp"
-#include "calibration/labdata/number_text.hpp"
+#include "calibration/util/atomic_file.hpp"
+#include "calibration/util/number_text.hpp"
 
 namespace bpmcal::calib {
 

@@ -7,7 +7,7 @@
 //                       intact (1/0) and normal_stress_Pa (tension positive, the last evaluation).
 #include <filesystem>
 
-#include "calibration/protocols/spb_test.hpp"
+#include "calibration/protocols/spb_protocol.hpp"
 
 namespace bpmcal::calib {
 

@@ -13,11 +13,11 @@
 #include <sstream>
 #include <thread>
 
-#include "calibration/io/atomic_file.hpp"
+#include "calibration/util/atomic_file.hpp"
 #include "calibration/labdata/dataset_folder.hpp"
 #include "calibration/labdata/dataset_statistics.hpp"
-#include "calibration/labdata/json_writer.hpp"
-#include "calibration/labdata/number_text.hpp"
+#include "calibration/util/json_writer.hpp"
+#include "calibration/util/number_text.hpp"
 #include "calibration/protocols/paraview_output.hpp"
 #include "engine/bond_strength_distribution.hpp"
 

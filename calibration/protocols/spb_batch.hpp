@@ -22,7 +22,7 @@
 #include <vector>
 
 #include "calibration/labdata/dataset_checks.hpp"
-#include "calibration/protocols/spb_test.hpp"
+#include "calibration/protocols/spb_protocol.hpp"
 
 namespace bpmcal::calib {
 

@@ -8,10 +8,10 @@
 #include <sstream>
 #include <toml++/toml.h>
 
-#include "calibration/input_error.hpp"
-#include "calibration/io/toml_keys.hpp"
-#include "calibration/io/toml_reader.hpp"
-#include "calibration/labdata/json_writer.hpp"
+#include "calibration/util/input_error.hpp"
+#include "calibration/util/toml_keys.hpp"
+#include "calibration/util/toml_reader.hpp"
+#include "calibration/util/json_writer.hpp"
 #include "engine/bond_formation.hpp"
 #include "engine/bond_strength_distribution.hpp"
 
@@ -275,7 +275,7 @@ std::string spb_tables_toml(const SpbConfig& cfg) {
   };
   interaction("rock_rock", m.rock_rock);
   interaction("rock_steel", m.rock_steel);
-  s += "\n[test]  # the SPB protocol (calibration/protocols/spb_test.hpp, plate_press.hpp)\n";
+  s += "\n[test]  # the SPB protocol (calibration/protocols/spb_protocol.hpp, plate_press.hpp)\n";
   s += "speed = " + n(o.press.speed) + "  # top plate speed (m/s)\n";
   s += "staircase = " + b(o.press.staircase) + "\n";
   s += "stroke_fraction = " + n(o.press.stroke_fraction) + "  # staircase stroke / gap0 (-)\n";

@@ -6,8 +6,8 @@
 #include <sstream>
 #include <stdexcept>
 
-#include "calibration/input_error.hpp"
-#include "calibration/io/atomic_file.hpp"
+#include "calibration/util/input_error.hpp"
+#include "calibration/util/atomic_file.hpp"
 #include "calibration/scene/scene.hpp"
 #include "engine/snapshot_writer.hpp"
 

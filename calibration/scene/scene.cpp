@@ -9,8 +9,8 @@
 #include <sstream>
 #include <unordered_map>
 
-#include "calibration/input_error.hpp"
-#include "calibration/io/toml_keys.hpp"
+#include "calibration/util/input_error.hpp"
+#include "calibration/util/toml_keys.hpp"
 #include "calibration/library/material_library.hpp"
 #include "calibration/library/material_record.hpp"
 #include "calibration/scene/sphere_file.hpp"

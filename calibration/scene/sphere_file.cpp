@@ -5,7 +5,7 @@
 #include <sstream>
 #include <string>
 
-#include "calibration/input_error.hpp"
+#include "calibration/util/input_error.hpp"
 
 namespace bpmcal::calib {
 

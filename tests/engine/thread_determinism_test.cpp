@@ -1,6 +1,6 @@
 // One simulation on several OpenMP threads gives the same bits as on one (issue 8's large case
 // and bond breakage in the parallel bond path), checked on every byte of the final state.
-#include "engine/bond_benchmark.hpp"
+#include "app/bench/bond_benchmark.hpp"
 #include "engine/bond_model.hpp"
 
 #include <catch2/catch.hpp>

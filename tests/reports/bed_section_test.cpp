@@ -8,8 +8,8 @@
 #include <sstream>
 #include <unistd.h>
 
-#include "calibration/bed/bed_dataset.hpp"
-#include "calibration/input_error.hpp"
+#include "calibration/labdata/bed_dataset.hpp"
+#include "calibration/util/input_error.hpp"
 #include "reports/bed_section.hpp"
 #include "reports/number_format.hpp"
 #include "reports/report_run.hpp"

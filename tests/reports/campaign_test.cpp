@@ -9,7 +9,7 @@
 #include <regex>
 #include <string>
 
-#include "calibration/input_error.hpp"
+#include "calibration/util/input_error.hpp"
 #include "reports/campaign_adapter.hpp"
 #include "reports/campaign_section.hpp"
 #include "tests/reports/chromium.hpp"

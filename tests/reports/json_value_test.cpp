@@ -2,7 +2,7 @@
 #include <cmath>
 #include <string>
 
-#include "calibration/input_error.hpp"
+#include "calibration/util/input_error.hpp"
 #include "reports/json_value.hpp"
 
 using bpmcal::InputError;

@@ -5,8 +5,8 @@
 #include <fstream>
 #include <sstream>
 
-#include "calibration/doe/design_csv.hpp"
-#include "calibration/io/sha256.hpp"
+#include "calibration/design_io/design_csv.hpp"
+#include "calibration/util/sha256.hpp"
 #include "calibration/labdata/dataset_folder.hpp"
 #include "calibration/labdata/spb_synth.hpp"
 #include "doe/fractional_factorial.hpp"

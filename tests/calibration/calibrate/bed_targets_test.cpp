@@ -11,11 +11,11 @@
 #include <sstream>
 #include <string>
 
-#include "calibration/bed/bed_output.hpp"
+#include "calibration/protocols/bed_output.hpp"
 #include "calibration/calibrate/calibration_run.hpp"
 #include "calibration/calibrate/evaluator.hpp"
-#include "calibration/input_error.hpp"
-#include "calibration/io/atomic_file.hpp"
+#include "calibration/util/input_error.hpp"
+#include "calibration/util/atomic_file.hpp"
 #include "calibration/labdata/dataset_checks.hpp"
 #include "calibration/labdata/dataset_folder.hpp"
 #include "calibration/protocols/cluster_source.hpp"

@@ -7,7 +7,7 @@
 
 #include "calibration/calibrate/calibration_spec.hpp"
 #include "calibration/calibrate/campaign_store.hpp"
-#include "calibration/input_error.hpp"
+#include "calibration/util/input_error.hpp"
 
 using namespace bpmcal;
 using namespace bpmcal::calib;

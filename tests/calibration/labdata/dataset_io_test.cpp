@@ -2,7 +2,7 @@
 #include <cmath>
 #include <cstring>
 
-#include "calibration/input_error.hpp"
+#include "calibration/util/input_error.hpp"
 #include "calibration/labdata/dataset_folder.hpp"
 #include "calibration/labdata/dataset_import.hpp"
 #include "calibration/labdata/hdf5_bundle.hpp"

@@ -5,8 +5,8 @@
 #include <thread>
 #include <vector>
 
-#include "calibration/input_error.hpp"
-#include "calibration/labdata/number_text.hpp"
+#include "calibration/util/input_error.hpp"
+#include "calibration/util/number_text.hpp"
 #include "calibration/library/material_export.hpp"
 #include "calibration/library/material_library.hpp"
 #include "library_test_util.hpp"

@@ -2,8 +2,8 @@
 // schema 0 migration, validation of what a record claims.
 #include <cmath>
 
-#include "calibration/input_error.hpp"
-#include "calibration/io/sha256.hpp"
+#include "calibration/util/input_error.hpp"
+#include "calibration/util/sha256.hpp"
 #include "library_test_util.hpp"
 
 using namespace libtest;

@@ -9,7 +9,7 @@
 #include "calibration/labdata/dataset_checks.hpp"
 #include "calibration/protocols/cluster_source.hpp"
 #include "calibration/protocols/spb_batch.hpp"
-#include "calibration/protocols/spb_test.hpp"
+#include "calibration/protocols/spb_protocol.hpp"
 
 using namespace bpmcal;
 using namespace bpmcal::calib;

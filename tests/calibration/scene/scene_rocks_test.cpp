@@ -7,7 +7,7 @@
 #include <fstream>
 #include <string>
 
-#include "calibration/input_error.hpp"
+#include "calibration/util/input_error.hpp"
 #include "calibration/library/material_library.hpp"
 #include "calibration/library/material_record.hpp"
 #include "calibration/scene/scene.hpp"

@@ -1,0 +1,78 @@
+// `bpmcal doe design` and `bpmcal doe analyze`: thin bindings of app/runners/doe_run.
+#include <iostream>
+#include <memory>
+
+#include "app/command_registry.hpp"
+#include "app/runners/doe_run.hpp"
+#include "calibration/util/input_error.hpp"
+
+namespace bpmcal::cli {
+namespace {
+
+int parse_resolution(const std::string& s) {
+  static const char* roman[] = {"III", "IV", "V", "VI", "VII", "VIII"};
+  for (int i = 0; i < 6; ++i)
+    if (s == roman[i]) return i + 3;
+  try {
+    std::size_t used = 0;
+    const int r = std::stoi(s, &used);
+    if (used == s.size() && r >= 3 && r <= 12) return r;
+  } catch (const std::exception&) {
+  }
+  throw InputError("", 0, "--resolution", "expected 3..12 or III..VIII, found '" + s + "'");
+}
+
+void setup_doe(CLI::App& app) {
+  auto* doe = app.add_subcommand("doe", "Design of experiments: make designs, analyse responses");
+  doe->require_subcommand(1);
+
+  auto d = std::make_shared<calib::DoeDesignOptions>();
+  auto res = std::make_shared<std::string>();
+  auto no_rand = std::make_shared<bool>(false);
+  auto* design = doe->add_subcommand("design", "Write a design CSV and print its alias structure");
+  design->add_option("--factors", d->factors_file, "Factor file (TOML, [[factor]] name/low/high/units/scale)")->required();
+  design->add_option("--type", d->type, "full | fractional | pb | ccd | bbd | lhs")->capture_default_str();
+  design->add_option("--resolution", *res, "fractional: minimum resolution (3..8 or III..VIII)");
+  design->add_option("--runs", d->runs, "fractional/pb: runs; lhs: runs (required); ccd: factorial runs");
+  design->add_option("--generators", d->generators, "fractional: generators, e.g. \"E=ABC F=BCD\"");
+  design->add_option("--center", d->center, "centre points (per block; default 4 for ccd, 3 for bbd, else 0)");
+  design->add_option("--replicates", d->replicates, "replicates of the whole design")->capture_default_str();
+  design->add_option("--blocks", d->blocks, "full/fractional: 2, 4 or 8 blocks")->capture_default_str();
+  design->add_option("--foldover", d->foldover, "full/fractional: 'full' or a factor (letter or name)");
+  design->add_option("--ccd", d->ccd, "ccd: circumscribed | inscribed | face")->capture_default_str();
+  design->add_option("--alpha", d->alpha, "ccd: rotatable | orthogonal")->capture_default_str();
+  design->add_option("--seed", d->seed, "seed of the run-order randomisation and the LHS")->capture_default_str();
+  design->add_flag("--no-randomize", *no_rand, "keep the run order = standard order");
+  design->add_option("--lhs-iterations", d->lhs_iterations, "lhs: swap attempts (default 200 n k)");
+  design->add_option("-o,--output", d->output, "design CSV to write")->required();
+  design->add_option("--json", d->json, "also write a design summary JSON here");
+  design->callback([d, res, no_rand, design]() {
+    d->resolution = res->empty() ? 0 : parse_resolution(*res);
+    d->randomize = !*no_rand;
+    d->command_line = "bpmcal doe design";
+    for (const auto* opt : design->get_options())
+      if (opt->count() > 0 && !opt->get_lnames().empty()) {
+        d->command_line += " --" + opt->get_lnames().front();
+        if (opt->get_type_size() != 0) d->command_line += " \"" + opt->as<std::string>() + "\"";
+      }
+    command_exit_status() = calib::run_doe_design(*d, std::cout);
+  });
+
+  auto a = std::make_shared<calib::DoeAnalyzeOptions>();
+  auto* analyze = doe->add_subcommand("analyze", "Effects, ANOVA, Lenth, response surface of a design CSV's responses");
+  analyze->add_option("design", a->design_file, "design CSV with response columns")->required();
+  analyze->add_option("--response", a->responses, "response column (repeat for several)")->required();
+  analyze->add_flag("--json", a->json, "print JSON instead of tables");
+  analyze->add_option("-o,--output", a->output, "also write the JSON here");
+  analyze->add_option("--model", a->model, "auto | linear | interactions | quadratic | full")->capture_default_str();
+  analyze->add_option("--max-order", a->max_order, "full model: interactions of at most this many factors");
+  analyze->add_option("--alpha", a->alpha, "significance level of Lenth's margins")->capture_default_str();
+  analyze->add_option("--desirability", a->desirability, "NAME:max:L:T[:s] | NAME:min:T:U[:s] | NAME:target:L:T:U[:s[:t]]");
+  analyze->add_option("--seed", a->seed, "seed of the desirability search starts (k > 6)")->capture_default_str();
+  analyze->callback([a]() { command_exit_status() = calib::run_doe_analyze(*a, std::cout); });
+}
+
+const CommandRegistration registration(40, setup_doe);
+
+}  // namespace
+}  // namespace bpmcal::cli

@@ -1,0 +1,43 @@
+// bpmcal — calibration of bonded-particle rock models. The subcommands register themselves
+// (command_registry.hpp); main() only orders them, parses, and turns errors into one line and a
+// non-zero exit status.
+#include <algorithm>
+#include <exception>
+#include <iostream>
+
+#include "app/command_registry.hpp"
+#include "calibration/util/input_error.hpp"
+
+namespace bpmcal::cli {
+std::vector<CommandEntry>& command_registry() {
+  static std::vector<CommandEntry> entries;
+  return entries;
+}
+int& command_exit_status() {
+  static int status = 0;
+  return status;
+}
+}  // namespace bpmcal::cli
+
+int main(int argc, char** argv) {
+  using namespace bpmcal::cli;
+  CLI::App app{"bpmcal " BPMCAL_VERSION " — calibrate bonded-particle (BPM) rock models for DEM"};
+  app.require_subcommand(1);
+  app.set_version_flag("--version", std::string("bpmcal ") + BPMCAL_VERSION);
+  auto entries = command_registry();
+  std::stable_sort(entries.begin(), entries.end(),
+                   [](const CommandEntry& a, const CommandEntry& b) { return a.order < b.order; });
+  for (const auto& e : entries) e.setup(app);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e);
+  } catch (const bpmcal::InputError& e) {
+    std::cerr << "bpmcal: error: " << e.what() << "\n";
+    return 2;
+  } catch (const std::exception& e) {
+    std::cerr << "bpmcal: error: " << e.what() << "\n";
+    return 1;
+  }
+  return command_exit_status();
+}

@@ -1,0 +1,1 @@
+bpmcal_layer(bpm_library DEPS bpm_protocols)

@@ -1,0 +1,462 @@
+#include "calibration/protocols/bed_protocol.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <numbers>
+#include <sstream>
+
+#include "calibration/protocols/bed_deposition.hpp"
+#include "engine/bond_damping.hpp"
+#include "engine/bond_model.hpp"
+#include "engine/spatial_order.hpp"
+
+namespace bpmcal::calib {
+
+using engine::Vec3;
+
+namespace {
+
+// SplitMix64 (Steele, Lea & Flood 2014): independent seeds for the test's random streams.
+std::uint64_t mix(std::uint64_t seed, std::uint64_t stream) {
+  std::uint64_t z = seed + 0x9E3779B97F4A7C15ull * (stream + 1);
+  z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
+  z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
+  return z ^ (z >> 31);
+}
+
+double equivalent_diameter(const std::vector<double>& r) {
+  double s = 0.0;
+  for (double v : r) s += v * v * v;
+  return 2.0 * std::cbrt(s);  // (6 V / pi)^(1/3) with V = 4/3 pi sum r^3
+}
+
+const char* target_name(BedTarget t) {
+  switch (t) {
+    case BedTarget::force: return "target force";
+    case BedTarget::pressure: return "target pressure";
+    case BedTarget::strain: return "target strain";
+  }
+  return "target";
+}
+
+void remove_stage(engine::World& w, const std::string& name) {
+  std::erase_if(w.stages, [&](const engine::Stage& s) { return s.name == name; });
+}
+
+}  // namespace
+
+std::string validate(const BedGeometry& g) {
+  std::ostringstream os;
+  if (!(g.die_diameter > 0.0) || !std::isfinite(g.die_diameter))
+    os << "die_diameter = " << g.die_diameter << ": must be a positive length (m)";
+  return os.str();
+}
+
+std::string validate(const BedFeed& f) {
+  if (std::string msg = validate_feed(f.sieves); !msg.empty()) return "feed: " + msg;
+  std::ostringstream os;
+  if (f.particles < 1 || f.particles > 100000) os << "particles = " << f.particles << ": must be 1 to 100000";
+  return os.str();
+}
+
+std::string validate(const BedOptions& o) {
+  std::ostringstream os;
+  const SettleOptions& s = o.settle;
+  const PistonOptions& p = o.piston;
+  if (!(s.gravity_factor >= 1.0 && s.gravity_factor <= 1000.0))
+    os << "settle.gravity_factor = " << s.gravity_factor << ": must be in [1, 1000]";
+  else if (!(s.local_damping >= 0.0 && s.local_damping < 1.0))
+    os << "settle.local_damping = " << s.local_damping << ": must be in [0, 1)";
+  else if (!(s.kinetic_per_mass > 0.0))
+    os << "settle.kinetic_per_mass = " << s.kinetic_per_mass << ": must be positive (J/kg)";
+  else if (!(s.min_time >= 0.0 && s.max_time >= s.min_time && std::isfinite(s.max_time)))
+    os << "settle.max_time = " << s.max_time << ": must be finite and at least min_time = " << s.min_time;
+  else if (s.candidates < 1 || s.candidates > 10000)
+    os << "settle.candidates = " << s.candidates << ": must be 1 to 10000";
+  else if (s.orientations < 1 || s.orientations > 1000)
+    os << "settle.orientations = " << s.orientations << ": must be 1 to 1000";
+  else if (!(p.speed > 0.0) || !std::isfinite(p.speed))
+    os << "piston.speed = " << p.speed << ": must be a positive speed (m/s)";
+  else if (!(p.target_value > 0.0) || !std::isfinite(p.target_value))
+    os << "piston target = " << p.target_value << ": must be positive";
+  else if (p.target == BedTarget::strain && !(p.target_value < 1.0))
+    os << "piston.target_strain = " << p.target_value << ": must be below 1";
+  else if (!(p.contact_threshold_N > 0.0))
+    os << "piston.contact_threshold_N = " << p.contact_threshold_N << ": must be positive";
+  else if (!(p.max_strain > 0.0 && p.max_strain < 1.0))
+    os << "piston.max_strain = " << p.max_strain << ": must be in (0, 1)";
+  else if (!(p.sample_spacing >= 0.0))
+    os << "piston.sample_spacing = " << p.sample_spacing << ": must be non-negative (m)";
+  else if (p.analysis_points < 1 || p.analysis_points > 10000)
+    os << "piston.analysis_points = " << p.analysis_points << ": must be 1 to 10000";
+  else if (!(p.start_clearance >= 0.0))
+    os << "piston.start_clearance = " << p.start_clearance << ": must be non-negative (m)";
+  else if (!(p.local_damping >= 0.0 && p.local_damping < 1.0))
+    os << "piston.local_damping = " << p.local_damping << ": must be in [0, 1)";
+  else if (!(o.dt_fraction > 0.0 && o.dt_fraction <= 1.0))
+    os << "dt_fraction = " << o.dt_fraction << ": must be in (0, 1]";
+  else if (!(o.mass_scale >= 1.0) || !std::isfinite(o.mass_scale))
+    os << "mass_scale = " << o.mass_scale << ": must be at least 1";
+  else if (!(o.skin_fraction > 0.0 && o.skin_fraction <= 2.0))
+    os << "skin_fraction = " << o.skin_fraction << ": must be in (0, 2]";
+  else if (o.threads < 1 || o.threads > 1024)
+    os << "threads = " << o.threads << ": must be 1 to 1024";
+  else if (!(o.t10_reference_m >= 0.0))
+    os << "t10_reference = " << o.t10_reference_m << ": must be non-negative (m)";
+  else if (!o.product_sieves_m.empty()) {
+    SieveAnalysis s;
+    s.sieve_m = o.product_sieves_m;
+    s.retained_kg.assign(s.sieve_m.size() + 1, 0.0);
+    if (std::string msg = s.validate(); !msg.empty()) os << "product " << msg;
+  }
+  return os.str();
+}
+
+std::vector<double> default_product_sieves(const SieveAnalysis& feed, double smallest_m) {
+  std::vector<double> s = feed.sieve_m;
+  while (!s.empty() && s.back() >= smallest_m && s.size() < 200) s.push_back(s.back() / std::numbers::sqrt2);
+  return s;
+}
+
+CompressionResult compress_bed(engine::World& w, std::size_t piston, std::size_t floor, double area_m2,
+                               const PistonOptions& o, double initial_top_m,
+                               const std::function<std::uint32_t()>& broken_count,
+                               const std::function<void(const BedSample&)>& analyse, std::size_t snapshot_count,
+                               const std::function<void(std::size_t)>& snapshot) {
+  CompressionResult res;
+  engine::Wall& pw = w.walls[piston];
+  // The piston starts from rest and reaches its speed over 20 steps (a finite acceleration).
+  const double t0 = w.time, ramp = 20.0 * w.dt;
+  engine::WallMotion m;
+  m.kind = engine::WallMotion::Kind::velocity_program;
+  m.times = {t0, t0 + ramp};
+  m.values = {Vec3::Zero(), Vec3(0.0, 0.0, -o.speed)};
+  pw.motion = m;
+  const double work0 = pw.work;
+  const double disp0 = pw.displacement.z();
+
+  auto travel = [&]() { return -(w.walls[piston].displacement.z() - disp0); };
+  auto gap = [&]() {
+    return (w.walls[piston].origin.z() + w.walls[piston].displacement.z()) -
+           (w.walls[floor].origin.z() + w.walls[floor].displacement.z());
+  };
+  const double spacing = o.sample_spacing > 0.0 ? o.sample_spacing : initial_top_m / 2000.0;
+  const std::uint64_t every = std::max<std::uint64_t>(1, static_cast<std::uint64_t>(spacing / (o.speed * w.dt)));
+
+  double travel0 = 0.0;
+  auto make_sample = [&]() {
+    BedSample s;
+    s.time_s = w.time;
+    s.travel_m = travel() - travel0;
+    s.force_N = w.walls[piston].force.z();  // the bed pushes the piston up (+z)
+    s.pressure_Pa = s.force_N / area_m2;
+    s.strain = s.travel_m / res.height_m;
+    s.work_J = w.walls[piston].work - work0;
+    s.broken_bonds = broken_count ? broken_count() : 0u;
+    return s;
+  };
+  auto progress_of = [&](const BedSample& s) {
+    switch (o.target) {
+      case BedTarget::force: return s.force_N / o.target_value;
+      case BedTarget::pressure: return s.pressure_Pa / o.target_value;
+      case BedTarget::strain: return s.strain / o.target_value;
+    }
+    return 0.0;
+  };
+
+  std::size_t next_point = 1, next_snapshot = 0;
+  double progress = 0.0;
+  std::uint64_t since = 0;
+  for (;;) {
+    const engine::StepStatus st = w.step();
+    ++res.steps;
+    if (!st.ok) {
+      res.ok = false;
+      res.stop_reason = "unstable: " + st.message;
+      break;
+    }
+    if (!res.contact) {
+      if (w.walls[piston].force.z() >= o.contact_threshold_N) {
+        res.contact = true;
+        res.height_m = gap();
+        travel0 = travel();
+        res.samples.push_back(make_sample());
+        if (analyse) analyse(res.samples.back());
+        since = 0;
+      } else if (travel() > 0.5 * initial_top_m) {
+        res.stop_reason = "no contact";
+        break;
+      }
+      continue;
+    }
+    ++since;
+    const BedSample s = make_sample();
+    progress = std::max(progress, progress_of(s));
+    const bool done = progress >= 1.0;
+    const bool too_far = s.strain >= o.max_strain;
+    bool sampled = false;
+    if (since >= every || done || too_far) {
+      res.samples.push_back(s);
+      sampled = true;
+      since = 0;
+    }
+    const double n = static_cast<double>(o.analysis_points);
+    if (next_point <= o.analysis_points && (progress >= static_cast<double>(next_point) / n || done || too_far)) {
+      if (!sampled) res.samples.push_back(s);
+      sampled = true;
+      if (analyse) analyse(s);
+      while (next_point <= o.analysis_points && progress >= static_cast<double>(next_point) / n) ++next_point;
+      if (done || too_far) next_point = o.analysis_points + 1;
+    }
+    if (next_snapshot < snapshot_count &&
+        progress >= static_cast<double>(next_snapshot + 1) / static_cast<double>(snapshot_count + 1)) {
+      if (snapshot) snapshot(next_snapshot);
+      ++next_snapshot;
+    }
+    if (done) {
+      res.stop_reason = target_name(o.target);
+      break;
+    }
+    if (too_far) {
+      res.stop_reason = "max strain";
+      break;
+    }
+  }
+  return res;
+}
+
+BedResult run_bed_test(const std::vector<ClusterTemplate>& templates, const SpbMaterial& mat, const BedGeometry& g,
+                       const BedFeed& feed, const BedOptions& o) {
+  BedResult res;
+  res.mass_scale = o.mass_scale;
+  const double die_r = 0.5 * g.die_diameter;
+  res.die_area_m2 = std::numbers::pi * die_r * die_r;
+
+  // 1. Feed: sizes, templates, orientations, scales.
+  engine::Rng rng_sizes(mix(feed.seed, 1)), rng_rot(mix(feed.seed, 2)), rng_drop(mix(feed.seed, 3));
+  const std::vector<double> sizes = draw_feed_sizes(feed_classes(feed.sieves), feed.particles, rng_sizes);
+  std::vector<std::vector<Vec3>> centred(templates.size());
+  std::vector<double> tdiam(templates.size());
+  for (std::size_t t = 0; t < templates.size(); ++t) {
+    Vec3 c = Vec3::Zero();
+    double wsum = 0.0;
+    for (std::size_t i = 0; i < templates[t].size(); ++i) {
+      const double wv = templates[t].r[i] * templates[t].r[i] * templates[t].r[i];
+      c += wv * templates[t].x[i];
+      wsum += wv;
+    }
+    c /= wsum;
+    for (const Vec3& x : templates[t].x) centred[t].push_back(x - c);
+    tdiam[t] = equivalent_diameter(templates[t].r);
+  }
+  std::vector<DepositBody> bodies(sizes.size());
+  double rmin = std::numeric_limits<double>::infinity(), rmax = 0.0;
+  for (std::size_t k = 0; k < sizes.size(); ++k) {
+    const std::size_t t = k % templates.size();
+    const double u1 = rng_rot.uniform01(), u2 = rng_rot.uniform01(), u3 = rng_rot.uniform01();
+    const Eigen::Quaterniond q = uniform_rotation(u1, u2, u3);
+    const double scale = sizes[k] / tdiam[t];
+    for (std::size_t i = 0; i < templates[t].size(); ++i) {
+      bodies[k].x.push_back(q * (scale * centred[t][i]));
+      bodies[k].r.push_back(scale * templates[t].r[i]);
+      rmin = std::min(rmin, bodies[k].r.back());
+      rmax = std::max(rmax, bodies[k].r.back());
+    }
+    BedParticle bp;
+    bp.template_index = t;
+    bp.size_m = equivalent_diameter(bodies[k].r);
+    bp.spheres = bodies[k].r.size();
+    res.particles.push_back(bp);
+  }
+
+  // 2. Pour.
+  DepositionParams dp;
+  dp.die_radius = die_r;
+  dp.candidates = o.settle.candidates;
+  dp.orientations = o.settle.orientations;
+  dp.clearance = 1e-3 * rmin;  // nothing overlaps at t = 0
+  const Deposit dep = deposit_bodies(bodies, dp, rng_drop);
+  if (!dep.error.empty()) {
+    res.ok = false;
+    res.stop_reason = "deposition: " + dep.error;
+    return res;
+  }
+  res.deposit_top_m = dep.top_z;
+
+  engine::World w;
+  w.materials.clear();
+  engine::Material rock = mat.rock, steel = mat.steel;
+  rock.density *= o.mass_scale;
+  const std::uint32_t mat_rock = w.materials.add(rock, mat.rock_rock);
+  const std::uint32_t mat_steel = w.materials.add(steel, mat.rock_steel);
+  w.materials.set_interaction(mat_rock, mat_steel, mat.rock_steel);
+  std::vector<Vec3> all_x;
+  std::vector<double> all_r;
+  std::vector<std::uint32_t> all_inst;
+  for (std::size_t k = 0; k < bodies.size(); ++k)
+    for (std::size_t i = 0; i < bodies[k].x.size(); ++i) {
+      all_x.push_back(dep.offset[k] + dep.rotation[k] * bodies[k].x[i]);
+      all_r.push_back(bodies[k].r[i]);
+      all_inst.push_back(static_cast<std::uint32_t>(k));
+    }
+  // A cache-friendly sphere order that keeps every rock's spheres contiguous: the rocks along the
+  // Morton curve of their centres, the spheres of each along the curve of theirs. Rocks whose
+  // spheres are contiguous have bonds that touch disjoint index ranges, so the bond stage can
+  // hand whole rocks to threads and add their loads directly (parallel_bond.hpp).
+  std::vector<std::uint32_t> order;
+  order.reserve(all_x.size());
+  {
+    std::vector<std::size_t> first(bodies.size() + 1, 0);
+    for (std::size_t k = 0; k < bodies.size(); ++k) first[k + 1] = first[k] + bodies[k].x.size();
+    const auto rock_order = engine::morton_order(dep.offset, 2.0 * rmax);
+    for (std::uint32_t k : rock_order) {
+      const std::vector<Vec3> xk(all_x.begin() + static_cast<long>(first[k]), all_x.begin() + static_cast<long>(first[k + 1]));
+      for (std::uint32_t q : engine::morton_order(xk, 2.0 * rmax))
+        order.push_back(static_cast<std::uint32_t>(first[k] + q));
+    }
+  }
+  std::vector<std::uint32_t> inst;
+  inst.reserve(order.size());
+  for (std::uint32_t k : order) {
+    w.spheres.add(all_x[k], all_r[k], rock.density, mat_rock, k);
+    inst.push_back(all_inst[k]);
+    const double mk = w.spheres.mass.back() / o.mass_scale;
+    res.particles[all_inst[k]].mass_kg += mk;
+    res.bed_mass_kg += mk;
+  }
+  res.spheres = w.spheres.size();
+  res.radii = w.spheres.radius;
+  for (double rk : res.radii) res.solid_volume_m3 += 4.0 / 3.0 * std::numbers::pi * rk * rk * rk;
+  const Vec3 g1(0.0, 0.0, -9.81);
+  w.params.gravity = o.settle.gravity_factor * g1;
+  w.params.dt = 0.0;
+  w.params.dt_fraction = o.dt_fraction;
+  w.params.threads = o.threads;
+  w.params.skin = o.skin_fraction * rmin;
+
+  engine::Wall floor = engine::Wall::infinite_plane(Vec3::Zero(), Vec3::UnitZ());
+  floor.name = "floor";
+  floor.material = mat_steel;
+  // The piston waits well above the deposit until settling is over.
+  engine::Wall piston = engine::Wall::infinite_plane(Vec3(0.0, 0.0, dep.top_z + g.die_diameter), -Vec3::UnitZ());
+  piston.name = "piston";
+  piston.material = mat_steel;
+  w.walls.push_back(floor);
+  w.walls.push_back(piston);
+  if (g.confined) {
+    engine::Wall die = engine::Wall::cylinder_inner(Vec3::Zero(), Vec3::UnitZ(), die_r,
+                                                    dep.top_z + 2.0 * g.die_diameter, false, false);
+    die.name = "die";
+    die.material = mat_steel;
+    w.walls.push_back(die);
+  }
+
+  // Bonds inside each particle only.
+  engine::BondFormationParams formation = mat.formation;
+  formation.seed = mix(feed.seed, 4);
+  auto model = engine::install_bonds(w, formation, mat.bond,
+                                     [&inst](std::uint32_t a, std::uint32_t b) { return inst[a] == inst[b]; });
+  const engine::Bonds& bonds = model->bonds;
+  res.bonds = bonds.size();
+  if (o.settle.local_damping > 0.0) engine::install_local_damping(w, o.settle.local_damping);
+  const engine::StepStatus init = w.initialise();
+  res.dt = w.dt;
+  auto finish = [&](const std::string& reason, bool ok) {
+    res.ok = ok;
+    res.stop_reason = reason;
+    for (const auto& stg : w.stages) res.stage_seconds.emplace_back(stg.name, stg.seconds);
+  };
+  if (!init.ok) {
+    finish("unstable: " + init.message, false);
+    return res;
+  }
+
+  auto keep_snapshot = [&](const std::string& label) {
+    BedSnapshot s;
+    s.label = label;
+    s.time_s = w.time;
+    s.x = w.spheres.x;
+    s.fragments = engine::analyse_fragments(w.spheres, bonds);
+    s.bonds.i = bonds.i;
+    s.bonds.j = bonds.j;
+    s.bonds.intact = bonds.intact;
+    s.bonds.sigma = bonds.sigma;
+    res.snapshots.push_back(std::move(s));
+  };
+
+  // 3. Settle.
+  const std::uint64_t check_every = 100;
+  double scaled_mass = 0.0;
+  for (double mk : w.spheres.mass) scaled_mass += mk;
+  for (;;) {
+    const engine::StepStatus st = w.advance(check_every);
+    res.settle_steps += check_every;
+    if (!st.ok) {
+      finish("unstable while settling: " + st.message, false);
+      return res;
+    }
+    const double ke = (w.energy.kinetic + w.energy.rotational) / scaled_mass;
+    if ((w.time >= o.settle.min_time && ke < o.settle.kinetic_per_mass) || w.time >= o.settle.max_time) break;
+  }
+  res.settle_time_s = w.time;
+  res.settle_broken_bonds = static_cast<std::uint32_t>(bonds.broken_count());
+  w.params.gravity = g1;
+  remove_stage(w, "local_damping");
+  if (o.piston.local_damping > 0.0) engine::install_local_damping(w, o.piston.local_damping);
+  double top = 0.0;
+  for (std::size_t k = 0; k < w.spheres.size(); ++k) top = std::max(top, w.spheres.x[k].z() + w.spheres.radius[k]);
+  res.settled_top_m = top;
+  if (o.snapshots >= 2) keep_snapshot("settled");
+
+  // 4. Compress: the piston is put just above the highest sphere.
+  w.walls[1].origin.z() = top + (o.piston.start_clearance > 0.0 ? o.piston.start_clearance : 0.1 * rmin);
+  w.rebuild_requested = true;
+  const double ref = o.t10_reference_m > 0.0 ? o.t10_reference_m : feed_reference_size(feed.sieves);
+  res.t10_reference_m = ref;
+  const double bed_mass = res.bed_mass_kg;
+  const std::vector<double> sieves =
+      o.product_sieves_m.empty() ? default_product_sieves(feed.sieves, 2.0 * rmin) : o.product_sieves_m;
+  const std::size_t between = o.snapshots > 2 ? o.snapshots - 2 : 0;
+  const CompressionResult cr = compress_bed(
+      w, 1, 0, res.die_area_m2, o.piston, top, [&bonds]() { return static_cast<std::uint32_t>(bonds.broken_count()); },
+      [&](const BedSample& s) {
+        const engine::FragmentAnalysis fa = engine::analyse_fragments(w.spheres, bonds);
+        BedEnergyPoint p;
+        p.strain = s.strain;
+        p.force_N = s.force_N;
+        p.specific_energy_J_kg = s.work_J / bed_mass;
+        p.t10_percent = fa.t10(ref);
+        p.t10_sieved_percent = sieve_fragments(fa, sieves).passing_at(ref / 10.0);
+        p.largest_mass_fraction = fa.largest_mass_fraction;
+        p.fragments = fa.fragments.size();
+        p.broken_bonds = s.broken_bonds;
+        res.t10_curve.push_back(p);
+      },
+      between, [&](std::size_t k) { keep_snapshot("step-" + std::to_string(k + 1)); });
+  res.samples = cr.samples;
+  res.bed_height_m = cr.height_m;
+  if (cr.height_m > 0.0) res.bed_solid_fraction = res.solid_volume_m3 / (res.die_area_m2 * cr.height_m);
+  res.compress_steps = cr.steps;
+  if (!res.samples.empty()) res.specific_energy_J_kg = res.samples.back().work_J / bed_mass;
+
+  // 5. Product.
+  res.fragments = engine::analyse_fragments(w.spheres, bonds);
+  for (auto& fr : res.fragments.fragments) fr.mass /= o.mass_scale;
+  res.fragments.total_mass /= o.mass_scale;
+  res.t10_percent = res.fragments.t10(ref);
+  res.product = sieve_fragments(res.fragments, sieves);
+  std::vector<double> fd, fm;
+  for (const BedParticle& p : res.particles) {
+    fd.push_back(p.size_m);
+    fm.push_back(p.mass_kg);
+  }
+  res.feed = sieve_sizes(fd, fm, sieves);
+  res.broken_bonds = bonds.broken_count();
+  res.breaks = bonds.breaks;
+  if (o.snapshots >= 1) keep_snapshot("final");
+  finish(cr.stop_reason, cr.ok && cr.contact);
+  return res;
+}
+
+}  // namespace bpmcal::calib

@@ -1,0 +1,1 @@
+bpmcal_layer(bpm_util DEPS tomlplusplus::tomlplusplus OpenSSL::Crypto)
