@@ -9,6 +9,7 @@ packages=(
   libhdf5-dev          # snapshots, data set bundles, cluster files
   libcli11-dev         # command line
   libtomlplusplus-dev  # scene / spec / data set description files
+  nlohmann-json3-dev   # every JSON file the tool reads or writes
   catch2               # unit tests (v2, single header)
   libsqlite3-dev       # crash-safe campaign ledger
   libssl-dev           # SHA-256 checksums (data sets, material records)

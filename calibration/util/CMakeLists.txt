@@ -1,1 +1,1 @@
-bpmcal_layer(bpm_util DEPS tomlplusplus::tomlplusplus OpenSSL::Crypto)
+bpmcal_layer(bpm_util DEPS tomlplusplus::tomlplusplus OpenSSL::Crypto nlohmann_json::nlohmann_json)
