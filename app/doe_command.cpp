@@ -1,4 +1,5 @@
 // `bpmcal doe design` and `bpmcal doe analyze`: thin bindings of app/runners/doe_run.
+#include <charconv>
 #include <iostream>
 #include <memory>
 
@@ -13,12 +14,9 @@ int parse_resolution(const std::string& s) {
   static const char* roman[] = {"III", "IV", "V", "VI", "VII", "VIII"};
   for (int i = 0; i < 6; ++i)
     if (s == roman[i]) return i + 3;
-  try {
-    std::size_t used = 0;
-    const int r = std::stoi(s, &used);
-    if (used == s.size() && r >= 3 && r <= 12) return r;
-  } catch (const std::exception&) {
-  }
+  int r = 0;
+  const auto [end, ec] = std::from_chars(s.data(), s.data() + s.size(), r);
+  if (ec == std::errc() && end == s.data() + s.size() && r >= 3 && r <= 12) return r;
   throw InputError("", 0, "--resolution", "expected 3..12 or III..VIII, found '" + s + "'");
 }
 

@@ -52,12 +52,12 @@ struct SurfaceAxes {
 };
 
 std::optional<SurfaceAxes> surface_axes(const CampaignView& c) {
-  if (c.active.size() < 2) return std::nullopt;
+  if (c.fitting.active.size() < 2) return std::nullopt;
   SurfaceAxes a;
-  a.x = c.parameter(c.active[0]);
-  a.y = c.parameter(c.active[1]);
+  a.x = c.parameter(c.fitting.active[0]);
+  a.y = c.parameter(c.fitting.active[1]);
   if (!a.x || !a.y) return std::nullopt;
-  for (const auto& n : c.active) a.held.push_back(c.parameter(n)->coded);
+  for (const auto& n : c.fitting.active) a.held.push_back(c.parameter(n)->coded);
   return a;
 }
 
@@ -84,7 +84,7 @@ Grid2D surface_grid(const SurfaceAxes& a, F&& field) {
 }
 
 void add_evaluated_points(Figure& f, const CampaignView& c, const SurfaceAxes& a) {
-  if (!c.history_has_parameters) return;
+  if (!c.history_has_parameters()) return;
   std::size_t jx = 0, jy = 0;
   for (std::size_t j = 0; j < c.parameters.size(); ++j) {
     if (&c.parameters[j] == a.x) jx = j;
@@ -109,10 +109,10 @@ const CampaignTarget* target_named(const CampaignView& c, const std::string& n) 
 }
 
 std::string held_text(const CampaignView& c) {
-  if (c.active.size() <= 2) return "";
+  if (c.fitting.active.size() <= 2) return "";
   std::string s = "; the other active parameters held at their calibrated values (";
-  for (std::size_t k = 2; k < c.active.size(); ++k) {
-    const CampaignParameter* p = c.parameter(c.active[k]);
+  for (std::size_t k = 2; k < c.fitting.active.size(); ++k) {
+    const CampaignParameter* p = c.parameter(c.fitting.active[k]);
     s += (k > 2 ? ", " : "") + p->name + " = " + fmt(p->value, 4) + " " + p->units;
   }
   return s + ")";
@@ -130,7 +130,7 @@ DisplayUnit target_display_unit(const std::string& name, const std::string& unit
 
 std::vector<BarChart> screening_charts(const CampaignView& c) {
   std::vector<BarChart> charts;
-  for (const auto& s : c.screening) {
+  for (const auto& s : c.screening.responses) {
     const bool ratio = std::isfinite(s.lenth_margin) && s.lenth_margin > 0;
     BarChart b("Screening: " + s.response + (ratio ? " (ME = " + fmt(s.lenth_margin, 3) + ")" : ""), ratio ? "|main effect on ln " + s.response + "| / Lenth's ME (–)"
                                                  : "|main effect on ln " + s.response + "| (–)");
@@ -207,7 +207,7 @@ std::vector<Figure> target_surface_figures(const CampaignView& c) {
   std::vector<Figure> figs;
   const auto a = surface_axes(c);
   if (!a) return figs;
-  for (const auto& s : c.surrogates) {
+  for (const auto& s : c.fitting.surrogates) {
     const CampaignTarget* t = target_named(c, s.target);
     const DisplayUnit du = target_display_unit(s.target, t ? t->units : "-");
     const bool direct = is_distance_target(s.target);
@@ -236,11 +236,11 @@ std::vector<Figure> target_surface_figures(const CampaignView& c) {
 
 void add_campaign_overview(HtmlReport& r, const CampaignView& c, const std::string& dataset_check) {
   r.section("Calibration summary: " + c.name);
-  std::string intro = "A calibration campaign of bpmcal " + c.bpmcal_version + " fitted " + std::to_string(c.parameters.size()) +
+  std::string intro = "A calibration campaign of bpmcal " + c.provenance.bpmcal_version + " fitted " + std::to_string(c.parameters.size()) +
                       " bonded-particle parameters so that virtual single particle breakage tests reproduce the "
-                      "statistics of the measured data set " + (c.dataset_name.empty() ? c.dataset : c.dataset_name) +
-                      ". It ran " + std::to_string(c.evaluations) + " evaluations of " +
-                      std::to_string(c.tests_per_evaluation) + " virtual tests each; the best was evaluation " +
+                      "statistics of the measured data set " + (c.provenance.dataset_name.empty() ? c.provenance.dataset : c.provenance.dataset_name) +
+                      ". It ran " + std::to_string(c.provenance.evaluations) + " evaluations of " +
+                      std::to_string(c.provenance.tests_per_evaluation) + " virtual tests each; the best was evaluation " +
                       std::to_string(c.best_evaluation) + " with objective Σ w r² = " + fmt(c.objective, 4) +
                       (c.tests_behind_targets > 0 ? " on " + std::to_string(c.tests_behind_targets) +
                                                         " rocks (the plan's and stage 4's validation rocks)"
@@ -252,20 +252,20 @@ void add_campaign_overview(HtmlReport& r, const CampaignView& c, const std::stri
   t.columns = {{"Item", "", false}, {"Value", "", false}};
   auto row = [&](const std::string& k, const std::string& v) { t.rows.push_back({k, v}); };
   row("Material (campaign name)", c.name);
-  row("Measured data set", (c.dataset_name.empty() ? "" : c.dataset_name + " — ") + c.dataset);
-  row("Data set SHA-256", c.dataset_sha256);
-  if (!c.spec_file.empty()) row("Calibration spec", c.spec_file + (c.spec_sha256.empty() ? "" : " (SHA-256 " + c.spec_sha256 + ")"));
-  row("Engine", "bpmcal " + c.bpmcal_version);
-  row("Date", c.date);
-  row("Seed", c.seed);
-  row("Cluster templates", c.templates);
-  row("Evaluations", std::to_string(c.evaluations));
-  row("Virtual tests per evaluation", std::to_string(c.tests_per_evaluation));
-  row("Virtual tests simulated", std::to_string(c.virtual_tests_simulated) +
-                                     (c.tests_in_store_at_start > 0 ? " (" + std::to_string(c.tests_in_store_at_start) +
+  row("Measured data set", (c.provenance.dataset_name.empty() ? "" : c.provenance.dataset_name + " — ") + c.provenance.dataset);
+  row("Data set SHA-256", c.provenance.dataset_sha256);
+  if (!c.provenance.spec_file.empty()) row("Calibration spec", c.provenance.spec_file + (c.provenance.spec_sha256.empty() ? "" : " (SHA-256 " + c.provenance.spec_sha256 + ")"));
+  row("Engine", "bpmcal " + c.provenance.bpmcal_version);
+  row("Date", c.provenance.date);
+  row("Seed", c.provenance.seed);
+  row("Cluster templates", c.provenance.templates);
+  row("Evaluations", std::to_string(c.provenance.evaluations));
+  row("Virtual tests per evaluation", std::to_string(c.provenance.tests_per_evaluation));
+  row("Virtual tests simulated", std::to_string(c.provenance.virtual_tests_simulated) +
+                                     (c.provenance.tests_in_store_at_start > 0 ? " (" + std::to_string(c.provenance.tests_in_store_at_start) +
                                                                           " already in the campaign store at the start)" : ""));
-  row("Ranks", std::to_string(c.ranks));
-  if (c.run_time_s) row("Run time", duration_text(*c.run_time_s));
+  row("Ranks", std::to_string(c.provenance.ranks));
+  if (c.provenance.run_time_s) row("Run time", duration_text(*c.provenance.run_time_s));
   row("Best evaluation", std::to_string(c.best_evaluation) + ", objective " + fmt(c.objective, 4));
   row("Mass scale (wave-speed rule)", fmt(c.mass_scale, 4));
   row("Campaign folder", c.source);
@@ -280,15 +280,15 @@ void add_campaign_overview(HtmlReport& r, const CampaignView& c, const std::stri
               "parameter stayed free or was held. \"Rocks for ±10 %\" is the factor by which every sample "
               "(lab and virtual) would have to grow to put the parameter's 95 % interval within ±10 %, the "
               "fixed parameters known.");
-  if (c.jacobian_method == "regression")
-    r.note("The Jacobian behind the standard errors is a plane through the " + std::to_string(c.jacobian_points) +
-               " evaluations within " + fmt(c.jacobian_radius, 3) +
+  if (c.refinement.jacobian_method == "regression")
+    r.note("The Jacobian behind the standard errors is a plane through the " + std::to_string(c.refinement.jacobian_points) +
+               " evaluations within " + fmt(c.refinement.jacobian_radius, 3) +
                " coded units of the result, not central differences alone: a rock's breakage jumps with the "
                "parameters, and the evaluations scatter about the plane by " +
-               fmt(c.jacobian_scatter, 3) + " target standard errors.",
+               fmt(c.refinement.jacobian_scatter, 3) + " target standard errors.",
            "info");
-  else if (!c.jacobian_method.empty())
-    r.note("The Jacobian behind the standard errors is by central differences (" + std::to_string(c.jacobian_points) +
+  else if (!c.refinement.jacobian_method.empty())
+    r.note("The Jacobian behind the standard errors is by central differences (" + std::to_string(c.refinement.jacobian_points) +
                " evaluations near the result: too few for a plane).",
            "info");
   Table p;
@@ -356,9 +356,9 @@ void add_campaign_overview(HtmlReport& r, const CampaignView& c, const std::stri
 }
 
 void add_campaign_search(HtmlReport& r, const CampaignView& c) {
-  if (!c.screening.empty()) {
+  if (!c.screening.responses.empty()) {
     r.section("Screening");
-    r.paragraph("A two-level fractional factorial design" + (c.screening_design.empty() ? std::string() : " (" + c.screening_design + ")") +
+    r.paragraph("A two-level fractional factorial design" + (c.screening.design.empty() ? std::string() : " (" + c.screening.design + ")") +
                 " estimated the main effect of every free parameter on the logarithm of each target and of the "
                 "objective. Parameters are chosen by column pivoting on their effects on the weighted residuals: "
                 "each must add an effect the ones already chosen do not explain, at most as many as there are "
@@ -369,7 +369,7 @@ void add_campaign_search(HtmlReport& r, const CampaignView& c) {
     std::vector<std::string> caps;
     for (std::size_t k = 0; k < charts.size(); ++k) {
       ptrs.push_back(&charts[k]);
-      const auto& s = c.screening[k];
+      const auto& s = c.screening.responses[k];
       caps.push_back("Pareto chart of the main effects on ln " + s.response + ", as multiples of Lenth's margin of error ME (line at 1)" +
                      (s.substituted_runs > 0 ? "; " + std::to_string(s.substituted_runs) + " failed run(s) substituted" : "") + ".");
     }
@@ -377,34 +377,34 @@ void add_campaign_search(HtmlReport& r, const CampaignView& c) {
   }
 
   r.section("Optimiser convergence");
-  std::string how = c.has_fitting ? (c.direct_search ? "The search ran direct (BOBYQA on the simulations). "
+  std::string how = c.fitting.present ? (c.fitting.direct_search ? "The search ran direct (BOBYQA on the simulations). "
                                                      : "The search ran in trust regions on quadratic surrogates. ")
                                   : std::string();
   r.paragraph(how + "Each marker is one evaluation (" + std::to_string(c.history.size()) +
               " in all), coloured by the stage that asked for it; the staircase is the best objective so far.");
-  if (!c.fitting_note.empty()) r.note(c.fitting_note, "info");
+  if (!c.fitting.note.empty()) r.note(c.fitting.note, "info");
   const Figure cf = convergence_figure(c);
   r.figure(cf, "Objective against evaluation (log scale). Star: the best evaluation, " + std::to_string(c.best_evaluation) +
                    ", objective " + fmt(c.objective, 4) + ".");
-  if (!c.rounds.empty()) {
+  if (!c.fitting.rounds.empty()) {
     Table t;
     t.caption = "Search rounds: predicted (by the surrogate) and achieved objective.";
     t.columns = {{"Round", "", true},     {"Method", "", false}, {"Radius (coded)", "", true}, {"Predicted", "", true},
                  {"Achieved", "", true}, {"Evaluation", "", true}, {"Improved", "", false}};
-    for (const auto& x : c.rounds) {
+    for (const auto& x : c.fitting.rounds) {
       t.rows.push_back({std::to_string(x.iteration), x.method, fmt(x.radius, 3), x.method == "direct" ? "–" : fmt(x.predicted, 4),
                         fmt(x.achieved, 4), std::to_string(x.evaluation), x.improved ? "yes" : "no"});
     }
     r.table(t);
   }
-  if (c.refinement_ran) {
-    r.paragraph("Refinement (Ceres, least squares on the residuals of the simulations): objective " + fmt(c.refinement_start, 4) + " → " +
-                fmt(c.refinement_end, 4) + (c.covariance ? "; covariance computed." : "; no covariance."));
-    if (!c.refinement_summary.empty()) r.note(c.refinement_summary, "info");
+  if (c.refinement.ran) {
+    r.paragraph("Refinement (Ceres, least squares on the residuals of the simulations): objective " + fmt(c.refinement.start_objective, 4) + " → " +
+                fmt(c.refinement.end_objective, 4) + (c.refinement.covariance ? "; covariance computed." : "; no covariance."));
+    if (!c.refinement.summary.empty()) r.note(c.refinement.summary, "info");
   }
-  if (c.validation_ran && !c.validation.empty()) {
-    r.paragraph("Validation (stage 4): the " + std::to_string(c.validation.size()) +
-                " sets with the lowest objective were run again on " + std::to_string(c.validation_tests) +
+  if (c.validation.ran && !c.validation.candidates.empty()) {
+    r.paragraph("Validation (stage 4): the " + std::to_string(c.validation.candidates.size()) +
+                " sets with the lowest objective were run again on " + std::to_string(c.validation.tests_per_candidate) +
                 " other rocks (another seed of the same plan), and the result is the set with the lowest objective "
                 "of both sets of rocks pooled: the lowest of many noisy objectives is the luckiest draw of the "
                 "plan's rocks, and rocks that took no part in the search judge the candidates without that bias. "
@@ -414,9 +414,9 @@ void add_campaign_search(HtmlReport& r, const CampaignView& c) {
     t.caption = "Stage 4: the candidates' objectives Σ w r² on the plan's rocks, on the validation rocks, and pooled.";
     t.columns = {{"Evaluation", "", true}, {"Stage", "", false},  {"Plan's rocks", "", true},
                  {"Other rocks", "", true}, {"Pooled", "", true}, {"Chosen", "", false}};
-    const bool several = c.models.size() > 1;
+    const bool several = c.validation.models.size() > 1;
     if (several) t.columns.insert(t.columns.begin() + 2, {"Model", "", true});
-    for (const auto& v : c.validation) {
+    for (const auto& v : c.validation.candidates) {
       std::vector<std::string> row = {std::to_string(v.evaluation), v.stage, fmt(v.plan_objective, 4),
                                       fmt(v.validation_objective, 4), fmt(v.pooled_objective, 4), v.chosen ? "yes" : "no"};
       if (several) row.insert(row.begin() + 2, std::to_string(v.model + 1));
@@ -424,16 +424,16 @@ void add_campaign_search(HtmlReport& r, const CampaignView& c) {
       t.row_classes.push_back(v.chosen ? "best" : "");
     }
     r.table(t);
-    if (c.surface_present && c.surface_used)
+    if (c.validation.surface.present && c.validation.surface.used)
       r.paragraph("The result is not the best candidate but the minimum of planes fitted to the logarithms of the "
-                  "targets through " + std::to_string(c.surface_points) +
-                  " evaluations of the chosen model (predicted objective " + fmt(c.surface_predicted, 4) +
-                  "), run on both sets of rocks: objective " + fmt(c.surface_pooled, 4) + " pooled, against the best candidate's " +
-                  fmt(c.surface_candidate_pooled, 4) + " (evaluation " + std::to_string(c.surface_candidate) +
+                  "targets through " + std::to_string(c.validation.surface.points) +
+                  " evaluations of the chosen model (predicted objective " + fmt(c.validation.surface.predicted_objective, 4) +
+                  "), run on both sets of rocks: objective " + fmt(c.validation.surface.pooled_objective, 4) + " pooled, against the best candidate's " +
+                  fmt(c.validation.surface.candidate_pooled_objective, 4) + " (evaluation " + std::to_string(c.validation.surface.candidate_evaluation) +
                   "). A rock's breakage jumps with the parameters, so the best of many evaluations is the luckiest "
                   "draw; the planes average the jumps over all of them.");
-    else if (c.surface_present && !c.surface_reason.empty())
-      r.note("The result is the best candidate, not the minimum of the targets' planes: " + c.surface_reason + ".", "info");
+    else if (c.validation.surface.present && !c.validation.surface.reason.empty())
+      r.note("The result is the best candidate, not the minimum of the targets' planes: " + c.validation.surface.reason + ".", "info");
     if (several) {
       // Model selection on the pooled rocks among the bootstrap's active sets.
       Table mt;
@@ -441,12 +441,12 @@ void add_campaign_search(HtmlReport& r, const CampaignView& c) {
                    "rocks), each fitted with its own budget; the result is the best candidate on the pooled rocks.";
       mt.columns = {{"Model", "", true}, {"Active parameters", "", false}, {"Bootstrap resamples", "%", true},
                     {"Best pooled objective", "", true}, {"Chosen", "", false}};
-      for (std::size_t m = 0; m < c.models.size(); ++m) {
+      for (std::size_t m = 0; m < c.validation.models.size(); ++m) {
         std::string names;
-        for (const auto& a : c.models[m].active) names += (names.empty() ? "" : ", ") + a;
-        mt.rows.push_back({std::to_string(m + 1), names, fmt(100.0 * c.models[m].bootstrap_fraction, 3),
-                           fmt(c.models[m].best_pooled_objective, 4), c.models[m].chosen ? "yes" : "no"});
-        mt.row_classes.push_back(c.models[m].chosen ? "best" : "");
+        for (const auto& a : c.validation.models[m].active) names += (names.empty() ? "" : ", ") + a;
+        mt.rows.push_back({std::to_string(m + 1), names, fmt(100.0 * c.validation.models[m].bootstrap_fraction, 3),
+                           fmt(c.validation.models[m].best_pooled_objective, 4), c.validation.models[m].chosen ? "yes" : "no"});
+        mt.row_classes.push_back(c.validation.models[m].chosen ? "best" : "");
       }
       r.table(mt);
     }
@@ -458,13 +458,13 @@ void add_campaign_search(HtmlReport& r, const CampaignView& c) {
     r.section("Response surfaces");
     bool weak = false;
     std::string fits;
-    for (const auto& s : c.surrogates) {
+    for (const auto& s : c.fitting.surrogates) {
       weak = weak || !(s.r2_pred >= 0.5);
       fits += (fits.empty() ? "" : "; ") + s.target + ": R² = " + fmt(s.r2, 3) + ", predicted R² = " + fmt(s.r2_pred, 3) +
               " (" + std::to_string(s.points) + " points)";
     }
     r.paragraph("Quadratic surrogates of the targets (of their logarithms, except the distances) fitted by the "
-                "search, over the first two active parameters " + c.active[0] + " and " + c.active[1] + held_text(c) +
+                "search, over the first two active parameters " + c.fitting.active[0] + " and " + c.fitting.active[1] + held_text(c) +
                 ". Fits: " + fits + ".");
     if (weak) {
       r.note("At least one surrogate predicts poorly (predicted R² below 0.5): read these surfaces as a sketch of the "
@@ -485,11 +485,11 @@ void add_campaign_search(HtmlReport& r, const CampaignView& c) {
     }
   }
 
-  if (!c.spec_text.empty()) {
+  if (!c.provenance.spec_text.empty()) {
     r.section("Calibration spec");
     r.paragraph("The spec the campaign ran, as recorded in calibration.json" +
-                (c.spec_file.empty() ? std::string(".") : " (from " + c.spec_file + ")."));
-    r.preformatted(c.spec_text);
+                (c.provenance.spec_file.empty() ? std::string(".") : " (from " + c.provenance.spec_file + ")."));
+    r.preformatted(c.provenance.spec_text);
   }
 }
 

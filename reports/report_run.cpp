@@ -22,18 +22,9 @@
 #include "doe/analysis.hpp"
 #include "doe/design_error.hpp"
 #include "reports/html_report.hpp"
-#include "reports/json_value.hpp"
 
 namespace bpmcal::reports {
 namespace {
-
-std::string read_text(const std::filesystem::path& f) {
-  std::ifstream in(f, std::ios::binary);
-  if (!in) throw InputError(f.string(), 0, "", "cannot read");
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
 
 // "mean_strength_MPa" -> {"mean strength", "MPa"}: the unit is the part after the last '_' when
 // the file follows the units-in-headers rule; a name without '_' has no unit.
@@ -48,14 +39,14 @@ std::pair<std::string, std::string> split_unit(const std::string& column) {
 // Whether the measured data set read for the report is the one the campaign was fitted to
 // (calibrate records io::sha256_tree of the data set folder).
 std::string dataset_check(const CampaignView& c, const std::filesystem::path& measured) {
-  if (!std::filesystem::is_directory(measured) || c.dataset_sha256.empty()) return "";
+  if (!std::filesystem::is_directory(measured) || c.provenance.dataset_sha256.empty()) return "";
   const std::string sha = io::sha256_tree(measured);
-  if (sha == c.dataset_sha256) {
+  if (sha == c.provenance.dataset_sha256) {
     return "The measured data set read for this report (" + measured.string() +
            ") has the SHA-256 checksum the campaign recorded: it is the data the parameters were calibrated against.";
   }
   return "The measured data set read for this report (" + measured.string() + ", SHA-256 " + sha +
-         ") differs from the one the campaign was calibrated against (" + c.dataset_sha256 + ").";
+         ") differs from the one the campaign was calibrated against (" + c.provenance.dataset_sha256 + ").";
 }
 
 }  // namespace
@@ -95,10 +86,10 @@ ReportSummary run_report(const ReportOptions& o) {
     const std::filesystem::path json = *o.campaign / "calibration.json";
     // The measured data set: --dataset, else the path the campaign recorded (relative to the
     // folder calibrate ran in, which is usually the current one).
-    const std::filesystem::path measured_path = o.dataset ? *o.dataset : std::filesystem::path(campaign->dataset);
+    const std::filesystem::path measured_path = o.dataset ? *o.dataset : std::filesystem::path(campaign->provenance.dataset);
     if (!o.dataset && !std::filesystem::exists(measured_path)) {
       throw InputError(json.string(), 0, "provenance.dataset",
-                       "the measured data set '" + campaign->dataset +
+                       "the measured data set '" + campaign->provenance.dataset +
                            "' is not there (paths are relative to the folder calibrate ran in); give --dataset DIR");
     }
     const std::filesystem::path sim_path = o.simulated ? *o.simulated : *o.campaign / "best";
@@ -118,14 +109,10 @@ ReportSummary run_report(const ReportOptions& o) {
     std::optional<std::filesystem::path> campaign_bed, campaign_bed_lab;
     std::string campaign_bed_record;
     {
-      const JsonValue root = parse_json(read_text(json), json.string());
-      if (const JsonValue* b = root.find("bed"); b && b->type == JsonValue::Type::object) {
-        const JsonValue* dir = b->find("best_dir");
-        const JsonValue* lab = b->find("dataset");
-        const JsonValue* rec = b->find("record");
-        if (dir && dir->type == JsonValue::Type::string && !dir->text.empty()) campaign_bed = *o.campaign / dir->text;
-        if (lab && lab->type == JsonValue::Type::string) campaign_bed_lab = std::filesystem::path(lab->text);
-        if (rec && rec->type == JsonValue::Type::string) campaign_bed_record = rec->text;
+      if (const auto& b = campaign->bed) {
+        if (!b->best_dir.empty()) campaign_bed = *o.campaign / b->best_dir;
+        campaign_bed_lab = std::filesystem::path(b->dataset);
+        campaign_bed_record = b->record;
         if (campaign_bed_lab && !std::filesystem::exists(*campaign_bed_lab)) {
           report.note("The campaign's lab bed data set '" + campaign_bed_lab->string() +
                           "' is not there (paths are relative to the folder calibrate ran in): the bed figures show the "
@@ -150,8 +137,8 @@ ReportSummary run_report(const ReportOptions& o) {
     summary.parts.push_back("campaign " + campaign->name);
     summary.parts.push_back("data set " + measured.name);
     if (sim) summary.parts.push_back("simulated data set " + sim_path.string());
-    subtitle = "Calibration of " + campaign->name + " against " + measured.name + ", " + campaign->date +
-               ", bpmcal " + campaign->bpmcal_version;
+    subtitle = "Calibration of " + campaign->name + " against " + measured.name + ", " + campaign->provenance.date +
+               ", bpmcal " + campaign->provenance.bpmcal_version;
   } else if (o.dataset) {
     const DatasetView view = load(*o.dataset);
     std::optional<DatasetView> sim;

@@ -1,4 +1,5 @@
 #include "calibration/calibrate/surface_minimum.hpp"
+#include "calibration/calibrate/nlopt_run.hpp"
 
 #include <Eigen/Dense>
 #include <nlopt.hpp>
@@ -142,10 +143,7 @@ SurfaceMinimum surface_minimum(const std::vector<EvaluationResult>& history, con
   local.set_xtol_abs(1e-7);
   std::vector<double> x = best;
   double fx = f_best;
-  try {
-    local.optimize(x, fx);
-  } catch (const std::exception&) {
-  }
+  optimize_keeping_best(local, x, fx);
   if (fx < f_best) best = x;
 
   out.coded = start.coded;

@@ -1,4 +1,5 @@
 #include "calibration/calibrate/surrogate_search.hpp"
+#include "calibration/calibrate/nlopt_run.hpp"
 
 #include <nlopt.hpp>
 
@@ -281,10 +282,7 @@ FittingResult run_fitting(Evaluator& ev, const CalibrationSpec& spec, const Scre
       g.set_maxeval(3000);
       std::vector<double> x = u;
       double fx = fval;
-      try {
-        g.optimize(x, fx);
-      } catch (const std::exception&) {
-      }
+      optimize_keeping_best(g, x, fx);
       if (fx < fval) u = x, fval = fx;
       nlopt::opt l(nlopt::LN_BOBYQA, static_cast<unsigned>(p));
       l.set_lower_bounds(lo);
@@ -294,10 +292,7 @@ FittingResult run_fitting(Evaluator& ev, const CalibrationSpec& spec, const Scre
       l.set_xtol_abs(1e-6);
       x = u;
       fx = fval;
-      try {
-        l.optimize(x, fx);
-      } catch (const std::exception&) {
-      }
+      optimize_keeping_best(l, x, fx);
       if (fx < fval) u = x, fval = fx;
     }
     round.method = "surrogate";
@@ -348,10 +343,7 @@ FittingResult run_fitting(Evaluator& ev, const CalibrationSpec& spec, const Scre
     l.set_initial_step(std::max(0.05, 0.25 * radius));
     std::vector<double> x = to_active(best.coded, fr.active);
     double fx = 0.0;
-    try {
-      l.optimize(x, fx);
-    } catch (const std::exception&) {
-    }
+    optimize_keeping_best(l, x, fx);
   }
   return fr;
 }

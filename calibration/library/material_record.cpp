@@ -1,5 +1,6 @@
 #include "calibration/library/material_record.hpp"
 
+#include <charconv>
 #include <algorithm>
 #include <cmath>
 #include <fstream>
@@ -225,13 +226,8 @@ CalibratedMaterial parse_v1(const toml::table& root, const In& in, bool draft, c
           seed = static_cast<std::uint64_t>(x);
         } else if (v.is_string()) {
           const std::string t = v.value<std::string>().value();
-          std::size_t used = 0;
-          try {
-            seed = std::stoull(t, &used);
-          } catch (const std::exception&) {
-            used = 0;
-          }
-          if (t.empty() || used != t.size() || t[0] == '-') in.fail(&v, key, "expected a seed (integer)");
+          const auto [end, ec] = std::from_chars(t.data(), t.data() + t.size(), seed);
+          if (t.empty() || ec != std::errc() || end != t.data() + t.size()) in.fail(&v, key, "expected a seed (integer)");
         } else {
           in.fail(&v, key, "expected a seed (integer)");
         }

@@ -53,11 +53,6 @@ std::string well_formed_html(const HtmlReport& r) {
   return html;
 }
 
-long line_of(const std::string& text, const std::string& what) {
-  const auto at = text.find(what);
-  return at == std::string::npos ? -1 : 1 + static_cast<long>(std::count(text.begin(), text.begin() + static_cast<long>(at), '\n'));
-}
-
 double attr(const std::string& element, const std::string& name) {
   const std::regex re(" " + name + "=\"([-0-9.e]+)\"");
   std::smatch m;
@@ -70,12 +65,12 @@ double attr(const std::string& element, const std::string& name) {
 TEST_CASE("campaign reader: the fixture's values are read as written") {
   const CampaignView c = read_campaign(kFixture);
   CHECK(c.name == "tiny");
-  CHECK(c.dataset == "lab");
-  CHECK(c.dataset_sha256 == "dc6fd3a56db4bc2adf8c7ca2f2277e08ac3ee87771378efe4f9182d0ba1ad0d4");
-  CHECK(c.bpmcal_version == "0.1.0");
-  CHECK(c.evaluations == 27);
-  CHECK(c.virtual_tests_simulated == 324);
-  CHECK(c.tests_per_evaluation == 12);
+  CHECK(c.provenance.dataset == "lab");
+  CHECK(c.provenance.dataset_sha256 == "dc6fd3a56db4bc2adf8c7ca2f2277e08ac3ee87771378efe4f9182d0ba1ad0d4");
+  CHECK(c.provenance.bpmcal_version == "0.1.0");
+  CHECK(c.provenance.evaluations == 27);
+  CHECK(c.provenance.virtual_tests_simulated == 324);
+  CHECK(c.provenance.tests_per_evaluation == 12);
   REQUIRE(c.parameters.size() == 2);
   CHECK(c.parameters[0].name == "kn");
   CHECK(c.parameters[0].units == "N/m3");
@@ -85,7 +80,7 @@ TEST_CASE("campaign reader: the fixture's values are read as written") {
   CHECK(c.parameters[1].identifiable);
   CHECK(c.parameters[0].screening.rfind("active: the 5-run design", 0) == 0);
   REQUIRE(c.fixed.size() == 1);
-  CHECK(c.fixed[0].second == 1e10);
+  CHECK(c.fixed[0].value == 1e10);
   REQUIRE(c.correlation.size() == 2);
   CHECK(c.correlation[0][1] == -0.720958514775955);
   REQUIRE(c.targets.size() == 2);
@@ -101,20 +96,20 @@ TEST_CASE("campaign reader: the fixture's values are read as written") {
     CHECK(natural_of(p, p.coded) == Approx(p.value).epsilon(1e-9));
     CHECK(coded_of(p, p.value) == Approx(p.coded).margin(1e-9));
   }
-  REQUIRE(c.screening.size() == 3);
-  CHECK(c.screening[2].response == "objective");
-  CHECK(c.screening[2].main_effects[1] == std::pair<std::string, double>{"sigma_c", 2.05617820471497});
-  REQUIRE(c.surrogates.size() == 2);
-  REQUIRE(c.surrogates[0].terms.size() == 6);
-  CHECK(c.surrogates[0].terms[3].label == "AB");
-  CHECK(c.surrogates[0].terms[3].powers == std::vector<int>{1, 1});
-  CHECK(c.surrogates[0].terms[5].powers == std::vector<int>{0, 2});
+  REQUIRE(c.screening.responses.size() == 3);
+  CHECK(c.screening.responses[2].response == "objective");
+  CHECK(c.screening.responses[2].main_effects[1] == std::pair<std::string, double>{"sigma_c", 2.05617820471497});
+  REQUIRE(c.fitting.surrogates.size() == 2);
+  REQUIRE(c.fitting.surrogates[0].terms.size() == 6);
+  CHECK(c.fitting.surrogates[0].terms[3].label == "AB");
+  CHECK(c.fitting.surrogates[0].terms[3].powers == std::vector<int>{1, 1});
+  CHECK(c.fitting.surrogates[0].terms[5].powers == std::vector<int>{0, 2});
   // history.csv joined on the evaluation number: one entry per row of the file.
   std::ifstream csv(kFixture / "history.csv");
   std::size_t rows = 0;
   for (std::string line; std::getline(csv, line);) rows += line.empty() ? 0 : 1;
   REQUIRE(c.history.size() == rows - 1);
-  REQUIRE(c.history_has_parameters);
+  REQUIRE(c.history_has_parameters());
   CHECK(c.history[0].parameters == std::vector<double>{2e12, 2e7});
   CHECK(c.history[2].objective == 18.0);
   CHECK(c.history.back().stage == "refinement");
@@ -126,20 +121,20 @@ TEST_CASE("campaign surrogates: polynomial in the coded letters and the objectiv
   // mean_strength: 1, A, B, AB, A^2, B^2 with the fixture's coefficients, written out by hand.
   const double ln_ms = 17.4812456798745 + 0.00479707117152728 * A + 0.838213853298591 * B + 0.224175500267791 * A * B +
                        0.0147608562311774 * A * A - 0.40465763297405 * B * B;
-  CHECK(c.surrogates[0].predict({A, B}) == Approx(ln_ms).epsilon(1e-14));
+  CHECK(c.fitting.surrogates[0].predict({A, B}) == Approx(ln_ms).epsilon(1e-14));
   // A hand-made campaign: one target measured 2, surrogate ln y = ln 3 + A: r = (3 e^A - 2) / 2.
   CampaignView h;
-  h.targets = {{"mean_strength", "Pa", 4.0, 2.0, 0, 0, 0}};
-  h.active = {"a"};
-  h.surrogates = {{"mean_strength", 1, 1, 5, {{"1", {0}, std::log(3.0)}, {"A", {1}, 1.0}}}};
+  h.targets = {{bpmcal::calib::TargetKind::mean_strength, "mean_strength", "Pa", 4.0, 2.0, 0, 0, 0}};
+  h.fitting.active = {"a"};
+  h.fitting.surrogates = {{"mean_strength", 1, 1, 5, "quadratic", {{"1", {0}, std::log(3.0)}, {"A", {1}, 1.0}}}};
   const double r = (3 * std::exp(0.2) - 2) / 2;
   CHECK(surrogate_objective(h, {0.2}) == Approx(4 * r * r).epsilon(1e-12));
   // strength_distance is predicted directly, never below 0.
-  h.targets = {{"strength_distance", "-", 1.0, 0.0, 0, 0, 0}};
-  h.surrogates = {{"strength_distance", 1, 1, 5, {{"1", {0}, -0.5}, {"A", {1}, 1.0}}}};
+  h.targets = {{bpmcal::calib::TargetKind::strength_distance, "strength_distance", "-", 1.0, 0.0, 0, 0, 0}};
+  h.fitting.surrogates = {{"strength_distance", 1, 1, 5, "quadratic", {{"1", {0}, -0.5}, {"A", {1}, 1.0}}}};
   CHECK(surrogate_objective(h, {0.8}) == Approx(0.09).epsilon(1e-12));
   CHECK(surrogate_objective(h, {0.1}) == 0.0);
-  h.surrogates.clear();
+  h.fitting.surrogates.clear();
   CHECK(std::isnan(surrogate_objective(h, {0.1})));
 }
 
@@ -149,15 +144,14 @@ TEST_CASE("campaign reader: errors name file and line and key") {
   CHECK(error_of(dir.path).find("calibration.json: --campaign: missing") != std::string::npos);
   {
     const fs::path d = mutated(dir.path / "type", "\"value\": 63083562.9166167", "\"value\": \"big\"");
-    const std::string text = test::read_all(d / "calibration.json");
     const std::string e = error_of(d);
-    CHECK(e == (d / "calibration.json").string() + ":" + std::to_string(line_of(text, "\"big\"")) +
-                   ": parameters[1].value: expected a number, found a string");
+    // calibration.json is machine-written: the key's path names the place (JSON values carry no lines).
+    CHECK(e == (d / "calibration.json").string() + ": parameters[1].value: expected a number, found a string");
   }
   CHECK(error_of(mutated(dir.path / "missing", "\"best_evaluation\"", "\"best_eval\"")).find(": best_evaluation: missing") !=
         std::string::npos);
   CHECK(error_of(mutated(dir.path / "syntax", "\"mass_scale\": 17.950098725543,", "\"mass_scale\": 17.95,,"))
-            .find(": json: expected a quoted member name") != std::string::npos);
+            .find("not valid JSON: [json.exception.parse_error.101] parse error at line") != std::string::npos);
   CHECK(error_of(mutated(dir.path / "term", "\"term\": \"AB\"", "\"term\": \"AC\"")).find("names no active parameter") !=
         std::string::npos);
   CHECK(error_of(mutated(dir.path / "format", "bpmcal calibration 1", "something else")).find("format: expected") !=
@@ -228,11 +222,11 @@ TEST_CASE("campaign convergence plot: one marker per evaluation where its number
 TEST_CASE("campaign screening charts: bars are |effect| over Lenth's margin with a line at 1") {
   const CampaignView c = read_campaign(kFixture);
   const std::vector<BarChart> charts = screening_charts(c);
-  REQUIRE(charts.size() == c.screening.size());
+  REQUIRE(charts.size() == c.screening.responses.size());
   for (std::size_t k = 0; k < charts.size(); ++k) {
     const std::string svg = charts[k].svg("b");
     REQUIRE_FALSE(test::check_xml(svg, false).error);
-    const auto& s = c.screening[k];
+    const auto& s = c.screening.responses[k];
     // Largest ratio first: the first bar's width.
     double top = 0;
     for (const auto& [n, e] : s.main_effects) top = std::max(top, std::abs(e) / s.lenth_margin);
@@ -253,7 +247,7 @@ TEST_CASE("campaign surfaces: the measured line lies where the surrogate equals 
   REQUIRE(obj);
   REQUIRE_FALSE(test::check_xml(obj->svg("o"), false).error);
   const std::vector<Figure> tf = target_surface_figures(c);
-  REQUIRE(tf.size() == c.surrogates.size());
+  REQUIRE(tf.size() == c.fitting.surrogates.size());
   // Axes in natural units: the log-scaled kn axis spans its range.
   const PlotFrame fr = tf[0].frame();
   CHECK(fr.x(c.parameters[0].low) == Approx(fr.left).margin(0.01));
@@ -291,7 +285,7 @@ TEST_CASE("campaign surfaces: the measured line lies where the surrogate equals 
     for (int k : {0, 2}) {
       const double kn = inverse(fr.x, v[k]), sc = inverse(fr.y, v[k + 1]);
       const std::vector<double> u = {coded_of(c.parameters[0], kn), coded_of(c.parameters[1], sc)};
-      CHECK(std::exp(c.surrogates[0].predict(u)) * 1e-6 == Approx(measured_MPa).epsilon(0.005));
+      CHECK(std::exp(c.fitting.surrogates[0].predict(u)) * 1e-6 == Approx(measured_MPa).epsilon(0.005));
       ++points;
     }
   }
@@ -303,10 +297,10 @@ TEST_CASE("campaign surfaces: the measured line lies where the surrogate equals 
 TEST_CASE("campaign sections: a bare campaign (one parameter and no screening or surrogates) still reports") {
   CampaignView c;
   c.name = "bare";
-  c.bpmcal_version = "0.1.0";
-  c.evaluations = 3;
+  c.provenance.bpmcal_version = "0.1.0";
+  c.provenance.evaluations = 3;
   c.parameters = {{"sigma_c", "Pa", 5e7, 0.0, 1e7, 1e8, "log", true, "active: the only free parameter", std::nan(""), false}};
-  c.targets = {{"strength_distance", "-", 1.0, 0.0, 0.05, 0.05, std::nan("")}};
+  c.targets = {{bpmcal::calib::TargetKind::strength_distance, "strength_distance", "-", 1.0, 0.0, 0.05, 0.05, std::nan("")}};
   c.objective = 0.0025;
   c.best_evaluation = 3;
   c.history = {{1, "fitting design", 0.01, {}}, {2, "fitting design", std::nan(""), {}}, {3, "direct search", 0.0025, {}}};
@@ -345,15 +339,15 @@ TEST_CASE("campaign reader: stage 4's candidates are read and tabled, the chosen
                              "\"validation_objective\": 0.00097, \"pooled_objective\": 0.001, \"chosen\": true}]}, "
                              "\"tests_behind_targets\": 64, \"history\": [");
   const CampaignView c = read_campaign(d);
-  REQUIRE(c.validation_ran);
-  CHECK(c.validation_tests == 32);
+  REQUIRE(c.validation.ran);
+  CHECK(c.validation.tests_per_candidate == 32);
   CHECK(c.tests_behind_targets == 64);
-  REQUIRE(c.validation.size() == 2);
-  CHECK(c.validation[0].evaluation == 35);
-  CHECK(c.validation[0].validation_objective == 0.00739);
-  CHECK_FALSE(c.validation[0].chosen);
-  CHECK(c.validation[1].chosen);
-  CHECK(c.validation[1].pooled_objective == 0.001);
+  REQUIRE(c.validation.candidates.size() == 2);
+  CHECK(c.validation.candidates[0].evaluation == 35);
+  CHECK(c.validation.candidates[0].validation_objective == 0.00739);
+  CHECK_FALSE(c.validation.candidates[0].chosen);
+  CHECK(c.validation.candidates[1].chosen);
+  CHECK(c.validation.candidates[1].pooled_objective == 0.001);
   HtmlReport r("t");
   add_campaign_search(r, c);
   const std::string html = well_formed_html(r);
@@ -378,11 +372,11 @@ TEST_CASE("campaign reader: several models are read, each candidate's model colu
                              "\"bootstrap_fraction\": 0.305, \"best_pooled_objective\": 0.0003, \"chosen\": true}]}, "
                              "\"tests_behind_targets\": 64, \"history\": [");
   const CampaignView c = read_campaign(d);
-  REQUIRE(c.models.size() == 2);
-  CHECK(c.models[0].active == std::vector<std::string>{"kn", "sigma_c"});
-  CHECK(c.models[1].bootstrap_fraction == 0.305);
-  CHECK(c.models[1].chosen);
-  CHECK(c.validation[1].model == 1);
+  REQUIRE(c.validation.models.size() == 2);
+  CHECK(c.validation.models[0].active == std::vector<std::string>{"kn", "sigma_c"});
+  CHECK(c.validation.models[1].bootstrap_fraction == 0.305);
+  CHECK(c.validation.models[1].chosen);
+  CHECK(c.validation.candidates[1].model == 1);
   HtmlReport r("t");
   add_campaign_search(r, c);
   const std::string html = well_formed_html(r);
@@ -408,9 +402,9 @@ TEST_CASE("campaign reader: the Jacobian behind the standard errors and the rock
     std::ofstream(d / "calibration.json") << text;
   }
   const CampaignView c = read_campaign(d);
-  CHECK(c.jacobian_method == "regression");
-  CHECK(c.jacobian_points == 23);
-  CHECK(c.jacobian_scatter == 0.64);
+  CHECK(c.refinement.jacobian_method == "regression");
+  CHECK(c.refinement.jacobian_points == 23);
+  CHECK(c.refinement.jacobian_scatter == 0.64);
   REQUIRE(c.parameters.size() == 2);
   CHECK(std::isnan(c.parameters[0].rocks_factor));  // not given for kn
   CHECK(c.parameters[1].rocks_factor == 12.8);
@@ -422,7 +416,7 @@ TEST_CASE("campaign reader: the Jacobian behind the standard errors and the rock
   CHECK(html.find("<td class=\"num\">12.8</td><td>active: the 5-run design") != std::string::npos);
   // The fixture, from before these fields, reads as before: no note, a dash in the column.
   const CampaignView old = read_campaign(kFixture);
-  CHECK(old.jacobian_method.empty());
+  CHECK(old.refinement.jacobian_method.empty());
   CHECK(std::isnan(old.parameters[1].rocks_factor));
 }
 
@@ -440,11 +434,11 @@ TEST_CASE("campaign reader: the result as the minimum of the targets' planes, us
               "\"scatter_log\": 0.15, \"scatter_objective\": 0.0158, \"predicted_objective\": 2.3e-07, "
               "\"candidate_predicted_objective\": 0.0011, \"pooled_objective\": 0.0036, \"candidate_evaluation\": 32, "
               "\"candidate_pooled_objective\": 0.001}"));
-  CHECK(used.surface_present);
-  CHECK(used.surface_used);
-  CHECK(used.surface_points == 39);
-  CHECK(used.surface_pooled == 0.0036);
-  CHECK(used.surface_candidate == 32);
+  CHECK(used.validation.surface.present);
+  CHECK(used.validation.surface.used);
+  CHECK(used.validation.surface.points == 39);
+  CHECK(used.validation.surface.pooled_objective == 0.0036);
+  CHECK(used.validation.surface.candidate_evaluation == 32);
   HtmlReport r("t");
   add_campaign_search(r, used);
   const std::string html = well_formed_html(r);
@@ -456,8 +450,8 @@ TEST_CASE("campaign reader: the result as the minimum of the targets' planes, us
                  "of its range\", \"points\": 74, \"tie_break\": 0.0001, \"scatter_log\": 0.14, \"scatter_objective\": 0.0077, "
                  "\"predicted_objective\": 0.00099, \"candidate_predicted_objective\": 0.002, \"pooled_objective\": null, "
                  "\"candidate_evaluation\": 96, \"candidate_pooled_objective\": 0.000226}"));
-  CHECK_FALSE(refused.surface_used);
-  CHECK(std::isnan(refused.surface_pooled));
+  CHECK_FALSE(refused.validation.surface.used);
+  CHECK(std::isnan(refused.validation.surface.pooled_objective));
   HtmlReport q("t");
   add_campaign_search(q, refused);
   const std::string note = well_formed_html(q);
