@@ -33,7 +33,7 @@ struct BondModel {
 
 // The stable-step limit the World receives: 2 / omega_max of the bonded bodies
 // (bond_modal_time_step in bond_time_step.hpp), so that WorldParams::dt_fraction applies to it as
-// to the Rayleigh step. Until 2026-12-18 it was sqrt(2) x the per-sphere bound, 1.7 times
+// to the Rayleigh step. It was once sqrt(2) x the per-sphere bound, 1.7 times
 // smaller on the benchmark rocks (and not always below the limit: see bond_time_step_test).
 double bond_critical_step(const Spheres& s, const BondModel& m);
 

@@ -41,7 +41,7 @@ BondTimeStep bond_time_step(const Spheres& s, const Bonds& bonds, const BondPara
 // after `max_iterations`. The top of a packing's spectrum is a few modes localised at small,
 // well-bonded spheres, so it converges fast: 38 steps on the 26 mm benchmark rock, 26 on the
 // 40 mm ball. The per-sphere dt_s above is a Gershgorin-type bound, not the limit: there
-// 2 / omega_max is 1.73 x sqrt(2) dt_s (the estimate the World used until 2026-12-18). Bond
+// 2 / omega_max is 1.73 x sqrt(2) dt_s (the World's earlier estimate). Bond
 // damping shrinks the limit by sqrt(1 + zeta^2) - zeta, as above.
 struct BondModalStep {
   double dt = std::numeric_limits<double>::infinity();  // 2 / omega_max (s); infinite without bonds

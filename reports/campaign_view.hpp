@@ -28,7 +28,7 @@ struct CampaignParameter {
   double standard_error = 0;  // NaN when the refinement gave none
   bool identifiable = false;
   // How many times all the rocks would put the 95 % interval within +-10 % (NaN: not given,
-  // as in files from before 2026-12-21 night).
+  // as in files written before the field existed).
   double rocks_factor = std::nan("");
 };
 

@@ -11,7 +11,7 @@
 //   compression_distance Wasserstein-1 distance between the measured and simulated distributions
 //                        of the compression ratio at breakage, divided by the measured median (-):
 //                        a smooth stand-in for the median when the simulated distribution has
-//                        two humps (the median then jumps between them, README issue 6)
+//                        two humps (the median then jumps between them; docs/calibration.md, "Targets")
 //   strength_distance    Wasserstein-1 distance between the measured and simulated strength
 //                        distributions (broken rocks), divided by the measured mean (-)
 //   bed_force_curve      RMS relative piston-force error at fixed bed strains (-), a distance
@@ -70,7 +70,7 @@ double wasserstein1(const std::vector<double>& a_sorted, const std::vector<doubl
 // the half-width of the order-statistic 95 % interval, x[n/2 + 0.98 sqrt(n)] - x[n/2 - 0.98
 // sqrt(n)], over 2 x 1.96, which tends to the median's asymptotic 1 / (2 f(m) sqrt(n)) (f the
 // density at the median). Where a sample's median falls in the gap between two humps (the
-// virtual rocks' compressions at breakage, README issue 6) f(m) is small and this error large,
+// virtual rocks' compressions at breakage; docs/calibration.md, "Targets") f(m) is small and this error large,
 // where the normal-theory sqrt(pi / 2) sd / sqrt(n) would make it small. NaN below 5 values.
 double median_standard_error(const std::vector<double>& sorted);
 

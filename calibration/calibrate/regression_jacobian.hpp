@@ -7,7 +7,7 @@
 // same rocks, but a rock's breakage is not a smooth function of the bond parameters. Scaling
 // every bond strength by 1.01 changes the critical forces of 64 virtual rocks by 35 % rms (half
 // of them by more than 5 %: a split that happened no longer does, or another one does), and
-// their mean by +9 % instead of +1 % (README, issue 6). A difference over a step of 0.08 coded
+// their mean by +9 % instead of +1 % (docs/calibration.md, "Standard errors"). A difference over a step of 0.08 coded
 // units then measures that jitter as much as the slope: for a parameter that moves the targets
 // little (the spread of bond strengths, the contact shear modulus) the slope comes out several
 // times too large, and its standard error several times too small (a twin's spread 9.5 of its

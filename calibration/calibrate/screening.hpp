@@ -74,7 +74,7 @@ ScreeningResult screening_for_model(const ScreeningResult& s, std::size_t m, con
 // the runs stay common-random-number pairs; each resample's targets give main effects (mean at
 // +1 minus mean at -1) and the same subset selection. Returns, per factor, the fraction of the
 // `resamples` in which it was chosen. A parameter chosen in, say, 20-80 % is a coin flip of the
-// plan's rocks: fixing it may bias the others (the twin experiment's failure, README). No
+// plan's rocks: fixing it may bias the others (the twin experiment's failure; docs/validation.md, "Twins"). No
 // simulation: the runs' stored outcomes only. Deterministic for a seed.
 // With `sets`, also every active set the resamples chose (sorted parameter indices) and how
 // many resamples chose it, the most frequent first (ties: the smaller set, then lexicographic).

@@ -14,7 +14,7 @@
 // and the truth, run on the same rocks, scored 0.0012 against the result's 0.0005. A plane
 // through all of the model's evaluations averages the jitter over 25-80 of them; its minimum
 // put `sigma_c` within 8 % in 11 twins of 13 where the best draw missed by up to 22 %
-// (README, night of 2026-12-21, `tests/bench/surface_estimate.py`).
+// (docs/calibration.md, "Surface minimum"; `tests/bench/surface_estimate.py`).
 //
 // What. Over the evaluations of the model (inactive parameters at the start's values, every
 // target computable, not screening corners or centre points: those were chosen before the

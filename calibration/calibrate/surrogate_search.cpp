@@ -38,7 +38,7 @@ struct FittedTarget {
 // the inactive parameters at their extremes: fitted without those terms, their effects (small,
 // but over a decade of range not nil) were noise to the active parameters' surface, whose
 // predicted R^2 then fell below min_r2 and sent the search to direct BOBYQA on the rough
-// simulations (the twin experiment, README). The model kept is the one at the inactive
+// simulations (the twin experiment; docs/calibration.md, "Stages"). The model kept is the one at the inactive
 // parameters' centre (coded 0), where the later stages hold them: the active terms alone.
 // order: 2 second-order, 1 linear, 0 constant (in the active parameters).
 FittedTarget fit_target(const std::string& name, const std::vector<std::vector<double>>& u,

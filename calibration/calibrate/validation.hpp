@@ -3,7 +3,7 @@
 //
 // Why. The objective of one parameter set is a sum over the plan's rocks (32 by default), and
 // rocks flip between a chip, a main fracture and no breakage as a parameter moves by a per cent:
-// evaluations within 1 % of each other gave objectives of 0.0022 to 0.0147 (README, twin
+// evaluations within 1 % of each other gave objectives of 0.0022 to 0.0147 (docs/notes/, twin
 // experiment). The lowest objective of a search is then the luckiest draw of the plan's rocks,
 // not the best parameters (the winner's curse: a minimum over noisy values is biased low, and
 // its neighbours are all worse on the same rocks).

@@ -33,7 +33,7 @@
 namespace bpmcal::calib {
 
 struct PressOptions {
-  double speed = 0.25;                 // mean top-plate speed (m/s); see README (quasi-static)
+  double speed = 0.25;                 // mean top-plate speed (m/s); see docs/validation.md (quasi-static)
   bool staircase = false;              // strokes and pauses instead of a constant speed
   double stroke_fraction = 0.005;      // staircase: travel per stroke / gap0 (-)
   double contact_threshold_N = 50.0;   // height = gap at this top-plate force (N), thesis 5.1

@@ -1,6 +1,6 @@
 #!/usr/bin/env python3
 """The minimum of a first-order response surface over a finished twin's evaluations, against the
-calibration's result (a study for issue 6; README, "Night of 2026-12-21"; not part of bpmcal).
+calibration's result (a study for issue 6; docs/calibration.md, "Surface minimum"; not part of bpmcal).
 
 The calibration's result is the best of many noisy evaluations. On a ridge that the data barely
 tilt, that best draw falls where the campaign evaluated most. This script fits the logarithm of each
@@ -9,7 +9,7 @@ parameters, through every evaluation of the chosen model except the screening's,
 spec's weighted objective of the planes on a grid of 0.05 coded units. Then it prints both
 estimates' errors against the twin's truth.
 
-Since the late night of 2026-12-21 bpmcal does this itself, within the evaluations' span and with
+bpmcal now does this itself, within the evaluations' span and with
 a tie-break and two refusals (calibration/calibrate/surface_minimum.hpp); this script stays as the
 study that measured the idea, on the grid, without them.
 

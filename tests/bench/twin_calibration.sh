@@ -26,7 +26,7 @@
 #        records instead of the lab set's 116 (how the recovery improves with more data).
 #        TABLE_ONLY=1: print the table and verdict of the finished run in OUT_DIR again.
 #        FIX=a,b: parameters a and b fixed at their true values as well (known from elsewhere).
-#        README, issue 6, has the runs for lab seeds 4242-4245)
+#        docs/validation.md, "Twins", has the runs)
 #
 # Verdict (the last line; exit status 2 when it fails): an active parameter whose total error
 # (the standard error and the fixed-range spread together) puts its 95 % interval within
