@@ -6,6 +6,7 @@
 #include <string>
 
 #include "calibration/protocols/bed_protocol.hpp"
+#include "calibration/protocols/bed_result_hash.hpp"
 
 namespace bpmcal::calib {
 
@@ -37,8 +38,5 @@ struct BedBenchOptions {
 // Prints wall time, CPU time, particle-steps/s/core per thread count and whether the results
 // of every thread count are bit-identical (a hash of the curve, the t10 curve and the product).
 int run_bed_bench(const BedBenchOptions& o, std::ostream& out);
-
-// FNV-1a over the bytes of the result's numbers (samples, t10 curve, product, fragments).
-std::uint64_t bed_result_hash(const BedResult& r);
 
 }  // namespace bpmcal::calib

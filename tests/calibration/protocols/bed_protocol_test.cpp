@@ -7,9 +7,9 @@
 #include <cstring>
 #include <numbers>
 
-#include "app/runners/bed_run.hpp"
 #include "calibration/calibrate/bed_target.hpp"
 #include "calibration/protocols/bed_protocol.hpp"
+#include "calibration/protocols/bed_result_hash.hpp"
 #include "calibration/protocols/cluster_source.hpp"
 
 using namespace bpmcal;
