@@ -193,6 +193,7 @@ DatasetAnalysis analyse_dataset(const Dataset& ds, const AnalysisOptions& opt) {
     ra.usable = true;
     ra.strength_Pa = hiramatsu_oka_strength(b.critical_force_N, ra.height_m);  // thesis Eq. 19
     ra.censored = !b.broken;
+    ra.curve = curve_features(r, ra.breakage, ra.height_m, ra.mass_kg, opt.detection);
     if (b.broken) {
       if (b.ambiguous)
         rep.add(Severity::warning, rep.sample_where(b.peak_index, fc), "force_N",

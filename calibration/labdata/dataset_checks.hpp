@@ -17,6 +17,7 @@
 #include <vector>
 
 #include "calibration/labdata/breakage_detection.hpp"
+#include "calibration/labdata/curve_features.hpp"
 #include "calibration/labdata/spb_record.hpp"
 
 namespace bpmcal::calib {
@@ -56,6 +57,7 @@ struct RecordAnalysis {
   double shape_factor = kNaN;         // m / (rho D^3)
   double strength_Pa = kNaN;          // thesis Eq. 19; for an unbroken rock a lower bound (censored)
   bool censored = false;              // unbroken within the limit
+  CurveFeatures curve;                // curve_features.hpp (broken rocks)
 };
 
 struct DatasetAnalysis {

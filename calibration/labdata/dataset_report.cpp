@@ -81,6 +81,7 @@ std::string statistics_text(const Dataset& ds, const DatasetStatistics& st) {
   o << summary_line("compression at breakage", st.compression_at_break, 100.0, 2, "%");
   o << summary_line("secant stiffness", st.secant_stiffness_N_per_m, 1e-3, 0, "N/mm");
   o << summary_line("work to breakage", st.work_to_break_J, 1.0, 3, "J");
+  o << curve_features_text(st.curve_features);
   o << "Size effect (thesis Figures 40-41)\n";
   o << "  Fc vs height: pearson " << fx(st.force_vs_height.pearson, 3) << ", spearman " << fx(st.force_vs_height.spearman, 3)
     << "; Fc = " << fx(st.force_vs_height_fit.prefactor, 3) << " D^" << fx(st.force_vs_height_fit.exponent, 3) << " (+- "

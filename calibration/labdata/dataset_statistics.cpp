@@ -53,6 +53,10 @@ DatasetStatistics dataset_statistics(const DatasetAnalysis& an, double confidenc
   st.force_vs_height_fit = fit_power_law(fh_h, fh_f);
   st.force_vs_mass_fit = fit_power_law(fm_m, fm_f);
   st.strength_vs_height_fit = fit_power_law(sh_h, sh_s);
+  std::vector<CurveFeatures> curves;
+  for (const auto& r : an.records)
+    if (r.usable && !r.censored) curves.push_back(r.curve);
+  st.curve_features = summarize_curve_features(curves);
   st.weibull = fit_weibull(fails, cens, confidence);
   if (st.weibull.ok) {
     st.goodness = goodness_of_fit(fails, st.weibull.shape, st.weibull.scale);

@@ -5,6 +5,7 @@
 #include <string>
 #include <vector>
 
+#include "calibration/labdata/curve_features.hpp"
 #include "calibration/labdata/dataset_checks.hpp"
 #include "calibration/labdata/descriptive_statistics.hpp"
 #include "calibration/labdata/weibull_fit.hpp"
@@ -28,6 +29,7 @@ struct DatasetStatistics {
   WeibullFit weibull;                  // strengths in Pa, unbroken rocks censored
   GoodnessOfFit goodness;              // broken rocks against the fit
   std::vector<WeibullPlotRow> weibull_plot;
+  CurveFeatureSummary curve_features;  // usable broken rocks, bootstrap errors (curve_features.hpp)
 };
 
 DatasetStatistics dataset_statistics(const DatasetAnalysis& an, double confidence = 0.95);
