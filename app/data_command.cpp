@@ -59,6 +59,10 @@ void setup_data(CLI::App& app) {
   y->add_option("--p-sequential", syn->synth.p_sequential, "probability of a chip before the main fracture")->capture_default_str();
   y->add_option("--p-crumbling", syn->synth.p_crumbling, "probability of local crumbling")->capture_default_str();
   y->add_option("--sample-rate", syn->synth.sample_rate_Hz, "sampling rate (Hz)")->capture_default_str();
+  y->add_option("--curve-model", syn->synth.curve_model,
+                "1: as first shipped; 2: seating, contact crumbling, damaged reloading, pump pauses (thesis 2.3, 5.1)")
+      ->check(CLI::Range(1, 2))
+      ->capture_default_str();
   auto no_rescale = std::make_shared<bool>(false);
   y->add_flag("--no-rescale", *no_rescale, "keep the drawn strengths (no mean-strength rescaling)");
   y->add_flag("--force", syn->force, "replace an existing output");

@@ -35,14 +35,41 @@ struct Event {
   double force_fraction;  // of Fc
   double drop;            // relative
   bool chip;
+  bool contact = false;   // curve model 2: crumbling of a sharp contact point (thesis 2.3)
 };
 
 struct RockDraw {
   double D, shape, u_strength, strain_f, pre_travel, residual;
   std::vector<Event> events;  // sorted by force, before the main fracture
-  int crumbles = 0;
+  int crumbles = 0, contact_crumbles = 0;
   bool chip = false;
+  double chip_reload = 1.0;   // curve model 2: loading-law factor after the chip (thesis 5.1)
 };
+
+// Curve model 2's extra draws, from their own streams (a seed of their own, so that none of
+// model 1's four-per-rock streams is shared): the rocks keep every model-1 draw.
+constexpr std::uint64_t kModel2Seed = 0x6d6f64656c32ull;  // "model2"
+
+void draw_model2(const SynthOptions& o, int i, RockDraw& r) {
+  RandomStream rs(stream_seed(o.seed ^ kModel2Seed, i, 0));
+  // Thesis 2.3: "local positions of the particle subjected to contact are often relatively
+  // sharp. In the initial phase of the compression the local stresses are hence very high
+  // resulting in local crumbling breakage". Fixed number of draws, as in draw_rock.
+  const bool crumble = rs.bernoulli(o.p_contact_crumbling);
+  const int n_crumble = 1 + static_cast<int>(rs.uniform() * 4.0);
+  double cf[4], cd[4];
+  for (int k = 0; k < 4; ++k) {
+    cf[k] = rs.uniform(o.contact_crumble_force_min, o.contact_crumble_force_max);
+    cd[k] = rs.uniform(o.contact_crumble_drop_min, o.contact_crumble_drop_max);
+  }
+  // Thesis 5.1: after a chip "the particle is reloaded with subsequent local damage": softer.
+  const double reload = rs.uniform(o.chip_reload_stiffness_min, o.chip_reload_stiffness_max);
+  if (crumble) {
+    r.contact_crumbles = n_crumble;
+    for (int k = 0; k < n_crumble; ++k) r.events.push_back({cf[k], cd[k], false, true});
+  }
+  if (r.chip) r.chip_reload = reload;
+}
 
 RockDraw draw_rock(const SynthOptions& o, int i) {
   RandomStream rs(stream_seed(o.seed, i, 0));
@@ -74,25 +101,111 @@ RockDraw draw_rock(const SynthOptions& o, int i) {
     r.chip = true;
     r.events.push_back({chip_f, chip_d, true});
   }
+  if (o.curve_model >= 2) draw_model2(o, i, r);
   std::sort(r.events.begin(), r.events.end(), [](const Event& a, const Event& b) { return a.force_fraction < b.force_fraction; });
   return r;
 }
 
+// The loading law F = A g(x), g(x) = x^n s(x), x the travel beyond touch. Model 1: s = 1 (a
+// Hertz-like n = 1.5 seating). Model 2: s(x) = 1 - a exp(-x / x_s), softer at touch, the sharp
+// contact points carrying less until crumbled flat (thesis 2.3); g stays strictly increasing.
+struct LoadLaw {
+  double A = 0.0, n = 1.5, a = 0.0, xs = 1.0;
+  double g(double x) const { return a == 0.0 ? std::pow(x, n) : std::pow(x, n) * (1.0 - a * std::exp(-x / xs)); }
+  double force(double x) const { return a == 0.0 ? A * std::pow(x, n) : A * g(x); }
+  // x with g(x) = u: u^(1/n) <= x <= (u / (1 - a))^(1/n) since 1 - a <= s <= 1; bisection.
+  double travel(double u) const {
+    if (a == 0.0) return std::pow(u, 1.0 / n);
+    double lo = std::pow(u, 1.0 / n), hi = std::pow(u / (1.0 - a), 1.0 / n);
+    for (int k = 0; k < 100 && hi - lo > 1e-15 * hi; ++k) (g(0.5 * (lo + hi)) < u ? lo : hi) = 0.5 * (lo + hi);
+    return 0.5 * (lo + hi);
+  }
+};
+
+// Travel at the contact threshold, x50, and A such that F(x50) = threshold and F(x50 + travel_f)
+// = Fc. g(x + travel_f) / g(x) falls strictly with x (both factors of it do), so bisection on ln x.
+LoadLaw solve_load_law(const SynthOptions& o, double D, double Fc, double travel_f, double& x50) {
+  LoadLaw law;
+  law.n = o.hertz_exponent;
+  const double thr = o.contact_threshold_N;
+  if (o.curve_model < 2) {
+    x50 = travel_f / (std::pow(Fc / thr, 1.0 / law.n) - 1.0);
+    law.A = thr / std::pow(x50, law.n);
+    return law;
+  }
+  law.a = o.seat_softening;
+  law.xs = o.seat_strain * D;
+  double lo = std::log(1e-9 * D), hi = std::log(D);
+  for (int k = 0; k < 200; ++k) {
+    const double mid = 0.5 * (lo + hi), x = std::exp(mid);
+    (law.g(x + travel_f) / law.g(x) > Fc / thr ? lo : hi) = mid;
+  }
+  x50 = std::exp(0.5 * (lo + hi));
+  law.A = thr / law.g(x50);
+  return law;
+}
+
+// The manual pump (thesis 5.1, Figure 39): strokes of a jittered period moving the plate on a
+// (1 - cos) profile, dwells between them over which the force relaxes. Model 2: now and then
+// the operator pauses for several periods, and the force relaxes further (a slow part).
+class Pump {
+public:
+  Pump(const SynthOptions& o, double stroke0, std::uint64_t stroke_seed, std::uint64_t pause_seed)
+      : o_(o), stroke0_(stroke0), strokes_(stroke_seed), pauses_(pause_seed) {
+    next(0.0, 0.0, 0.0);
+  }
+  // Plate travel d and relaxed force fraction R at time t (t never decreases between calls).
+  void at(double t, double& d, double& R) {
+    while (t >= T_ + period_) next(T_ + period_, d_base_ + delta_, relax(period_ - Ts_));
+    const double phase = std::min(1.0, (t - T_) / Ts_);
+    const double s = 0.5 * (1.0 - std::cos(std::numbers::pi * phase));
+    d = d_base_ + delta_ * s;
+    R = phase < 1.0 ? R_end_ * (1.0 - s) : relax(t - T_ - Ts_);
+  }
+
+private:
+  const SynthOptions& o_;
+  double stroke0_;
+  RandomStream strokes_, pauses_;
+  double T_ = 0.0, period_ = 0.0, Ts_ = 0.0, delta_ = 0.0, d_base_ = 0.0, R_end_ = 0.0;
+
+  double relax(double dwell) const {
+    const double fast = o_.relaxation * (1.0 - std::exp(-dwell / o_.relaxation_time_s));
+    if (o_.curve_model < 2) return fast;
+    return fast + o_.relaxation_slow * (1.0 - std::exp(-dwell / o_.relaxation_slow_time_s));
+  }
+  void next(double start, double base, double R_prev) {
+    T_ = start;
+    period_ = o_.stroke_period_s * (1.0 + o_.stroke_period_jitter * (2.0 * strokes_.uniform() - 1.0));
+    Ts_ = o_.stroke_duty * period_;
+    delta_ = stroke0_ * (1.0 + o_.stroke_strain_jitter * (2.0 * strokes_.uniform() - 1.0));
+    if (o_.curve_model >= 2) {
+      // Two draws per stroke whatever the outcome, so the pauses stay aligned.
+      const bool pause = pauses_.bernoulli(o_.p_pause);
+      const double extra = pauses_.uniform(o_.pause_min, o_.pause_max) * o_.stroke_period_s;
+      if (pause) period_ += extra;  // the stroke keeps its speed; the dwell after it lengthens
+    }
+    d_base_ = base;
+    R_end_ = R_prev;
+  }
+};
+
 }  // namespace
 
 SpbRecord synth_record(const SynthOptions& o, int index, double strength_factor, SynthTruth* truth) {
+  // A contact point crumbles after contact (thesis 2.3, "in the initial phase of the
+  // compression"), so not below twice the contact threshold: the height stays the gap at 50 N.
+  auto event_level = [&](const Event& e, double Fc) {
+    return e.contact ? std::max(e.force_fraction * Fc, 2.0 * o.contact_threshold_N) : e.force_fraction * Fc;
+  };
   const RockDraw rd = draw_rock(o, index);
-  RandomStream strokes(stream_seed(o.seed, index, 1));
   RandomStream noise(stream_seed(o.seed, index, 2));
   const double D = quantise_div(rd.D * 1e3, 100.0) * 1e-3;  // as index.csv states it (0.01 mm)
   const double scale = o.strength_scale_Pa * strength_factor * std::pow(D / o.reference_height_m, o.size_effect_exponent);
   const double sigma = scale * std::pow(-std::log(rd.u_strength), 1.0 / o.weibull_modulus);  // Weibull by inversion
   const double Fc = quantise(hiramatsu_oka_force(sigma, D), 0.1);
-  const double n = o.hertz_exponent;
-  const double thr = o.contact_threshold_N;
-  // F = A x^n with F(x50) = threshold and F(x50 + strain_f D) = Fc.
-  const double x50 = rd.strain_f * D / (std::pow(Fc / thr, 1.0 / n) - 1.0);
-  const double A = thr / std::pow(x50, n);
+  double x50 = 0.0;
+  LoadLaw law = solve_load_law(o, D, Fc, rd.strain_f * D, x50);
   const double stroke0 = o.stroke_strain * D;
   const double pre = rd.pre_travel * stroke0;
   const double d_contact = pre + x50;
@@ -105,17 +218,7 @@ SpbRecord synth_record(const SynthOptions& o, int index, double strength_factor,
   r.height_m = D;
   r.gap0_m = quantise_div((D + x50 + pre) * 1e3, 1000.0) * 1e-3;
 
-  // Pump schedule state.
-  double T = 0.0, period = 0.0, Ts = 0.0, delta = 0.0, d_base = 0.0, R_end = 0.0;
-  auto new_stroke = [&](double start, double base, double R_prev) {
-    T = start;
-    period = o.stroke_period_s * (1.0 + o.stroke_period_jitter * (2.0 * strokes.uniform() - 1.0));
-    Ts = o.stroke_duty * period;
-    delta = stroke0 * (1.0 + o.stroke_strain_jitter * (2.0 * strokes.uniform() - 1.0));
-    d_base = base;
-    R_end = R_prev;
-  };
-  new_stroke(0.0, 0.0, 0.0);
+  Pump pump(o, stroke0, stream_seed(o.seed, index, 1), stream_seed(o.seed ^ kModel2Seed, index, 1));
   double offset = 0.0;
   std::size_t next_event = 0;
   bool broken = false;
@@ -123,20 +226,14 @@ SpbRecord synth_record(const SynthOptions& o, int index, double strength_factor,
   double Fpeak = kNaN;
   bool chip_fired = false;
   double pending_drop_to = 0.0;
-  int crumbles_fired = 0;
+  int crumbles_fired = 0, contact_fired = 0;
   std::size_t post = 0;
   const std::size_t post_samples = static_cast<std::size_t>(std::lround(o.post_break_s * o.sample_rate_Hz));
   const std::size_t max_samples = 200000;
   for (std::size_t j = 0; j < max_samples; ++j) {
     const double t = static_cast<double>(j) / o.sample_rate_Hz;
-    while (t >= T + period) {
-      const double R_dwell = o.relaxation * (1.0 - std::exp(-(period - Ts) / o.relaxation_time_s));
-      new_stroke(T + period, d_base + delta, R_dwell);
-    }
-    const double phase = std::min(1.0, (t - T) / Ts);
-    const double s = 0.5 * (1.0 - std::cos(std::numbers::pi * phase));
-    const double d = d_base + delta * s;
-    const double R = phase < 1.0 ? R_end * (1.0 - s) : o.relaxation * (1.0 - std::exp(-(t - T - Ts) / o.relaxation_time_s));
+    double d = 0.0, R = 0.0;
+    pump.at(t, d, R);
     const double x = d - pre;
     double F;
     if (broken && j > peak) {
@@ -146,16 +243,22 @@ SpbRecord synth_record(const SynthOptions& o, int index, double strength_factor,
       if (pending_drop_to > 0.0) {
         // The sample after a crumble or chip has lost `drop` of the peak: the contact has
         // receded by the travel that force corresponds to.
-        offset = x - std::pow(pending_drop_to / (A * (1.0 - R)), 1.0 / n);
+        offset = x - law.travel(pending_drop_to / (law.A * (1.0 - R)));
         pending_drop_to = 0.0;
       }
       const double xe = x - offset;
-      F = xe > 0 ? A * std::pow(xe, n) * (1.0 - R) : 0.0;
-      if (next_event < rd.events.size() && F >= rd.events[next_event].force_fraction * Fc && F < Fc) {
+      F = xe > 0 ? law.force(xe) * (1.0 - R) : 0.0;
+      if (next_event < rd.events.size() && F >= event_level(rd.events[next_event], Fc) && F < Fc) {
         // A crumble or chip: this sample carries the peak, the next one has lost `drop`.
         const Event& e = rd.events[next_event++];
-        if (e.chip) chip_fired = true;
-        else ++crumbles_fired;
+        if (e.chip) {
+          chip_fired = true;
+          law.A *= rd.chip_reload;  // model 2: reloaded damaged (1 in model 1)
+        } else if (e.contact) {
+          ++contact_fired;
+        } else {
+          ++crumbles_fired;
+        }
         pending_drop_to = (1.0 - e.drop) * F;
       } else if (F >= Fc) {
         // The first sample whose force reaches the strength is the last one before the fall:
@@ -178,7 +281,9 @@ SpbRecord synth_record(const SynthOptions& o, int index, double strength_factor,
   r.critical_force_N = broken ? quantise_div(Fpeak, 10.0) : kNaN;
   r.mode = !broken ? "unbroken" : (chip_fired ? "sequential" : "single");
   std::ostringstream notes;
-  notes << "synthetic; crumbles=" << crumbles_fired << (chip_fired ? "; chip" : "");
+  notes << "synthetic; crumbles=" << crumbles_fired;
+  if (o.curve_model >= 2) notes << "; contact crumbles=" << contact_fired;
+  notes << (chip_fired ? "; chip" : "");
   r.notes = notes.str();
   if (truth) {
     truth->broken = broken;
@@ -187,6 +292,7 @@ SpbRecord synth_record(const SynthOptions& o, int index, double strength_factor,
     truth->strength_Pa = hiramatsu_oka_strength(truth->critical_force_N, D);
     truth->mode = r.mode;
     truth->crumbles = crumbles_fired;
+    truth->contact_crumbles = contact_fired;
     truth->chip = chip_fired;
   }
   return r;
@@ -207,11 +313,30 @@ std::string synth_command(const SynthOptions& o, const std::string& out) {
   if (o.p_crumbling != d.p_crumbling) c << " --p-crumbling " << format_number(o.p_crumbling);
   if (o.sample_rate_Hz != d.sample_rate_Hz) c << " --sample-rate " << format_number(o.sample_rate_Hz);
   if (!o.rescale) c << " --no-rescale";
+  if (o.curve_model != d.curve_model) c << " --curve-model " << o.curve_model;
   c << " --out " << out;
   return c.str();
 }
 
 namespace {
+
+// Curve model 2's [generator] entries (model 1's set lists none, so it stays as first shipped).
+void add_model2_info(const SynthOptions& o, std::vector<std::pair<std::string, std::string>>& g) {
+  auto f = [](double v) { return format_number(v); };
+  g.push_back({"curve_model", "2: seating, contact crumbling, damaged reloading after a chip, pump pauses (SOURCES.md)"});
+  g.push_back({"seating", "loading law softened at touch, F = A x^n (1 - " + f(o.seat_softening) + " exp(-x / (" +
+                              f(o.seat_strain * 100) + " % of D))) (thesis 2.3)"});
+  g.push_back({"contact_crumbling", "probability " + f(o.p_contact_crumbling) + ", 1-4 sudden drops of " +
+                                        f(o.contact_crumble_drop_min * 100) + "-" + f(o.contact_crumble_drop_max * 100) +
+                                        " % at " + f(o.contact_crumble_force_min * 100) + "-" +
+                                        f(o.contact_crumble_force_max * 100) + " % of Fc, at least twice the contact "
+                                        "threshold (thesis 2.3)"});
+  g.push_back({"chip_reloading", "after a chip the loading law is multiplied by " + f(o.chip_reload_stiffness_min) + "-" +
+                                     f(o.chip_reload_stiffness_max) + " (reloaded with local damage, thesis 5.1)"});
+  g.push_back({"pump_pauses", "probability " + f(o.p_pause) + " per stroke of a dwell longer by " + f(o.pause_min) + "-" +
+                                  f(o.pause_max) + " periods; a slow relaxation of " + f(o.relaxation_slow * 100) +
+                                  " %, time constant " + f(o.relaxation_slow_time_s) + " s (thesis 5.1, Figure 39)"});
+}
 
 DatasetInfo synth_info(const SynthOptions& o, double factor) {
   DatasetInfo info;
@@ -276,6 +401,7 @@ DatasetInfo synth_info(const SynthOptions& o, double factor) {
       {"stop", "at breakage plus the post-break log, or at " + f(o.compression_limit * 100) +
                    " % compression from contact (unbroken, right-censored)"},
   };
+  if (o.curve_model >= 2) add_model2_info(o, g);
   std::sort(g.begin(), g.end());
   return info;
 }

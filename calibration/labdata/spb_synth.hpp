@@ -25,6 +25,20 @@
 //    force then falls to a residual fraction;
 //  - noise: normal, sd = noise_N + noise_rel * F on force, displacement_noise on displacement;
 //    values quantised to 0.1 N, 1 um, the sample clock exact.
+// Curve model 2 (--curve-model 2; model 1 is the set as first shipped, kept bit for bit) adds
+// what real SPB curves show, each feature with its source in the thesis (sources and values in
+// data/spb/kallered-synthetic/SOURCES.md and spb_synth.cpp):
+//  - seating: the loading law softened at the start, F = A x^n (1 - a exp(-x / x_s)), sharp
+//    contact points carrying less at low load until they have crumbled flat (thesis 2.3);
+//  - contact crumbling (with probability p_contact_crumbling): 1-4 sudden drops at low force,
+//    the sharp contact points crumbling in the initial phase of the compression (thesis 2.3);
+//  - reloading after a chip at a reduced stiffness, the chipped rock reloaded "with subsequent
+//    local damage" (thesis 5.1);
+//  - operator pauses: a stroke followed by a dwell of several periods (with probability
+//    p_pause), over which the force relaxes further (a slow part, relaxation_slow), the manual
+//    pump's "semi-continuous" loading and its staircase (thesis 5.1, Figure 39).
+// Its extra draws come from a fourth stream per rock, so the rocks keep their heights,
+// strengths, failure compressions, chips and strokes of model 1.
 // Finally all strengths are multiplied by one factor so that the mean Hiramatsu-Oka strength of
 // the broken rocks, as `bpmcal data stats` computes it from the written curves, equals
 // target_mean_strength to 4 decimals in MPa (a few fixed-point iterations; the factor is echoed).
@@ -78,6 +92,18 @@ struct SynthOptions {
   double contact_threshold_N = 50.0;        // (N) thesis 5.1
   double compression_limit = 0.10;          // (-) thesis 5.1
   bool rescale = true;                      // apply the final mean-strength rescaling
+  int curve_model = 1;                      // 1: as first shipped; 2: the features below
+  // Curve model 2 (thesis 2.3, 5.1, Figure 39; SOURCES.md).
+  double seat_softening = 0.6;              // (-) a: stiffness deficit at touch
+  double seat_strain = 0.01;                // (-) x_s / D: travel over which the deficit fades
+  double p_contact_crumbling = 0.7;         // (-)
+  double contact_crumble_force_min = 0.03, contact_crumble_force_max = 0.20;  // (-) of Fc
+  double contact_crumble_drop_min = 0.08, contact_crumble_drop_max = 0.25;    // (-)
+  double chip_reload_stiffness_min = 0.70, chip_reload_stiffness_max = 0.95;  // (-) A after a chip / before
+  double p_pause = 0.12;                    // (-) per stroke
+  double pause_min = 1.0, pause_max = 4.0;  // (-) extra dwell, in stroke periods
+  double relaxation_slow = 0.02;            // (-) further force lost over a long dwell
+  double relaxation_slow_time_s = 2.0;      // (s)
 };
 
 // What the generator knows and a detector has to find.
@@ -88,6 +114,7 @@ struct SynthTruth {
   double strength_Pa = kNaN;         // Hiramatsu-Oka strength from true Fc and D
   std::string mode;                  // "single", "sequential", "unbroken"
   int crumbles = 0;                  // local crumbling events before fracture
+  int contact_crumbles = 0;          // curve model 2: early crumbling of the contact points
   bool chip = false;
 };
 

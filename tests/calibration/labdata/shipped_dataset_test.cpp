@@ -35,7 +35,8 @@ TEST_CASE("Shipped SPB data set regenerates bit-identically from its recorded co
   REQUIRE(r.status == 0);
   int files = 0;
   for (const auto& e : fs::recursive_directory_iterator(kShipped)) {
-    if (!e.is_regular_file() || e.path().filename() == "README.md") continue;
+    // README.md and SOURCES.md (what each generator feature rests on) are written by people.
+    if (!e.is_regular_file() || e.path().filename() == "README.md" || e.path().filename() == "SOURCES.md") continue;
     const fs::path rel = fs::relative(e.path(), kShipped);
     INFO(rel.string());
     REQUIRE(fs::exists(tmp.path / "ks" / rel));
