@@ -23,6 +23,10 @@ constexpr TargetInfo kTargets[] = {
     {TargetKind::bed_product_curve, "bed_product_curve", "-"},
     {TargetKind::bed_t10, "bed_t10", "%"},
     {TargetKind::compression_distance, "compression_distance", "-"},
+    {TargetKind::secant_stiffness, "secant_stiffness", "Pa"},
+    {TargetKind::tangent_stiffness, "tangent_stiffness", "Pa"},
+    {TargetKind::specific_energy, "specific_energy", "J/kg"},
+    {TargetKind::curve_shape, "curve_shape", "-"},
 };
 
 double sd_of(const std::vector<double>& v, double mean) {
@@ -58,6 +62,15 @@ void fill(StrengthSample& s, const std::vector<double>& comp, const std::vector<
   med(stiff, s.median_stiffness, s.sd_stiffness, s.n_stiffness);
   s.stiffnesses = stiff;
   std::sort(s.stiffnesses.begin(), s.stiffnesses.end());
+  s.curve = summarize_curve_features(s.curves);
+}
+
+// A curve feature's median as a target, its errors the bootstrap's (curve_features.hpp).
+void curve_median(const FeatureStatistic& m, const FeatureStatistic& s, TargetRow& row, double& mse, double& sse) {
+  row.measured = m.median;
+  row.achieved = s.n >= 3 ? s.median : kNaN;
+  mse = m.median_se;
+  sse = s.median_se;
 }
 
 }  // namespace
@@ -98,6 +111,7 @@ StrengthSample sample_of(const DatasetAnalysis& an) {
       s.strengths_Pa.push_back(r.strength_Pa);
       if (std::isfinite(r.breakage.compression_at_break)) comp.push_back(r.breakage.compression_at_break);
       if (std::isfinite(r.breakage.secant_stiffness_N_per_m)) stiff.push_back(r.breakage.secant_stiffness_N_per_m);
+      s.curves.push_back(r.curve);
     } else if (std::isfinite(r.strength_Pa)) {
       s.censored_Pa.push_back(r.strength_Pa);
     }
@@ -116,6 +130,7 @@ StrengthSample sample_of(const std::vector<TestOutcome>& sim) {
       s.strengths_Pa.push_back(o.strength_Pa);
       if (std::isfinite(o.compression_at_break)) comp.push_back(o.compression_at_break);
       if (std::isfinite(o.secant_stiffness_N_per_m)) stiff.push_back(o.secant_stiffness_N_per_m);
+      s.curves.push_back(o.curve);
     } else if (std::isfinite(o.strength_Pa)) {
       s.censored_Pa.push_back(o.strength_Pa);
     }
@@ -222,6 +237,23 @@ TargetEvaluation evaluate_targets(const StrengthSample& m, const StrengthSample&
       case TargetKind::bed_t10:
         row.measured = bed ? bed->measured_t10_percent : kNaN;
         row.achieved = bed ? bed->t10_percent : kNaN;
+        break;
+      case TargetKind::secant_stiffness:
+        curve_median(m.curve.secant_stiffness_Pa, s.curve.secant_stiffness_Pa, row, mse, sse);
+        break;
+      case TargetKind::tangent_stiffness:
+        curve_median(m.curve.tangent_stiffness_Pa, s.curve.tangent_stiffness_Pa, row, mse, sse);
+        break;
+      case TargetKind::specific_energy:
+        curve_median(m.curve.specific_energy_J_per_kg, s.curve.specific_energy_J_per_kg, row, mse, sse);
+        break;
+      case TargetKind::curve_shape:
+        // The mean, not the median: F / Fc at one compression is bounded and smooth, and its
+        // mean moves with every rock where a median would step between them.
+        row.measured = m.curve.shape[1].mean;
+        row.achieved = s.curve.shape[1].n >= 3 ? s.curve.shape[1].mean : kNaN;
+        mse = m.curve.shape[1].mean_se;
+        sse = s.curve.shape[1].mean_se;
         break;
     }
     if (std::isfinite(row.achieved) && std::isfinite(row.measured)) {

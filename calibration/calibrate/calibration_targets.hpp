@@ -17,6 +17,15 @@
 //   bed_force_curve      RMS relative piston-force error at fixed bed strains (-), a distance
 //   bed_product_curve    RMS error of the product's passing fraction at the lab sieves (-), a distance
 //   bed_t10              t10 (%) at the lab bed record's specific energy
+//   secant_stiffness     median size-normalised secant stiffness F / (delta D) to 50 % of Fc (Pa)
+//   tangent_stiffness    median size-normalised tangent stiffness at 50 % of Fc (Pa)
+//   specific_energy      median work to breakage per unit rock mass (J/kg)
+//   curve_shape          mean F / Fc at delta / delta_c = 0.5 (-): 0.354 for a Hertzian curve,
+//                        0.5 for a linear one, lower for a start softened by crumbling
+// The four curve targets (calibration/labdata/curve_features.hpp, thesis 2.3, 5.1, Figure 39)
+// read every broken rock's curve features, computed by the same code on the lab's records and
+// on the virtual ones (TestOutcome::curve); their standard errors are the features' bootstrap
+// errors over the rocks (median_se, mean_se of CurveFeatureSummary).
 // The bed targets compare one virtual bed test (the spec's [bed] table, calibration/protocols/
 // bed_target.hpp) with one lab bed record; the evaluator supplies them as a BedAchieved.
 //
@@ -33,8 +42,9 @@
 namespace bpmcal::calib {
 
 enum class TargetKind { mean_strength, weibull_modulus, weibull_scale, median_compression, median_stiffness,
-                        strength_distance, bed_force_curve, bed_product_curve, bed_t10, compression_distance };
-inline constexpr int kTargetKinds = 10;
+                        strength_distance, bed_force_curve, bed_product_curve, bed_t10, compression_distance,
+                        secant_stiffness, tangent_stiffness, specific_energy, curve_shape };
+inline constexpr int kTargetKinds = 14;
 const char* target_name(TargetKind k);
 const char* target_units(TargetKind k);   // of the value in SI ("Pa", "-", "N/m")
 bool parse_target(const std::string& s, TargetKind& k);
@@ -57,6 +67,8 @@ struct StrengthSample {
   double median_stiffness = kNaN, sd_stiffness = kNaN;
   std::vector<double> stiffnesses;     // secant stiffnesses to breakage (N/m), sorted
   int n_compression = 0, n_stiffness = 0;
+  std::vector<CurveFeatures> curves;   // broken rocks' curve features
+  CurveFeatureSummary curve;           // their batch statistics with bootstrap errors
 };
 
 StrengthSample sample_of(const DatasetAnalysis& measured);

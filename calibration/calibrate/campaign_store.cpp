@@ -98,10 +98,12 @@ CampaignStore::CampaignStore(const std::filesystem::path& file, const std::strin
     if (sqlite3_step(q.st) == SQLITE_ROW) {
       if (q.col_text(0) != spec_sha256)
         throw InputError(file.string(), 0, "", "--resume: the campaign was started with another spec (checksum differs)");
+      check_outcome_schema(file);
       resumed_ = true;
     } else {
-      Stmt ins(db_, "INSERT INTO meta(key, value) VALUES('spec_sha256', ?)");
+      Stmt ins(db_, "INSERT INTO meta(key, value) VALUES('spec_sha256', ?), ('outcome_fields', ?)");
       ins.text(1, spec_sha256);
+      ins.text(2, std::to_string(TestOutcome::kFields));
       if (sqlite3_step(ins.st) != SQLITE_DONE) throw std::runtime_error("campaign store: cannot write meta");
     }
   } catch (...) {
@@ -111,6 +113,18 @@ CampaignStore::CampaignStore(const std::filesystem::path& file, const std::strin
     db_ = nullptr;
     throw;
   }
+}
+
+void CampaignStore::check_outcome_schema(const std::filesystem::path& file) const {
+  // The outcome blob is TestOutcome's positional array: a store written with another field count
+  // (before the curve features, 14 fields, it recorded none) would be read at the wrong
+  // positions, so it is refused rather than its tests silently re-run or misread.
+  Stmt q(db_, "SELECT value FROM meta WHERE key = 'outcome_fields'");
+  const std::string have = sqlite3_step(q.st) == SQLITE_ROW ? q.col_text(0) : std::string("14");
+  if (have != std::to_string(TestOutcome::kFields))
+    throw InputError(file.string(), 0, "outcome_fields",
+                     "--resume: the store holds test outcomes of " + have + " fields, this bpmcal writes " +
+                         std::to_string(TestOutcome::kFields) + " (an older store): start over with --force");
 }
 
 CampaignStore::~CampaignStore() { sqlite3_close(db_); }

@@ -8,7 +8,9 @@
 //
 // Keys: an evaluation is identified by the SHA-256 of its free parameter values written as
 // hexadecimal floating point (exact), so the same parameter set is never simulated twice.
-// The spec's checksum is kept in the store: resuming with a different spec is refused.
+// The spec's checksum is kept in the store: resuming with a different spec is refused. So is a
+// store whose outcome schema (meta 'outcome_fields', TestOutcome::kFields; absent: 14, before
+// the curve features) differs from this build's.
 #include <array>
 #include <filesystem>
 #include <map>
@@ -58,6 +60,7 @@ private:
   mutable std::mutex mu_;
   bool resumed_ = false;
   void exec(const char* sql) const;
+  void check_outcome_schema(const std::filesystem::path& file) const;
 };
 
 }  // namespace bpmcal::calib

@@ -7,7 +7,9 @@ namespace bpmcal::calib {
 std::array<double, TestOutcome::kFields> TestOutcome::to_array() const {
   return {valid ? 1.0 : 0.0, broken ? 1.0 : 0.0, height_m, mass_kg, critical_force_N, strength_Pa,
           compression_at_break, secant_stiffness_N_per_m, t10_percent, largest_fragment, broken_bonds, bonds,
-          steps, mass_scale};
+          steps, mass_scale, curve.ok ? 1.0 : 0.0, curve.secant_stiffness_Pa, curve.tangent_stiffness_Pa,
+          curve.work_to_break_J, curve.specific_energy_J_per_kg, curve.shape[0], curve.shape[1], curve.shape[2],
+          static_cast<double>(curve.load_drops), curve.largest_drop};
 }
 
 TestOutcome TestOutcome::from_array(const std::array<double, kFields>& a) {
@@ -26,6 +28,14 @@ TestOutcome TestOutcome::from_array(const std::array<double, kFields>& a) {
   o.bonds = a[11];
   o.steps = a[12];
   o.mass_scale = a[13];
+  o.curve.ok = a[14] != 0.0;
+  o.curve.secant_stiffness_Pa = a[15];
+  o.curve.tangent_stiffness_Pa = a[16];
+  o.curve.work_to_break_J = a[17];
+  o.curve.specific_energy_J_per_kg = a[18];
+  o.curve.shape = {a[19], a[20], a[21]};
+  o.curve.load_drops = static_cast<int>(a[22]);
+  o.curve.largest_drop = a[23];
   return o;
 }
 
@@ -48,6 +58,7 @@ TestOutcome outcome_of(const SpbResult& r, const DetectionOptions& detection) {
   o.strength_Pa = hiramatsu_oka_strength(b.critical_force_N, o.height_m);
   o.compression_at_break = b.compression_at_break;
   o.secant_stiffness_N_per_m = b.secant_stiffness_N_per_m;
+  o.curve = curve_features(r.record, b, o.height_m, o.mass_kg, detection);
   return o;
 }
 

@@ -2,11 +2,14 @@
 // What one virtual SPB test contributes to a calibration: the quantities the lab-data code
 // measures on its record (same detection, same Hiramatsu-Oka strength as for the lab's rocks),
 // plus diagnostics. Plain doubles so that an outcome travels between MPI ranks and into the
-// campaign store bit-exactly (to_array / from_array).
+// campaign store bit-exactly (to_array / from_array). The array's layout is the campaign store's
+// outcome schema: a field added here grows kFields, and the store refuses (on --resume) a store
+// written with another kFields rather than misreading its positions (campaign_store.cpp).
 #include <array>
 #include <cstddef>
 
 #include "calibration/labdata/breakage_detection.hpp"
+#include "calibration/labdata/curve_features.hpp"
 #include "calibration/protocols/spb_protocol.hpp"
 
 namespace bpmcal::calib {
@@ -23,8 +26,11 @@ struct TestOutcome {
   double t10_percent = kNaN;
   double largest_fragment = kNaN;  // mass fraction (-)
   double broken_bonds = 0, bonds = 0, steps = 0, mass_scale = 1;
+  // The record's curve features (calibration/labdata/curve_features.hpp), from the same code as
+  // the lab's records; ok = false (NaN features) when unbroken or invalid.
+  CurveFeatures curve;
 
-  static constexpr std::size_t kFields = 14;
+  static constexpr std::size_t kFields = 24;
   std::array<double, kFields> to_array() const;
   static TestOutcome from_array(const std::array<double, kFields>& a);
 };
