@@ -6,6 +6,8 @@
 #include "calibration/labdata/breakage_detection.hpp"
 #include "calibration/labdata/curve_features.hpp"
 
+#include <nlohmann/json.hpp>
+
 using namespace bpmcal::calib;
 
 namespace {
@@ -158,4 +160,20 @@ TEST_CASE("Bootstrap standard error of a mean is sd / sqrt(n) and the summary is
   const CurveFeatureSummary again = summarize_curve_features(fs);
   CHECK(again.secant_stiffness_Pa.mean_se == s.secant_stiffness_Pa.mean_se);
   CHECK(again.load_drops.median_se == s.load_drops.median_se);
+}
+
+TEST_CASE("The curve-feature JSON section names its units and writes a missing value as null", "[labdata][curve]") {
+  std::vector<CurveFeatures> fs(5);
+  for (int i = 0; i < 5; ++i) {
+    fs[static_cast<std::size_t>(i)].ok = true;
+    fs[static_cast<std::size_t>(i)].specific_energy_J_per_kg = 100.0 + i;
+  }
+  const nlohmann::ordered_json j = curve_features_json(summarize_curve_features(fs));
+  CHECK(j.at("rocks") == 5);
+  CHECK(j.at("bootstrap").at("resamples") == 1000);
+  CHECK(j.at("specific_energy_J_per_kg").at("median").get<double>() == Approx(102.0));
+  CHECK(j.at("secant_stiffness_Pa").at("mean").is_null());  // no finite stiffness
+  REQUIRE(j.at("shape").size() == 3);
+  CHECK(j.at("shape")[1].at("compression_over_critical").get<double>() == 0.5);
+  CHECK(j.at("load_drops_per_rock").at("mean").get<double>() == 0.0);
 }
