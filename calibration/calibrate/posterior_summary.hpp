@@ -1,0 +1,76 @@
+#pragma once
+// What the posterior says, in the parameters' own units: marginals, correlations, the
+// combinations of parameters the targets fix, what they leave open, and which target tells
+// what about which parameter.
+//
+// Principal directions in log space: with x_j = ln theta_j (natural values), the covariance C of
+// x over the samples has eigenvectors e (unit norm) and eigenvalues lambda. Along e the
+// combination prod_j theta_j^(e_j) has a log standard deviation sqrt(lambda): the smallest
+// eigenvalues are the products of powers the data fix (bond strength x radius multiplier^2.4,
+// Potyondy & Cundall 2004, eq. 7's critical bond force), the largest the ones they leave to the
+// prior. This is parameter_ridge.hpp's pairwise construction for any number of parameters,
+// without its first-order assumption (quantiles of the projected samples, not a normal error).
+// A direction or a parameter is "not identified" when its 95 % interval spans at least
+// `unidentified_fraction` of the prior's (the prior: uniform on the coded box).
+//
+// What each target tells: at the posterior mode, with g_k = d mu_k / du (coded) and v_k the
+// likelihood's variance (posterior_sampler.hpp), |g_kj| / sqrt(v_k) is target k's sensitivity
+// to parameter j per coded unit, in its own standard deviations; and with the Fisher
+// information F = P_0 + sum_k g_k g_k' / v_k (P_0 = 3 I, the precision of the uniform box prior
+// as a Gaussian), 1 - [F^-1]_jj / [(F - g_k g_k' / v_k)^-1]_jj is the fraction of parameter j's
+// variance that target k removes given the others (linearised: a guide, not the posterior).
+#include <Eigen/Dense>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "calibration/calibrate/posterior_sampler.hpp"
+#include "doe/factor.hpp"
+
+namespace bpmcal::calib {
+
+struct SummaryOptions {
+  double unidentified_fraction = 0.8;  // flag at a 95 % interval this fraction of the prior's or wider
+  int prior_samples = 20000;           // uniform draws of the box for the prior's interval of a direction
+  std::uint64_t seed = 1;              // of those draws
+};
+
+struct ParameterSummary {
+  std::string name;                // the factor's
+  double median = 0.0, mean = 0.0; // natural units (the factor's)
+  double lower95 = 0.0, upper95 = 0.0;  // 2.5 % and 97.5 % quantiles (natural units)
+  double prior_fraction = 0.0;     // the interval's width in coded units over the prior's range (2)
+  bool not_identified = false;     // prior_fraction >= unidentified_fraction
+};
+
+struct PrincipalDirection {
+  Eigen::VectorXd exponents;       // e over log_parameters, unit norm, the largest |e_j| positive
+  Eigen::VectorXd exponents_scaled;// e scaled so its largest |e_j| is 1 (the form "a x b^2.4")
+  double sd_log = 0.0;             // posterior sd of sum_j e_j ln theta_j (sqrt of the eigenvalue)
+  double relative_half_width95 = 0.0;  // exp((q97.5 - q2.5) / 2) - 1 of that sum: "known to +-x"
+  double prior_fraction = 0.0;     // its 95 % width over the prior's 95 % width of the same sum
+  bool not_identified = false;     // prior_fraction >= unidentified_fraction
+  std::string text;                // e.g. "sigma_c^1 x rm^2.4 to +-5 %"
+};
+
+struct PosteriorSummary {
+  std::vector<ParameterSummary> parameters;
+  Eigen::MatrixXd correlation;          // of the coded values (= of ln theta for log-scaled factors)
+  std::vector<int> log_parameters;      // factors with low > 0, whose logarithms the directions use
+  std::vector<PrincipalDirection> directions;  // best known first (ascending sd_log)
+};
+
+// coded: samples x d in [-1, 1] (posterior_sampler.hpp's PosteriorSamples::u); factors: the d
+// factors in the same order (doe::to_natural maps them). Throws std::invalid_argument when the
+// sizes disagree or there are fewer than 2 samples.
+PosteriorSummary summarise_posterior(const Eigen::MatrixXd& coded, const std::vector<doe::Factor>& factors,
+                                     const SummaryOptions& o = {});
+
+struct TargetInformation {
+  Eigen::MatrixXd sensitivity;         // targets x d: |d mu_k / du_j| / sqrt(v_k) (per coded unit)
+  Eigen::MatrixXd variance_reduction;  // targets x d: fraction of var(u_j) target k removes, given the others
+};
+
+TargetInformation target_information(const std::vector<TargetModel>& targets, const Eigen::VectorXd& mode);
+
+}  // namespace bpmcal::calib

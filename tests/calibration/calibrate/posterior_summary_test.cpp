@@ -1,0 +1,86 @@
+// The posterior summary on samples whose structure is built in: a ridge ln a + 2 ln b = const
+// must come back as the exponents (1, 2)/sqrt 5 with its known width, the direction along the
+// ridge and the parameter a as not identified; the target table against diagonal closed forms.
+#include <catch2/catch.hpp>
+#include <cmath>
+
+#include "calibration/calibrate/posterior_summary.hpp"
+#include "calibration/util/random_stream.hpp"
+
+using namespace bpmcal::calib;
+
+TEST_CASE("posterior summary: a ridge ln a + 2 ln b = const reports exponents (1, 2)/sqrt 5, its width, and the open direction") {
+  // a in [1, 100] and b in [0.1, 10], both log-coded: ln a = ln 10 (1 + u1), ln b = ln 10 u2.
+  const std::vector<bpmcal::doe::Factor> f = {{"a", 1.0, 100.0, "Pa", bpmcal::doe::Scale::log, 2},
+                                              {"b", 0.1, 10.0, "", bpmcal::doe::Scale::log, 2}};
+  // u1 + 2 u2 = eps, eps ~ N(0, 0.01^2): ln a + 2 ln b = ln 10 (1 + eps), along the ridge u2 uniform on [-0.45, 0.45].
+  RandomStream rng(3);
+  const int n = 20000;
+  Eigen::MatrixXd u(n, 2);
+  for (int i = 0; i < n; ++i) {
+    u(i, 1) = rng.uniform(-0.45, 0.45);
+    u(i, 0) = -2.0 * u(i, 1) + 0.01 * rng.normal();
+  }
+  const PosteriorSummary s = summarise_posterior(u, f);
+  REQUIRE(s.directions.size() == 2);
+  REQUIRE(s.log_parameters == std::vector<int>{0, 1});
+  const PrincipalDirection& best = s.directions[0];
+  CHECK(best.exponents(0) == Approx(1.0 / std::sqrt(5.0)).margin(1e-3));
+  CHECK(best.exponents(1) == Approx(2.0 / std::sqrt(5.0)).margin(1e-3));
+  CHECK(best.exponents_scaled(0) == Approx(0.5).margin(2e-3));
+  CHECK(best.exponents_scaled(1) == Approx(1.0));
+  // sd of (ln a + 2 ln b)/sqrt 5 = ln 10 x 0.01 / sqrt 5; the 95 % half-width 1.96 of those.
+  const double sd = std::log(10.0) * 0.01 / std::sqrt(5.0);
+  CHECK(best.sd_log == Approx(sd).epsilon(0.03));
+  CHECK(best.relative_half_width95 == Approx(std::expm1(1.96 * sd)).epsilon(0.05));
+  CHECK_FALSE(best.not_identified);
+  CHECK_THAT(best.text, Catch::StartsWith("a^0.5 x b^1 to +-"));
+  // Along the ridge, (2 ln a - ln b)/sqrt 5 = ln 10 (2 - 5 u2 + 2 eps)/sqrt 5: 95 % width
+  // 0.95 x 4.5 ln 10/sqrt 5, against the prior's 4.74 ln 10/sqrt 5 (the trapezoid of 2 u1 - u2): 0.90.
+  const PrincipalDirection& open = s.directions[1];
+  CHECK(std::abs(open.exponents(0)) == Approx(2.0 / std::sqrt(5.0)).margin(1e-3));
+  CHECK(open.exponents(0) * open.exponents(1) < 0.0);
+  CHECK(open.prior_fraction == Approx(0.95 * 4.5 / 4.735).epsilon(0.03));
+  CHECK(open.not_identified);
+  // a alone: u1 spans [-0.9, 0.9], a 95 % interval of 0.855 of the prior's range; b only 0.43.
+  CHECK(s.parameters[0].not_identified);
+  CHECK(s.parameters[0].prior_fraction == Approx(0.855).epsilon(0.02));
+  CHECK_FALSE(s.parameters[1].not_identified);
+  CHECK(s.parameters[1].median == Approx(1.0).epsilon(0.03));
+  CHECK(s.parameters[1].lower95 == Approx(std::pow(10.0, -0.4275)).epsilon(0.03));
+  CHECK(s.correlation(0, 1) == Approx(-1.0).margin(1e-3));
+  CHECK(s.correlation(0, 0) == Approx(1.0));
+}
+
+TEST_CASE("posterior summary: each target's sensitivity and share of a parameter's variance, against diagonal closed forms") {
+  // Two noise-free linear targets: mu_1 = u1 (measured to 0.1), mu_2 = 3 u2 (to 0.2).
+  GpData d1, d2;
+  RandomStream rng(9);
+  d1.u.resize(8, 2);
+  for (Eigen::Index i = 0; i < d1.u.size(); ++i) d1.u.data()[i] = rng.uniform(-1.0, 1.0);
+  d2.u = d1.u;
+  d1.y = d1.u.col(0);
+  d2.y = 3.0 * d1.u.col(1);
+  d1.noise_variance = d2.noise_variance = Eigen::VectorXd::Zero(8);
+  GpHyperparameters h;
+  h.log_length = Eigen::VectorXd::Constant(2, std::log(1.0));
+  h.log_signal_variance = std::log(1e-6);  // the linear mean carries all of it
+  const GpEmulator e1 = make_gp_emulator(d1, GpOptions{}, h), e2 = make_gp_emulator(d2, GpOptions{}, h);
+  REQUIRE(e1.ok());
+  REQUIRE(e2.ok());
+  const std::vector<TargetModel> t = {{&e1, 0.0, 0.1, {}}, {&e2, 0.0, 0.2, {}}};
+  const TargetInformation info = target_information(t, Eigen::Vector2d(0.1, -0.2));
+  CHECK(info.sensitivity(0, 0) == Approx(1.0 / 0.1).epsilon(1e-4));
+  CHECK(info.sensitivity(0, 1) == Approx(0.0).margin(1e-3));
+  CHECK(info.sensitivity(1, 1) == Approx(3.0 / 0.2).epsilon(1e-4));
+  // F = diag(3 + 100, 3 + 225): target 1 takes u1's variance from 1/3 to 1/103.
+  CHECK(info.variance_reduction(0, 0) == Approx(1.0 - 3.0 / 103.0).epsilon(1e-4));
+  CHECK(info.variance_reduction(1, 1) == Approx(1.0 - 3.0 / 228.0).epsilon(1e-4));
+  CHECK(info.variance_reduction(0, 1) == Approx(0.0).margin(1e-4));
+  CHECK(info.variance_reduction(1, 0) == Approx(0.0).margin(1e-4));
+}
+
+TEST_CASE("posterior summary: mismatched factors are refused") {
+  const std::vector<bpmcal::doe::Factor> f = {{"a", 1.0, 2.0, "", bpmcal::doe::Scale::linear, 2}};
+  CHECK_THROWS_WITH(summarise_posterior(Eigen::MatrixXd::Zero(10, 2), f), Catch::Contains("2 sample columns for 1 factors"));
+}
