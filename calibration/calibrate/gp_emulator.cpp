@@ -73,12 +73,16 @@ void validate(const GpData& data, const GpOptions& o) {
   if (!(o.jitter > 0.0) || !(o.max_jitter >= o.jitter)) fail("GpOptions.jitter must be > 0 and <= max_jitter");
 }
 
-double GpEmulator::kernel(const Eigen::VectorXd& a, const Eigen::VectorXd& b) const {
-  const double sf2 = std::exp(hyper_.log_signal_variance);
-  const double r2 = ((a - b).array().square() * inv_length2_.array()).sum();
-  if (options_.kernel == GpKernel::squared_exponential) return sf2 * std::exp(-0.5 * r2);  // R&W eq. 4.9 (ARD, eq. 5.1)
+double GpEmulator::scaled_r2(const double* a, const double* b) const {
+  double r2 = 0.0;
+  for (Eigen::Index j = 0; j < inv_length2_.size(); ++j) r2 += (a[j] - b[j]) * (a[j] - b[j]) * inv_length2_(j);
+  return r2;
+}
+
+double GpEmulator::kernel_of_r2(double r2) const {
+  if (options_.kernel == GpKernel::squared_exponential) return signal_variance_ * std::exp(-0.5 * r2);  // R&W eq. 4.9 (ARD, eq. 5.1)
   const double r = std::sqrt(r2);
-  return sf2 * (1.0 + kSqrt5 * r + 5.0 / 3.0 * r2) * std::exp(-kSqrt5 * r);  // R&W eq. 4.17, nu = 5/2
+  return signal_variance_ * (1.0 + kSqrt5 * r + 5.0 / 3.0 * r2) * std::exp(-kSqrt5 * r);  // R&W eq. 4.17, nu = 5/2
 }
 
 Eigen::VectorXd GpEmulator::basis(const Eigen::VectorXd& u) const {
@@ -100,6 +104,8 @@ GpEmulator make_gp_emulator(const GpData& data, const GpOptions& options, const 
     throw std::invalid_argument("gp emulator: GpHyperparameters.log_length has " + std::to_string(hyper.log_length.size()) +
                                 " values for " + std::to_string(d) + " parameters");
   g.inv_length2_ = (-2.0 * hyper.log_length.array()).exp();
+  g.signal_variance_ = std::exp(hyper.log_signal_variance);
+  g.ut_ = data.u.transpose();
   const Eigen::Index m = options.mean == GpMean::constant ? 1 : d + 1;
   if (n <= m) {
     g.message_ = "only " + std::to_string(n) + " points for " + std::to_string(m) + " mean coefficients; need more points";
@@ -111,7 +117,7 @@ GpEmulator make_gp_emulator(const GpData& data, const GpOptions& options, const 
   const double sf2 = std::exp(hyper.log_signal_variance);
   Eigen::MatrixXd K(n, n);
   for (Eigen::Index i = 0; i < n; ++i)
-    for (Eigen::Index j = 0; j <= i; ++j) K(i, j) = K(j, i) = g.kernel(data.u.row(i).transpose(), data.u.row(j).transpose());
+    for (Eigen::Index j = 0; j <= i; ++j) K(i, j) = K(j, i) = g.kernel_of_r2(g.scaled_r2(g.ut_.col(i).data(), g.ut_.col(j).data()));
   // Heteroscedastic nugget: each evaluation's own noise plus the common one.
   K.diagonal() += data.noise_variance + Eigen::VectorXd::Constant(n, hyper.common_noise_variance);
   if (!cholesky_with_jitter(K, options.jitter * sf2, options.max_jitter * sf2, g.L_, g.jitter_)) {
@@ -147,11 +153,11 @@ GpPrediction GpEmulator::predict(const Eigen::VectorXd& u, double noise_variance
   }
   const Eigen::Index n = data_.u.rows();
   Eigen::VectorXd ks(n);
-  for (Eigen::Index i = 0; i < n; ++i) ks(i) = kernel(u, data_.u.row(i).transpose());
+  for (Eigen::Index i = 0; i < n; ++i) ks(i) = kernel_of_r2(scaled_r2(u.data(), ut_.col(i).data()));
   const Eigen::VectorXd h = basis(u);
   p.mean = h.dot(beta_) + ks.dot(alpha_);  // R&W eq. 2.41
   const Eigen::VectorXd v = L_.triangularView<Eigen::Lower>().solve(ks);
-  double var = std::exp(hyper_.log_signal_variance) - v.squaredNorm();  // R&W eq. 2.26
+  double var = signal_variance_ - v.squaredNorm();  // R&W eq. 2.26
   // The uncertainty of beta: R' A^-1 R with R = h - H' K^-1 k* (R&W eq. 2.42).
   const Eigen::VectorXd R = h - KinvH_.transpose() * ks;
   var += LA_.triangularView<Eigen::Lower>().solve(R).squaredNorm();
@@ -165,9 +171,9 @@ Eigen::VectorXd GpEmulator::mean_gradient(const Eigen::VectorXd& u) const {
   Eigen::VectorXd g = Eigen::VectorXd::Zero(d);
   if (!ok_) return Eigen::VectorXd::Constant(d, std::numeric_limits<double>::quiet_NaN());
   if (options_.mean == GpMean::linear) g = beta_.tail(d);
-  const double sf2 = std::exp(hyper_.log_signal_variance);
+  const double sf2 = signal_variance_;
   for (Eigen::Index i = 0; i < n; ++i) {
-    const Eigen::VectorXd delta = u - data_.u.row(i).transpose();
+    const Eigen::VectorXd delta = u - ut_.col(i);
     const double r2 = (delta.array().square() * inv_length2_.array()).sum();
     // dk/du_j = -c(r) delta_j / l_j^2: c = k for the SE kernel; for Matern 5/2,
     // c = sf2 (5/3)(1 + sqrt5 r) exp(-sqrt5 r) (the derivative of R&W eq. 4.17 in r, over r).

@@ -114,7 +114,9 @@ public:
   friend GpEmulator fit_gp_emulator(const GpData&, const GpOptions&);
 
 private:
-  double kernel(const Eigen::VectorXd& a, const Eigen::VectorXd& b) const;
+  // k as a function of r^2 = sum_j (a_j - b_j)^2 / l_j^2, and that r^2 for two d-vectors.
+  double kernel_of_r2(double r2) const;
+  double scaled_r2(const double* a, const double* b) const;
   Eigen::VectorXd basis(const Eigen::VectorXd& u) const;
 
   GpData data_;
@@ -123,6 +125,8 @@ private:
   bool ok_ = false;
   std::string message_;
   Eigen::VectorXd inv_length2_;  // 1 / l_j^2
+  double signal_variance_ = 0.0; // sigma_f^2
+  Eigen::MatrixXd ut_;           // d x n: the points as columns, contiguous for the kernel
   Eigen::MatrixXd H_;            // n x m basis at the points
   Eigen::MatrixXd L_;            // lower Cholesky factor of K + diag(noise) + jitter
   Eigen::MatrixXd KinvH_;        // K^-1 H (n x m)
