@@ -3,6 +3,7 @@
 #include <catch2/catch.hpp>
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include "calibration/calibrate/posterior_sampler.hpp"
 #include "calibration/util/random_stream.hpp"
@@ -140,4 +141,12 @@ TEST_CASE("posterior sampler: too few walkers for the dimension are refused by n
   SamplerOptions o;
   o.walkers = 6;
   CHECK_THROWS_WITH(sample_posterior([](const Eigen::VectorXd&) { return 0.0; }, 3, o), Catch::Contains("SamplerOptions.walkers"));
+}
+
+TEST_CASE("posterior sampler: a density that is zero everywhere returns a status, not samples") {
+  SamplerOptions o;
+  o.steps = 40;
+  const PosteriorSamples s = sample_posterior([](const Eigen::VectorXd&) { return -std::numeric_limits<double>::infinity(); }, 2, o);
+  CHECK_FALSE(s.ok);
+  CHECK_THAT(s.message, Catch::Contains("finite density"));
 }
