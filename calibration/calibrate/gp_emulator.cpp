@@ -232,6 +232,12 @@ GpEmulator fit_gp_emulator(const GpData& data, const GpOptions& options) {
   validate(data, options);
   const Eigen::Index n = data.u.rows(), d = data.u.cols();
   const bool common = options.fit_common_noise;
+  const Eigen::Index m = options.mean == GpMean::constant ? 1 : d + 1;
+  if (n <= m) {  // nothing to maximise: make_gp_emulator says why
+    GpHyperparameters h;
+    h.log_length = Eigen::VectorXd::Zero(d);
+    return make_gp_emulator(data, options, h);
+  }
   const unsigned dim = static_cast<unsigned>(d + 1 + (common ? 1 : 0));
   // The scale of the signal: the sample variance of y, or the noise where y barely varies.
   const double var_y = n > 1 ? (data.y.array() - data.y.mean()).square().sum() / static_cast<double>(n - 1) : 0.0;

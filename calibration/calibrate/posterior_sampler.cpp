@@ -75,6 +75,31 @@ int stretch_sweep(const LogDensity& f, const SamplerOptions& o, RandomStream& rn
   return accepted;
 }
 
+// Walkers left in a pocket far below the ensemble's best are moved onto a walker drawn from
+// the rest. The stretch move cannot leave a local maximum whose density exceeds that of every
+// point between it and the others, and one such walker holds the ensemble's R-hat far from 1
+// (an emulator's wiggle away from its evaluations makes such pockets). "Far below": for a
+// d-dimensional Gaussian 2 (ln p_max - ln p) ~ chi^2_d, and the cut is its mean plus 10 of its
+// standard deviations. Applied once, half-way through burn-in, so the kept draws are those of
+// the unchanged Markov chain. Returns the number of walkers moved.
+int reset_stranded(Ensemble& e, RandomStream& rng) {
+  const int W = static_cast<int>(e.x.rows());
+  const double d = static_cast<double>(e.x.cols());
+  const double cut = e.lp.maxCoeff() - 0.5 * (d + 10.0 * std::sqrt(2.0 * d));
+  std::vector<int> good;
+  for (int w = 0; w < W; ++w)
+    if (e.lp(w) >= cut) good.push_back(w);
+  int moved = 0;
+  for (int w = 0; w < W; ++w) {
+    if (e.lp(w) >= cut) continue;
+    const int g = good[std::min(good.size() - 1, static_cast<std::size_t>(rng.uniform() * static_cast<double>(good.size())))];
+    e.x.row(w) = e.x.row(g);
+    e.lp(w) = e.lp(g);
+    ++moved;
+  }
+  return moved;
+}
+
 // BOBYQA from the best sample, within the box.
 void find_mode(const LogDensity& f, PosteriorSamples& out) {
   Eigen::Index best;
@@ -103,12 +128,12 @@ void find_mode(const LogDensity& f, PosteriorSamples& out) {
   double fx = -out.mode_log_density;
   try {
     opt.optimize(x, fx);
-    out.message = "mode: BOBYQA converged";
+    out.message += "mode: BOBYQA converged";
   } catch (const nlopt::roundoff_limited&) {
     // NLopt documents the point reached as still useful; it is compared with the best sample below.
-    out.message = "mode: BOBYQA roundoff-limited (the point reached is kept if better)";
+    out.message += "mode: BOBYQA roundoff-limited (the point reached is kept if better)";
   } catch (const std::runtime_error& e) {
-    out.message = std::string("mode: BOBYQA failed (") + e.what() + "); the best sample is the mode";
+    out.message += std::string("mode: BOBYQA failed (") + e.what() + "); the best sample is the mode";
     return;
   }
   if (-fx > out.mode_log_density) {
@@ -212,7 +237,9 @@ PosteriorSamples sample_posterior(const LogDensity& f, int d, const SamplerOptio
       out.message = "fewer than `walkers` of the starting candidates have a finite density; widen the prior or check the targets";
       return out;
     }
-    for (int s = 0; s < o.burn_in; ++s) stretch_sweep(f, o, rng, e);
+    for (int s = 0; s < o.burn_in / 2; ++s) stretch_sweep(f, o, rng, e);
+    out.reset_walkers += reset_stranded(e, rng);
+    for (int s = o.burn_in / 2; s < o.burn_in; ++s) stretch_sweep(f, o, rng, e);
     Eigen::Index row = c * per_chain;
     for (int s = 0; s < o.steps; ++s) {
       accepted += stretch_sweep(f, o, rng, e);
@@ -237,6 +264,8 @@ PosteriorSamples sample_posterior(const LogDensity& f, int d, const SamplerOptio
     out.ess(j) = effective_sample_size(draws);
   }
   out.ok = true;
+  if (out.reset_walkers > 0)
+    out.message = std::to_string(out.reset_walkers) + " walkers stranded far below the ensemble were moved onto others during burn-in; ";
   if (o.find_mode) {
     find_mode(f, out);
   } else {

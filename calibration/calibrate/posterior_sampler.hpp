@@ -16,9 +16,11 @@
 // RandomStream (seed + chain index), each walker updated in turn by the stretch move (Goodman &
 // Weare 2010, eq. 7, z drawn from g(z) ~ 1/sqrt(z) on [1/a, a], acceptance z^(d-1) p(Y)/p(X),
 // their eq. 11) against the current positions of the others. Walkers start at the best points
-// of a per-chain uniform candidate set. Diagnostics treat each walker as a sequence: split
-// R-hat (Gelman et al. 2013, "Bayesian Data Analysis", 3rd ed., section 11.4, eqs. 11.3-11.4)
-// and the effective sample size from the variogram with Geyer's initial positive sequence
+// of a per-chain uniform candidate set; half-way through burn-in, walkers stranded far below
+// the best are moved onto the others (reset_stranded in the source says why and how far).
+// Diagnostics treat each walker as a sequence: split R-hat (Gelman et al. 2013, "Bayesian
+// Data Analysis", 3rd ed., section 11.4, eqs. 11.3-11.4) and the effective sample size from
+// the variogram with Geyer's initial positive sequence
 // (BDA3 eqs. 11.7-11.8). The mode: NLopt BOBYQA from the best sample. Deterministic per seed.
 #include <Eigen/Dense>
 #include <cstdint>
@@ -66,6 +68,7 @@ struct PosteriorSamples {
   Eigen::VectorXd log_density;  // at each draw
   int chains = 0, walkers = 0, kept_steps = 0;
   double acceptance_rate = 0.0; // accepted / proposed over the kept steps
+  int reset_walkers = 0;        // walkers moved out of pockets half-way through burn-in (all chains)
   Eigen::VectorXd r_hat;        // split R-hat per parameter (walkers as sequences)
   Eigen::VectorXd ess;          // effective sample size per parameter
   Eigen::VectorXd mode;         // coded; the best sample when find_mode is off
