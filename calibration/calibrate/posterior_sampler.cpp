@@ -49,7 +49,7 @@ bool start_ensemble(const LogDensity& f, int d, const SamplerOptions& o, RandomS
   return true;
 }
 
-// One sweep of the stretch move over the ensemble (Goodman & Weare 2010, eqs. 7, 9, 11); each
+// One sweep of the stretch move over the ensemble (Foreman-Mackey et al. 2013, eqs. 7, 9, 10); each
 // walker's partner is drawn from the current positions of the others. Three draws per walker,
 // whatever happens, so that streams stay aligned. Returns the number accepted.
 int stretch_sweep(const LogDensity& f, const SamplerOptions& o, RandomStream& rng, Ensemble& e) {
@@ -60,12 +60,12 @@ int stretch_sweep(const LogDensity& f, const SamplerOptions& o, RandomStream& rn
     int j = std::min(W - 2, static_cast<int>(rng.uniform() * (W - 1)));
     if (j >= k) ++j;
     const double s = (a - 1.0) * rng.uniform() + 1.0;
-    const double z = s * s / a;  // density ~ 1/sqrt(z) on [1/a, a], eq. 9
+    const double z = s * s / a;  // density ~ 1/sqrt(z) on [1/a, a] (eq. 10), by inversion
     const double u_accept = rng.uniform();
     const Eigen::VectorXd y = e.x.row(j).transpose() + z * (e.x.row(k) - e.x.row(j)).transpose();
     const double lpy = in_box(y) ? f(y) : kNegInf;
     if (!std::isfinite(lpy) || std::isnan(lpy)) continue;
-    const double log_ratio = (d - 1) * std::log(z) + lpy - e.lp(k);  // eq. 11
+    const double log_ratio = (d - 1) * std::log(z) + lpy - e.lp(k);  // eq. 9
     if (std::log(u_accept) < log_ratio) {
       e.x.row(k) = y.transpose();
       e.lp(k) = lpy;

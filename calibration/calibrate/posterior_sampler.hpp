@@ -13,11 +13,13 @@
 // invisible in their scatter. Set it to zero when the evaluations' noise is independent.
 //
 // The sampler: `chains` independent ensembles of `walkers` walkers, each ensemble with its own
-// RandomStream (seed + chain index), each walker updated in turn by the stretch move (Goodman &
-// Weare 2010, eq. 7, z drawn from g(z) ~ 1/sqrt(z) on [1/a, a], acceptance z^(d-1) p(Y)/p(X),
-// their eq. 11) against the current positions of the others. Walkers start at the best points
-// of a per-chain uniform candidate set; half-way through burn-in, walkers stranded far below
-// the best are moved onto the others (reset_stranded in the source says why and how far).
+// RandomStream (seed + chain index), each walker updated in turn by the stretch move against
+// the current positions of the others: Y = X_j + z (X_k - X_j), z from g(z) ~ 1/sqrt(z) on
+// [1/a, a], accepted with probability min(1, z^(d-1) p(Y)/p(X_k)) (Goodman & Weare 2010;
+// as numbered in Foreman-Mackey et al. 2013, PASP 125, "emcee", eqs. 7, 10, 9). Walkers
+// start at the best points of a per-chain uniform candidate set; half-way through burn-in,
+// walkers stranded far below the best are moved onto the others (reset_stranded in the source
+// says why and how far).
 // Diagnostics treat each walker as a sequence: split R-hat (Gelman et al. 2013, "Bayesian
 // Data Analysis", 3rd ed., section 11.4, eqs. 11.3-11.4) and the effective sample size from
 // the variogram with Geyer's initial positive sequence

@@ -68,7 +68,8 @@ TwinResult run_twin(std::uint64_t seed) {
   Eigen::VectorXd truth(3);
   for (int j = 0; j < 3; ++j) truth(j) = rng.uniform(-0.8, 0.8);
   const Eigen::Vector3d lab_se(0.02, 0.025, 0.08);
-  const Eigen::Vector3d lab = simulator_mean(truth) + Eigen::Vector3d(lab_se(0) * rng.normal(), lab_se(1) * rng.normal(), lab_se(2) * rng.normal());
+  Eigen::Vector3d lab = simulator_mean(truth);
+  for (int k = 0; k < kTargets; ++k) lab(k) += lab_se(k) * rng.normal();  // in order: arguments' order is unspecified
 
   // Evaluations: a random Latin hypercube of 12 (the next_evaluations' own, with no emulator
   // weight yet, is not available before the first fit), then 3 rounds of 3.
@@ -86,7 +87,10 @@ TwinResult run_twin(std::uint64_t seed) {
     Eigen::MatrixXd lhs(n0, 3);
     for (int j = 0; j < 3; ++j) {
       for (int i = 0; i < n0; ++i) perm[static_cast<std::size_t>(i)] = i;
-      for (int i = n0 - 1; i > 0; --i) std::swap(perm[static_cast<std::size_t>(i)], perm[static_cast<std::size_t>(std::min(i, static_cast<int>(rng.uniform() * (i + 1))))]);
+      for (int i = n0 - 1; i > 0; --i) {  // Fisher-Yates
+        const int k = std::min(i, static_cast<int>(rng.uniform() * (i + 1)));
+        std::swap(perm[static_cast<std::size_t>(i)], perm[static_cast<std::size_t>(k)]);
+      }
       for (int i = 0; i < n0; ++i) lhs(i, j) = -1.0 + 2.0 * (perm[static_cast<std::size_t>(i)] + rng.uniform()) / n0;
     }
     for (int i = 0; i < n0; ++i) evaluate(lhs.row(i).transpose());
