@@ -281,8 +281,10 @@ GpEmulator fit_gp_emulator(const GpData& data, const GpOptions& options) {
     opt.set_initial_step(0.5);
     double f = objective(x.data());
     try {
-      opt.optimize(x, f);
-      ++converged;
+      if (opt.optimize(x, f) == nlopt::MAXEVAL_REACHED)
+        notes << " start " << s << " stopped at max_evaluations;";
+      else
+        ++converged;
     } catch (const nlopt::roundoff_limited&) {
       // NLopt documents the point as still useful: x holds the best found; it competes as is.
       notes << " start " << s << " roundoff-limited;";
