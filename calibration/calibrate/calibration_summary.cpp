@@ -31,6 +31,10 @@ Shown shown(TargetKind k) {
     case TargetKind::bed_force_curve:
     case TargetKind::bed_product_curve: return {1.0, "-"};
     case TargetKind::bed_t10: return {1.0, "%"};
+    case TargetKind::secant_stiffness:
+    case TargetKind::tangent_stiffness: return {1e-6, "MPa"};
+    case TargetKind::specific_energy: return {1.0, "J/kg"};
+    case TargetKind::curve_shape: return {1.0, "-"};
   }
   return {1.0, ""};
 }

@@ -101,9 +101,9 @@ CampaignStore::CampaignStore(const std::filesystem::path& file, const std::strin
       check_outcome_schema(file);
       resumed_ = true;
     } else {
-      Stmt ins(db_, "INSERT INTO meta(key, value) VALUES('spec_sha256', ?), ('outcome_fields', ?)");
+      Stmt ins(db_, "INSERT INTO meta(key, value) VALUES('spec_sha256', ?), ('outcome_schema', ?)");
       ins.text(1, spec_sha256);
-      ins.text(2, std::to_string(TestOutcome::kFields));
+      ins.text(2, outcome_schema());
       if (sqlite3_step(ins.st) != SQLITE_DONE) throw std::runtime_error("campaign store: cannot write meta");
     }
   } catch (...) {
@@ -116,15 +116,24 @@ CampaignStore::CampaignStore(const std::filesystem::path& file, const std::strin
 }
 
 void CampaignStore::check_outcome_schema(const std::filesystem::path& file) const {
-  // The outcome blob is TestOutcome's positional array: a store written with another field count
-  // (before the curve features, 14 fields, it recorded none) would be read at the wrong
-  // positions, so it is refused rather than its tests silently re-run or misread.
-  Stmt q(db_, "SELECT value FROM meta WHERE key = 'outcome_fields'");
-  const std::string have = sqlite3_step(q.st) == SQLITE_ROW ? q.col_text(0) : std::string("14");
-  if (have != std::to_string(TestOutcome::kFields))
-    throw InputError(file.string(), 0, "outcome_fields",
-                     "--resume: the store holds test outcomes of " + have + " fields, this bpmcal writes " +
-                         std::to_string(TestOutcome::kFields) + " (an older store): start over with --force");
+  // The outcome blob holds TestOutcome's named fields in the order of outcome_fields(): a store
+  // written with other fields (or before the fields were named) would be read at the wrong
+  // places, so it is refused rather than its tests silently re-run or misread.
+  Stmt q(db_, "SELECT value FROM meta WHERE key = 'outcome_schema'");
+  if (sqlite3_step(q.st) != SQLITE_ROW)
+    throw InputError(file.string(), 0, "outcome_schema",
+                     "--resume: the store records no names for its test outcomes (a store of an older bpmcal): "
+                     "start over with --force");
+  const std::string have = q.col_text(0), want = outcome_schema();
+  if (have != want) {
+    std::size_t k = 0;
+    while (k < have.size() && k < want.size() && have[k] == want[k]) ++k;
+    const std::size_t from = want.rfind(',', k == 0 ? 0 : k - 1);
+    const std::string at = want.substr(from == std::string::npos ? 0 : from + 1, want.find(',', k) - (from == std::string::npos ? 0 : from + 1));
+    throw InputError(file.string(), 0, "outcome_schema",
+                     "--resume: the store's test outcomes have other fields than this bpmcal writes (first difference at '" +
+                         at + "'): start over with --force");
+  }
 }
 
 CampaignStore::~CampaignStore() { sqlite3_close(db_); }

@@ -4,38 +4,67 @@
 
 namespace bpmcal::calib {
 
+namespace {
+
+double flag(bool b) { return b ? 1.0 : 0.0; }
+
+// Captureless lambdas: plain function pointers, no virtual call per field.
+const std::array<OutcomeField, TestOutcome::kFields> kOutcomeFields = {{
+    {"valid", [](const TestOutcome& o) { return flag(o.valid); }, [](TestOutcome& o, double v) { o.valid = v != 0.0; }},
+    {"broken", [](const TestOutcome& o) { return flag(o.broken); }, [](TestOutcome& o, double v) { o.broken = v != 0.0; }},
+    {"height_m", [](const TestOutcome& o) { return o.height_m; }, [](TestOutcome& o, double v) { o.height_m = v; }},
+    {"mass_kg", [](const TestOutcome& o) { return o.mass_kg; }, [](TestOutcome& o, double v) { o.mass_kg = v; }},
+    {"critical_force_N", [](const TestOutcome& o) { return o.critical_force_N; },
+     [](TestOutcome& o, double v) { o.critical_force_N = v; }},
+    {"strength_Pa", [](const TestOutcome& o) { return o.strength_Pa; }, [](TestOutcome& o, double v) { o.strength_Pa = v; }},
+    {"compression_at_break", [](const TestOutcome& o) { return o.compression_at_break; },
+     [](TestOutcome& o, double v) { o.compression_at_break = v; }},
+    {"secant_stiffness_N_per_m", [](const TestOutcome& o) { return o.secant_stiffness_N_per_m; },
+     [](TestOutcome& o, double v) { o.secant_stiffness_N_per_m = v; }},
+    {"t10_percent", [](const TestOutcome& o) { return o.t10_percent; }, [](TestOutcome& o, double v) { o.t10_percent = v; }},
+    {"largest_fragment", [](const TestOutcome& o) { return o.largest_fragment; },
+     [](TestOutcome& o, double v) { o.largest_fragment = v; }},
+    {"broken_bonds", [](const TestOutcome& o) { return o.broken_bonds; }, [](TestOutcome& o, double v) { o.broken_bonds = v; }},
+    {"bonds", [](const TestOutcome& o) { return o.bonds; }, [](TestOutcome& o, double v) { o.bonds = v; }},
+    {"steps", [](const TestOutcome& o) { return o.steps; }, [](TestOutcome& o, double v) { o.steps = v; }},
+    {"mass_scale", [](const TestOutcome& o) { return o.mass_scale; }, [](TestOutcome& o, double v) { o.mass_scale = v; }},
+    {"curve_ok", [](const TestOutcome& o) { return flag(o.curve.ok); }, [](TestOutcome& o, double v) { o.curve.ok = v != 0.0; }},
+    {"curve_secant_stiffness_Pa", [](const TestOutcome& o) { return o.curve.secant_stiffness_Pa; },
+     [](TestOutcome& o, double v) { o.curve.secant_stiffness_Pa = v; }},
+    {"curve_tangent_stiffness_Pa", [](const TestOutcome& o) { return o.curve.tangent_stiffness_Pa; },
+     [](TestOutcome& o, double v) { o.curve.tangent_stiffness_Pa = v; }},
+    {"curve_work_to_break_J", [](const TestOutcome& o) { return o.curve.work_to_break_J; },
+     [](TestOutcome& o, double v) { o.curve.work_to_break_J = v; }},
+    {"curve_specific_energy_J_per_kg", [](const TestOutcome& o) { return o.curve.specific_energy_J_per_kg; },
+     [](TestOutcome& o, double v) { o.curve.specific_energy_J_per_kg = v; }},
+    {"curve_shape_25", [](const TestOutcome& o) { return o.curve.shape[0]; }, [](TestOutcome& o, double v) { o.curve.shape[0] = v; }},
+    {"curve_shape_50", [](const TestOutcome& o) { return o.curve.shape[1]; }, [](TestOutcome& o, double v) { o.curve.shape[1] = v; }},
+    {"curve_shape_75", [](const TestOutcome& o) { return o.curve.shape[2]; }, [](TestOutcome& o, double v) { o.curve.shape[2] = v; }},
+    {"curve_load_drops", [](const TestOutcome& o) { return static_cast<double>(o.curve.load_drops); },
+     [](TestOutcome& o, double v) { o.curve.load_drops = static_cast<int>(v); }},
+    {"curve_largest_drop", [](const TestOutcome& o) { return o.curve.largest_drop; },
+     [](TestOutcome& o, double v) { o.curve.largest_drop = v; }},
+}};
+
+}  // namespace
+
+const std::array<OutcomeField, TestOutcome::kFields>& outcome_fields() { return kOutcomeFields; }
+
+std::string outcome_schema() {
+  std::string s;
+  for (const auto& f : kOutcomeFields) s += (s.empty() ? "" : ",") + std::string(f.name);
+  return s;
+}
+
 std::array<double, TestOutcome::kFields> TestOutcome::to_array() const {
-  return {valid ? 1.0 : 0.0, broken ? 1.0 : 0.0, height_m, mass_kg, critical_force_N, strength_Pa,
-          compression_at_break, secant_stiffness_N_per_m, t10_percent, largest_fragment, broken_bonds, bonds,
-          steps, mass_scale, curve.ok ? 1.0 : 0.0, curve.secant_stiffness_Pa, curve.tangent_stiffness_Pa,
-          curve.work_to_break_J, curve.specific_energy_J_per_kg, curve.shape[0], curve.shape[1], curve.shape[2],
-          static_cast<double>(curve.load_drops), curve.largest_drop};
+  std::array<double, kFields> a{};
+  for (std::size_t k = 0; k < kFields; ++k) a[k] = kOutcomeFields[k].get(*this);
+  return a;
 }
 
 TestOutcome TestOutcome::from_array(const std::array<double, kFields>& a) {
   TestOutcome o;
-  o.valid = a[0] != 0.0;
-  o.broken = a[1] != 0.0;
-  o.height_m = a[2];
-  o.mass_kg = a[3];
-  o.critical_force_N = a[4];
-  o.strength_Pa = a[5];
-  o.compression_at_break = a[6];
-  o.secant_stiffness_N_per_m = a[7];
-  o.t10_percent = a[8];
-  o.largest_fragment = a[9];
-  o.broken_bonds = a[10];
-  o.bonds = a[11];
-  o.steps = a[12];
-  o.mass_scale = a[13];
-  o.curve.ok = a[14] != 0.0;
-  o.curve.secant_stiffness_Pa = a[15];
-  o.curve.tangent_stiffness_Pa = a[16];
-  o.curve.work_to_break_J = a[17];
-  o.curve.specific_energy_J_per_kg = a[18];
-  o.curve.shape = {a[19], a[20], a[21]};
-  o.curve.load_drops = static_cast<int>(a[22]);
-  o.curve.largest_drop = a[23];
+  for (std::size_t k = 0; k < kFields; ++k) kOutcomeFields[k].set(o, a[k]);
   return o;
 }
 

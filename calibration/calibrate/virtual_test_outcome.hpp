@@ -7,6 +7,7 @@
 // written with another kFields rather than misreading its positions (campaign_store.cpp).
 #include <array>
 #include <cstddef>
+#include <string>
 
 #include "calibration/labdata/breakage_detection.hpp"
 #include "calibration/labdata/curve_features.hpp"
@@ -34,6 +35,19 @@ struct TestOutcome {
   std::array<double, kFields> to_array() const;
   static TestOutcome from_array(const std::array<double, kFields>& a);
 };
+
+// The wire format of an outcome (the campaign store's blob and MPI's messages): one double per
+// field of this table, each field named. The store records the names (outcome_schema) and
+// refuses a store written with other fields, so a field added, removed or moved is never read
+// at the wrong place.
+struct OutcomeField {
+  const char* name;
+  double (*get)(const TestOutcome&);
+  void (*set)(TestOutcome&, double);
+};
+const std::array<OutcomeField, TestOutcome::kFields>& outcome_fields();
+// The field names joined by ','.
+std::string outcome_schema();
 
 // Detection on the test's record with the options the measured data set is analysed with.
 TestOutcome outcome_of(const SpbResult& r, const DetectionOptions& detection);

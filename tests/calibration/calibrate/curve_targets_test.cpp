@@ -1,6 +1,7 @@
 // The curve-feature targets (secant_stiffness, tangent_stiffness, specific_energy, curve_shape):
 // read from a spec, computed on virtual outcomes by the same code as on lab records, carried
 // through the campaign store's outcome array, and an older store refused.
+#include <algorithm>
 #include <catch2/catch.hpp>
 
 #include <sqlite3.h>
@@ -118,21 +119,46 @@ TEST_CASE("a curve target's achieved value on a virtual batch is the feature sta
   CHECK(truth.shape[1].mean < 0.6);
 }
 
-TEST_CASE("the campaign store refuses to resume a store written before the curve features") {
+TEST_CASE("the campaign store refuses to resume a store whose outcome fields are not this build's") {
   const fs::path f = fs::temp_directory_path() / "bpmcal_store_schema_test.sqlite";
-  for (const char* x : {"", "-wal", "-shm"}) fs::remove(f.string() + x);
+  auto clean = [&] {
+    for (const char* x : {"", "-wal", "-shm"}) fs::remove(f.string() + x);
+  };
+  auto set_schema = [&](const char* sql) {
+    sqlite3* db = nullptr;
+    REQUIRE(sqlite3_open(f.c_str(), &db) == SQLITE_OK);
+    REQUIRE(sqlite3_exec(db, sql, nullptr, nullptr, nullptr) == SQLITE_OK);
+    sqlite3_close(db);
+  };
+  auto refusal = [&] {
+    try {
+      CampaignStore s(f, "spec-A", true);
+    } catch (const InputError& e) {
+      return std::string(e.what());
+    }
+    return std::string("resumed");
+  };
+  clean();
   { CampaignStore s(f, "spec-A", false); }
   { CampaignStore s(f, "spec-A", true); }  // this build's own store resumes
-  // An older store: meta has the spec's checksum but no outcome_fields (14 fields then).
-  sqlite3* db = nullptr;
-  REQUIRE(sqlite3_open(f.c_str(), &db) == SQLITE_OK);
-  REQUIRE(sqlite3_exec(db, "DELETE FROM meta WHERE key = 'outcome_fields'", nullptr, nullptr, nullptr) == SQLITE_OK);
-  sqlite3_close(db);
-  try {
-    CampaignStore s(f, "spec-A", true);
-    FAIL("an old store was resumed");
-  } catch (const InputError& e) {
-    CHECK(std::string(e.what()).find("14 fields") != std::string::npos);
-  }
-  for (const char* x : {"", "-wal", "-shm"}) fs::remove(f.string() + x);
+  // A store of a bpmcal that did not name the fields (positional, 14 fields before the curve features).
+  set_schema("DELETE FROM meta WHERE key = 'outcome_schema'");
+  CHECK(refusal().find("records no names for its test outcomes") != std::string::npos);
+  // A store whose fields differ from the first differing one on.
+  set_schema("INSERT INTO meta(key, value) VALUES('outcome_schema', 'valid,broken,height_m,mass_kg,force_N')");
+  CHECK(refusal().find("first difference at 'critical_force_N'") != std::string::npos);
+  clean();
+}
+
+TEST_CASE("test outcomes travel by named fields: every field once, and a round trip is exact") {
+  std::vector<std::string> names;
+  for (const auto& f : outcome_fields()) names.emplace_back(f.name);
+  std::vector<std::string> sorted = names;
+  std::sort(sorted.begin(), sorted.end());
+  CHECK(std::adjacent_find(sorted.begin(), sorted.end()) == sorted.end());
+  CHECK(outcome_schema().rfind("valid,broken,height_m,", 0) == 0);
+  std::array<double, TestOutcome::kFields> a{};
+  for (std::size_t k = 0; k < a.size(); ++k) a[k] = k < 2 || k == 14 ? 1.0 : 0.5 + static_cast<double>(k);
+  a[22] = 3.0;  // a count of load drops
+  CHECK(TestOutcome::from_array(a).to_array() == a);
 }
