@@ -238,6 +238,47 @@ Json refinement_json(const RefinementSummary& r) {
               {"jacobian", jacobian}};
 }
 
+Json matrix_json(const std::vector<std::vector<double>>& m) {
+  Json a = Json::array();
+  for (const auto& row : m) a.push_back(numbers(row));
+  return a;
+}
+
+Json posterior_json(const PosteriorSection& p) {
+  Json emulators = Json::array();
+  for (const auto& e : p.emulators)
+    emulators.push_back({{"target", e.target}, {"points", e.points}, {"predicted_r2", num(e.predicted_r2)}});
+  Json params = Json::array();
+  for (const auto& q : p.parameters)
+    params.push_back({{"name", q.name},
+                      {"units", q.units},
+                      {"median", num(q.median)},
+                      {"lower95", num(q.lower95)},
+                      {"upper95", num(q.upper95)},
+                      {"prior_fraction", num(q.prior_fraction)},
+                      {"not_identified", q.not_identified}});
+  Json dirs = Json::array();
+  for (const auto& d : p.directions)
+    dirs.push_back({{"text", d.text},
+                    {"exponents", named_values(d.exponents)},
+                    {"relative_half_width95", num(d.relative_half_width95)},
+                    {"prior_fraction", num(d.prior_fraction)},
+                    {"not_identified", d.not_identified}});
+  return Json{{"ran", p.ran},
+              {"message", p.message},
+              {"emulators", emulators},
+              {"parameters", params},
+              {"correlation", matrix_json(p.correlation)},
+              {"directions", dirs},
+              {"information_targets", names(p.information_targets)},
+              {"sensitivity", matrix_json(p.sensitivity)},
+              {"variance_reduction", matrix_json(p.variance_reduction)},
+              {"samples", p.samples},
+              {"added_evaluations", p.added_evaluations},
+              {"acceptance_rate", num(p.acceptance_rate)},
+              {"max_r_hat", num(p.max_r_hat)}};
+}
+
 Json history_json(const std::vector<HistoryEntry>& h) {
   Json a = Json::array();
   for (const auto& e : h) {
@@ -279,6 +320,7 @@ Json result_json(const CalibrationResult& r) {
   if (r.fitting.present) doc["fitting"] = fitting_json(r.fitting);
   if (r.validation.present) doc["validation"] = validation_json(r.validation);
   if (r.refinement.present) doc["refinement"] = refinement_json(r.refinement);
+  if (r.posterior.present) doc["posterior"] = posterior_json(r.posterior);
   doc["history"] = history_json(r.history);
   return doc;
 }
@@ -665,6 +707,55 @@ RefinementSummary read_refinement(const Reader& r, const Json& re) {
   return s;
 }
 
+std::vector<std::vector<double>> read_matrix(const Reader& r, const Json& o, const char* key, const std::string& path) {
+  std::vector<std::vector<double>> m;
+  const Json& a = r.array(o, key, path);
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    const std::string at = Reader::index(Reader::join(path, key), i);
+    r.typed(a[i], Json::value_t::array, "an array", at);
+    std::vector<double> row;
+    for (std::size_t j = 0; j < a[i].size(); ++j) row.push_back(r.number(a[i][j], Reader::index(at, j)));
+    m.push_back(std::move(row));
+  }
+  return m;
+}
+
+PosteriorSection read_posterior(const Reader& r, const Json& po) {
+  const std::string P = "posterior";
+  PosteriorSection p;
+  p.present = true;
+  p.ran = r.boolean(po, "ran", P);
+  p.message = r.text(po, "message", P);
+  const Json& em = r.array(po, "emulators", P);
+  for (std::size_t i = 0; i < em.size(); ++i) {
+    const std::string at = Reader::index("posterior.emulators", i);
+    p.emulators.push_back({r.text(em[i], "target", at), r.integer(em[i], "points", at), r.number(em[i], "predicted_r2", at)});
+  }
+  const Json& params = r.array(po, "parameters", P);
+  for (std::size_t i = 0; i < params.size(); ++i) {
+    const std::string at = Reader::index("posterior.parameters", i);
+    const Json& q = params[i];
+    p.parameters.push_back({r.text(q, "name", at), r.text(q, "units", at), r.number(q, "median", at), r.number(q, "lower95", at),
+                            r.number(q, "upper95", at), r.number(q, "prior_fraction", at), r.boolean(q, "not_identified", at)});
+  }
+  p.correlation = read_matrix(r, po, "correlation", P);
+  const Json& dirs = r.array(po, "directions", P);
+  for (std::size_t i = 0; i < dirs.size(); ++i) {
+    const std::string at = Reader::index("posterior.directions", i);
+    p.directions.push_back({r.text(dirs[i], "text", at), r.named_values(dirs[i], "exponents", at),
+                            r.number(dirs[i], "relative_half_width95", at), r.number(dirs[i], "prior_fraction", at),
+                            r.boolean(dirs[i], "not_identified", at)});
+  }
+  p.information_targets = r.texts(po, "information_targets", P);
+  p.sensitivity = read_matrix(r, po, "sensitivity", P);
+  p.variance_reduction = read_matrix(r, po, "variance_reduction", P);
+  p.samples = r.integer(po, "samples", P);
+  p.added_evaluations = r.integer(po, "added_evaluations", P);
+  p.acceptance_rate = r.number(po, "acceptance_rate", P);
+  p.max_r_hat = r.number(po, "max_r_hat", P);
+  return p;
+}
+
 std::vector<HistoryEntry> read_history(const Reader& r, const Json& doc) {
   std::vector<HistoryEntry> h;
   const Json& hist = r.array(doc, "history", "");
@@ -712,6 +803,7 @@ CalibrationResult read_result(const Reader& r, const Json& doc) {
   if (doc.contains("fitting")) c.fitting = read_fitting(r, r.object(doc, "fitting", ""), c);
   if (doc.contains("validation")) c.validation = read_validation(r, r.object(doc, "validation", ""));
   if (doc.contains("refinement")) c.refinement = read_refinement(r, r.object(doc, "refinement", ""));
+  if (doc.contains("posterior")) c.posterior = read_posterior(r, r.object(doc, "posterior", ""));
   c.history = read_history(r, doc);
   return c;
 }

@@ -210,6 +210,42 @@ struct RefinementSummary {
   int region_points = 0;
 };
 
+// The posterior of the free parameters (posterior_stage.hpp): marginal intervals, the
+// combinations the data fix, what each target tells, and the emulators behind it.
+struct EmulatorSummary {
+  std::string target;
+  int points = 0;
+  double predicted_r2 = std::nan("");  // leave-one-out
+};
+
+struct PosteriorParameter {
+  std::string name, units;
+  double median = 0, lower95 = 0, upper95 = 0;  // natural units
+  double prior_fraction = 0;  // the 95 % interval's share of the range (coded)
+  bool not_identified = false;
+};
+
+struct PosteriorDirection {
+  std::string text;                    // "sigma_c^1 x radius_multiplier^2.4 to +-5 %"
+  std::vector<NamedValue> exponents;   // of ln parameter, the largest 1
+  double relative_half_width95 = 0, prior_fraction = 0;
+  bool not_identified = false;
+};
+
+struct PosteriorSection {
+  bool present = false, ran = false;
+  std::string message;
+  std::vector<EmulatorSummary> emulators;
+  std::vector<PosteriorParameter> parameters;
+  std::vector<std::vector<double>> correlation;  // parameters x parameters (coded)
+  std::vector<PosteriorDirection> directions;    // best known first
+  std::vector<std::string> information_targets;  // rows of the two matrices below
+  std::vector<std::vector<double>> sensitivity;  // targets x parameters: |d mu / du| / sd
+  std::vector<std::vector<double>> variance_reduction;  // targets x parameters
+  int samples = 0, added_evaluations = 0;
+  double acceptance_rate = std::nan(""), max_r_hat = std::nan("");
+};
+
 struct HistoryEntry {
   int evaluation = 0;
   std::string stage;
@@ -238,6 +274,7 @@ struct CalibrationResult {
   FittingSummary fitting;
   ValidationSummary validation;
   RefinementSummary refinement;
+  PosteriorSection posterior;
   std::vector<HistoryEntry> history;
   int best_mismatches = 0;  // re-run tests of best/ or best_bed/ that differ from the stored ones
 

@@ -15,6 +15,7 @@
 #include "calibration/calibrate/calibration_summary.hpp"
 #include "calibration/calibrate/campaign_store.hpp"
 #include "calibration/calibrate/evaluator.hpp"
+#include "calibration/calibrate/posterior_stage.hpp"
 #include "calibration/calibrate/refinement.hpp"
 #include "calibration/calibrate/screening.hpp"
 #include "calibration/calibrate/surface_minimum.hpp"
@@ -449,6 +450,41 @@ RefinementSummary refinement_summary(const CalibrationSpec& spec, const Refineme
   return out;
 }
 
+// The posterior stage's result in the result type's terms (names instead of indices).
+PosteriorSection posterior_section(const CalibrationSpec& spec, const PosteriorStageResult& p) {
+  const auto free = spec.free_parameters();
+  auto rows = [](const Eigen::MatrixXd& m) {
+    std::vector<std::vector<double>> v(static_cast<std::size_t>(m.rows()));
+    for (Eigen::Index i = 0; i < m.rows(); ++i)
+      for (Eigen::Index j = 0; j < m.cols(); ++j) v[static_cast<std::size_t>(i)].push_back(m(i, j));
+    return v;
+  };
+  PosteriorSection out;
+  out.present = true;
+  out.ran = p.ran;
+  out.message = p.message;
+  for (const auto& e : p.emulators) out.emulators.push_back({e.target, e.points, e.predicted_r2});
+  for (std::size_t j = 0; j < p.summary.parameters.size() && j < free.size(); ++j) {
+    const ParameterSummary& q = p.summary.parameters[j];
+    out.parameters.push_back({q.name, free[j]->factor.units, q.median, q.lower95, q.upper95, q.prior_fraction, q.not_identified});
+  }
+  out.correlation = rows(p.summary.correlation);
+  for (const auto& d : p.summary.directions) {
+    PosteriorDirection x{d.text, {}, d.relative_half_width95, d.prior_fraction, d.not_identified};
+    for (std::size_t i = 0; i < p.summary.log_parameters.size() && static_cast<Eigen::Index>(i) < d.exponents_scaled.size(); ++i)
+      x.exponents.push_back({free[static_cast<std::size_t>(p.summary.log_parameters[i])]->name, d.exponents_scaled(static_cast<Eigen::Index>(i))});
+    out.directions.push_back(std::move(x));
+  }
+  out.information_targets = p.targets;
+  out.sensitivity = rows(p.information.sensitivity);
+  out.variance_reduction = rows(p.information.variance_reduction);
+  out.samples = p.samples;
+  out.added_evaluations = p.added_evaluations;
+  out.acceptance_rate = p.acceptance_rate;
+  out.max_r_hat = p.max_r_hat;
+  return out;
+}
+
 // The bed targets' measured and simulated curves at the best set (the report's figures).
 BedResultSection bed_section(const CalibrationSpec& spec, const BedComparison& best_bed, bool wrote_bed) {
   const BedMeasured& bm = spec.bed.measured;
@@ -510,7 +546,8 @@ CalibrationProvenance provenance_of(const CalibrationSpec& spec, const RunFacts&
   return p;
 }
 
-CalibrationResult make_result(const CalibrationSpec& spec, const RunFacts& f, const StageResults& s, const MaterialPoint& mp) {
+CalibrationResult make_result(const CalibrationSpec& spec, const RunFacts& f, const StageResults& s, const MaterialPoint& mp,
+                              const PosteriorStageResult& posterior) {
   const EvaluationResult& best = s.chosen.result;
   CalibrationResult r;
   r.name = spec.name;
@@ -531,6 +568,7 @@ CalibrationResult make_result(const CalibrationSpec& spec, const RunFacts& f, co
   r.fitting = fitting_summary(spec, s.fitting);
   r.validation = validation_summary(spec, s);
   r.refinement = refinement_summary(spec, s.refinement);
+  r.posterior = posterior_section(spec, posterior);
   for (const auto& e : f.ev.history()) r.history.push_back({e.seq, e.stage, e.objective, e.natural});
   return r;
 }
@@ -672,13 +710,16 @@ int run_calibration(CalibrationSpec spec, const CalibrationRunOptions& o, const 
   }
 
   const StageResults stages = run_stages(ev, spec);
+  PosteriorStageOptions posterior_options;
+  posterior_options.seed = spec.seed;
+  const PosteriorStageResult posterior = run_posterior(ev, spec, posterior_options);
   if (!o.quiet && mpi.root() && isatty(2)) std::fprintf(stderr, "\n");
   const EvaluationResult& best = stages.chosen.result;
   const MaterialPoint mp = ev.material_of(best.coded);
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   if (!mpi.root()) return 0;
 
-  CalibrationResult result = make_result(spec, RunFacts{in, ev, mpi, campaign.tests_at_open, wall}, stages, mp);
+  CalibrationResult result = make_result(spec, RunFacts{in, ev, mpi, campaign.tests_at_open, wall}, stages, mp, posterior);
   io::write_file_atomic(o.out / "history.csv", history_csv(spec, ev));
   io::write_file_atomic(o.out / "material.toml", material_toml(spec, mp, in.dataset_sha));
   const bool write_bed = spec.bed.enabled && o.write_best;

@@ -200,6 +200,42 @@ void print_dependence(const CalibrationResult& r, std::ostream& out) {
         << dep.str();
 }
 
+// The posterior (posterior_stage.hpp): each parameter's median and 95 % interval, the
+// combinations the data fix, and the emulators behind them.
+void print_posterior(const CalibrationResult& r, std::ostream& out) {
+  const PosteriorSection& p = r.posterior;
+  if (!p.present) return;
+  if (!p.ran) {
+    out << "  posterior: not computed: " << p.message << "\n";
+    return;
+  }
+  std::string em;
+  for (const auto& e : p.emulators)
+    em += (em.empty() ? "" : ", ") + e.target + " " + fmt4(e.predicted_r2) + " (" + std::to_string(e.points) + " points)";
+  char head[200];
+  std::snprintf(head, sizeof head, "%d samples, R-hat %.3g, %d evaluations added where it was uncertain", p.samples, p.max_r_hat,
+                p.added_evaluations);
+  out << "\n  posterior (uniform prior on the ranges; " << head << "; emulators' predicted R2: " << em << "):\n";
+  out << "  parameter           median      95 % interval\n";
+  for (const auto& q : p.parameters) {
+    char line[240];
+    std::snprintf(line, sizeof line, "  %-19s %-11.4g %.3g .. %.3g %s%s\n", q.name.c_str(), q.median, q.lower95, q.upper95,
+                  q.units.c_str(),
+                  q.not_identified ? "   not identified by these targets (the interval spans most of the range)" : "");
+    out << line;
+  }
+  std::string fixed;
+  for (const auto& d : p.directions)
+    if (!d.not_identified) fixed += "\n    " + d.text;
+  if (!fixed.empty()) out << "  what the data fix (95 %, combinations of ln parameters, best known first):" << fixed << "\n";
+  bool any_unidentified = false;
+  for (const auto& q : p.parameters) any_unidentified |= q.not_identified;
+  if (any_unidentified)
+    out << "  a parameter the targets do not fix needs other knowledge: a bed test, a value measured otherwise, or a target "
+           "that sees it (the curves' stiffness and energy, bpmcal data stats)\n";
+  if (!p.message.empty()) out << "  note: " << p.message << "\n";
+}
+
 void print_notes(const CalibrationResult& r, std::ostream& out) {
   for (const auto& p : r.parameters)
     if (p.active && !p.at_range_end.empty())
@@ -261,6 +297,7 @@ void print_full_report(const CalibrationResult& r, std::ostream& out) {
   print_standard_error_source(r.refinement, out);
   print_rocks_needed(r, out);
   print_dependence(r, out);
+  print_posterior(r, out);
   print_notes(r, out);
 }
 

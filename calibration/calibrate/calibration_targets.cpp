@@ -256,6 +256,8 @@ TargetEvaluation evaluate_targets(const StrengthSample& m, const StrengthSample&
         sse = s.curve.shape[1].mean_se;
         break;
     }
+    row.measured_se = mse;
+    row.achieved_se = sse;
     if (std::isfinite(row.achieved) && std::isfinite(row.measured)) {
       if (target_is_distance(w.kind)) {
         row.residual = row.achieved;

@@ -97,6 +97,9 @@ struct TargetRow {
   double measured = kNaN, achieved = kNaN;
   double residual = kNaN;  // relative (or the distance itself)
   double se = kNaN;        // standard error of the residual
+  // The two parts of se, in the target's units: the measured statistic's sampling error and the
+  // simulated one's (from the evaluation's own rocks); the emulator models the second as noise.
+  double measured_se = kNaN, achieved_se = kNaN;
 };
 
 struct TargetEvaluation {

@@ -8,22 +8,22 @@
 #include <stdexcept>
 #include <thread>
 
+#include <nlohmann/json.hpp>
+
 #include "calibration/util/number_text.hpp"
 
 namespace bpmcal::calib {
 
 namespace {
 
+// The achieved targets as the store keeps them beside each evaluation (15 significant digits,
+// number_text.hpp; null for a target that could not be computed).
 std::string targets_json(const TargetEvaluation& t) {
-  std::ostringstream os;
-  os << "{";
-  for (std::size_t i = 0; i < t.rows.size(); ++i) {
-    const auto& r = t.rows[i];
-    os << (i ? ", " : "") << "\"" << target_name(r.kind) << "\": "
-       << (std::isfinite(r.achieved) ? format_number(r.achieved) : std::string("null"));
-  }
-  os << "}";
-  return os.str();
+  nlohmann::ordered_json o = nlohmann::ordered_json::object();
+  for (const auto& r : t.rows)
+    o[target_name(r.kind)] = std::isfinite(r.achieved) ? nlohmann::ordered_json(*parse_number(format_number(r.achieved)))
+                                                       : nlohmann::ordered_json(nullptr);
+  return o.dump();
 }
 
 }  // namespace

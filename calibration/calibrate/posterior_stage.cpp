@@ -1,0 +1,167 @@
+#include "calibration/calibrate/posterior_stage.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <memory>
+
+#include "calibration/calibrate/gp_emulator.hpp"
+#include "calibration/calibrate/posterior_sampler.hpp"
+#include "calibration/calibrate/sequential_design.hpp"
+
+namespace bpmcal::calib {
+
+namespace {
+
+// One relative target's evaluations as emulator data: ln(achieved) with the variance of ln its
+// own rocks give ((se / value)^2, first order), and the measured ln value with its error.
+struct TargetData {
+  std::size_t row = 0;  // index into TargetEvaluation::rows
+  std::string name;
+  GpData data;
+  double measured_ln = 0.0, measured_se_ln = 0.0;
+  double batch_variance = 0.0;  // the median per-point variance: the shared rocks' error
+};
+
+std::vector<TargetData> collect(const std::vector<EvaluationResult>& history, const CalibrationSpec& spec) {
+  const std::size_t d = spec.free_parameters().size();
+  std::vector<TargetData> out;
+  for (std::size_t k = 0; k < spec.targets.size(); ++k) {
+    if (target_is_distance(spec.targets[k].kind)) continue;
+    TargetData t;
+    t.row = k;
+    t.name = target_name(spec.targets[k].kind);
+    std::vector<std::vector<double>> u;
+    std::vector<double> y, v;
+    double measured = kNaN, measured_se = kNaN;
+    for (const auto& e : history) {
+      if (k >= e.targets.rows.size() || e.coded.size() != d) continue;
+      const TargetRow& r = e.targets.rows[k];
+      measured = r.measured;
+      measured_se = r.measured_se;
+      if (!(r.achieved > 0.0) || !std::isfinite(r.achieved) || !(r.achieved_se > 0.0)) continue;
+      u.push_back(e.coded);
+      y.push_back(std::log(r.achieved));
+      v.push_back((r.achieved_se / r.achieved) * (r.achieved_se / r.achieved));
+    }
+    if (!(measured > 0.0) || !(measured_se > 0.0) || u.size() < 2 * d + 2) continue;
+    t.measured_ln = std::log(measured);
+    t.measured_se_ln = measured_se / measured;
+    t.data.u.resize(static_cast<Eigen::Index>(u.size()), static_cast<Eigen::Index>(d));
+    t.data.y.resize(static_cast<Eigen::Index>(u.size()));
+    t.data.noise_variance.resize(static_cast<Eigen::Index>(u.size()));
+    for (std::size_t i = 0; i < u.size(); ++i) {
+      for (std::size_t j = 0; j < d; ++j) t.data.u(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(j)) = u[i][j];
+      t.data.y(static_cast<Eigen::Index>(i)) = y[i];
+      t.data.noise_variance(static_cast<Eigen::Index>(i)) = v[i];
+    }
+    std::vector<double> sorted = v;
+    std::nth_element(sorted.begin(), sorted.begin() + static_cast<long>(sorted.size() / 2), sorted.end());
+    t.batch_variance = sorted[sorted.size() / 2];
+    out.push_back(std::move(t));
+  }
+  return out;
+}
+
+struct Emulated {
+  std::vector<std::unique_ptr<GpEmulator>> emulators;
+  std::vector<TargetModel> models;
+  std::vector<EmulatorFit> fits;
+};
+
+Emulated emulate(const std::vector<TargetData>& targets) {
+  Emulated e;
+  for (const auto& t : targets) {
+    e.emulators.push_back(std::make_unique<GpEmulator>(fit_gp_emulator(t.data, GpOptions{})));
+    const GpEmulator& g = *e.emulators.back();
+    EmulatorFit f{t.name, static_cast<int>(t.data.y.size()), kNaN, g.ok(), g.message()};
+    if (g.ok()) f.predicted_r2 = g.leave_one_out().predicted_r2;
+    e.fits.push_back(f);
+    if (!g.ok()) continue;
+    const double batch = t.batch_variance;
+    e.models.push_back({&g, t.measured_ln, t.measured_se_ln, [batch](const Eigen::VectorXd&) { return batch; }});
+  }
+  return e;
+}
+
+// Adds `points` evaluations where the posterior-weighted emulator variance is largest.
+int design_round(Evaluator& ev, const std::vector<TargetData>& targets, const Emulated& em, const PosteriorSamples& s,
+                 int points, std::uint64_t seed) {
+  const Eigen::MatrixXd& existing = targets.front().data.u;
+  Eigen::VectorXd planned(static_cast<Eigen::Index>(em.models.size()));
+  std::size_t m = 0;
+  for (std::size_t k = 0; k < targets.size(); ++k)
+    if (em.fits[k].ok) planned(static_cast<Eigen::Index>(m++)) = targets[k].batch_variance;
+  SequentialDesignOptions o;
+  o.points = points;
+  o.seed = seed;
+  const SequentialDesign next = next_evaluations(em.models, s.u, existing, planned, o);
+  for (Eigen::Index i = 0; i < next.points.rows(); ++i) {
+    std::vector<double> coded(static_cast<std::size_t>(next.points.cols()));
+    for (Eigen::Index j = 0; j < next.points.cols(); ++j) coded[static_cast<std::size_t>(j)] = next.points(i, j);
+    ev.evaluate(coded, "posterior design");
+  }
+  return static_cast<int>(next.points.rows());
+}
+
+SamplerOptions sampler_options(int d, std::uint64_t seed, bool final_run) {
+  SamplerOptions o;
+  o.walkers = std::max(24, 2 * d + 4);  // even and above the stretch move's 2 d + 2
+  o.burn_in = final_run ? 400 : 200;
+  o.steps = final_run ? 1200 : 400;
+  o.seed = seed;
+  o.find_mode = final_run;
+  return o;
+}
+
+}  // namespace
+
+PosteriorStageResult run_posterior(Evaluator& ev, const CalibrationSpec& spec, const PosteriorStageOptions& o) {
+  PosteriorStageResult r;
+  if (!o.enabled) {
+    r.message = "not asked for ([posterior] enabled = false)";
+    return r;
+  }
+  const auto free = spec.free_parameters();
+  const int d = static_cast<int>(free.size());
+  std::vector<TargetData> targets = collect(ev.history(), spec);
+  if (targets.empty()) {
+    r.message = "no relative target has enough evaluations with a standard error (" + std::to_string(2 * d + 2) + " needed)";
+    return r;
+  }
+  ev.add_budget(o.rounds * o.points_per_round);
+  ev.planned += o.rounds * o.points_per_round;
+  for (int round = 0; round < o.rounds; ++round) {
+    const Emulated em = emulate(targets);
+    if (em.models.empty()) break;
+    const PosteriorSamples s = sample_posterior(calibration_log_posterior(em.models), d, sampler_options(d, o.seed + 10 * round, false));
+    if (!s.ok) break;
+    r.added_evaluations += design_round(ev, targets, em, s, o.points_per_round, o.seed + 10 * round);
+    targets = collect(ev.history(), spec);
+  }
+  const Emulated em = emulate(targets);
+  r.emulators = em.fits;
+  if (em.models.empty()) {
+    r.message = "no emulator could be fitted: " + em.fits.front().message;
+    return r;
+  }
+  const PosteriorSamples s = sample_posterior(calibration_log_posterior(em.models), d, sampler_options(d, o.seed + 1000, true));
+  r.samples = static_cast<int>(s.u.rows());
+  r.acceptance_rate = s.acceptance_rate;
+  r.max_r_hat = s.r_hat.size() ? s.r_hat.maxCoeff() : kNaN;
+  if (!s.ok) {
+    r.message = "the sampler did not converge: " + s.message;
+    return r;
+  }
+  std::vector<doe::Factor> factors;
+  for (const auto* p : free) factors.push_back(p->factor);
+  r.summary = summarise_posterior(s.u, factors, SummaryOptions{});
+  r.information = target_information(em.models, s.mode);
+  for (std::size_t k = 0; k < targets.size(); ++k)
+    if (em.fits[k].ok) r.targets.push_back(targets[k].name);
+  r.ran = true;
+  if (r.max_r_hat > 1.1)
+    r.message = "R-hat " + std::to_string(r.max_r_hat) + " > 1.1: the chains disagree (a second mode?); read the intervals with care";
+  return r;
+}
+
+}  // namespace bpmcal::calib
