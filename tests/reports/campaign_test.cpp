@@ -356,7 +356,7 @@ TEST_CASE("campaign reader: stage 4's candidates are read and tabled, the chosen
   CHECK(html.find("<tr class=\"best\"><td class=\"num\">32</td><td>direct search</td><td class=\"num\">0.00285</td>") !=
         std::string::npos);
   // The fixture without stage 4 reads as before.
-  CHECK_FALSE(read_campaign(kFixture).validation_ran);
+  CHECK_FALSE(read_campaign(kFixture).validation.ran);
 }
 
 TEST_CASE("campaign reader: several models are read, each candidate's model column and the models table") {
@@ -459,5 +459,5 @@ TEST_CASE("campaign reader: the result as the minimum of the targets' planes, us
         std::string::npos);
   CHECK(note.find("through 74 evaluations") == std::string::npos);
   // Older campaigns have no surface.
-  CHECK_FALSE(read_campaign(kFixture).surface_present);
+  CHECK_FALSE(read_campaign(kFixture).validation.surface.present);
 }
