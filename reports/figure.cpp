@@ -404,140 +404,133 @@ void Figure::draw_legend(SvgWriter& w, const PlotFrame& f) const {
   w.close();
 }
 
-std::string Figure::svg(std::string_view id) const {
-  const PlotFrame f = frame();
-  const std::string sid(id);
-  SvgWriter w(width_, height_, {{"font-family", kFontFamily}, {"role", "img"},
-                                {"aria-labelledby", sid + "-title"}, {"class", "bpm-figure"}});
-  w.text("title", {{"id", sid + "-title"}}, title_);
-  w.open("defs");
-  w.open("clipPath", {{"id", sid + "-clip"}});
-  w.leaf("rect", {{"x", format_px(f.left)}, {"y", format_px(f.top)}, {"width", format_px(f.width)},
-                  {"height", format_px(f.height)}});
-  w.close();
-  w.close();
-  w.leaf("rect", {{"width", format_px(width_)}, {"height", format_px(height_)}, {"fill", "#ffffff"}});
+bool Figure::accepts(double x, double y) const {
+  return scale_accepts(x_axis_.scale, x) && scale_accepts(y_axis_.scale, y);
+}
 
-  const double bottom = f.top + f.height, right = f.left + f.width;
+void Figure::draw_grid(SvgWriter& w, const PlotFrame& f) const {
   // Grid at the major ticks (lighter at the minor ones of log axes).
-  {
-    PathData major, minor;
-    for (double v : f.x_ticks.values) major.move_to(f.x(v), f.top).line_to(f.x(v), bottom);
-    for (double v : f.y_ticks.values) major.move_to(f.left, f.y(v)).line_to(right, f.y(v));
-    for (double v : f.x_ticks.minor) minor.move_to(f.x(v), f.top).line_to(f.x(v), bottom);
-    for (double v : f.y_ticks.minor) minor.move_to(f.left, f.y(v)).line_to(right, f.y(v));
-    w.open("g", {{"class", "grid"}, {"fill", "none"}, {"stroke-width", "1"}});
-    if (!minor.empty()) w.leaf("path", {{"d", minor.str()}, {"stroke", "#f2f2f2"}});
-    if (!major.empty()) w.leaf("path", {{"d", major.str()}, {"stroke", kGrid}});
-    w.close();
-  }
+  const double bottom = f.top + f.height, right = f.left + f.width;
+  PathData major, minor;
+  for (double v : f.x_ticks.values) major.move_to(f.x(v), f.top).line_to(f.x(v), bottom);
+  for (double v : f.y_ticks.values) major.move_to(f.left, f.y(v)).line_to(right, f.y(v));
+  for (double v : f.x_ticks.minor) minor.move_to(f.x(v), f.top).line_to(f.x(v), bottom);
+  for (double v : f.y_ticks.minor) minor.move_to(f.left, f.y(v)).line_to(right, f.y(v));
+  w.open("g", {{"class", "grid"}, {"fill", "none"}, {"stroke-width", "1"}});
+  if (!minor.empty()) w.leaf("path", {{"d", minor.str()}, {"stroke", "#f2f2f2"}});
+  if (!major.empty()) w.leaf("path", {{"d", major.str()}, {"stroke", kGrid}});
+  w.close();
+}
 
-  w.open("g", {{"class", "data"}, {"clip-path", "url(#" + sid + "-clip)"}});
-  if (field_) draw_contour(w, f);
-  auto px_ok = [&](double x, double y) {
-    return scale_accepts(x_axis_.scale, x) && scale_accepts(y_axis_.scale, y);
+void Figure::draw_histogram(SvgWriter& w, const PlotFrame& f, const Series& s) const {
+  const double base = y_axis_.scale == ScaleKind::linear ? std::max(f.y.lo, 0.0) : f.y.lo;
+  w.open("g", {{"fill", s.style.colour}, {"fill-opacity", format_fixed(s.style.opacity, 3)},
+               {"stroke", "#ffffff"}, {"stroke-width", "0.8"}});
+  for (std::size_t i = 0; i + 1 < s.x.size() && i < s.y.size(); ++i) {
+    if (!accepts(s.x[i], s.y[i]) || !accepts(s.x[i + 1], base)) continue;
+    const double x0 = f.x(s.x[i]), x1 = f.x(s.x[i + 1]), y0 = f.y(base), y1 = f.y(s.y[i]);
+    w.leaf("rect", {{"x", format_px(x0)}, {"y", format_px(std::min(y0, y1))},
+                    {"width", format_px(x1 - x0)}, {"height", format_px(std::abs(y0 - y1))}});
+  }
+  w.close();
+}
+
+void Figure::draw_band(SvgWriter& w, const PlotFrame& f, const Series& s) const {
+  // Along lo(x), back along hi(x), closed.
+  PathData d;
+  bool first = true;
+  auto to = [&](double x, double y) {
+    if (first) d.move_to(f.x(x), f.y(y)); else d.line_to(f.x(x), f.y(y));
+    first = false;
   };
-  for (Kind layer : {Kind::histogram, Kind::band, Kind::line, Kind::steps, Kind::hline, Kind::vline,
-                     Kind::scatter}) {
+  const std::size_t n = std::min({s.x.size(), s.y.size(), s.y2.size()});
+  for (std::size_t i = 0; i < n; ++i) {
+    if (accepts(s.x[i], s.y[i])) to(s.x[i], s.y[i]);
+  }
+  for (std::size_t i = n; i-- > 0;) {
+    if (accepts(s.x[i], s.y2[i])) to(s.x[i], s.y2[i]);
+  }
+  if (d.empty()) return;
+  d.close();
+  w.leaf("path", {{"d", d.str()}, {"fill", s.style.colour},
+                  {"fill-opacity", format_fixed(s.style.opacity, 3)}, {"stroke", "none"}});
+}
+
+void Figure::draw_polyline(SvgWriter& w, const PlotFrame& f, const Series& s) const {
+  PathData d;
+  bool pen_down = false;
+  const std::size_t n = std::min(s.x.size(), s.y.size());
+  for (std::size_t i = 0; i < n; ++i) {
+    if (!accepts(s.x[i], s.y[i])) {
+      pen_down = false;  // a gap, not a jump across it
+      continue;
+    }
+    if (!pen_down) {
+      d.move_to(f.x(s.x[i]), f.y(s.y[i]));
+    } else if (s.kind == Kind::steps) {
+      d.line_to(f.x(s.x[i]), f.y(s.y[i - 1])).line_to(f.x(s.x[i]), f.y(s.y[i]));
+    } else {
+      d.line_to(f.x(s.x[i]), f.y(s.y[i]));
+    }
+    pen_down = true;
+  }
+  if (d.empty()) return;
+  auto a = stroke_attrs(s.style, s.style.colour);
+  a.emplace_back("d", d.str());
+  w.leaf("path", a);
+  if (s.style.marker == Marker::none) return;
+  for (std::size_t i = 0; i < n; ++i) {
+    if (accepts(s.x[i], s.y[i])) {
+      draw_marker(w, s.style.marker, f.x(s.x[i]), f.y(s.y[i]), s.style.marker_size_px, s.style.colour,
+                  s.style.hollow, s.style.opacity);
+    }
+  }
+}
+
+void Figure::draw_reference(SvgWriter& w, const PlotFrame& f, const Series& s) const {
+  const bool h = s.kind == Kind::hline;
+  const double v = h ? s.y.front() : s.x.front();
+  if (!scale_accepts(h ? y_axis_.scale : x_axis_.scale, v)) return;
+  PathData d;
+  if (h) d.move_to(f.left, f.y(v)).line_to(f.left + f.width, f.y(v));
+  else d.move_to(f.x(v), f.top).line_to(f.x(v), f.top + f.height);
+  auto a = stroke_attrs(s.style, s.style.colour);
+  a.emplace_back("d", d.str());
+  w.leaf("path", a);
+}
+
+void Figure::draw_data(SvgWriter& w, const PlotFrame& f, const std::string& clip_id) const {
+  w.open("g", {{"class", "data"}, {"clip-path", "url(#" + clip_id + ")"}});
+  if (field_) draw_contour(w, f);
+  for (Kind layer : {Kind::histogram, Kind::band, Kind::line, Kind::steps, Kind::hline, Kind::vline}) {
     for (const auto& s : series_) {
       if (s.kind != layer) continue;
       switch (s.kind) {
-        case Kind::histogram: {
-          const double base = y_axis_.scale == ScaleKind::linear ? std::max(f.y.lo, 0.0) : f.y.lo;
-          w.open("g", {{"fill", s.style.colour}, {"fill-opacity", format_fixed(s.style.opacity, 3)},
-                       {"stroke", "#ffffff"}, {"stroke-width", "0.8"}});
-          for (std::size_t i = 0; i + 1 < s.x.size() && i < s.y.size(); ++i) {
-            if (!px_ok(s.x[i], s.y[i]) || !px_ok(s.x[i + 1], base)) continue;
-            const double x0 = f.x(s.x[i]), x1 = f.x(s.x[i + 1]), y0 = f.y(base), y1 = f.y(s.y[i]);
-            w.leaf("rect", {{"x", format_px(x0)}, {"y", format_px(std::min(y0, y1))},
-                            {"width", format_px(x1 - x0)}, {"height", format_px(std::abs(y0 - y1))}});
-          }
-          w.close();
-          break;
-        }
-        case Kind::band: {
-          PathData d;
-          bool first = true;
-          const std::size_t n = std::min({s.x.size(), s.y.size(), s.y2.size()});
-          for (std::size_t i = 0; i < n; ++i) {
-            if (!px_ok(s.x[i], s.y[i])) continue;
-            if (first) d.move_to(f.x(s.x[i]), f.y(s.y[i])); else d.line_to(f.x(s.x[i]), f.y(s.y[i]));
-            first = false;
-          }
-          for (std::size_t i = n; i-- > 0;) {
-            if (!px_ok(s.x[i], s.y2[i])) continue;
-            if (first) d.move_to(f.x(s.x[i]), f.y(s.y2[i])); else d.line_to(f.x(s.x[i]), f.y(s.y2[i]));
-            first = false;
-          }
-          if (d.empty()) break;
-          d.close();
-          w.leaf("path", {{"d", d.str()}, {"fill", s.style.colour},
-                          {"fill-opacity", format_fixed(s.style.opacity, 3)}, {"stroke", "none"}});
-          break;
-        }
+        case Kind::histogram: draw_histogram(w, f, s); break;
+        case Kind::band: draw_band(w, f, s); break;
         case Kind::line:
-        case Kind::steps: {
-          PathData d;
-          bool pen_down = false;
-          const std::size_t n = std::min(s.x.size(), s.y.size());
-          for (std::size_t i = 0; i < n; ++i) {
-            if (!px_ok(s.x[i], s.y[i])) {
-              pen_down = false;  // a gap, not a jump across it
-              continue;
-            }
-            if (!pen_down) {
-              d.move_to(f.x(s.x[i]), f.y(s.y[i]));
-            } else if (s.kind == Kind::steps) {
-              d.line_to(f.x(s.x[i]), f.y(s.y[i - 1])).line_to(f.x(s.x[i]), f.y(s.y[i]));
-            } else {
-              d.line_to(f.x(s.x[i]), f.y(s.y[i]));
-            }
-            pen_down = true;
-          }
-          if (d.empty()) break;
-          auto a = stroke_attrs(s.style, s.style.colour);
-          a.emplace_back("d", d.str());
-          w.leaf("path", a);
-          if (s.style.marker != Marker::none) {
-            for (std::size_t i = 0; i < n; ++i) {
-              if (px_ok(s.x[i], s.y[i])) {
-                draw_marker(w, s.style.marker, f.x(s.x[i]), f.y(s.y[i]), s.style.marker_size_px,
-                            s.style.colour, s.style.hollow, s.style.opacity);
-              }
-            }
-          }
-          break;
-        }
+        case Kind::steps: draw_polyline(w, f, s); break;
         case Kind::hline:
-        case Kind::vline: {
-          const bool h = s.kind == Kind::hline;
-          const double v = h ? s.y.front() : s.x.front();
-          if (!scale_accepts(h ? y_axis_.scale : x_axis_.scale, v)) break;
-          PathData d;
-          if (h) d.move_to(f.left, f.y(v)).line_to(right, f.y(v));
-          else d.move_to(f.x(v), f.top).line_to(f.x(v), bottom);
-          auto a = stroke_attrs(s.style, s.style.colour);
-          a.emplace_back("d", d.str());
-          w.leaf("path", a);
-          break;
-        }
-        case Kind::scatter:
-          break;  // drawn unclipped below
+        case Kind::vline: draw_reference(w, f, s); break;
+        case Kind::scatter: break;  // drawn unclipped, by draw_scatter
       }
     }
   }
   w.close();
+}
+
+void Figure::draw_scatter(SvgWriter& w, const PlotFrame& f) const {
   // Scatter markers are not clipped, so that a point on the edge of the axis range shows whole;
   // points whose centre lies outside the plot area are left out instead.
+  const double eps = 0.01;
   auto inside = [&](double px, double py) {
-    const double eps = 0.01;
-    return px >= f.left - eps && px <= right + eps && py >= f.top - eps && py <= bottom + eps;
+    return px >= f.left - eps && px <= f.left + f.width + eps && py >= f.top - eps && py <= f.top + f.height + eps;
   };
   for (const auto& s : series_) {
     if (s.kind != Kind::scatter) continue;
     w.open("g", {{"class", "scatter"}});
     for (std::size_t i = 0; i < std::min(s.x.size(), s.y.size()); ++i) {
-      if (!px_ok(s.x[i], s.y[i])) continue;
+      if (!accepts(s.x[i], s.y[i])) continue;
       const double px = f.x(s.x[i]), py = f.y(s.y[i]);
       if (!inside(px, py)) continue;
       draw_marker(w, s.style.marker, px, py, s.style.marker_size_px, s.style.colour, s.style.hollow,
@@ -546,17 +539,20 @@ std::string Figure::svg(std::string_view id) const {
     w.close();
   }
   for (const auto& n : notes_) {
-    if (!px_ok(n.x, n.y)) continue;
+    if (!accepts(n.x, n.y)) continue;
     w.text("text", {{"x", format_px(f.x(n.x) + 6)}, {"y", format_px(f.y(n.y) - 6)},
                     {"font-size", format_px(kTickFontPx)}, {"fill", kInk}},
            n.text);
   }
+}
 
-  // Axes: frame, ticks, tick labels, axis titles.
+void Figure::draw_axes(SvgWriter& w, const PlotFrame& f) const {
+  // Frame (the plot area, marked for the rendering tests), ticks, tick labels, axis titles.
+  const double bottom = f.top + f.height;
   w.open("g", {{"class", "axes"}, {"fill", kMuted}, {"font-size", format_px(kTickFontPx)}});
-  w.leaf("rect", {{"x", format_px(f.left)}, {"y", format_px(f.top)}, {"width", format_px(f.width)},
-                  {"height", format_px(f.height)}, {"fill", "none"}, {"stroke", kInk},
-                  {"stroke-width", "1"}});
+  w.leaf("rect", {{"class", "plot-area"}, {"x", format_px(f.left)}, {"y", format_px(f.top)},
+                  {"width", format_px(f.width)}, {"height", format_px(f.height)}, {"fill", "none"},
+                  {"stroke", kInk}, {"stroke-width", "1"}});
   PathData ticks;
   for (double v : f.x_ticks.values) ticks.move_to(f.x(v), bottom).line_to(f.x(v), bottom + 5);
   for (double v : f.y_ticks.values) ticks.move_to(f.left - 5, f.y(v)).line_to(f.left, f.y(v));
@@ -586,6 +582,25 @@ std::string Figure::svg(std::string_view id) const {
            y_axis_.label);
   }
   w.close();
+}
+
+std::string Figure::svg(std::string_view id) const {
+  const PlotFrame f = frame();
+  const std::string sid(id);
+  SvgWriter w(width_, height_, {{"font-family", kFontFamily}, {"role", "img"},
+                                {"aria-labelledby", sid + "-title"}, {"class", "bpm-figure"}});
+  w.text("title", {{"id", sid + "-title"}}, title_);
+  w.open("defs");
+  w.open("clipPath", {{"id", sid + "-clip"}});
+  w.leaf("rect", {{"x", format_px(f.left)}, {"y", format_px(f.top)}, {"width", format_px(f.width)},
+                  {"height", format_px(f.height)}});
+  w.close();
+  w.close();
+  w.leaf("rect", {{"width", format_px(width_)}, {"height", format_px(height_)}, {"fill", "#ffffff"}});
+  draw_grid(w, f);
+  draw_data(w, f, sid + "-clip");
+  draw_scatter(w, f);
+  draw_axes(w, f);
   if (!title_.empty()) {
     w.text("text", {{"x", format_px(f.left + f.width / 2)}, {"y", "24"}, {"text-anchor", "middle"},
                     {"font-size", format_px(kTitleFontPx)}, {"font-weight", "bold"}, {"fill", kInk}},

@@ -97,6 +97,16 @@ private:
 
   Figure& add(Kind kind, std::string label, std::vector<double> x, std::vector<double> y,
               std::vector<double> y2, Style style);
+  // The parts of svg(), in drawing order.
+  bool accepts(double x, double y) const;  // both values in their axes' domains
+  void draw_grid(SvgWriter& w, const PlotFrame& f) const;
+  void draw_data(SvgWriter& w, const PlotFrame& f, const std::string& clip_id) const;
+  void draw_histogram(SvgWriter& w, const PlotFrame& f, const Series& s) const;
+  void draw_band(SvgWriter& w, const PlotFrame& f, const Series& s) const;
+  void draw_polyline(SvgWriter& w, const PlotFrame& f, const Series& s) const;  // line and steps
+  void draw_reference(SvgWriter& w, const PlotFrame& f, const Series& s) const;  // hline, vline
+  void draw_scatter(SvgWriter& w, const PlotFrame& f) const;  // markers and annotations, unclipped
+  void draw_axes(SvgWriter& w, const PlotFrame& f) const;
   void draw_contour(SvgWriter& w, const PlotFrame& f) const;
   void draw_legend(SvgWriter& w, const PlotFrame& f) const;
   LegendPosition place_legend(const PlotFrame& f, double box_w, double box_h) const;
