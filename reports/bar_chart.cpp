@@ -17,6 +17,12 @@ struct BarChart::Layout {
   Ticks ticks;
 };
 
+namespace {
+
+std::string value_text(double v) { return format_significant(v, 3); }
+
+}  // namespace
+
 BarChart::BarChart(std::string title, std::string value_label)
     : title_(std::move(title)), value_label_(std::move(value_label)) {}
 
@@ -52,10 +58,19 @@ BarChart::Layout BarChart::layout() const {
   for (const auto& b : bars_) label_w = std::max(label_w, text_width_px(b.category, kTickFontPx));
   l.left = std::max(48.0, 14.0 + label_w);
   l.top = top + ref_room;
-  const double value_room = 44.0;  // the printed value right of the longest bar
+  // The printed value right of the longest bar: room for the widest one, so that no value runs
+  // off the chart or back over its bar.
+  double value_room = 30.0;
+  for (const auto& b : bars_) value_room = std::max(value_room, 8.0 + text_width_px(value_text(b.value), kTickFontPx));
   l.plot_w = width_ - l.left - 18.0 - value_room;
   l.plot_h = l.height - l.top - bottom;
   l.row = l.plot_h / n;
+  // Rows no lower than a value label, or the labels of neighbouring bars would run into each other.
+  if (l.row < kTickFontPx + 4) {
+    l.row = kTickFontPx + 4;
+    l.plot_h = l.row * n;
+    l.height = l.top + l.plot_h + bottom;
+  }
   double lo = 0.0, hi = 0.0;
   for (const auto& b : bars_) {
     lo = std::min(lo, b.value);
@@ -77,6 +92,70 @@ double BarChart::bar_centre_px(std::size_t k) const {
   return l.top + l.row * (static_cast<double>(k) + 0.5);
 }
 
+void BarChart::draw_bars(SvgWriter& w, const Layout& l, double zero) const {
+  std::vector<double> ref_px;
+  for (const auto& r : refs_) ref_px.push_back(l.x(r.value));
+  w.open("g", {{"class", "bars"}, {"font-size", format_px(kTickFontPx)}});
+  for (std::size_t k = 0; k < bars_.size(); ++k) {
+    const Bar& b = bars_[k];
+    const double cy = l.top + l.row * (static_cast<double>(k) + 0.5);
+    const double h = std::min(18.0, 0.7 * l.row);
+    const double xv = l.x(b.value);
+    w.leaf("rect", {{"x", format_px(std::min(zero, xv))}, {"y", format_px(cy - h / 2)},
+                    {"width", format_px(std::abs(xv - zero))}, {"height", format_px(h)},
+                    {"fill", b.colour}});
+    w.text("text", {{"x", format_px(l.left - 8)}, {"y", format_px(cy)}, {"dy", "0.35em"},
+                    {"text-anchor", "end"}, {"fill", kInk}},
+           b.category);
+    // The value beyond the bar's end, clear of it by 4 px; a negative bar's value to its left,
+    // unless that would run into the category labels, then right of the zero line. A reference
+    // line through the label pushes it past the line, so that the dashes do not strike it out.
+    const bool neg = b.value < 0;
+    const std::string v = value_text(b.value);
+    const double tw = text_width_px(v, kTickFontPx);
+    const bool to_left = neg && xv - 4 - tw >= l.left;
+    double x = to_left ? xv - 4 : (neg ? zero + 4 : xv + 4);
+    for (bool moved = true; moved;) {
+      moved = false;
+      for (double r : ref_px) {
+        const double a = to_left ? x - tw : x, e = to_left ? x : x + tw;
+        if (r < a - 2 || r > e + 2) continue;
+        x = to_left ? r - 4 : r + 4;
+        moved = true;
+      }
+    }
+    w.text("text", {{"x", format_px(x)}, {"y", format_px(cy)}, {"dy", "0.35em"},
+                    {"text-anchor", to_left ? "end" : "start"}, {"fill", kMuted}},
+           v);
+  }
+  w.close();
+}
+
+void BarChart::draw_references(SvgWriter& w, const Layout& l) const {
+  // Labels alternate sides of their lines (first to the left, then to the right, ...), so two
+  // close lines such as Lenth's ME and SME keep readable labels; a label that would leave the
+  // chart goes to the other side.
+  const double bottom = l.top + l.plot_h;
+  bool left_side = true;
+  for (const auto& r : refs_) {
+    const double x = l.x(r.value);
+    PathData d;
+    d.move_to(x, l.top - 4).line_to(x, bottom);
+    w.leaf("path", {{"d", d.str()}, {"fill", "none"}, {"stroke", r.style.colour},
+                    {"stroke-width", format_px(r.style.line_width_px)}, {"stroke-dasharray", r.style.dash}});
+    const std::string text = r.label + " = " + value_text(r.value);
+    const double tw = text_width_px(text, kTickFontPx);
+    bool left = left_side;
+    if (left && x - 3 - tw < 2) left = false;
+    if (!left && x + 3 + tw > l.width - 2 && x - 3 - tw >= 2) left = true;
+    w.text("text", {{"x", format_px(left ? x - 3 : x + 3)}, {"y", format_px(l.top - 7)},
+                    {"text-anchor", left ? "end" : "start"}, {"font-size", format_px(kTickFontPx)},
+                    {"fill", r.style.colour}},
+           text);
+    left_side = !left;
+  }
+}
+
 std::string BarChart::svg(std::string_view id) const {
   const Layout l = layout();
   const std::string sid(id);
@@ -90,42 +169,10 @@ std::string BarChart::svg(std::string_view id) const {
   w.leaf("path", {{"d", grid.str()}, {"stroke", kGrid}, {"stroke-width", "1"}, {"fill", "none"}});
 
   const double zero = l.x(0.0);
-  w.open("g", {{"class", "bars"}, {"font-size", format_px(kTickFontPx)}});
-  for (std::size_t k = 0; k < bars_.size(); ++k) {
-    const Bar& b = bars_[k];
-    const double cy = l.top + l.row * (static_cast<double>(k) + 0.5);
-    const double h = std::min(18.0, 0.7 * l.row);
-    const double xv = l.x(b.value);
-    w.leaf("rect", {{"x", format_px(std::min(zero, xv))}, {"y", format_px(cy - h / 2)},
-                    {"width", format_px(std::abs(xv - zero))}, {"height", format_px(h)},
-                    {"fill", b.colour}});
-    w.text("text", {{"x", format_px(l.left - 8)}, {"y", format_px(cy)}, {"dy", "0.35em"},
-                    {"text-anchor", "end"}, {"fill", kInk}},
-           b.category);
-    const bool neg = b.value < 0;
-    w.text("text", {{"x", format_px(xv + (neg ? -4 : 4))}, {"y", format_px(cy)}, {"dy", "0.35em"},
-                    {"text-anchor", neg ? "end" : "start"}, {"fill", kMuted}},
-           format_significant(b.value, 3));
-  }
-  w.close();
-
-  // Labels alternate sides of their lines (first to the left, then to the right, ...), so two
-  // close lines such as Lenth's ME and SME keep readable labels.
-  bool left_side = true;
-  for (const auto& r : refs_) {
-    const double x = l.x(r.value);
-    PathData d;
-    d.move_to(x, l.top - 4).line_to(x, bottom);
-    std::vector<Attr> a = {{"d", d.str()}, {"fill", "none"}, {"stroke", r.style.colour},
-                           {"stroke-width", format_px(r.style.line_width_px)},
-                           {"stroke-dasharray", r.style.dash}};
-    w.leaf("path", a);
-    w.text("text", {{"x", format_px(left_side ? x - 3 : x + 3)}, {"y", format_px(l.top - 7)},
-                    {"text-anchor", left_side ? "end" : "start"}, {"font-size", format_px(kTickFontPx)},
-                    {"fill", r.style.colour}},
-           r.label + " = " + format_significant(r.value, 3));
-    left_side = !left_side;
-  }
+  draw_bars(w, l, zero);
+  draw_references(w, l);
+  w.leaf("rect", {{"class", "plot-area"}, {"x", format_px(l.left)}, {"y", format_px(l.top)}, {"width", format_px(l.plot_w)},
+                  {"height", format_px(l.plot_h)}, {"fill", "none"}, {"stroke", "none"}});
 
   w.open("g", {{"class", "axes"}, {"fill", kMuted}, {"font-size", format_px(kTickFontPx)}});
   PathData axis;

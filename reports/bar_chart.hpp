@@ -40,6 +40,8 @@ private:
   };
   struct Layout;
   Layout layout() const;
+  void draw_bars(SvgWriter& w, const Layout& l, double zero_px) const;
+  void draw_references(SvgWriter& w, const Layout& l) const;
 
   std::string title_, value_label_;
   double width_ = 640, height_ = 0;  // height 0: 26 px per bar plus the margins

@@ -62,6 +62,18 @@
         if (texts[i].closest('.bars') && intersect(boxes[i], rb, 0.5)) found.push(texts[i].textContent + ' | bar');
       }
     }
+    // Reference lines of bar charts (dashed, outside the clipped data layer) struck through a
+    // label: a vertical line inside a text box's width and height.
+    for (const line of svg.querySelectorAll('path[stroke-dasharray]')) {
+      if (line.closest('.data') || line.closest('.legend')) continue;
+      const rl = line.getBoundingClientRect();
+      if (rl.width > 1) continue;
+      for (let i = 0; i < texts.length; ++i) {
+        const b = boxes[i];
+        if (rl.left > b.left + 0.5 && rl.left < b.right - 0.5 && rl.top < b.bottom - 0.5 && rl.bottom > b.top + 0.5)
+          found.push(texts[i].textContent + ' | reference line');
+      }
+    }
     return found;
   }
 
