@@ -83,8 +83,14 @@ Grid2D surface_grid(const SurfaceAxes& a, F&& field) {
   return g;
 }
 
-void add_evaluated_points(Figure& f, const CampaignView& c, const SurfaceAxes& a) {
-  if (!c.history_has_parameters()) return;
+// Every evaluation projected onto the two axes (circles) and the calibrated point (star); false
+// when the history does not carry the parameters (only the star is drawn).
+bool add_evaluated_points(Figure& f, const CampaignView& c, const SurfaceAxes& a) {
+  const auto star = [&] { f.scatter("calibrated", {a.x->value}, {a.y->value}, {.colour = kBest, .marker = Marker::star, .marker_size_px = 8}); };
+  if (!c.history_has_parameters()) {
+    star();
+    return false;
+  }
   std::size_t jx = 0, jy = 0;
   for (std::size_t j = 0; j < c.parameters.size(); ++j) {
     if (&c.parameters[j] == a.x) jx = j;
@@ -98,7 +104,8 @@ void add_evaluated_points(Figure& f, const CampaignView& c, const SurfaceAxes& a
   }
   f.scatter("evaluations (" + std::to_string(xs.size()) + ")", xs, ys,
             {.colour = kInk, .marker_size_px = 3.4, .opacity = 0.9, .hollow = true});
-  f.scatter("calibrated", {a.x->value}, {a.y->value}, {.colour = kBest, .marker = Marker::star, .marker_size_px = 8});
+  star();
+  return !xs.empty();
 }
 
 const CampaignTarget* target_named(const CampaignView& c, const std::string& n) {
@@ -189,25 +196,76 @@ Figure convergence_figure(const CampaignView& c) {
   return f.size(760, 420);
 }
 
-std::optional<Figure> objective_surface_figure(const CampaignView& c) {
+namespace {
+
+// Below this predicted R² a surrogate does not predict: its surface would show the fit's noise,
+// not the targets' trend. The default of the calibration's adequacy rule, fitting.min_r2 (the
+// result does not record the value a spec set).
+constexpr double kMinPredictedR2 = 0.5;
+
+std::string r2_text(const SurrogateView& s) {
+  return "R²_pred " + fmt(s.r2_pred, 3) + " (" + std::to_string(s.points) + " points)";
+}
+
+// Why a surrogate's surface would show nothing; "" when it shows something.
+std::string surrogate_left_out(const SurrogateView& s) {
+  bool varies = false;
+  for (const auto& t : s.terms) {
+    for (int p : t.powers) varies = varies || (p > 0 && t.coef != 0);
+  }
+  if (!varies) return "the surrogate does not predict: a constant, " + r2_text(s);
+  if (!(s.r2_pred >= kMinPredictedR2)) return "the surrogate does not predict: " + r2_text(s) + ", below " + fmt(kMinPredictedR2, 2);
+  return "";
+}
+
+// A grid whose values span less than a millionth of their size (or nothing) paints one colour.
+std::string flat_grid(const Grid2D& g, const std::string& unit) {
+  if (!g.valid()) return "the surface has values that are not finite";
+  if (!g.nearly_constant()) return "";
+  return "the surface is flat: " + fmt(g.z.front(), 4) + " " + unit + " over the whole range";
+}
+
+SurfaceFigure left_out(std::string target, const std::string& title, const std::string& why) {
+  return {std::move(target), std::nullopt, title + ": " + why + " — figure left out."};
+}
+
+}  // namespace
+
+SurfaceFigure objective_surface(const CampaignView& c) {
+  const std::string title = "Surrogate objective";
   const auto a = surface_axes(c);
-  if (!a) return std::nullopt;
+  if (!a) return left_out("objective", title, "fewer than two active parameters");
+  for (const auto& t : c.targets) {
+    const SurrogateView* s = nullptr;
+    for (const auto& m : c.fitting.surrogates) s = m.target == t.name ? &m : s;
+    if (!s) return left_out("objective", title, "the target " + t.name + " has no surrogate");
+    const std::string why = surrogate_left_out(*s);
+    if (!why.empty()) return left_out("objective", title, "it is computed from the targets' surrogates, and for " + t.name + " " + why);
+  }
   const Grid2D g = surface_grid(*a, [&](const std::vector<double>& u) {
     return std::log10(std::max(surrogate_objective(c, u), 1e-12));
   });
-  if (!g.valid()) return std::nullopt;
+  if (const std::string why = flat_grid(g, "(log10)"); !why.empty()) return left_out("objective", title, why);
   Figure f("Surrogate objective over " + a->x->name + " and " + a->y->name, {axis_label(*a->x), axis_scale(*a->x)},
            {axis_label(*a->y), axis_scale(*a->y)});
   f.contour(g, {.levels = 10, .colour_label = "log10 objective (–)"});
-  add_evaluated_points(f, c, *a);
-  return f.size(640, 480);
+  const bool points = add_evaluated_points(f, c, *a);
+  std::string cap = "The objective Σ w r² predicted by the surrogates (log10)";
+  cap += points ? ", with every evaluation projected onto these two parameters (circles) and the calibrated point (star)."
+                : " and the calibrated point (star).";
+  return {"objective", f.size(640, 480), cap};
 }
 
-std::vector<Figure> target_surface_figures(const CampaignView& c) {
-  std::vector<Figure> figs;
+std::vector<SurfaceFigure> target_surfaces(const CampaignView& c) {
+  std::vector<SurfaceFigure> figs;
   const auto a = surface_axes(c);
   if (!a) return figs;
   for (const auto& s : c.fitting.surrogates) {
+    const std::string title = "Surrogate of " + s.target;
+    if (const std::string why = surrogate_left_out(s); !why.empty()) {
+      figs.push_back(left_out(s.target, title, why));
+      continue;
+    }
     const CampaignTarget* t = target_named(c, s.target);
     const DisplayUnit du = target_display_unit(s.target, t ? t->units : "-");
     const bool direct = is_distance_target(s.target);
@@ -215,21 +273,32 @@ std::vector<Figure> target_surface_figures(const CampaignView& c) {
       const double p = s.predict(u);
       return direct ? p : std::exp(p) * du.factor;
     });
-    if (!g.valid()) continue;
-    Figure f("Surrogate of " + s.target, {axis_label(*a->x), axis_scale(*a->x)}, {axis_label(*a->y), axis_scale(*a->y)});
+    if (const std::string why = flat_grid(g, du.unit); !why.empty()) {
+      figs.push_back(left_out(s.target, title, why));
+      continue;
+    }
+    Figure f(title, {axis_label(*a->x), axis_scale(*a->x)}, {axis_label(*a->y), axis_scale(*a->y)});
     f.contour(g, {.levels = 8, .colour_label = s.target + " (" + du.unit + ")"});
+    std::string cap = title + " (" + r2_text(s) + ") and the calibrated point (star)";
     if (t && !direct && std::isfinite(t->measured)) {
       // The measured value as an iso-line: where the surrogate hits the target.
       const double level = t->measured * du.factor;
+      const auto segments = contour_segments(g, level);
       bool first = true;
-      for (const auto& seg : contour_segments(g, level)) {
+      for (const auto& seg : segments) {
         f.line(first ? "measured " + fmt(level, 4) + " " + du.unit : std::string(), {seg.a.x, seg.b.x}, {seg.a.y, seg.b.y},
                {.colour = "#ff3b30", .line_width_px = 2.4});
         first = false;
       }
+      const auto [lo, hi] = std::minmax_element(g.z.begin(), g.z.end());
+      cap += segments.empty() ? "; the measured value " + fmt(level, 4) + " " + du.unit + " lies outside the predicted range " +
+                                    fmt(*lo, 4) + " to " + fmt(*hi, 4) + " " + du.unit + ", so no line marks it."
+                              : "; the red line is where the prediction equals the measured value, " + fmt(level, 4) + " " + du.unit + ".";
+    } else {
+      cap += ".";
     }
     f.scatter("calibrated", {a->x->value}, {a->y->value}, {.colour = kBest, .marker = Marker::star, .marker_size_px = 8});
-    figs.push_back(f.size(560, 430));
+    figs.push_back({s.target, f.size(560, 430), cap});
   }
   return figs;
 }
@@ -355,6 +424,42 @@ void add_campaign_overview(HtmlReport& r, const CampaignView& c, const std::stri
   r.table(tt);
 }
 
+namespace {
+
+// The surfaces that show something, and a sentence for each left out.
+void add_response_surfaces(HtmlReport& r, const CampaignView& c) {
+  if (c.fitting.surrogates.empty() || c.fitting.active.size() < 2) return;
+  r.section("Response surfaces");
+  std::string fits;
+  for (const auto& s : c.fitting.surrogates) {
+    fits += (fits.empty() ? "" : "; ") + s.target + ": R² = " + fmt(s.r2, 3) + ", predicted R² = " + fmt(s.r2_pred, 3) +
+            " (" + std::to_string(s.points) + " points" + (s.order.empty() ? "" : ", " + s.order) + ")";
+  }
+  r.paragraph("Surrogates of the targets (of their logarithms, except the distances; quadratic, linear or constant, "
+              "as each fit allowed) fitted by the search, over the first two active parameters " + c.fitting.active[0] + " and " + c.fitting.active[1] + held_text(c) +
+              ". Fits: " + fits + ". A surface is drawn only where its surrogate predicts (predicted R² at least " +
+              fmt(kMinPredictedR2, 2) + ", the default of the calibration's fitting.min_r2) and varies over the range.");
+  std::vector<SurfaceFigure> all = {objective_surface(c)};
+  for (auto& t : target_surfaces(c)) all.push_back(std::move(t));
+  std::string left;
+  std::vector<const Plot*> ptrs;
+  std::vector<std::string> caps;
+  for (const auto& s : all) {
+    if (!s.figure) {
+      left += (left.empty() ? "" : " ") + s.caption;
+    } else if (s.target == "objective") {
+      r.figure(*s.figure, s.caption);
+    } else {
+      ptrs.push_back(&*s.figure);
+      caps.push_back(s.caption);
+    }
+  }
+  if (!left.empty()) r.note(left, "info");
+  if (!ptrs.empty()) r.figures(ptrs, caps);
+}
+
+}  // namespace
+
 void add_campaign_search(HtmlReport& r, const CampaignView& c) {
   if (!c.screening.responses.empty()) {
     r.section("Screening");
@@ -367,13 +472,25 @@ void add_campaign_search(HtmlReport& r, const CampaignView& c) {
     const std::vector<BarChart> charts = screening_charts(c);
     std::vector<const Plot*> ptrs;
     std::vector<std::string> caps;
+    std::string left;
     for (std::size_t k = 0; k < charts.size(); ++k) {
-      ptrs.push_back(&charts[k]);
       const auto& s = c.screening.responses[k];
-      caps.push_back("Pareto chart of the main effects on ln " + s.response + ", as multiples of Lenth's margin of error ME (line at 1)" +
+      const bool ratio = std::isfinite(s.lenth_margin) && s.lenth_margin > 0;
+      const bool any = std::any_of(s.main_effects.begin(), s.main_effects.end(),
+                                   [](const auto& e) { return std::isfinite(e.second) && e.second != 0; });
+      if (!any) {
+        left += (left.empty() ? "" : " ") + std::string("Screening of ") + s.response +
+                ": no main effect was estimated (all zero or failed) — figure left out.";
+        continue;
+      }
+      ptrs.push_back(&charts[k]);
+      caps.push_back("Pareto chart of the main effects on ln " + s.response +
+                     (ratio ? ", as multiples of Lenth's margin of error ME (dashed line at 1)"
+                            : ", as they are (Lenth's margin of error could not be computed, so no line)") +
                      (s.substituted_runs > 0 ? "; " + std::to_string(s.substituted_runs) + " failed run(s) substituted" : "") + ".");
     }
-    r.figures(ptrs, caps);
+    if (!left.empty()) r.note(left, "info");
+    if (!ptrs.empty()) r.figures(ptrs, caps);
   }
 
   r.section("Optimiser convergence");
@@ -383,9 +500,17 @@ void add_campaign_search(HtmlReport& r, const CampaignView& c) {
   r.paragraph(how + "Each marker is one evaluation (" + std::to_string(c.history.size()) +
               " in all), coloured by the stage that asked for it; the staircase is the best objective so far.");
   if (!c.fitting.note.empty()) r.note(c.fitting.note, "info");
-  const Figure cf = convergence_figure(c);
-  r.figure(cf, "Objective against evaluation (log scale). Star: the best evaluation, " + std::to_string(c.best_evaluation) +
-                   ", objective " + fmt(c.objective, 4) + ".");
+  const bool any_objective = std::any_of(c.history.begin(), c.history.end(),
+                                         [](const HistoryEntry& h) { return std::isfinite(h.objective) && h.objective > 0; });
+  if (any_objective) {
+    const Figure cf = convergence_figure(c);
+    r.figure(cf, "Objective against evaluation (log scale)" +
+                     (std::isfinite(c.objective) && c.objective > 0
+                          ? ". Star: the best evaluation, " + std::to_string(c.best_evaluation) + ", objective " + fmt(c.objective, 4) + "."
+                          : std::string(".")));
+  } else {
+    r.note("Convergence: no evaluation has a positive finite objective to draw on the log axis — figure left out.", "info");
+  }
   if (!c.fitting.rounds.empty()) {
     Table t;
     t.caption = "Search rounds: predicted (by the surrogate) and achieved objective.";
@@ -452,38 +577,7 @@ void add_campaign_search(HtmlReport& r, const CampaignView& c) {
     }
   }
 
-  const auto obj = objective_surface_figure(c);
-  const std::vector<Figure> tf = target_surface_figures(c);
-  if (obj || !tf.empty()) {
-    r.section("Response surfaces");
-    bool weak = false;
-    std::string fits;
-    for (const auto& s : c.fitting.surrogates) {
-      weak = weak || !(s.r2_pred >= 0.5);
-      fits += (fits.empty() ? "" : "; ") + s.target + ": R² = " + fmt(s.r2, 3) + ", predicted R² = " + fmt(s.r2_pred, 3) +
-              " (" + std::to_string(s.points) + " points)";
-    }
-    r.paragraph("Quadratic surrogates of the targets (of their logarithms, except the distances) fitted by the "
-                "search, over the first two active parameters " + c.fitting.active[0] + " and " + c.fitting.active[1] + held_text(c) +
-                ". Fits: " + fits + ".");
-    if (weak) {
-      r.note("At least one surrogate predicts poorly (predicted R² below 0.5): read these surfaces as a sketch of the "
-             "trends, not as the model the optimum came from.", "warning");
-    }
-    if (obj) {
-      r.figure(*obj, "The objective Σ w r² predicted by the surrogates (log10), with every evaluation projected onto "
-                     "these two parameters (circles) and the calibrated point (star).");
-    }
-    if (!tf.empty()) {
-      std::vector<const Plot*> ptrs;
-      std::vector<std::string> caps;
-      for (const auto& f : tf) {
-        ptrs.push_back(&f);
-        caps.push_back(f.title() + ": the red line is where the prediction equals the measured value.");
-      }
-      r.figures(ptrs, caps);
-    }
-  }
+  add_response_surfaces(r, c);
 
   if (!c.provenance.spec_text.empty()) {
     r.section("Calibration spec");

@@ -34,10 +34,19 @@ DisplayUnit target_display_unit(const std::string& name, const std::string& unit
 // The figures on their own (tests use them).
 std::vector<BarChart> screening_charts(const CampaignView& campaign);
 Figure convergence_figure(const CampaignView& campaign);
+// A response surface, or the sentence saying why it is left out: a surrogate that is a constant
+// or does not predict (R²_pred below the calibration's 0.5), a grid that is flat. caption says
+// exactly what the figure draws (the red measured line only when the measured value lies in the
+// predicted range), or why it is left out.
+struct SurfaceFigure {
+  std::string target;            // "objective" or the target's name
+  std::optional<Figure> figure;  // nullopt: left out
+  std::string caption;
+};
 // Surrogate objective (log10) over the first two active parameters, natural units on the axes;
-// nullopt with fewer than two active parameters or a target without a surrogate.
-std::optional<Figure> objective_surface_figure(const CampaignView& campaign);
-// One figure per target surrogate: the predicted target, with its measured value as a line.
-std::vector<Figure> target_surface_figures(const CampaignView& campaign);
+// left out when any target's surrogate is left out.
+SurfaceFigure objective_surface(const CampaignView& campaign);
+// One per target surrogate: the predicted target, with its measured value as a red line.
+std::vector<SurfaceFigure> target_surfaces(const CampaignView& campaign);
 
 }  // namespace bpmcal::reports

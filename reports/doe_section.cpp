@@ -213,7 +213,10 @@ void add_doe_sections(HtmlReport& r, const DoeView& d) {
     }
     r.figures(ptrs, caps);
   }
-  if (d.surface) {
+  if (d.surface && (d.surface->grid.nearly_constant() || !d.surface->grid.valid())) {
+    r.note("The fitted response surface over " + d.surface->factor_x + " and " + d.surface->factor_y +
+               " is flat (the model has no effect of them): figure left out.", "info");
+  } else if (d.surface) {
     const SurfaceView& s = *d.surface;
     const Figure sf = surface_figure(d);
     std::string cap = "Second-order response surface over " + s.factor_x + " and " + s.factor_y +

@@ -1,6 +1,7 @@
 #include "reports/marching_squares.hpp"
 
 #include <array>
+#include <algorithm>
 #include <cmath>
 
 namespace bpmcal::reports {
@@ -31,6 +32,12 @@ bool is_saddle(const std::array<bool, 4>& in) {
 }
 
 }  // namespace
+
+bool Grid2D::nearly_constant(double relative) const {
+  if (z.empty()) return true;
+  const auto [lo, hi] = std::minmax_element(z.begin(), z.end());
+  return !(*hi - *lo > relative * std::max(std::abs(*lo), std::abs(*hi)));
+}
 
 bool Grid2D::valid() const {
   if (x.size() < 2 || y.size() < 2 || z.size() != x.size() * y.size()) return false;

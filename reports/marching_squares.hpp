@@ -36,6 +36,9 @@ struct Grid2D {
   double at(std::size_t i, std::size_t j) const { return z[j * x.size() + i]; }
   // Checks the shape rules above (sizes, monotonic coordinates, finite values).
   bool valid() const;
+  // The values span at most `relative` of their magnitude: filled contours would paint one
+  // colour, so a report leaves such a surface out.
+  bool nearly_constant(double relative = 1e-6) const;
 };
 
 std::vector<Segment2> contour_segments(const Grid2D& grid, double level);

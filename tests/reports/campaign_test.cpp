@@ -241,13 +241,40 @@ TEST_CASE("campaign screening charts: bars are |effect| over Lenth's margin with
   }
 }
 
+TEST_CASE("campaign surfaces: surrogates that do not predict are left out with their predicted R²") {
+  const CampaignView c = read_campaign(kFixture);  // R²_pred -3.06 and -124 (8 points each)
+  const SurfaceFigure obj = objective_surface(c);
+  CHECK_FALSE(obj.figure);
+  CHECK(obj.caption.find("figure left out") != std::string::npos);
+  const std::vector<SurfaceFigure> tf = target_surfaces(c);
+  REQUIRE(tf.size() == 2);
+  CHECK_FALSE(tf[0].figure);
+  CHECK(tf[0].caption == "Surrogate of mean_strength: the surrogate does not predict: R²_pred -3.06 (8 points), below 0.5 — figure left out.");
+  // A constant surrogate (the main job's, when no fit predicts) is never drawn, whatever its R².
+  CampaignView k = c;
+  for (auto& s : k.fitting.surrogates) {
+    s.terms.resize(1);
+    s.r2_pred = 0.9;
+  }
+  CHECK_FALSE(target_surfaces(k)[0].figure);
+  CHECK(target_surfaces(k)[0].caption.find("a constant") != std::string::npos);
+}
+
 TEST_CASE("campaign surfaces: the measured line lies where the surrogate equals the target") {
-  const CampaignView c = read_campaign(kFixture);
-  const auto obj = objective_surface_figure(c);
-  REQUIRE(obj);
-  REQUIRE_FALSE(test::check_xml(obj->svg("o"), false).error);
-  const std::vector<Figure> tf = target_surface_figures(c);
-  REQUIRE(tf.size() == c.fitting.surrogates.size());
+  CampaignView c = read_campaign(kFixture);
+  // The fixture's polynomials with a predicted R² that passes, so that the surfaces are drawn.
+  for (auto& s : c.fitting.surrogates) s.r2_pred = 0.9;
+  const SurfaceFigure obj = objective_surface(c);
+  REQUIRE(obj.figure);
+  REQUIRE_FALSE(test::check_xml(obj.figure->svg("o"), false).error);
+  const std::vector<SurfaceFigure> tfs = target_surfaces(c);
+  REQUIRE(tfs.size() == c.fitting.surrogates.size());
+  std::vector<Figure> tf;
+  for (const auto& s : tfs) {
+    REQUIRE(s.figure);
+    tf.push_back(*s.figure);
+  }
+  CHECK(tfs[0].caption.find("the red line is where the prediction equals the measured value, 36.49 MPa") != std::string::npos);
   // Axes in natural units: the log-scaled kn axis spans its range.
   const PlotFrame fr = tf[0].frame();
   CHECK(fr.x(c.parameters[0].low) == Approx(fr.left).margin(0.01));
@@ -325,8 +352,8 @@ TEST_CASE("campaign sections: a bare campaign (one parameter and no screening or
     }
   }
   CHECK(marks == 3);
-  CHECK_FALSE(objective_surface_figure(c));
-  CHECK(target_surface_figures(c).empty());
+  CHECK_FALSE(objective_surface(c).figure);
+  CHECK(target_surfaces(c).empty());
 }
 
 TEST_CASE("campaign reader: stage 4's candidates are read and tabled, the chosen one marked") {

@@ -282,10 +282,12 @@ TEST_CASE("bpmcal report --campaign: the report carries the campaign's numbers a
         std::string::npos);
   CHECK(targets.find("<td>median_compression</td><td>%</td><td class=\"num\">7.226</td><td class=\"num\">7.129</td><td class=\"num\">-1.35</td>") !=
         std::string::npos);
-  // Figures: comparison 4, screening 3 (two targets and the objective), convergence 1, surfaces
-  // 1 + 2, and the 5 figures of each data set.
+  // Figures: comparison 4, screening 3 (two targets and the objective), convergence 1, and the 5
+  // figures of each data set; the surfaces are left out (the surrogates do not predict), said in
+  // a note.
   const int svgs = check.elements.at("svg");
-  CHECK(svgs == 4 + 3 + 1 + 3 + 5 + 5);
+  CHECK(svgs == 4 + 3 + 1 + 5 + 5);
+  CHECK(html.find("Surrogate of mean_strength: the surrogate does not predict") != std::string::npos);
   // The convergence plot: one marker per row of history.csv, plus the best star.
   std::ifstream csv(kCampaign / "history.csv");
   std::size_t rows = 0;
@@ -299,8 +301,6 @@ TEST_CASE("bpmcal report --campaign: the report carries the campaign's numbers a
   }
   CHECK(marks == (rows - 1) + 1);
   CHECK(html.find("Objective Σ w r² (–)") != std::string::npos);
-  CHECK(html.find("kn (N/m3)") != std::string::npos);
-  CHECK(html.find("sigma_c (Pa)") != std::string::npos);
   CHECK(count_of(html, "http://") == count_of(html, "http://www.w3.org/2000/svg"));
   CHECK(check.elements.count("script") == 0);
 
@@ -315,8 +315,7 @@ TEST_CASE("bpmcal report --campaign: the report carries the campaign's numbers a
   CHECK(shot.png.size() > 150000);  // not blank: a white page compresses to a few kB
   CHECK(count_of(shot.dom, "<svg") == static_cast<std::size_t>(svgs));
   CHECK(test::page_problems(shot.log).empty());
-  for (const char* title : {"Optimiser convergence", "Screening: objective", "Surrogate objective over kn and sigma_c",
-                            "Surrogate of mean_strength", "Weibull plot: measured and simulated",
+  for (const char* title : {"Optimiser convergence", "Screening: objective", "Weibull plot: measured and simulated",
                             "Strength histograms: measured and simulated", "Force–displacement: measured and simulated"}) {
     CHECK(shot.dom.find(title) != std::string::npos);
   }
