@@ -27,6 +27,17 @@ WeibullCovariance weibull_covariance(const std::vector<double>& failures, const 
   return c;
 }
 
+DatasetKind dataset_kind(const calib::DatasetInfo& info) {
+  if (!info.synthetic) return DatasetKind::lab;
+  for (const auto& [key, text] : info.generator) {
+    if (key == "command" && text.rfind("bpmcal data synth", 0) == 0) return DatasetKind::reconstruction;
+  }
+  // calibration/protocols/spb_batch.cpp writes "bpmcal VERSION virtual SPB test" (bpmcal spb and
+  // the calibration's best/); `bpmcal spb` may append the material it ran.
+  if (info.provenance.find("virtual SPB test") != std::string::npos) return DatasetKind::virtual_tests;
+  return DatasetKind::synthetic;
+}
+
 DatasetView dataset_view(const calib::Dataset& ds, const calib::DatasetAnalysis& an,
                          const calib::DatasetStatistics& st, const std::string& source) {
   DatasetView v;
@@ -35,7 +46,13 @@ DatasetView dataset_view(const calib::Dataset& ds, const calib::DatasetAnalysis&
   v.description = info.description;
   v.rock = info.rock;
   v.source = source;
-  v.synthetic = info.synthetic;
+  v.kind = dataset_kind(info);
+  v.provenance = info.provenance;
+  v.rig = info.rig;
+  for (const auto& [key, text] : info.generator) {
+    if (key == "command") v.generator_command = text;
+    if (key == "plate_programme") v.plate_programme = text;
+  }
   v.density_kg_m3 = info.density_kg_m3;
   v.contact_threshold_N = info.contact_threshold_N;
   v.compression_limit = info.compression_limit;

@@ -12,6 +12,10 @@
 
 namespace bpmcal::reports {
 
+// What the data set is (lab, synthetic reconstruction, other synthetic, virtual tests), from its
+// dataset.toml.
+DatasetKind dataset_kind(const calib::DatasetInfo& info);
+
 // source: the folder or file the data set was read from (echoed in the report).
 DatasetView dataset_view(const calib::Dataset& dataset, const calib::DatasetAnalysis& analysis,
                          const calib::DatasetStatistics& statistics, const std::string& source);

@@ -183,18 +183,115 @@ Figure curves_figure(const DatasetView& d, int max_curves) {
   return f;
 }
 
+namespace {
+
+// What the data set is, said once at the top of its section; "" for lab data.
+std::string kind_note(const DatasetView& d) {
+  switch (d.kind) {
+    case DatasetKind::lab: return "";
+    case DatasetKind::reconstruction:
+      return "This data set is a synthetic reconstruction: its curves were generated" +
+             (d.generator_command.empty() ? std::string() : " (" + d.generator_command + ")") +
+             " to honour what the thesis states about its tests, which it publishes only as a summary; it is not a "
+             "record of real rocks.";
+    case DatasetKind::synthetic:
+      return "This data set is synthetic (generated, not measured" + (d.provenance.empty() ? std::string() : ": " + d.provenance) +
+             "); it is not a record of real rocks.";
+    case DatasetKind::virtual_tests:
+      return "This data set is virtual: bonded-particle simulations of the single particle breakage test" +
+             (d.provenance.empty() ? std::string() : " (" + d.provenance + ")") +
+             ", written in the lab format. Its specimens are clusters of bonded spheres, not rocks.";
+  }
+  return "";
+}
+
+// What makes the curves' shape, by the kind of data set.
+std::string curves_origin(const DatasetView& d) {
+  switch (d.kind) {
+    case DatasetKind::reconstruction:
+      return " The steps are the generator's model of the thesis's manually pumped rig (one per pump stroke); small "
+             "drops before the peak are its modelled local crumbling.";
+    case DatasetKind::virtual_tests:
+      return " The top plate of the virtual press moves " +
+             (d.plate_programme.empty() ? std::string("as its programme says") : "at " + d.plate_programme) +
+             ", so the curves have no pump steps; drops before the peak are bonds breaking.";
+    case DatasetKind::synthetic: return "";
+    case DatasetKind::lab: return d.rig.empty() ? std::string() : " Rig: " + d.rig + ".";
+  }
+  return "";
+}
+
+bool any_peak(const DatasetView& d) {
+  return std::any_of(d.curves.begin(), d.curves.end(), [](const CurveView& c) { return std::isfinite(c.peak_displacement_mm); });
+}
+
+void add_strength_figures(HtmlReport& r, const DatasetView& d) {
+  const int broken = count_broken(d);
+  if (broken == 0) {
+    r.note("No rock broke: the Weibull plot and the strength histogram have nothing to show — figures left out.", "info");
+    return;
+  }
+  const Figure wf = weibull_figure(d), hf = strength_histogram(d);
+  const bool fit = d.has_weibull && d.weibull.modulus > 0 && d.weibull.scale_MPa > 0;
+  const std::string hist_cap = fit ? "Histogram of strength with the fitted Weibull density scaled to the counts."
+                                   : "Histogram of strength over the broken rocks.";
+  if (d.weibull.plot_F.empty()) {
+    r.figure(hf, hist_cap);
+    return;
+  }
+  const std::string weibull_cap =
+      fit ? "Weibull probability plot: a two-parameter Weibull sample falls on a straight line of slope m. Points: broken "
+            "rocks at censoring-adjusted median ranks; line: maximum-likelihood fit with the unbroken rocks right-censored; "
+            "band: pointwise confidence band (delta method). The dotted line marks F = 63.2 %, where σ = σ0."
+          : "Weibull probability plot of the broken rocks at censoring-adjusted median ranks (no Weibull fit).";
+  r.figures({&wf, &hf}, {weibull_cap, hist_cap});
+}
+
+void add_size_figures(HtmlReport& r, const DatasetView& d) {
+  bool heights = false, masses = false;
+  for (const auto& s : d.specimens) {
+    heights = heights || (std::isfinite(s.height_mm) && s.height_mm > 0 && s.critical_force_N > 0);
+    masses = masses || (std::isfinite(s.mass_g) && s.mass_g > 0 && s.critical_force_N > 0);
+  }
+  const Figure fh = force_vs_size_figure(d, false), fm = force_vs_size_figure(d, true);
+  const bool constant_line = d.has_force_vs_height && d.has_statistics && d.mean_MPa > 0;
+  const std::string cap_h = std::string("Critical force against height (thesis Figure 40)") +
+                            (d.has_force_vs_height ? " with the log–log power-law fit." : ".") +
+                            (constant_line ? " A size-independent strength would follow the dashed line Fc ∝ D²." : "");
+  const std::string cap_m = std::string("Critical force against mass (thesis Figure 41)") +
+                            (d.has_force_vs_mass ? " with the log–log power-law fit." : ".");
+  if (heights && masses) r.figures({&fh, &fm}, {cap_h, cap_m});
+  else if (heights) r.figure(fh, cap_h);
+  else if (masses) r.figure(fm, cap_m);
+  if (!masses) r.note("No rock has a mass: critical force against mass has nothing to show — figure left out.", "info");
+  if (!heights) r.note("No rock has a height: critical force against height has nothing to show — figure left out.", "info");
+}
+
+void add_dataset_figures(HtmlReport& r, const DatasetView& d) {
+  add_strength_figures(r, d);
+  add_size_figures(r, d);
+  const bool curves = std::any_of(d.curves.begin(), d.curves.end(), [](const CurveView& c) { return !c.force_N.empty(); });
+  if (!curves) {
+    r.note("No record has a force–displacement curve — figure left out.", "info");
+    return;
+  }
+  const Figure cf = curves_figure(d);
+  r.figure(cf, std::string("A selection of force–displacement curves spread over the range of critical forces") +
+                   (any_peak(d) ? "; open circles mark the detected main breakage." : ".") + curves_origin(d));
+}
+
+}  // namespace
+
 void add_dataset_sections(HtmlReport& r, const DatasetView& d) {
   r.section("Data set: " + d.name);
   std::string intro = d.description;
   if (!d.rock.empty()) intro += (intro.empty() ? "" : " ") + std::string("Rock: ") + d.rock + ".";
-  if (d.synthetic) {
-    r.note("This data set is synthetic: it was generated to honour what the thesis states about its "
-           "116 tests and is not a record of real rocks.", "warning");
-  }
+  if (const std::string k = kind_note(d); !k.empty()) r.note(k, d.kind == DatasetKind::virtual_tests ? "info" : "warning");
   if (!intro.empty()) r.paragraph(intro);
   const int n = static_cast<int>(d.specimens.size());
   const int broken = count_broken(d);
-  r.paragraph(std::to_string(n) + " single particle breakage tests; " + std::to_string(broken) +
+  r.paragraph(std::to_string(n) + (d.kind == DatasetKind::virtual_tests ? " virtual" : "") +
+              " single particle breakage tests; " + std::to_string(broken) +
               " broke, " + std::to_string(n - broken) + " stayed unbroken at " +
               format_fixed(100 * d.compression_limit, 1) +
               " % compression and are kept as right-censored in the Weibull fit. Strength is "
@@ -240,26 +337,7 @@ void add_dataset_sections(HtmlReport& r, const DatasetView& d) {
   }
   r.table(t);
 
-  const Figure wf = weibull_figure(d), hf = strength_histogram(d);
-  if (!d.has_weibull && d.weibull.plot_F.empty()) {
-    r.figure(hf, "Histogram of strength over the broken rocks.");
-  } else {
-    r.figures({&wf, &hf},
-            {"Weibull probability plot: a two-parameter Weibull sample falls on a straight line of "
-             "slope m. Points: broken rocks at censoring-adjusted median ranks; line: maximum-"
-             "likelihood fit with the unbroken rocks right-censored; band: pointwise confidence "
-             "band (delta method). The dotted line marks F = 63.2 %, where σ = σ0.",
-             "Histogram of strength with the fitted Weibull density scaled to the counts."});
-  }
-  const Figure fh = force_vs_size_figure(d, false), fm = force_vs_size_figure(d, true);
-  r.figures({&fh, &fm},
-            {"Critical force against height (thesis Figure 40) with the log–log power-law fit. A "
-             "size-independent strength would follow the dashed line Fc ∝ D².",
-             "Critical force against mass (thesis Figure 41) with the log–log power-law fit."});
-  const Figure cf = curves_figure(d);
-  r.figure(cf, "A selection of force–displacement curves spread over the range of critical forces; "
-               "open circles mark the detected main breakage. The steps come from the manually "
-               "pumped rig; small drops before the peak are local crumbling.");
+  add_dataset_figures(r, d);
 
   r.subsection("Data checks");
   if (d.findings.empty()) {

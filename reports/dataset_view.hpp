@@ -60,9 +60,19 @@ struct FindingView {
   std::string message;
 };
 
+// What a data set is, from its dataset.toml (synthetic, provenance, [generator];
+// calibration/labdata/dataset_folder.hpp): the texts about it follow. A synthetic reconstruction
+// is what `bpmcal data synth` writes (generator.command); virtual tests are what `bpmcal spb` and
+// the calibration's best/ write (provenance "... virtual SPB test"); any other synthetic set is
+// "synthetic".
+enum class DatasetKind { lab, reconstruction, synthetic, virtual_tests };
+
 struct DatasetView {
   std::string name, description, rock, source;  // source: the folder or file read
-  bool synthetic = false;
+  DatasetKind kind = DatasetKind::lab;
+  std::string provenance, rig;     // dataset.toml's texts
+  std::string generator_command;   // generator.command ("" when none)
+  std::string plate_programme;     // generator.plate_programme of virtual tests ("" when none)
   double density_kg_m3 = 0;
   double contact_threshold_N = 50, compression_limit = 0.10;
   std::vector<SpecimenView> specimens;

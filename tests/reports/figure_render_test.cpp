@@ -120,6 +120,13 @@ TEST_CASE("rendered calibration report: every figure shows data, its caption nam
   // out, and the page says so.
   CHECK(html.find("figure left out") != std::string::npos);
   CHECK(html.find("Surrogate of mean_strength</title>") == std::string::npos);
+  // The best/ set is virtual: its section carries none of the reconstruction's texts.
+  const auto at = html.rfind("Data set: virtual-spb");  // the heading, after the contents
+  REQUIRE(at != std::string::npos);
+  const std::string virt = html.substr(at, html.find("<h2", at + 1) - at);
+  CHECK(virt.find("This data set is virtual") != std::string::npos);
+  CHECK(virt.find("thesis states") == std::string::npos);
+  CHECK(virt.find("manually pumped") == std::string::npos);
 }
 
 TEST_CASE("rendered calibration report: constant surrogates give no flat surfaces, a sentence instead") {

@@ -31,7 +31,7 @@ inline DatasetView sample_dataset(int n = 116, std::uint64_t seed = 7) {
   d.name = "sample <synthetic> & test";
   d.description = "Rocks drawn from a Weibull strength distribution, m = 2.5, s0 = 15 MPa.";
   d.rock = "granite";
-  d.synthetic = true;
+  d.kind = DatasetKind::synthetic;
   d.density_kg_m3 = 2630;
   const double m = 2.5, s0 = 15.0;
   std::vector<double> strengths;
