@@ -164,8 +164,14 @@ TEST_CASE("bed report: a campaign with bed targets adds its best bed against the
     const std::string at = "\"objective\": 0.000647972357248394,";
     const auto p = j.find(at);
     REQUIRE(p != std::string::npos);
-    j.insert(p + at.size(), "\n  \"bed\": {\"best_dir\": \"best_bed\", \"dataset\": \"" + lab.string() +
-                                "\", \"record\": \"L1\"},");
+    // The bed object as calibrate writes it (every key; the reader requires them all).
+    j.insert(p + at.size(), "\n  \"bed\": {\"spec\": \"bed.toml\", \"dataset\": \"" + lab.string() +
+                                "\", \"dataset_sha256\": \"\", \"record\": \"L1\", \"best_dir\": \"best_bed\", "
+                                "\"energy_J_kg\": 20, \"measured_t10_percent\": 10, \"simulated_t10_percent\": 10, "
+                                "\"energy_reached\": true, \"simulated_energy_J_kg\": 40, \"t10_reference_mm\": 2, "
+                                "\"force_distance\": 0.1, \"product_distance\": 0.1, \"broken_bonds\": 20, \"bonds\": 100, "
+                                "\"strains\": [], \"measured_force_N\": [], \"simulated_force_N\": [], \"sieves_mm\": [], "
+                                "\"measured_passing_percent\": [], \"simulated_passing_percent\": []},");
     put(with_bed / "calibration.json", j);
   }
   const fs::path sim = sim_folder(root);
