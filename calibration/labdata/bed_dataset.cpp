@@ -11,7 +11,7 @@
 #include "calibration/util/toml_keys.hpp"
 #include "calibration/util/csv_table.hpp"
 #include "calibration/labdata/dataset_folder.hpp"
-#include "calibration/util/json_writer.hpp"
+#include "calibration/util/toml_string.hpp"
 #include "calibration/util/number_text.hpp"
 
 namespace bpmcal::calib {
@@ -131,7 +131,7 @@ BedDatasetInfo parse_bedtests_toml(const std::string& text, const std::string& f
 }
 
 std::string bedtests_toml_text(const BedDatasetInfo& i) {
-  auto q = [](const std::string& s) { return JsonWriter::quote(s); };
+  auto q = [](const std::string& s) { return toml_basic_string(s); };
   std::string o;
   o += "name = " + q(i.name) + "\n";
   o += "description = " + q(i.description) + "\n";

@@ -10,17 +10,13 @@
 
 #include "calibration/util/input_error.hpp"
 #include "calibration/util/atomic_file.hpp"
-#include "calibration/util/json_writer.hpp"
+#include "calibration/util/toml_string.hpp"
 #include "calibration/util/number_text.hpp"
 
 namespace bpmcal::calib {
 namespace fs = std::filesystem;
 
 namespace {
-
-// A TOML basic string takes exactly JSON's escapes (TOML 1.0, "Basic strings"), so the JSON
-// writer's quoting serves both formats.
-std::string toml_string(const std::string& s) { return JsonWriter::quote(s); }
 
 std::string toml_float(double v) {
   if (std::isnan(v)) return "nan";
@@ -118,16 +114,16 @@ DatasetInfo parse_dataset_toml(const std::string& text, const std::string& file)
 std::string dataset_toml_text(const DatasetInfo& info) {
   std::ostringstream o;
   o << "# bpmcal SPB data set description (format: data/README.md)\n";
-  o << "name = " << toml_string(info.name) << "\n";
-  o << "description = " << toml_string(info.description) << "\n";
+  o << "name = " << toml_basic_string(info.name) << "\n";
+  o << "description = " << toml_basic_string(info.description) << "\n";
   o << "synthetic = " << (info.synthetic ? "true" : "false") << "\n";
-  o << "provenance = " << toml_string(info.provenance) << "\n";
-  o << "notes = " << toml_string(info.notes) << "\n\n";
+  o << "provenance = " << toml_basic_string(info.provenance) << "\n";
+  o << "notes = " << toml_basic_string(info.notes) << "\n\n";
   o << "[rock]\n";
-  o << "description = " << toml_string(info.rock) << "\n";
+  o << "description = " << toml_basic_string(info.rock) << "\n";
   if (!std::isnan(info.density_kg_m3)) o << "density_kg_m3 = " << toml_float(info.density_kg_m3) << "\n";
   o << "\n[rig]\n";
-  o << "description = " << toml_string(info.rig) << "\n";
+  o << "description = " << toml_basic_string(info.rig) << "\n";
   o << "contact_threshold_N = " << toml_float(info.contact_threshold_N) << "\n";
   o << "compression_limit = " << toml_float(info.compression_limit) << "\n";
   if (!std::isnan(info.sample_rate_Hz)) o << "sample_rate_Hz = " << toml_float(info.sample_rate_Hz) << "\n";
@@ -136,7 +132,7 @@ std::string dataset_toml_text(const DatasetInfo& info) {
     auto gen = info.generator;
     std::sort(gen.begin(), gen.end());
     o << "\n[generator]\n";
-    for (const auto& [k, v] : gen) o << k << " = " << toml_string(v) << "\n";
+    for (const auto& [k, v] : gen) o << k << " = " << toml_basic_string(v) << "\n";
   }
   return o.str();
 }

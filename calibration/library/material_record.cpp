@@ -10,7 +10,7 @@
 #include "calibration/util/input_error.hpp"
 #include "calibration/util/sha256.hpp"
 #include "calibration/util/toml_keys.hpp"
-#include "calibration/util/json_writer.hpp"
+#include "calibration/util/toml_string.hpp"
 #include "calibration/protocols/cluster_source.hpp"
 
 namespace bpmcal::calib {
@@ -18,14 +18,6 @@ namespace bpmcal::calib {
 namespace {
 
 constexpr const char* kChecksumPrefix = "checksum = \"sha256:";
-
-// A TOML basic string: JSON's escapes are TOML's; TOML also forbids a raw DEL.
-std::string basic_string(const std::string& s) {
-  const std::string q = JsonWriter::quote(s);
-  std::string out;
-  for (char c : q) out += c == '\x7f' ? std::string("\\u007f") : std::string(1, c);
-  return out;
-}
 
 // A TOML string: a multi-line literal string for readable multi-line text (a spec file), else a
 // basic string (JSON's escapes are TOML's).
@@ -36,10 +28,10 @@ std::string toml_string(const std::string& s) {
     if ((u < 0x20 && c != '\n' && c != '\t') || u == 0x7f || c == '\r') literal_ok = false;
   }
   if (literal_ok) return "'''\n" + s + "'''";
-  return basic_string(s);
+  return toml_basic_string(s);
 }
 
-std::string key_text(const std::string& k) { return basic_string(k); }
+std::string key_text(const std::string& k) { return toml_basic_string(k); }
 
 std::string seed_text(std::uint64_t v) {
   // TOML integers are signed 64-bit: larger seeds are written as strings.
@@ -567,7 +559,7 @@ std::string material_record_text(const CalibratedMaterial& m) {
   s += "# SI units. The checksum covers every byte of this file but its own line: edit a copy without\n";
   s += "# the checksum line (a draft) and `bpmcal library add DRAFT --force`.\n";
   s += "schema_version = " + std::to_string(kMaterialSchemaVersion) + "\n";
-  s += "name = " + basic_string(m.name) + "\n";
+  s += "name = " + toml_basic_string(m.name) + "\n";
   s += "status = " + toml_string(m.status) + "\n";
   s += "description = " + toml_string(m.description) + "\n";
   s += "rock_description = " + toml_string(m.rock_description) + "\n\n";
@@ -601,7 +593,7 @@ std::string material_record_text(const CalibratedMaterial& m) {
   s += p.seeds.empty() ? "}\n" : " }\n";
   s += "objective_history = [";
   for (const auto& r : p.objective_history)
-    s += "\n  { evaluation = " + std::to_string(r.evaluation) + ", stage = " + basic_string(r.stage) +
+    s += "\n  { evaluation = " + std::to_string(r.evaluation) + ", stage = " + toml_basic_string(r.stage) +
          ", objective = " + n(r.objective) + " },";
   s += p.objective_history.empty() ? "]\n" : "\n]\n";
   s += "calibration_spec = " + toml_string(p.calibration_spec) + "\n";
@@ -610,12 +602,12 @@ std::string material_record_text(const CalibratedMaterial& m) {
     s += "\n[[size_distribution]]\nradius_m = " + n(c.radius_m) + "\nmass_fraction = " + n(c.mass_fraction) + "\n";
   for (const auto& c : m.parameters) {
     s += "\n[[parameter]]  # calibrated; standard_error in the same unit (nan: unknown)\n";
-    s += "name = " + basic_string(c.name) + "\nunit = " + basic_string(c.unit) + "\nvalue = " + n(c.value) +
+    s += "name = " + toml_basic_string(c.name) + "\nunit = " + toml_basic_string(c.unit) + "\nvalue = " + n(c.value) +
          "\nstandard_error = " + n(c.standard_error) + "\n";
   }
   if (!m.correlation.empty()) {
     s += "\n[correlation]  # of the calibrated parameters' estimates, in [[parameter]] order\nparameters = [";
-    for (std::size_t k = 0; k < m.parameters.size(); ++k) s += (k ? ", " : "") + basic_string(m.parameters[k].name);
+    for (std::size_t k = 0; k < m.parameters.size(); ++k) s += (k ? ", " : "") + toml_basic_string(m.parameters[k].name);
     s += "]\nmatrix = [";
     for (const auto& row : m.correlation) {
       s += "\n  [";
@@ -625,13 +617,13 @@ std::string material_record_text(const CalibratedMaterial& m) {
     s += "\n]\n";
   }
   for (const auto& t : m.targets) {
-    s += "\n[[target]]\nname = " + basic_string(t.name) + "\nunit = " + basic_string(t.unit) +
+    s += "\n[[target]]\nname = " + toml_basic_string(t.name) + "\nunit = " + toml_basic_string(t.unit) +
          "\nmeasured = " + n(t.measured) + "\nachieved = " + n(t.achieved) + "\n";
   }
   for (const auto& t : m.templates) {
     s += "\n[[template]]  # embedded cluster template: [x, y, z, r] (m) per sphere\n";
-    s += "name = " + basic_string(t.spheres.name) + "\nsource = " + basic_string(t.source) +
-         "\nsource_sha256 = " + basic_string(t.source_sha256) + "\nspheres_m = [";
+    s += "name = " + toml_basic_string(t.spheres.name) + "\nsource = " + toml_basic_string(t.source) +
+         "\nsource_sha256 = " + toml_basic_string(t.source_sha256) + "\nspheres_m = [";
     for (std::size_t k = 0; k < t.spheres.size(); ++k)
       s += "\n  [" + n(t.spheres.x[k].x()) + ", " + n(t.spheres.x[k].y()) + ", " + n(t.spheres.x[k].z()) + ", " +
            n(t.spheres.r[k]) + "],";

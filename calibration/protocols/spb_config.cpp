@@ -11,7 +11,7 @@
 #include "calibration/util/input_error.hpp"
 #include "calibration/util/toml_keys.hpp"
 #include "calibration/util/toml_reader.hpp"
-#include "calibration/util/json_writer.hpp"
+#include "calibration/util/toml_string.hpp"
 #include "engine/bond_formation.hpp"
 #include "engine/bond_strength_distribution.hpp"
 
@@ -304,7 +304,7 @@ std::string spb_tables_toml(const SpbConfig& cfg) {
   if (!cfg.cluster_files.empty()) {
     s += "clusters = [";
     for (std::size_t k = 0; k < cfg.cluster_files.size(); ++k)
-      s += (k ? ", " : "") + JsonWriter::quote(cfg.cluster_files[k]);
+      s += (k ? ", " : "") + toml_basic_string(cfg.cluster_files[k]);
     s += "]\n";
   }
   return s;
