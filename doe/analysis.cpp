@@ -9,6 +9,8 @@
 #include <sstream>
 
 #include "doe/design_error.hpp"
+#include "doe/design_summary.hpp"
+#include "doe/json_number.hpp"
 #include "doe/text_table.hpp"
 
 namespace bpmcal::doe {
@@ -174,23 +176,115 @@ AnalysisResult analyze(const Design& d, const Eigen::VectorXd& y, const std::str
 
 namespace {
 
-void write_factors(const std::vector<Factor>& factors, JsonWriter& w) {
-  w.key("factors").begin_array();
-  for (std::size_t j = 0; j < factors.size(); ++j) {
-    const auto& f = factors[j];
-    w.begin_object();
-    w.field("letter", std::string(1, factor_letter(static_cast<int>(j))));
-    w.field("name", f.name).field("units", f.units).field("low", f.low).field("high", f.high);
-    w.field("scale", scale_name(f.scale));
-    w.end_object();
-  }
-  w.end_array();
+using nlohmann::ordered_json;
+
+ordered_json vector_json(const Eigen::VectorXd& v) {
+  return json_numbers(std::vector<double>(v.data(), v.data() + v.size()));
 }
 
-void write_vector(JsonWriter& w, const char* key, const Eigen::VectorXd& v) {
-  w.key(key).begin_array(true);
-  for (int i = 0; i < v.size(); ++i) w.value(v(i));
-  w.end_array();
+ordered_json coefficients_json(const AnalysisResult& a) {
+  const auto& f = a.fit;
+  auto rows = ordered_json::array();
+  for (std::size_t j = 0; j < f.columns.size(); ++j) {
+    const auto jj = static_cast<Eigen::Index>(j);
+    const double effect = (a.two_level && f.columns[j].kind == ColumnKind::term && is_product_term(f.columns[j].term)) ? 2.0 * f.beta(jj) : kNaN;
+    rows.push_back({{"term", f.columns[j].label},
+                    {"effect", json_number(effect)},
+                    {"coef", json_number(f.beta(jj))},
+                    {"se", json_number(f.se(jj))},
+                    {"t", json_number(f.t(jj))},
+                    {"p", json_number(f.p(jj))}});
+  }
+  return rows;
+}
+
+ordered_json aliased_json(const LinearFit& f) {
+  auto rows = ordered_json::array();
+  for (const auto& al : f.aliased) {
+    auto with = ordered_json::array();
+    for (const auto& [t, c] : al.aliases) with.push_back({{"term", t}, {"coef", json_number(c)}});
+    rows.push_back({{"term", al.term}, {"with", std::move(with)}});
+  }
+  return rows;
+}
+
+ordered_json anova_json(const Anova& table) {
+  auto rows = ordered_json::array();
+  for (const auto& r : table.rows) {
+    rows.push_back({{"source", r.source},
+                    {"ss", json_number(r.ss)},
+                    {"df", r.df},
+                    {"ms", json_number(r.ms)},
+                    {"f", json_number(r.f)},
+                    {"p", json_number(r.p)}});
+  }
+  return rows;
+}
+
+ordered_json lenth_json(const std::optional<LenthResult>& l) {
+  if (!l) return nullptr;
+  return {{"m", l->m},
+          {"s0", json_number(l->s0)},
+          {"pse", json_number(l->pse)},
+          {"df", json_number(l->d)},
+          {"alpha", json_number(l->alpha)},
+          {"me", json_number(l->me)},
+          {"sme", json_number(l->sme)}};
+}
+
+ordered_json pareto_json(const AnalysisResult& a) {
+  auto rows = ordered_json::array();
+  for (std::size_t i : a.pareto) {
+    const auto& r = a.effects[i];
+    const double s = a.pareto_basis == "t" ? r.t : a.pareto_basis == "lenth_t" ? r.lenth_t : r.coef;
+    rows.push_back({{"term", r.term}, {"standardized", json_number(s)}});
+  }
+  return rows;
+}
+
+ordered_json main_effects_json(const std::vector<LevelMeans>& main_effects) {
+  auto rows = ordered_json::array();
+  for (const auto& m : main_effects) {
+    rows.push_back({{"factor", m.factor},
+                    {"levels", json_numbers(m.levels)},
+                    {"means", json_numbers(m.means)},
+                    {"counts", m.counts}});
+  }
+  return rows;
+}
+
+ordered_json interactions_json(const std::vector<InteractionMeans>& interactions) {
+  auto rows = ordered_json::array();
+  for (const auto& im : interactions) {
+    auto means = ordered_json::array();
+    for (const auto& row : im.means) means.push_back(json_numbers(row));
+    rows.push_back({{"factor_a", im.factor_a},
+                    {"factor_b", im.factor_b},
+                    {"levels_a", json_numbers(im.levels_a)},
+                    {"levels_b", json_numbers(im.levels_b)},
+                    {"means", std::move(means)}});
+  }
+  return rows;
+}
+
+ordered_json response_surface_json(const AnalysisResult& a, const std::vector<Factor>& factors) {
+  if (!a.canonical) return nullptr;
+  const auto& c = *a.canonical;
+  ordered_json j;
+  j["stationary_coded"] = vector_json(c.stationary);
+  if (factors.size() == static_cast<std::size_t>(a.k)) {
+    Eigen::VectorXd nat(a.k);
+    for (int i = 0; i < a.k; ++i) nat(i) = to_natural(factors[static_cast<std::size_t>(i)], c.stationary(i));
+    j["stationary_natural"] = vector_json(nat);
+  }
+  j["predicted"] = json_number(c.predicted);
+  j["nature"] = c.nature;
+  j["inside_region"] = c.inside_region;
+  j["eigenvalues"] = vector_json(c.eigenvalues);
+  auto vectors = ordered_json::array();
+  for (int i = 0; i < c.eigenvectors.cols(); ++i) vectors.push_back(vector_json(c.eigenvectors.col(i)));
+  j["eigenvectors"] = std::move(vectors);
+  return j;
 }
 
 std::string factor_display(const std::vector<Factor>& factors, int j) {
@@ -201,127 +295,37 @@ std::string factor_display(const std::vector<Factor>& factors, int j) {
 
 }  // namespace
 
-void write_analysis_json(const AnalysisResult& a, const std::vector<Factor>& factors, JsonWriter& w) {
+nlohmann::ordered_json analysis_json(const AnalysisResult& a, const std::vector<Factor>& factors) {
   const auto& f = a.fit;
-  w.begin_object();
-  w.field("format", "bpmcal-doe-analysis-1");
-  w.field("response", a.response);
-  w.field("runs", a.runs);
-  w.field("two_level", a.two_level);
-  w.field("model", model_kind_name(a.model));
-  write_factors(factors, w);
-  w.key("summary").begin_object();
-  w.field("parameters", static_cast<int>(f.columns.size()));
-  w.field("df_error", f.df_error);
-  w.field("s", std::sqrt(f.mse));
-  w.field("r2", f.r2).field("r2_adj", f.r2_adj).field("r2_pred", f.r2_pred).field("press", f.press);
-  w.end_object();
-  w.key("coefficients").begin_array();
-  for (std::size_t j = 0; j < f.columns.size(); ++j) {
-    const auto jj = static_cast<Eigen::Index>(j);
-    w.begin_object();
-    w.field("term", f.columns[j].label);
-    const double effect = (a.two_level && f.columns[j].kind == ColumnKind::term && is_product_term(f.columns[j].term)) ? 2.0 * f.beta(jj) : kNaN;
-    w.field("effect", effect);
-    w.field("coef", f.beta(jj)).field("se", f.se(jj)).field("t", f.t(jj)).field("p", f.p(jj));
-    w.end_object();
+  ordered_json j;
+  j["format"] = "bpmcal-doe-analysis-1";
+  j["response"] = a.response;
+  j["runs"] = a.runs;
+  j["two_level"] = a.two_level;
+  j["model"] = model_kind_name(a.model);
+  j["factors"] = factors_json(factors);
+  j["summary"] = {{"parameters", static_cast<int>(f.columns.size())},
+                  {"df_error", f.df_error},
+                  {"s", json_number(std::sqrt(f.mse))},
+                  {"r2", json_number(f.r2)},
+                  {"r2_adj", json_number(f.r2_adj)},
+                  {"r2_pred", json_number(f.r2_pred)},
+                  {"press", json_number(f.press)}};
+  j["coefficients"] = coefficients_json(a);
+  j["aliased"] = aliased_json(f);
+  j["anova"] = anova_json(a.table);
+  j["lenth"] = lenth_json(a.lenth);
+  auto half_normal = ordered_json::array();
+  for (const auto& h : a.half_normal) {
+    half_normal.push_back({{"term", h.term}, {"abs_effect", json_number(h.abs_effect)}, {"quantile", json_number(h.quantile)}});
   }
-  w.end_array();
-  w.key("aliased").begin_array();
-  for (const auto& al : f.aliased) {
-    w.begin_object();
-    w.field("term", al.term);
-    w.key("with").begin_array();
-    for (const auto& [t, c] : al.aliases) {
-      w.begin_object().field("term", t).field("coef", c).end_object();
-    }
-    w.end_array();
-    w.end_object();
-  }
-  w.end_array();
-  w.key("anova").begin_array();
-  for (const auto& r : a.table.rows) {
-    w.begin_object();
-    w.field("source", r.source).field("ss", r.ss).field("df", r.df).field("ms", r.ms).field("f", r.f).field("p", r.p);
-    w.end_object();
-  }
-  w.end_array();
-  if (a.lenth) {
-    w.key("lenth").begin_object();
-    w.field("m", a.lenth->m).field("s0", a.lenth->s0).field("pse", a.lenth->pse).field("df", a.lenth->d);
-    w.field("alpha", a.lenth->alpha).field("me", a.lenth->me).field("sme", a.lenth->sme);
-    w.end_object();
-  } else {
-    w.key("lenth").null();
-  }
-  w.key("half_normal").begin_array();
-  for (const auto& h : a.half_normal) w.begin_object().field("term", h.term).field("abs_effect", h.abs_effect).field("quantile", h.quantile).end_object();
-  w.end_array();
-  w.field("pareto_basis", a.pareto_basis);
-  w.key("pareto").begin_array();
-  for (std::size_t i : a.pareto) {
-    const auto& r = a.effects[i];
-    const double s = a.pareto_basis == "t" ? r.t : a.pareto_basis == "lenth_t" ? r.lenth_t : r.coef;
-    w.begin_object().field("term", r.term).field("standardized", s).end_object();
-  }
-  w.end_array();
-  w.key("main_effects").begin_array();
-  for (const auto& m : a.main_effects) {
-    w.begin_object().field("factor", m.factor);
-    w.key("levels").begin_array(true);
-    for (double v : m.levels) w.value(v);
-    w.end_array();
-    w.key("means").begin_array(true);
-    for (double v : m.means) w.value(v);
-    w.end_array();
-    w.key("counts").begin_array(true);
-    for (int v : m.counts) w.value(v);
-    w.end_array();
-    w.end_object();
-  }
-  w.end_array();
-  w.key("interactions").begin_array();
-  for (const auto& im : a.interactions) {
-    w.begin_object().field("factor_a", im.factor_a).field("factor_b", im.factor_b);
-    w.key("levels_a").begin_array(true);
-    for (double v : im.levels_a) w.value(v);
-    w.end_array();
-    w.key("levels_b").begin_array(true);
-    for (double v : im.levels_b) w.value(v);
-    w.end_array();
-    w.key("means").begin_array();
-    for (const auto& row : im.means) {
-      w.begin_array(true);
-      for (double v : row) w.value(v);
-      w.end_array();
-    }
-    w.end_array();
-    w.end_object();
-  }
-  w.end_array();
-  if (a.canonical) {
-    const auto& c = *a.canonical;
-    w.key("response_surface").begin_object();
-    write_vector(w, "stationary_coded", c.stationary);
-    if (factors.size() == static_cast<std::size_t>(a.k)) {
-      Eigen::VectorXd nat(a.k);
-      for (int j = 0; j < a.k; ++j) nat(j) = to_natural(factors[static_cast<std::size_t>(j)], c.stationary(j));
-      write_vector(w, "stationary_natural", nat);
-    }
-    w.field("predicted", c.predicted).field("nature", c.nature).field("inside_region", c.inside_region);
-    write_vector(w, "eigenvalues", c.eigenvalues);
-    w.key("eigenvectors").begin_array();
-    for (int i = 0; i < c.eigenvectors.cols(); ++i) {
-      w.begin_array(true);
-      for (int j = 0; j < c.eigenvectors.rows(); ++j) w.value(c.eigenvectors(j, i));
-      w.end_array();
-    }
-    w.end_array();
-    w.end_object();
-  } else {
-    w.key("response_surface").null();
-  }
-  w.end_object();
+  j["half_normal"] = std::move(half_normal);
+  j["pareto_basis"] = a.pareto_basis;
+  j["pareto"] = pareto_json(a);
+  j["main_effects"] = main_effects_json(a.main_effects);
+  j["interactions"] = interactions_json(a.interactions);
+  j["response_surface"] = response_surface_json(a, factors);
+  return j;
 }
 
 std::string format_analysis(const AnalysisResult& a, const std::vector<Factor>& factors) {

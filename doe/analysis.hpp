@@ -14,10 +14,11 @@
 #include <string>
 #include <vector>
 
+#include <nlohmann/json.hpp>
+
 #include "doe/anova.hpp"
 #include "doe/design.hpp"
 #include "doe/factor.hpp"
-#include "doe/json_writer.hpp"
 #include "doe/lenth.hpp"
 #include "doe/linear_model.hpp"
 #include "doe/response_surface.hpp"
@@ -70,7 +71,7 @@ struct AnalysisResult {
 AnalysisResult analyze(const Design& d, const Eigen::VectorXd& y, const std::string& response, const AnalysisOptions& o);
 
 // Stable keys: see doe/README.md.
-void write_analysis_json(const AnalysisResult& a, const std::vector<Factor>& factors, JsonWriter& w);
+nlohmann::ordered_json analysis_json(const AnalysisResult& a, const std::vector<Factor>& factors);
 std::string format_analysis(const AnalysisResult& a, const std::vector<Factor>& factors);
 
 }  // namespace bpmcal::doe

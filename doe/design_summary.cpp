@@ -1,7 +1,11 @@
 #include "doe/design_summary.hpp"
 
 #include <map>
+#include <optional>
 #include <sstream>
+
+#include "doe/json_number.hpp"
+#include "doe/text_table.hpp"
 
 namespace bpmcal::doe {
 
@@ -26,8 +30,8 @@ std::string format_design_summary(const Design& d, const std::vector<Factor>& fa
   os << "Factors:";
   for (std::size_t j = 0; j < factors.size(); ++j) {
     const auto& f = factors[j];
-    os << (j ? ", " : " ") << factor_letter(static_cast<int>(j)) << " = " << f.name << " [" << JsonWriter::number(f.low) << ", "
-       << JsonWriter::number(f.high) << "]" << (f.units.empty() ? "" : " " + f.units) << (f.scale == Scale::log ? " (log)" : "");
+    os << (j ? ", " : " ") << factor_letter(static_cast<int>(j)) << " = " << f.name << " [" << shortest_text(f.low) << ", "
+       << shortest_text(f.high) << "]" << (f.units.empty() ? "" : " " + f.units) << (f.scale == Scale::log ? " (log)" : "");
   }
   os << "\n";
   for (const auto& n : d.notes) os << "Note: " << n << "\n";
@@ -49,54 +53,71 @@ std::string format_design_summary(const Design& d, const std::vector<Factor>& fa
   return os.str();
 }
 
-void write_design_json(const Design& d, const std::vector<Factor>& factors, JsonWriter& w) {
-  w.begin_object();
-  w.field("format", "bpmcal-doe-design-1");
-  w.field("kind", d.kind).field("factors_count", d.k).field("runs", d.runs()).field("blocks", block_count(d));
-  w.key("factors").begin_array();
-  for (std::size_t j = 0; j < factors.size(); ++j) {
-    const auto& f = factors[j];
-    w.begin_object().field("letter", std::string(1, factor_letter(static_cast<int>(j)))).field("name", f.name);
-    w.field("units", f.units).field("low", f.low).field("high", f.high).field("scale", scale_name(f.scale)).end_object();
+namespace {
+
+using nlohmann::ordered_json;
+
+ordered_json labels_json(const std::vector<SignedWord>& words) {
+  auto a = ordered_json::array();
+  for (const auto& w : words) a.push_back(signed_word_label(w));
+  return a;
+}
+
+// Defining relation, resolution, word length pattern and alias chains; all null for a design
+// without a defining relation (Plackett-Burman, LHS, CCD, ...).
+void write_relation(const std::optional<DefiningRelation>& relation, ordered_json& j) {
+  if (!relation) {
+    for (const char* key : {"defining_relation", "resolution", "word_length_pattern", "alias_chains"}) j[key] = nullptr;
+    return;
   }
-  w.end_array();
+  const auto& r = *relation;
+  j["defining_relation"] = labels_json(r.words);
+  const int res = resolution(r);
+  j["resolution"] = res == kFullResolution ? ordered_json(nullptr) : ordered_json(res);
+  const auto wlp = word_length_pattern(r);
+  auto pattern = ordered_json::array();
+  for (int l = 3; l <= r.k; ++l) pattern.push_back(wlp[static_cast<std::size_t>(l)]);
+  j["word_length_pattern"] = std::move(pattern);
+  auto chains = ordered_json::array();
+  for (const auto& c : alias_structure(r)) chains.push_back(labels_json(c.members));
+  j["alias_chains"] = std::move(chains);
+}
+
+}  // namespace
+
+nlohmann::ordered_json factors_json(const std::vector<Factor>& factors) {
+  auto a = ordered_json::array();
+  for (std::size_t i = 0; i < factors.size(); ++i) {
+    const auto& f = factors[i];
+    a.push_back({{"letter", std::string(1, factor_letter(static_cast<int>(i)))},
+                 {"name", f.name},
+                 {"units", f.units},
+                 {"low", json_number(f.low)},
+                 {"high", json_number(f.high)},
+                 {"scale", scale_name(f.scale)}});
+  }
+  return a;
+}
+
+nlohmann::ordered_json design_json(const Design& d, const std::vector<Factor>& factors) {
+  ordered_json j;
+  j["format"] = "bpmcal-doe-design-1";
+  j["kind"] = d.kind;
+  j["factors_count"] = d.k;
+  j["runs"] = d.runs();
+  j["blocks"] = block_count(d);
+  j["factors"] = factors_json(factors);
   std::map<std::string, int> counts;
   for (auto t : d.point_type) ++counts[point_type_name(t)];
-  w.key("point_counts").begin_object();
-  for (const auto& [t, c] : counts) w.field(t, c);
-  w.end_object();
-  w.key("notes").begin_array();
-  for (const auto& n : d.notes) w.value(n);
-  w.end_array();
-  if (d.relation) {
-    const auto& r = *d.relation;
-    w.key("defining_relation").begin_array(true);
-    for (const auto& x : r.words) w.value(signed_word_label(x));
-    w.end_array();
-    const int res = resolution(r);
-    if (res == kFullResolution) w.key("resolution").null();
-    else w.field("resolution", res);
-    const auto wlp = word_length_pattern(r);
-    w.key("word_length_pattern").begin_array(true);
-    for (int l = 3; l <= r.k; ++l) w.value(wlp[static_cast<std::size_t>(l)]);
-    w.end_array();
-    w.key("alias_chains").begin_array();
-    for (const auto& c : alias_structure(r)) {
-      w.begin_array(true);
-      for (const auto& m : c.members) w.value(signed_word_label(m));
-      w.end_array();
-    }
-    w.end_array();
-  } else {
-    w.key("defining_relation").null();
-    w.key("resolution").null();
-    w.key("word_length_pattern").null();
-    w.key("alias_chains").null();
-  }
-  w.key("block_effects").begin_array(true);
-  for (Word b : d.block_effects) w.value(word_label(b));
-  w.end_array();
-  w.end_object();
+  auto point_counts = ordered_json::object();
+  for (const auto& [t, c] : counts) point_counts[t] = c;
+  j["point_counts"] = std::move(point_counts);
+  j["notes"] = d.notes;
+  write_relation(d.relation, j);
+  auto block_effects = ordered_json::array();
+  for (Word b : d.block_effects) block_effects.push_back(word_label(b));
+  j["block_effects"] = std::move(block_effects);
+  return j;
 }
 
 }  // namespace bpmcal::doe

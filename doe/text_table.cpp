@@ -1,6 +1,7 @@
 #include "doe/text_table.hpp"
 
 #include <algorithm>
+#include <charconv>
 #include <cmath>
 #include <cstdio>
 
@@ -36,6 +37,14 @@ std::string fmt(double v, int digits) {
   char buf[64];
   std::snprintf(buf, sizeof buf, "%.*g", digits, v);
   return buf;
+}
+
+std::string shortest_text(double v) {
+  if (!std::isfinite(v)) return "null";
+  if (v == 0.0) return "0";
+  char buf[64];
+  const auto res = std::to_chars(buf, buf + sizeof buf, v);
+  return std::string(buf, res.ptr);
 }
 
 std::string fmt_p(double p) {

@@ -20,4 +20,8 @@ private:
 std::string fmt(double v, int digits = 5);
 std::string fmt_p(double p);
 
+// The shortest text that reads back to the same double (std::to_chars), -0 as "0", "null" for
+// NaN and infinities (the text that the JSON output carries for the same value).
+std::string shortest_text(double v);
+
 }  // namespace bpmcal::doe

@@ -9,6 +9,7 @@
 #include "calibration/design_io/factor_file.hpp"
 #include "calibration/util/input_error.hpp"
 #include "calibration/util/atomic_file.hpp"
+#include "calibration/util/json.hpp"
 #include "doe/analysis.hpp"
 #include "doe/blocking.hpp"
 #include "doe/box_behnken.hpp"
@@ -18,7 +19,7 @@
 #include "doe/desirability.hpp"
 #include "doe/foldover.hpp"
 #include "doe/fractional_factorial.hpp"
-#include "doe/json_writer.hpp"
+#include "doe/json_number.hpp"
 #include "doe/latin_hypercube.hpp"
 #include "doe/plackett_burman.hpp"
 #include "doe/text_table.hpp"
@@ -125,9 +126,7 @@ int run_doe_design(const DoeDesignOptions& o, std::ostream& out) {
   if (d.relation && !d.relation->words.empty()) comments.push_back("defining_relation: " + doe::defining_relation_label(*d.relation));
   const std::string csv = write_design_csv(d, factors, comments);
   if (!o.json.empty()) {
-    doe::JsonWriter w;
-    doe::write_design_json(d, factors, w);
-    io::write_file_atomic(o.json, w.str());
+    json_write_file_atomic(o.json, doe::design_json(d, factors));
   }
   io::write_file_atomic(o.output, csv);
   out << doe::format_design_summary(d, factors);
@@ -185,6 +184,34 @@ doe::DesirabilitySpec parse_desirability(const std::string& s) {
   return d;
 }
 
+nlohmann::ordered_json desirability_json(const std::vector<doe::DesirabilitySpec>& specs, const doe::DesirabilityOptimum& opt,
+                                         const std::vector<doe::Factor>& factors) {
+  using doe::json_number;
+  auto goals = nlohmann::ordered_json::array();
+  for (const auto& s : specs) {
+    goals.push_back({{"response", s.response},
+                     {"goal", s.goal == doe::Goal::maximize ? "maximize" : s.goal == doe::Goal::minimize ? "minimize" : "target"},
+                     {"low", json_number(s.low)},
+                     {"target", json_number(s.target)},
+                     {"high", json_number(s.high)},
+                     {"s", json_number(s.s)},
+                     {"t", json_number(s.t)}});
+  }
+  std::vector<double> coded, natural;
+  for (int i = 0; i < opt.x.size(); ++i) {
+    coded.push_back(opt.x(i));
+    natural.push_back(doe::to_natural(factors[static_cast<std::size_t>(i)], opt.x(i)));
+  }
+  nlohmann::ordered_json j;
+  j["goals"] = std::move(goals);
+  j["coded"] = doe::json_numbers(coded);
+  j["natural"] = doe::json_numbers(natural);
+  j["predicted"] = doe::json_numbers(opt.y);
+  j["d"] = doe::json_numbers(opt.d);
+  j["D"] = json_number(opt.D);
+  return j;
+}
+
 }  // namespace
 
 int run_doe_analyze(const DoeAnalyzeOptions& o, std::ostream& out) {
@@ -226,45 +253,19 @@ int run_doe_analyze(const DoeAnalyzeOptions& o, std::ostream& out) {
     opt = doe::maximize_desirability(specs, models, file.design.k, radius, o.seed);
   }
 
-  doe::JsonWriter w;
-  w.begin_object();
-  w.field("format", "bpmcal-doe-analyze-1");
-  w.field("design_file", o.design_file);
-  w.field("design_kind", file.design.kind);
-  w.key("analyses").begin_array();
-  for (const auto& r : results) doe::write_analysis_json(r, file.factors, w);
-  w.end_array();
-  if (opt) {
-    w.key("desirability").begin_object();
-    w.key("goals").begin_array();
-    for (const auto& s : specs) {
-      w.begin_object().field("response", s.response);
-      w.field("goal", s.goal == doe::Goal::maximize ? "maximize" : s.goal == doe::Goal::minimize ? "minimize" : "target");
-      w.field("low", s.low).field("target", s.target).field("high", s.high).field("s", s.s).field("t", s.t).end_object();
-    }
-    w.end_array();
-    w.key("coded").begin_array(true);
-    for (int j = 0; j < opt->x.size(); ++j) w.value(opt->x(j));
-    w.end_array();
-    w.key("natural").begin_array(true);
-    for (int j = 0; j < opt->x.size(); ++j) w.value(doe::to_natural(file.factors[static_cast<std::size_t>(j)], opt->x(j)));
-    w.end_array();
-    w.key("predicted").begin_array(true);
-    for (double v : opt->y) w.value(v);
-    w.end_array();
-    w.key("d").begin_array(true);
-    for (double v : opt->d) w.value(v);
-    w.end_array();
-    w.field("D", opt->D);
-    w.end_object();
-  } else {
-    w.key("desirability").null();
-  }
-  w.end_object();
-  if (!o.output.empty()) io::write_file_atomic(o.output, w.str());
+  nlohmann::ordered_json j;
+  j["format"] = "bpmcal-doe-analyze-1";
+  j["design_file"] = o.design_file;
+  j["design_kind"] = file.design.kind;
+  auto analyses = nlohmann::ordered_json::array();
+  for (const auto& r : results) analyses.push_back(doe::analysis_json(r, file.factors));
+  j["analyses"] = std::move(analyses);
+  j["desirability"] = opt ? desirability_json(specs, *opt, file.factors) : nlohmann::ordered_json(nullptr);
+  const std::string text = json_text(j);
+  if (!o.output.empty()) io::write_file_atomic(o.output, text);
 
   if (o.json) {
-    out << w.str();
+    out << text;
     return 0;
   }
   for (std::size_t i = 0; i < results.size(); ++i) {

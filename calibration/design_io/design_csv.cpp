@@ -9,12 +9,12 @@
 #include <sstream>
 
 #include "calibration/util/input_error.hpp"
-#include "doe/json_writer.hpp"
+#include "doe/text_table.hpp"
 
 namespace bpmcal::calib {
 namespace {
 
-std::string num(double v) { return doe::JsonWriter::number(v); }
+std::string num(double v) { return doe::shortest_text(v); }
 
 // Natural values to 15 significant digits: round-off of the coding (1e12 * 0.99999...) does not
 // reach the file, and 15 digits still round-trip every value a person types.

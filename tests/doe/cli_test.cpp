@@ -1,6 +1,7 @@
 // The `bpmcal doe` commands end to end: files written, numbers in the JSON, error messages and
 // exit codes for bad input.
 #include <catch2/catch.hpp>
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <cstdio>
@@ -12,6 +13,8 @@
 #include <string>
 #include <unistd.h>
 #include <vector>
+
+#include <nlohmann/json.hpp>
 
 namespace fs = std::filesystem;
 
@@ -79,26 +82,14 @@ void add_response(const fs::path& in, const fs::path& out, const std::string& na
   }
 }
 
-// Numbers after `"key": [` or `"key": ` at the first occurrence of `anchor` then `key`.
-std::vector<double> json_numbers(const std::string& json, const std::string& anchor, const std::string& key) {
-  auto pos = json.find(anchor);
-  REQUIRE(pos != std::string::npos);
-  pos = json.find("\"" + key + "\":", pos);
-  REQUIRE(pos != std::string::npos);
-  pos += key.size() + 3;
-  std::vector<double> v;
-  const char* s = json.c_str() + pos;
-  while (*s == ' ' || *s == '[') ++s;
-  while (true) {
-    char* end = nullptr;
-    const double x = std::strtod(s, &end);
-    if (end == s) break;
-    v.push_back(x);
-    s = end;
-    while (*s == ',' || *s == ' ') ++s;
-    if (*s == ']' || *s == '\n' || *s == '}') break;
-  }
-  return v;
+using nlohmann::json;
+
+// `key` of the coefficient row of `term` in the first analysis of a `doe analyze --json` output.
+double coefficient(const json& j, const std::string& term, const std::string& key) {
+  for (const auto& row : j.at("analyses").at(0).at("coefficients"))
+    if (row.at("term") == term) return row.at(key).get<double>();
+  FAIL("no coefficient row for term " << term);
+  return 0.0;
 }
 
 }  // namespace
@@ -162,13 +153,14 @@ TEST_CASE("doe analyze: effects and curvature from a design file, JSON keys", "[
   INFO(r.out);
   REQUIRE(r.rc == 0);
   CHECK(r.out.find("\"format\": \"bpmcal-doe-analyze-1\"") != std::string::npos);
-  CHECK(json_numbers(r.out, "\"term\": \"A\"", "effect")[0] == Approx(16.0).margin(0.03));
-  CHECK(json_numbers(r.out, "\"term\": \"C\"", "effect")[0] == Approx(-10.0).margin(0.03));
-  CHECK(json_numbers(r.out, "\"term\": \"AC\"", "effect")[0] == Approx(6.0).margin(0.03));
-  CHECK(json_numbers(r.out, "\"term\": \"curvature\"", "coef")[0] == Approx(2.0).margin(0.03));
-  for (const char* key : {"\"summary\"", "\"coefficients\"", "\"aliased\"", "\"anova\"", "\"lenth\"", "\"half_normal\"",
-                          "\"pareto\"", "\"main_effects\"", "\"interactions\"", "\"response_surface\""})
-    CHECK(r.out.find(key) != std::string::npos);
+  const json j = json::parse(r.out);
+  CHECK(coefficient(j, "A", "effect") == Approx(16.0).margin(0.03));
+  CHECK(coefficient(j, "C", "effect") == Approx(-10.0).margin(0.03));
+  CHECK(coefficient(j, "AC", "effect") == Approx(6.0).margin(0.03));
+  CHECK(coefficient(j, "curvature", "coef") == Approx(2.0).margin(0.03));
+  for (const char* key : {"summary", "coefficients", "aliased", "anova", "lenth", "half_normal", "pareto", "main_effects",
+                          "interactions", "response_surface"})
+    CHECK(j.at("analyses").at(0).contains(key));
   const Result t = run("doe analyze " + (dir / "r.csv").string() + " --response strength_MPa");
   CHECK(t.rc == 0);
   CHECK(t.out.find("Analysis of variance") != std::string::npos);
@@ -186,7 +178,7 @@ TEST_CASE("doe design ccd + analyze: stationary point in natural units", "[cli][
   INFO(r.out);
   REQUIRE(r.rc == 0);
   // Coded optimum (5/7, -4/7) -> temperature 160 + 10 * 5/7 degC, time 35 - 5 * 4/7 min.
-  const auto nat = json_numbers(r.out, "\"response_surface\"", "stationary_natural");
+  const auto nat = json::parse(r.out).at("analyses").at(0).at("response_surface").at("stationary_natural").get<std::vector<double>>();
   REQUIRE(nat.size() == 2);
   CHECK(nat[0] == Approx(160 + 50.0 / 7).epsilon(1e-6));
   CHECK(nat[1] == Approx(35 - 20.0 / 7).epsilon(1e-6));
@@ -196,11 +188,12 @@ TEST_CASE("doe design ccd + analyze: stationary point in natural units", "[cli][
   const Result dr = run("doe analyze " + (dir / "r.csv").string() + " --response yield_pct --desirability yield_pct:max:75:82 --json");
   INFO(dr.out);
   REQUIRE(dr.rc == 0);
-  const auto coded = json_numbers(dr.out, "\"desirability\": {", "coded");
+  const json desirability = json::parse(dr.out).at("desirability");
+  const auto coded = desirability.at("coded").get<std::vector<double>>();
   REQUIRE(coded.size() == 2);
   CHECK(coded[0] == Approx(5.0 / 7).margin(1e-4));
   CHECK(coded[1] == Approx(-4.0 / 7).margin(1e-4));
-  CHECK(json_numbers(dr.out, "\"desirability\": {", "D")[0] == Approx((77.0 / 49 + 5) / 7).epsilon(1e-8));
+  CHECK(desirability.at("D").get<double>() == Approx((77.0 / 49 + 5) / 7).epsilon(1e-8));
   const Result bad = run("doe analyze " + (dir / "r.csv").string() + " --response yield_pct --desirability yield_pct:max:82:75");
   CHECK(bad.rc == 2);
   CHECK(bad.out.find("--desirability yield_pct:max:82:75: needs L < T") != std::string::npos);
@@ -213,12 +206,13 @@ TEST_CASE("doe design --json: resolution, word length pattern and alias chains",
                        (dir / "d.csv").string() + " --json " + (dir / "d.json").string());
   INFO(r.out);
   REQUIRE(r.rc == 0);
-  const std::string j = slurp(dir / "d.json");
-  CHECK(j.find("\"format\": \"bpmcal-doe-design-1\"") != std::string::npos);
-  CHECK(j.find("\"defining_relation\": [\"ABCE\", \"ADEF\", \"BCDF\"]") != std::string::npos);
-  CHECK(j.find("\"resolution\": 4") != std::string::npos);
-  CHECK(j.find("\"word_length_pattern\": [0, 3, 0, 0]") != std::string::npos);
-  CHECK(j.find("[\"AB\", \"CE\", \"ACDF\", \"BDEF\"]") != std::string::npos);  // Montgomery Table 8.11
+  const json j = json::parse(slurp(dir / "d.json"));
+  CHECK(j.at("format") == "bpmcal-doe-design-1");
+  CHECK(j.at("defining_relation") == json({"ABCE", "ADEF", "BCDF"}));
+  CHECK(j.at("resolution") == 4);
+  CHECK(j.at("word_length_pattern") == json({0, 3, 0, 0}));
+  const auto& chains = j.at("alias_chains");
+  CHECK(std::find(chains.begin(), chains.end(), json({"AB", "CE", "ACDF", "BDEF"})) != chains.end());  // Montgomery Table 8.11
   fs::remove_all(dir);
 }
 
