@@ -6,6 +6,7 @@
 #include "calibration/util/input_error.hpp"
 #include "calibration/util/atomic_file.hpp"
 #include "calibration/util/csv_table.hpp"
+#include "calibration/util/json.hpp"
 #include "calibration/labdata/dataset_checks.hpp"
 #include "calibration/labdata/dataset_folder.hpp"
 #include "calibration/labdata/dataset_import.hpp"
@@ -49,7 +50,7 @@ int run_data_stats(const DataStatsOptions& o, std::ostream& out) {
   const AnalysisOptions aopt = analysis_options_for(ds.info);
   const DatasetAnalysis an = analyse_dataset(ds, aopt);
   const DatasetStatistics st = dataset_statistics(an, o.confidence);
-  const std::string json = statistics_json(ds, o.dataset, aopt, an, st);
+  const std::string json = json_text(statistics_json(ds, o.dataset, aopt, an, st));
   if (!o.out.empty()) io::write_file_atomic(o.out, json);
   if (!o.weibull_csv.empty()) io::write_file_atomic(o.weibull_csv, weibull_plot_csv(st));
   out << (o.json ? json : statistics_text(ds, st));

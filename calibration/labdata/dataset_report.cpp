@@ -3,7 +3,7 @@
 #include <cmath>
 #include <sstream>
 
-#include "calibration/util/json_writer.hpp"
+#include "calibration/util/json.hpp"
 #include "calibration/util/number_text.hpp"
 
 namespace bpmcal::calib {
@@ -17,27 +17,33 @@ std::string qkey(double p) {
   return std::string("p") + (pc < 10 ? "0" : "") + std::to_string(pc);
 }
 
-void summary_json(JsonWriter& j, const std::string& name, const Summary& s, double scale) {
-  j.key(name).begin_object();
-  j.member("n", s.n);
-  j.member("mean", s.mean * scale).member("sd", s.sd * scale).member("median", s.median * scale);
-  j.member("min", s.min * scale).member("max", s.max * scale);
-  j.key("quantiles").begin_object();
-  for (const auto& [p, v] : s.quantiles) j.member(qkey(p), v * scale);
-  j.end_object();
-  j.end_object();
+using nlohmann::ordered_json;
+
+ordered_json summary_json(const Summary& s, double scale) {
+  auto quantiles = ordered_json::object();
+  for (const auto& [p, v] : s.quantiles) quantiles[qkey(p)] = json_value(v * scale);
+  return {{"n", json_value(s.n)},
+          {"mean", json_value(s.mean * scale)},
+          {"sd", json_value(s.sd * scale)},
+          {"median", json_value(s.median * scale)},
+          {"min", json_value(s.min * scale)},
+          {"max", json_value(s.max * scale)},
+          {"quantiles", std::move(quantiles)}};
 }
 
-void correlation_json(JsonWriter& j, const std::string& name, const Correlation& c) {
-  j.key(name).begin_object().member("n", c.n).member("pearson", c.pearson).member("spearman", c.spearman).end_object();
+ordered_json correlation_json(const Correlation& c) {
+  return {{"n", json_value(c.n)}, {"pearson", json_value(c.pearson)}, {"spearman", json_value(c.spearman)}};
 }
 
-void power_json(JsonWriter& j, const std::string& name, const PowerLawFit& f) {
-  j.key(name).begin_object().member("n", f.n).member("exponent", f.exponent).member("exponent_se", f.exponent_se);
-  j.member("prefactor", f.prefactor).member("r_squared", f.r_squared).end_object();
+ordered_json power_json(const PowerLawFit& f) {
+  return {{"n", json_value(f.n)},
+          {"exponent", json_value(f.exponent)},
+          {"exponent_se", json_value(f.exponent_se)},
+          {"prefactor", json_value(f.prefactor)},
+          {"r_squared", json_value(f.r_squared)}};
 }
 
-void pair_json(JsonWriter& j, const std::string& name, double a, double b) { j.key(name).begin_array().value(a).value(b).end_array(); }
+ordered_json pair_json(double a, double b) { return ordered_json::array({json_value(a), json_value(b)}); }
 
 std::string summary_line(const std::string& name, const Summary& s, double scale, int d, const std::string& unit) {
   std::ostringstream o;
@@ -120,95 +126,152 @@ std::string weibull_plot_csv(const DatasetStatistics& st) {
   return o;
 }
 
-std::string statistics_json(const Dataset& ds, const std::string& source, const AnalysisOptions& options,
-                            const DatasetAnalysis& an, const DatasetStatistics& st) {
-  JsonWriter j;
-  j.begin_object();
-  j.member("format", "bpmcal-spb-stats").member("format_version", 1);
-  j.key("dataset").begin_object();
-  j.member("name", ds.info.name).member("source", source).member("synthetic", ds.info.synthetic);
-  j.member("density_kg_m3", ds.info.density_kg_m3).member("contact_threshold_N", ds.info.contact_threshold_N);
-  j.member("compression_limit", ds.info.compression_limit);
-  j.end_object();
+namespace {
+
+ordered_json options_json(const AnalysisOptions& options, const DatasetStatistics& st) {
   const DetectionOptions& d = options.detection;
-  j.key("options").begin_object();
-  j.member("contact_threshold_N", d.contact_threshold_N).member("compression_limit", d.compression_limit);
-  j.member("hysteresis_N", d.hysteresis_N).member("hysteresis_rel", d.hysteresis_rel);
-  j.member("min_break_drop", d.min_break_drop).member("clear_break_drop", d.clear_break_drop);
-  j.member("reloaded_is_chip", d.reloaded_is_chip);
-  j.member("floor_threshold_multiple", d.floor_threshold_multiple).member("floor_rel", d.floor_rel);
-  j.member("chip_drop", d.chip_drop).member("chip_force_fraction", d.chip_force_fraction);
-  j.member("ambiguous_below", d.ambiguous_below).member("displacement_noise_mm", d.displacement_noise_m * 1e3);
-  j.member("height_tolerance_mm", options.height_tolerance_m * 1e3).member("height_tolerance_rel", options.height_tolerance_rel);
-  j.member("force_tolerance_rel", options.force_tolerance_rel);
-  j.member("shape_factor_min", options.shape_factor_min).member("shape_factor_max", options.shape_factor_max);
-  j.member("weibull_confidence", st.weibull.confidence);
-  j.end_object();
-  j.key("counts").begin_object();
-  j.member("records", st.records).member("usable", st.usable).member("broken", st.broken).member("censored", st.censored);
-  j.member("single", st.single).member("sequential", st.sequential).member("ambiguous", st.ambiguous);
-  j.member("errors", st.errors).member("warnings", st.warnings);
-  j.end_object();
-  summary_json(j, "strength_MPa", st.strength_Pa, 1e-6);
-  summary_json(j, "critical_force_N", st.critical_force_N, 1.0);
-  summary_json(j, "height_mm", st.height_m, 1e3);
-  summary_json(j, "mass_g", st.mass_kg, 1e3);
-  summary_json(j, "compression_at_break", st.compression_at_break, 1.0);
-  summary_json(j, "secant_stiffness_N_per_mm", st.secant_stiffness_N_per_m, 1e-3);
-  summary_json(j, "work_to_break_J", st.work_to_break_J, 1.0);
-  j.key("correlation").begin_object();
-  correlation_json(j, "force_vs_height", st.force_vs_height);
-  correlation_json(j, "force_vs_mass", st.force_vs_mass);
-  j.end_object();
-  j.key("size_effect").begin_object();
-  power_json(j, "force_N_vs_height_mm", st.force_vs_height_fit);
-  power_json(j, "force_N_vs_mass_g", st.force_vs_mass_fit);
-  power_json(j, "strength_MPa_vs_height_mm", st.strength_vs_height_fit);
-  j.end_object();
+  ordered_json j;
+  j["contact_threshold_N"] = json_value(d.contact_threshold_N);
+  j["compression_limit"] = json_value(d.compression_limit);
+  j["hysteresis_N"] = json_value(d.hysteresis_N);
+  j["hysteresis_rel"] = json_value(d.hysteresis_rel);
+  j["min_break_drop"] = json_value(d.min_break_drop);
+  j["clear_break_drop"] = json_value(d.clear_break_drop);
+  j["reloaded_is_chip"] = json_value(d.reloaded_is_chip);
+  j["floor_threshold_multiple"] = json_value(d.floor_threshold_multiple);
+  j["floor_rel"] = json_value(d.floor_rel);
+  j["chip_drop"] = json_value(d.chip_drop);
+  j["chip_force_fraction"] = json_value(d.chip_force_fraction);
+  j["ambiguous_below"] = json_value(d.ambiguous_below);
+  j["displacement_noise_mm"] = json_value(d.displacement_noise_m * 1e3);
+  j["height_tolerance_mm"] = json_value(options.height_tolerance_m * 1e3);
+  j["height_tolerance_rel"] = json_value(options.height_tolerance_rel);
+  j["force_tolerance_rel"] = json_value(options.force_tolerance_rel);
+  j["shape_factor_min"] = json_value(options.shape_factor_min);
+  j["shape_factor_max"] = json_value(options.shape_factor_max);
+  j["weibull_confidence"] = json_value(st.weibull.confidence);
+  return j;
+}
+
+ordered_json counts_json(const DatasetStatistics& st) {
+  return {{"records", json_value(st.records)},       {"usable", json_value(st.usable)},
+          {"broken", json_value(st.broken)},         {"censored", json_value(st.censored)},
+          {"single", json_value(st.single)},         {"sequential", json_value(st.sequential)},
+          {"ambiguous", json_value(st.ambiguous)},   {"errors", json_value(st.errors)},
+          {"warnings", json_value(st.warnings)}};
+}
+
+ordered_json weibull_json(const DatasetStatistics& st) {
   const auto& w = st.weibull;
-  j.key("weibull").begin_object();
-  j.member("ok", w.ok).member("message", w.message).member("failures", w.failures).member("censored", w.censored);
-  j.member("shape", w.shape).member("scale_MPa", w.scale * 1e-6).member("log_likelihood", w.log_likelihood);
-  j.member("confidence", w.confidence).member("shape_se", w.shape_se).member("scale_se_MPa", w.scale_se * 1e-6);
-  pair_json(j, "shape_ci_wald", w.shape_wald_lo, w.shape_wald_hi);
-  pair_json(j, "shape_ci_lr", w.shape_lr_lo, w.shape_lr_hi);
-  pair_json(j, "scale_ci_wald_MPa", w.scale_wald_lo * 1e-6, w.scale_wald_hi * 1e-6);
-  pair_json(j, "scale_ci_lr_MPa", w.scale_lr_lo * 1e-6, w.scale_lr_hi * 1e-6);
-  j.member("mean_MPa", w.mean * 1e-6).member("median_MPa", w.median * 1e-6);
-  j.key("goodness_of_fit").begin_object();
-  j.member("sample", "broken rocks").member("n", st.goodness.n).member("ks_D", st.goodness.ks_D).member("ks_p", st.goodness.ks_p);
-  j.member("ad_A2", st.goodness.ad_A2).member("ad_A2_star", st.goodness.ad_A2_star);
-  j.member("ad_critical_5", st.goodness.ad_critical_5).member("ad_reject_5", st.goodness.ad_reject_5);
-  j.end_object();
-  j.end_object();
-  j.key("weibull_plot").begin_array();
+  const auto& g = st.goodness;
+  ordered_json j;
+  j["ok"] = w.ok;
+  j["message"] = w.message;
+  j["failures"] = json_value(w.failures);
+  j["censored"] = json_value(w.censored);
+  j["shape"] = json_value(w.shape);
+  j["scale_MPa"] = json_value(w.scale * 1e-6);
+  j["log_likelihood"] = json_value(w.log_likelihood);
+  j["confidence"] = json_value(w.confidence);
+  j["shape_se"] = json_value(w.shape_se);
+  j["scale_se_MPa"] = json_value(w.scale_se * 1e-6);
+  j["shape_ci_wald"] = pair_json(w.shape_wald_lo, w.shape_wald_hi);
+  j["shape_ci_lr"] = pair_json(w.shape_lr_lo, w.shape_lr_hi);
+  j["scale_ci_wald_MPa"] = pair_json(w.scale_wald_lo * 1e-6, w.scale_wald_hi * 1e-6);
+  j["scale_ci_lr_MPa"] = pair_json(w.scale_lr_lo * 1e-6, w.scale_lr_hi * 1e-6);
+  j["mean_MPa"] = json_value(w.mean * 1e-6);
+  j["median_MPa"] = json_value(w.median * 1e-6);
+  j["goodness_of_fit"] = {{"sample", "broken rocks"},
+                          {"n", json_value(g.n)},
+                          {"ks_D", json_value(g.ks_D)},
+                          {"ks_p", json_value(g.ks_p)},
+                          {"ad_A2", json_value(g.ad_A2)},
+                          {"ad_A2_star", json_value(g.ad_A2_star)},
+                          {"ad_critical_5", json_value(g.ad_critical_5)},
+                          {"ad_reject_5", json_value(g.ad_reject_5)}};
+  return j;
+}
+
+ordered_json weibull_plot_json(const DatasetStatistics& st) {
+  auto a = ordered_json::array();
   for (const auto& p : st.weibull_plot) {
-    j.begin_object().member("strength_MPa", p.value * 1e-6).member("adjusted_rank", p.adjusted_rank);
-    j.member("median_rank", p.median_rank).member("ln_strength_MPa", std::log(p.value * 1e-6)).member("y", p.y);
-    j.member("fitted_F", p.fitted_F).member("fitted_y", p.fitted_y).end_object();
+    a.push_back({{"strength_MPa", json_value(p.value * 1e-6)},
+                 {"adjusted_rank", json_value(p.adjusted_rank)},
+                 {"median_rank", json_value(p.median_rank)},
+                 {"ln_strength_MPa", json_value(std::log(p.value * 1e-6))},
+                 {"y", json_value(p.y)},
+                 {"fitted_F", json_value(p.fitted_F)},
+                 {"fitted_y", json_value(p.fitted_y)}});
   }
-  j.end_array();
-  j.key("records").begin_array();
-  for (const auto& r : an.records) {
-    const auto& b = r.breakage;
-    j.begin_object().member("id", r.id).member("usable", r.usable).member("broken", r.usable && b.broken);
-    j.member("censored", r.censored).member("mode", b.mode).member("critical_force_N", b.critical_force_N);
-    j.member("height_mm", r.height_m * 1e3).member("height_source", r.height_source).member("mass_g", r.mass_kg * 1e3);
-    j.member("strength_MPa", r.strength_Pa * 1e-6).member("compression_at_break", b.compression_at_break);
-    j.member("secant_stiffness_N_per_mm", b.secant_stiffness_N_per_m * 1e-3).member("work_to_break_J", b.work_to_break_J);
-    j.member("confidence", b.confidence).member("ambiguous", b.ambiguous).member("precursor_drops", b.precursor_drops);
-    j.member("peak_index", static_cast<int>(b.peak_index)).member("contact_index", static_cast<int>(b.contact_index));
-    j.end_object();
-  }
-  j.end_array();
-  j.key("problems").begin_array();
+  return a;
+}
+
+ordered_json record_json(const RecordAnalysis& r) {
+  const auto& b = r.breakage;
+  ordered_json j;
+  j["id"] = r.id;
+  j["usable"] = r.usable;
+  j["broken"] = r.usable && b.broken;
+  j["censored"] = json_value(r.censored);
+  j["mode"] = json_value(b.mode);
+  j["critical_force_N"] = json_value(b.critical_force_N);
+  j["height_mm"] = json_value(r.height_m * 1e3);
+  j["height_source"] = json_value(r.height_source);
+  j["mass_g"] = json_value(r.mass_kg * 1e3);
+  j["strength_MPa"] = json_value(r.strength_Pa * 1e-6);
+  j["compression_at_break"] = json_value(b.compression_at_break);
+  j["secant_stiffness_N_per_mm"] = json_value(b.secant_stiffness_N_per_m * 1e-3);
+  j["work_to_break_J"] = json_value(b.work_to_break_J);
+  j["confidence"] = json_value(b.confidence);
+  j["ambiguous"] = json_value(b.ambiguous);
+  j["precursor_drops"] = json_value(b.precursor_drops);
+  j["peak_index"] = static_cast<int>(b.peak_index);
+  j["contact_index"] = static_cast<int>(b.contact_index);
+  return j;
+}
+
+}  // namespace
+
+nlohmann::ordered_json statistics_json(const Dataset& ds, const std::string& source, const AnalysisOptions& options,
+                                       const DatasetAnalysis& an, const DatasetStatistics& st) {
+  ordered_json j;
+  j["format"] = "bpmcal-spb-stats";
+  j["format_version"] = 1;
+  j["dataset"] = {{"name", ds.info.name},
+                  {"source", source},
+                  {"synthetic", ds.info.synthetic},
+                  {"density_kg_m3", json_value(ds.info.density_kg_m3)},
+                  {"contact_threshold_N", json_value(ds.info.contact_threshold_N)},
+                  {"compression_limit", json_value(ds.info.compression_limit)}};
+  j["options"] = options_json(options, st);
+  j["counts"] = counts_json(st);
+  j["strength_MPa"] = summary_json(st.strength_Pa, 1e-6);
+  j["critical_force_N"] = summary_json(st.critical_force_N, 1.0);
+  j["height_mm"] = summary_json(st.height_m, 1e3);
+  j["mass_g"] = summary_json(st.mass_kg, 1e3);
+  j["compression_at_break"] = summary_json(st.compression_at_break, 1.0);
+  j["secant_stiffness_N_per_mm"] = summary_json(st.secant_stiffness_N_per_m, 1e-3);
+  j["work_to_break_J"] = summary_json(st.work_to_break_J, 1.0);
+  j["correlation"] = {{"force_vs_height", correlation_json(st.force_vs_height)},
+                      {"force_vs_mass", correlation_json(st.force_vs_mass)}};
+  j["size_effect"] = {{"force_N_vs_height_mm", power_json(st.force_vs_height_fit)},
+                      {"force_N_vs_mass_g", power_json(st.force_vs_mass_fit)},
+                      {"strength_MPa_vs_height_mm", power_json(st.strength_vs_height_fit)}};
+  j["weibull"] = weibull_json(st);
+  j["weibull_plot"] = weibull_plot_json(st);
+  auto records = ordered_json::array();
+  for (const auto& r : an.records) records.push_back(record_json(r));
+  j["records"] = std::move(records);
+  auto problems = ordered_json::array();
   for (const auto& p : an.problems) {
-    j.begin_object().member("severity", severity_name(p.severity)).member("record", p.record).member("where", p.where);
-    j.member("key", p.key).member("message", p.message).end_object();
+    problems.push_back({{"severity", severity_name(p.severity)},
+                        {"record", json_value(p.record)},
+                        {"where", json_value(p.where)},
+                        {"key", json_value(p.key)},
+                        {"message", json_value(p.message)}});
   }
-  j.end_array();
-  j.end_object();
-  return j.str();
+  j["problems"] = std::move(problems);
+  return j;
 }
 
 }  // namespace bpmcal::calib

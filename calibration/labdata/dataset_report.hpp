@@ -4,6 +4,8 @@
 // version 1; keys documented in data/README.md). Units are in the key names.
 #include <string>
 
+#include <nlohmann/json.hpp>
+
 #include "calibration/labdata/dataset_statistics.hpp"
 #include "calibration/labdata/spb_record.hpp"
 
@@ -14,7 +16,7 @@ std::string statistics_text(const Dataset& ds, const DatasetStatistics& st);
 // The Weibull-plot table as CSV (units in the header), one row per broken rock, for reports.
 std::string weibull_plot_csv(const DatasetStatistics& st);
 // `options` (the detection and check settings used) is echoed into the document.
-std::string statistics_json(const Dataset& ds, const std::string& source, const AnalysisOptions& options,
-                            const DatasetAnalysis& an, const DatasetStatistics& st);
+nlohmann::ordered_json statistics_json(const Dataset& ds, const std::string& source, const AnalysisOptions& options,
+                                       const DatasetAnalysis& an, const DatasetStatistics& st);
 
 }  // namespace bpmcal::calib

@@ -8,7 +8,7 @@
 
 #include "calibration/util/input_error.hpp"
 #include "calibration/util/sha256.hpp"
-#include "calibration/util/json_writer.hpp"
+#include "calibration/util/json.hpp"
 #include "calibration/util/number_text.hpp"
 
 namespace bpmcal::calib {
@@ -74,103 +74,93 @@ double strength_value(const engine::StrengthDistribution& d) {
   return d.kind == Kind::constant ? d.value : engine::distribution_mean(d);
 }
 
-std::string export_json(const CalibratedMaterial& m) {
-  JsonWriter j;
-  j.begin_object();
-  j.member("format", "bpmcal calibrated material " + std::to_string(m.schema_version));
-  j.member("name", m.name).member("status", m.status).member("description", m.description);
-  j.member("rock_description", m.rock_description);
-  j.key("spb_parameters").begin_array();
-  for (const auto& r : record_numbers(m.material, m.options)) {
-    j.begin_object();
-    j.member("key", r.key).member("value", r.value).member("unit", r.unit);
-    j.end_object();
-  }
-  j.end_array();
-  j.key("strength_distributions").begin_object();
-  j.member("sigma_c", kind_name(m.material.formation.sigma_c.kind));
-  j.member("tau_c", kind_name(m.material.formation.tau_c.kind));
-  j.end_object();
-  j.key("protocol").begin_object();
-  j.member("staircase", m.options.press.staircase).member("gravity", m.options.gravity);
-  j.member("tests", m.plan.tests).member("seed", std::to_string(m.plan.seed));
-  j.member("random_orientation", m.plan.random_orientation);
-  j.member("resting_orientation", m.plan.resting_orientation);
-  j.key("heights_m").begin_array();
-  for (double h : m.plan.heights_m) j.value(h);
-  j.end_array();
-  j.end_object();
-  j.key("validity").begin_object();
-  j.member("height_min_m", m.validity.height_min_m).member("height_max_m", m.validity.height_max_m);
-  j.member("plate_speed_min_m_s", m.validity.plate_speed_min_m_s);
-  j.member("plate_speed_max_m_s", m.validity.plate_speed_max_m_s);
-  j.end_object();
-  j.key("size_distribution").begin_array();
-  for (const auto& c : m.size_distribution) {
-    j.begin_object();
-    j.member("radius_m", c.radius_m).member("mass_fraction", c.mass_fraction);
-    j.end_object();
-  }
-  j.end_array();
-  j.key("packing").begin_object();
-  for (const auto& [k, v] : m.packing) j.member(k, v);
-  j.end_object();
-  j.key("parameters").begin_array();
-  for (const auto& p : m.parameters) {
-    j.begin_object();
-    j.member("name", p.name).member("unit", p.unit).member("value", p.value);
-    j.member("standard_error", p.standard_error);
-    j.end_object();
-  }
-  j.end_array();
-  j.key("correlation").begin_array();
-  for (const auto& row : m.correlation) {
-    j.begin_array();
-    for (double v : row) j.value(v);
-    j.end_array();
-  }
-  j.end_array();
-  j.key("targets").begin_array();
-  for (const auto& t : m.targets) {
-    j.begin_object();
-    j.member("name", t.name).member("unit", t.unit).member("measured", t.measured).member("achieved", t.achieved);
-    j.end_object();
-  }
-  j.end_array();
-  const MaterialProvenance& p = m.provenance;
-  j.key("provenance").begin_object();
-  j.member("dataset_name", p.dataset_name).member("dataset_path", p.dataset_path);
-  j.member("dataset_sha256", p.dataset_sha256).member("design_summary", p.design_summary);
-  j.member("bpmcal_version", p.bpmcal_version).member("date", p.date);
-  j.member("calibration_spec", p.calibration_spec);
-  j.key("seeds").begin_object();
-  for (const auto& [k, v] : p.seeds) j.member(k, std::to_string(v));
-  j.end_object();
-  j.key("objective_history").begin_array();
-  for (const auto& r : p.objective_history) {
-    j.begin_object();
-    j.member("evaluation", r.evaluation).member("stage", r.stage).member("objective", r.objective);
-    j.end_object();
-  }
-  j.end_array();
-  j.end_object();
-  j.key("templates").begin_array();
-  for (const auto& t : m.templates) {
-    j.begin_object();
-    j.member("name", t.spheres.name).member("source", t.source).member("source_sha256", t.source_sha256);
-    j.key("spheres_m").begin_array();
-    for (std::size_t k = 0; k < t.spheres.size(); ++k) {
-      j.begin_array();
-      j.value(t.spheres.x[k].x()).value(t.spheres.x[k].y()).value(t.spheres.x[k].z()).value(t.spheres.r[k]);
-      j.end_array();
-    }
-    j.end_array();
-    j.end_object();
-  }
-  j.end_array();
-  j.end_object();
-  return j.str() + "\n";
+using nlohmann::ordered_json;
+
+ordered_json protocol_json(const CalibratedMaterial& m) {
+  ordered_json j;
+  j["staircase"] = m.options.press.staircase;
+  j["gravity"] = m.options.gravity;
+  j["tests"] = json_value(m.plan.tests);
+  j["seed"] = std::to_string(m.plan.seed);
+  j["random_orientation"] = m.plan.random_orientation;
+  j["resting_orientation"] = m.plan.resting_orientation;
+  j["heights_m"] = json_value(m.plan.heights_m);
+  return j;
 }
+
+ordered_json provenance_json(const MaterialProvenance& p) {
+  ordered_json j;
+  j["dataset_name"] = p.dataset_name;
+  j["dataset_path"] = p.dataset_path;
+  j["dataset_sha256"] = p.dataset_sha256;
+  j["design_summary"] = p.design_summary;
+  j["bpmcal_version"] = p.bpmcal_version;
+  j["date"] = p.date;
+  j["calibration_spec"] = p.calibration_spec;
+  auto seeds = ordered_json::object();
+  for (const auto& [k, v] : p.seeds) seeds[k] = std::to_string(v);
+  j["seeds"] = std::move(seeds);
+  auto history = ordered_json::array();
+  for (const auto& r : p.objective_history) {
+    history.push_back({{"evaluation", json_value(r.evaluation)}, {"stage", r.stage}, {"objective", json_value(r.objective)}});
+  }
+  j["objective_history"] = std::move(history);
+  return j;
+}
+
+ordered_json templates_json(const CalibratedMaterial& m) {
+  auto a = ordered_json::array();
+  for (const auto& t : m.templates) {
+    auto spheres = ordered_json::array();
+    for (std::size_t k = 0; k < t.spheres.size(); ++k) {
+      const auto& x = t.spheres.x[k];
+      spheres.push_back(json_value(std::vector<double>{x.x(), x.y(), x.z(), t.spheres.r[k]}));
+    }
+    a.push_back({{"name", t.spheres.name}, {"source", t.source}, {"source_sha256", t.source_sha256}, {"spheres_m", std::move(spheres)}});
+  }
+  return a;
+}
+
+ordered_json material_json(const CalibratedMaterial& m) {
+  ordered_json j;
+  j["format"] = "bpmcal calibrated material " + std::to_string(m.schema_version);
+  j["name"] = m.name;
+  j["status"] = m.status;
+  j["description"] = m.description;
+  j["rock_description"] = m.rock_description;
+  auto spb = ordered_json::array();
+  for (const auto& r : record_numbers(m.material, m.options)) spb.push_back({{"key", r.key}, {"value", json_value(r.value)}, {"unit", r.unit}});
+  j["spb_parameters"] = std::move(spb);
+  j["strength_distributions"] = {{"sigma_c", kind_name(m.material.formation.sigma_c.kind)},
+                                 {"tau_c", kind_name(m.material.formation.tau_c.kind)}};
+  j["protocol"] = protocol_json(m);
+  j["validity"] = {{"height_min_m", json_value(m.validity.height_min_m)},
+                   {"height_max_m", json_value(m.validity.height_max_m)},
+                   {"plate_speed_min_m_s", json_value(m.validity.plate_speed_min_m_s)},
+                   {"plate_speed_max_m_s", json_value(m.validity.plate_speed_max_m_s)}};
+  auto sizes = ordered_json::array();
+  for (const auto& c : m.size_distribution) sizes.push_back({{"radius_m", json_value(c.radius_m)}, {"mass_fraction", json_value(c.mass_fraction)}});
+  j["size_distribution"] = std::move(sizes);
+  auto packing = ordered_json::object();
+  for (const auto& [k, v] : m.packing) packing[k] = v;
+  j["packing"] = std::move(packing);
+  auto parameters = ordered_json::array();
+  for (const auto& p : m.parameters) {
+    parameters.push_back({{"name", p.name}, {"unit", p.unit}, {"value", json_value(p.value)}, {"standard_error", json_value(p.standard_error)}});
+  }
+  j["parameters"] = std::move(parameters);
+  j["correlation"] = json_value(m.correlation);
+  auto targets = ordered_json::array();
+  for (const auto& t : m.targets) {
+    targets.push_back({{"name", t.name}, {"unit", t.unit}, {"measured", json_value(t.measured)}, {"achieved", json_value(t.achieved)}});
+  }
+  j["targets"] = std::move(targets);
+  j["provenance"] = provenance_json(m.provenance);
+  j["templates"] = templates_json(m);
+  return j;
+}
+
+std::string export_json(const CalibratedMaterial& m) { return json_text(material_json(m)); }
 
 std::string export_csv(const CalibratedMaterial& m) {
   std::string s = "key,value,unit\n";

@@ -4,7 +4,7 @@
 
 #include "calibration/util/atomic_file.hpp"
 #include "calibration/util/csv_table.hpp"
-#include "calibration/util/json_writer.hpp"
+#include "calibration/util/json.hpp"
 #include "calibration/util/number_text.hpp"
 #include "calibration/protocols/paraview_output.hpp"
 
@@ -83,83 +83,92 @@ std::string sieve_table_csv(const SieveAnalysis& s) {
   return o;
 }
 
-std::string bed_summary_json(const BedSpec& spec, const BedResult& r) {
-  JsonWriter j;
-  j.begin_object();
-  j.member("format", "bpmcal bed summary 1");
-  j.member("name", spec.name);
-  j.key("configuration").begin_object();
-  j.member("spec", spec.file);
-  j.member("material_file", spec.material_file);
-  j.member("die_diameter_m", spec.geometry.die_diameter);
-  j.member("confined", spec.geometry.confined);
-  j.member("particles", static_cast<int>(spec.feed.particles));
-  j.member("seed", std::to_string(spec.feed.seed));
-  j.key("templates").begin_array();
-  for (const auto& t : spec.templates) j.value(t.name);
-  j.end_array();
+namespace {
+
+using nlohmann::ordered_json;
+
+ordered_json bed_configuration_json(const BedSpec& spec) {
   const BedOptions& o = spec.options;
-  j.member("settle_gravity_factor", o.settle.gravity_factor);
-  j.member("settle_local_damping", o.settle.local_damping);
-  j.member("settle_kinetic_per_mass_J_kg", o.settle.kinetic_per_mass);
-  j.member("settle_min_time_s", o.settle.min_time);
-  j.member("settle_max_time_s", o.settle.max_time);
-  j.member("drop_candidates", o.settle.candidates);
-  j.member("drop_orientations", o.settle.orientations);
-  j.member("piston_speed_m_s", o.piston.speed);
-  j.member(target_key(o.piston.target), o.piston.target_value);
-  j.member("contact_threshold_N", o.piston.contact_threshold_N);
-  j.member("max_strain", o.piston.max_strain);
-  j.member("piston_local_damping", o.piston.local_damping);
-  j.member("dt_fraction", o.dt_fraction);
-  j.member("mass_scale", o.mass_scale);
-  j.member("skin_fraction", o.skin_fraction);
-  j.member("bond_kn_N_m3", spec.material.bond.kn);
-  j.member("bond_ks_N_m3", spec.material.bond.ks);
-  j.member("bond_contact_factor", spec.material.formation.contact_factor);
-  j.end_object();
-  j.key("result").begin_object();
-  j.member("ok", r.ok);
-  j.member("stop_reason", r.stop_reason);
-  j.member("spheres", static_cast<int>(r.spheres));
-  j.member("bonds", static_cast<int>(r.bonds));
-  j.member("broken_bonds", static_cast<int>(r.broken_bonds));
-  j.member("settle_broken_bonds", static_cast<int>(r.settle_broken_bonds));
-  j.member("dt_s", r.dt);
-  j.member("settle_steps", std::to_string(r.settle_steps));
-  j.member("compress_steps", std::to_string(r.compress_steps));
-  j.member("settle_time_s", r.settle_time_s);
-  j.member("bed_mass_kg", r.bed_mass_kg);
-  j.member("deposit_top_m", r.deposit_top_m);
-  j.member("settled_top_m", r.settled_top_m);
-  j.member("bed_height_m", r.bed_height_m);
-  j.member("die_area_m2", r.die_area_m2);
-  j.member("solid_volume_m3", r.solid_volume_m3);
-  j.member("bed_solid_fraction", r.bed_solid_fraction);
+  auto templates = ordered_json::array();
+  for (const auto& t : spec.templates) templates.push_back(t.name);
+  ordered_json j;
+  j["spec"] = spec.file;
+  j["material_file"] = spec.material_file;
+  j["die_diameter_m"] = json_value(spec.geometry.die_diameter);
+  j["confined"] = spec.geometry.confined;
+  j["particles"] = json_value(spec.feed.particles);
+  j["seed"] = std::to_string(spec.feed.seed);
+  j["templates"] = std::move(templates);
+  j["settle_gravity_factor"] = json_value(o.settle.gravity_factor);
+  j["settle_local_damping"] = json_value(o.settle.local_damping);
+  j["settle_kinetic_per_mass_J_kg"] = json_value(o.settle.kinetic_per_mass);
+  j["settle_min_time_s"] = json_value(o.settle.min_time);
+  j["settle_max_time_s"] = json_value(o.settle.max_time);
+  j["drop_candidates"] = json_value(o.settle.candidates);
+  j["drop_orientations"] = json_value(o.settle.orientations);
+  j["piston_speed_m_s"] = json_value(o.piston.speed);
+  j[target_key(o.piston.target)] = json_value(o.piston.target_value);
+  j["contact_threshold_N"] = json_value(o.piston.contact_threshold_N);
+  j["max_strain"] = json_value(o.piston.max_strain);
+  j["piston_local_damping"] = json_value(o.piston.local_damping);
+  j["dt_fraction"] = json_value(o.dt_fraction);
+  j["mass_scale"] = json_value(o.mass_scale);
+  j["skin_fraction"] = json_value(o.skin_fraction);
+  j["bond_kn_N_m3"] = json_value(spec.material.bond.kn);
+  j["bond_ks_N_m3"] = json_value(spec.material.bond.ks);
+  j["bond_contact_factor"] = json_value(spec.material.formation.contact_factor);
+  return j;
+}
+
+ordered_json bed_result_json(const BedResult& r) {
+  ordered_json j;
+  j["ok"] = r.ok;
+  j["stop_reason"] = r.stop_reason;
+  j["spheres"] = r.spheres;
+  j["bonds"] = r.bonds;
+  j["broken_bonds"] = r.broken_bonds;
+  j["settle_broken_bonds"] = r.settle_broken_bonds;
+  j["dt_s"] = json_value(r.dt);
+  j["settle_steps"] = std::to_string(r.settle_steps);
+  j["compress_steps"] = std::to_string(r.compress_steps);
+  j["settle_time_s"] = json_value(r.settle_time_s);
+  j["bed_mass_kg"] = json_value(r.bed_mass_kg);
+  j["deposit_top_m"] = json_value(r.deposit_top_m);
+  j["settled_top_m"] = json_value(r.settled_top_m);
+  j["bed_height_m"] = json_value(r.bed_height_m);
+  j["die_area_m2"] = json_value(r.die_area_m2);
+  j["solid_volume_m3"] = json_value(r.solid_volume_m3);
+  j["bed_solid_fraction"] = json_value(r.bed_solid_fraction);
   if (!r.samples.empty()) {
     const BedSample& s = r.samples.back();
-    j.member("final_force_N", s.force_N);
-    j.member("final_pressure_Pa", s.pressure_Pa);
-    j.member("final_strain", s.strain);
-    j.member("piston_work_J", s.work_J);
+    j["final_force_N"] = json_value(s.force_N);
+    j["final_pressure_Pa"] = json_value(s.pressure_Pa);
+    j["final_strain"] = json_value(s.strain);
+    j["piston_work_J"] = json_value(s.work_J);
   }
-  j.member("specific_energy_J_kg", r.specific_energy_J_kg);
-  j.member("t10_reference_m", r.t10_reference_m);
-  j.member("t10_percent", r.t10_percent);
-  j.member("fragments", static_cast<int>(r.fragments.fragments.size()));
-  j.member("largest_mass_fraction", r.fragments.largest_mass_fraction);
-  j.key("product_passing_percent").begin_array();
+  j["specific_energy_J_kg"] = json_value(r.specific_energy_J_kg);
+  j["t10_reference_m"] = json_value(r.t10_reference_m);
+  j["t10_percent"] = json_value(r.t10_percent);
+  j["fragments"] = r.fragments.fragments.size();
+  j["largest_mass_fraction"] = json_value(r.fragments.largest_mass_fraction);
+  auto passing = ordered_json::array();
   const auto pass = r.product.passing_percent();
   for (std::size_t k = 0; k < pass.size(); ++k) {
-    j.begin_object();
-    j.member("sieve_m", r.product.sieve_m[k]);
-    j.member("passing_percent", pass[k]);
-    j.end_object();
+    passing.push_back({{"sieve_m", json_value(r.product.sieve_m[k])}, {"passing_percent", json_value(pass[k])}});
   }
-  j.end_array();
-  j.end_object();
-  j.end_object();
-  return j.str();
+  j["product_passing_percent"] = std::move(passing);
+  return j;
+}
+
+}  // namespace
+
+nlohmann::ordered_json bed_summary_json(const BedSpec& spec, const BedResult& r) {
+  ordered_json j;
+  j["format"] = "bpmcal bed summary 1";
+  j["name"] = spec.name;
+  j["configuration"] = bed_configuration_json(spec);
+  j["result"] = bed_result_json(r);
+  return j;
 }
 
 void write_bed_output(const BedSpec& spec, const BedResult& r, const fs::path& dir) {
@@ -181,7 +190,7 @@ void write_bed_output(const BedSpec& spec, const BedResult& r, const fs::path& d
          n(1e3 * q.mass_kg) + ',' + std::to_string(q.spheres) + '\n';
   }
   io::write_file_atomic(dir / "particles.csv", p);
-  io::write_file_atomic(dir / "summary.json", bed_summary_json(spec, r));
+  json_write_file_atomic(dir / "summary.json", bed_summary_json(spec, r));
   io::write_file_atomic(dir / "spec.toml", spec.source_text);
   if (!r.snapshots.empty()) {
     fs::create_directories(dir / "vtk");

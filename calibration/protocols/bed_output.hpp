@@ -16,6 +16,8 @@
 #include <filesystem>
 #include <string>
 
+#include <nlohmann/json.hpp>
+
 #include "calibration/labdata/bed_dataset.hpp"
 #include "calibration/protocols/bed_spec.hpp"
 
@@ -29,7 +31,7 @@ BedDataset bed_dataset_of(const BedSpec& spec, const BedResult& r);
 std::string bed_series_csv(const BedResult& r);
 std::string bed_t10_csv(const BedResult& r);
 std::string sieve_table_csv(const SieveAnalysis& s);
-std::string bed_summary_json(const BedSpec& spec, const BedResult& r);
+nlohmann::ordered_json bed_summary_json(const BedSpec& spec, const BedResult& r);
 
 // Writes everything into `dir` (an existing, empty folder: a StagingDir's path).
 void write_bed_output(const BedSpec& spec, const BedResult& r, const std::filesystem::path& dir);

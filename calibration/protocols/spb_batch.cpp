@@ -16,7 +16,7 @@
 #include "calibration/util/atomic_file.hpp"
 #include "calibration/labdata/dataset_folder.hpp"
 #include "calibration/labdata/dataset_statistics.hpp"
-#include "calibration/util/json_writer.hpp"
+#include "calibration/util/json.hpp"
 #include "calibration/util/number_text.hpp"
 #include "calibration/protocols/paraview_output.hpp"
 #include "engine/bond_strength_distribution.hpp"
@@ -241,115 +241,107 @@ BatchResult run_batch(const BatchPlan& plan, const SpbMaterial& m, const SpbOpti
   return br;
 }
 
-std::string batch_summary_json(const BatchResult& r, const BatchPlan& plan, const SpbMaterial& m,
-                               const SpbOptions& o) {
-  JsonWriter j;
-  j.begin_object();
-  j.member("format", "bpmcal virtual SPB batch summary 1");
-  j.key("configuration").begin_object();
-  for (const auto& [k, v] : config_pairs(plan, m, o)) j.member(k, v);
-  j.end_object();
-  j.key("tests").begin_array();
-  for (std::size_t k = 0; k < r.tests.size(); ++k) {
-    const BatchTest& t = r.tests[k];
-    const SpbResult& s = r.results[k];
-    const RecordAnalysis& a = r.analysis.records[k];
-    j.begin_object();
-    j.member("id", t.id);
-    j.member("template", plan.templates[t.template_index].name);
-    j.key("rotation_wxyz").begin_array();
-    j.value(t.placement.rotation.w()).value(t.placement.rotation.x()).value(t.placement.rotation.y()).value(
-        t.placement.rotation.z());
-    j.end_array();
-    j.member("scale", s.scale);
-    j.member("strength_seed", std::to_string(t.placement.strength_seed));
-    j.member("spheres", static_cast<int>(s.spheres));
-    j.member("bonds", static_cast<int>(s.bonds));
-    j.member("mass_g", 1e3 * s.mass_kg);
-    j.member("gap0_mm", 1e3 * s.envelope_height_m);
-    j.member("height_mm", 1e3 * s.press.height_m);
-    j.member("stop", s.press.stop_reason);
-    j.member("peak_force_N", s.press.peak_force_N);
-    j.member("critical_force_N", a.breakage.critical_force_N);
-    j.member("broken", a.breakage.broken);
-    j.member("mode", a.breakage.mode);
-    j.member("strength_MPa", 1e-6 * a.strength_Pa);
-    j.member("compression_at_break", a.breakage.compression_at_break);
-    j.member("secant_stiffness_N_per_mm", 1e-3 * a.breakage.secant_stiffness_N_per_m);
-    j.member("detection_confidence", a.breakage.confidence);
-    j.member("broken_bonds", static_cast<int>(s.broken_bonds));
-    j.member("broken_tension", static_cast<int>(s.broken_tension));
-    j.member("broken_shear", static_cast<int>(s.broken_shear));
-    j.member("fragments", static_cast<int>(s.fragments.fragments.size()));
-    j.member("largest_fragment_mass_fraction", s.fragments.largest_mass_fraction);
-    j.member("t10_percent", s.t10);
-    j.member("dt_s", s.dt);
-    j.member("steps", static_cast<double>(s.press.steps));
-    j.end_object();
-  }
-  j.end_array();
-  const DatasetStatistics st = dataset_statistics(r.analysis);
-  j.key("statistics").begin_object();
-  j.member("records", st.records).member("usable", st.usable).member("broken", st.broken);
-  j.member("censored", st.censored).member("single", st.single).member("sequential", st.sequential);
-  j.member("ambiguous", st.ambiguous);
-  j.member("mean_critical_force_N", st.critical_force_N.mean);
-  j.member("sd_critical_force_N", st.critical_force_N.sd);
-  j.member("mean_strength_MPa", 1e-6 * st.strength_Pa.mean);
-  j.member("sd_strength_MPa", 1e-6 * st.strength_Pa.sd);
-  j.member("median_compression_at_break", st.compression_at_break.median);
-  j.member("weibull_ok", st.weibull.ok);
-  j.member("weibull_modulus", st.weibull.shape);
-  j.member("weibull_scale_MPa", 1e-6 * st.weibull.scale);
-  j.end_object();
-  j.key("problems").begin_array();
-  for (const auto& p : r.analysis.problems) j.value(p.text());
-  j.end_array();
-  j.end_object();
-  return j.str() + "\n";
+namespace {
+
+using nlohmann::ordered_json;
+
+ordered_json summary_test_json(const BatchTest& t, const SpbResult& s, const RecordAnalysis& a, const BatchPlan& plan) {
+  const auto& q = t.placement.rotation;
+  ordered_json j;
+  j["id"] = t.id;
+  j["template"] = plan.templates[t.template_index].name;
+  j["rotation_wxyz"] = json_value(std::vector<double>{q.w(), q.x(), q.y(), q.z()});
+  j["scale"] = json_value(s.scale);
+  j["strength_seed"] = std::to_string(t.placement.strength_seed);
+  j["spheres"] = s.spheres;
+  j["bonds"] = s.bonds;
+  j["mass_g"] = json_value(1e3 * s.mass_kg);
+  j["gap0_mm"] = json_value(1e3 * s.envelope_height_m);
+  j["height_mm"] = json_value(1e3 * s.press.height_m);
+  j["stop"] = json_value(s.press.stop_reason);
+  j["peak_force_N"] = json_value(s.press.peak_force_N);
+  j["critical_force_N"] = json_value(a.breakage.critical_force_N);
+  j["broken"] = a.breakage.broken;
+  j["mode"] = json_value(a.breakage.mode);
+  j["strength_MPa"] = json_value(1e-6 * a.strength_Pa);
+  j["compression_at_break"] = json_value(a.breakage.compression_at_break);
+  j["secant_stiffness_N_per_mm"] = json_value(1e-3 * a.breakage.secant_stiffness_N_per_m);
+  j["detection_confidence"] = json_value(a.breakage.confidence);
+  j["broken_bonds"] = s.broken_bonds;
+  j["broken_tension"] = s.broken_tension;
+  j["broken_shear"] = s.broken_shear;
+  j["fragments"] = s.fragments.fragments.size();
+  j["largest_fragment_mass_fraction"] = json_value(s.fragments.largest_mass_fraction);
+  j["t10_percent"] = json_value(s.t10);
+  j["dt_s"] = json_value(s.dt);
+  j["steps"] = s.press.steps;
+  return j;
+}
+
+ordered_json batch_statistics_json(const DatasetStatistics& st) {
+  ordered_json j;
+  j["records"] = json_value(st.records);
+  j["usable"] = json_value(st.usable);
+  j["broken"] = json_value(st.broken);
+  j["censored"] = json_value(st.censored);
+  j["single"] = json_value(st.single);
+  j["sequential"] = json_value(st.sequential);
+  j["ambiguous"] = json_value(st.ambiguous);
+  j["mean_critical_force_N"] = json_value(st.critical_force_N.mean);
+  j["sd_critical_force_N"] = json_value(st.critical_force_N.sd);
+  j["mean_strength_MPa"] = json_value(1e-6 * st.strength_Pa.mean);
+  j["sd_strength_MPa"] = json_value(1e-6 * st.strength_Pa.sd);
+  j["median_compression_at_break"] = json_value(st.compression_at_break.median);
+  j["weibull_ok"] = st.weibull.ok;
+  j["weibull_modulus"] = json_value(st.weibull.shape);
+  j["weibull_scale_MPa"] = json_value(1e-6 * st.weibull.scale);
+  return j;
+}
+
+}  // namespace
+
+nlohmann::ordered_json batch_summary_json(const BatchResult& r, const BatchPlan& plan, const SpbMaterial& m,
+                                          const SpbOptions& o) {
+  ordered_json j;
+  j["format"] = "bpmcal virtual SPB batch summary 1";
+  auto configuration = ordered_json::object();
+  for (const auto& [k, v] : config_pairs(plan, m, o)) configuration[k] = v;
+  j["configuration"] = std::move(configuration);
+  auto tests = ordered_json::array();
+  for (std::size_t k = 0; k < r.tests.size(); ++k) tests.push_back(summary_test_json(r.tests[k], r.results[k], r.analysis.records[k], plan));
+  j["tests"] = std::move(tests);
+  j["statistics"] = batch_statistics_json(dataset_statistics(r.analysis));
+  auto problems = ordered_json::array();
+  for (const auto& p : r.analysis.problems) problems.push_back(p.text());
+  j["problems"] = std::move(problems);
+  return j;
 }
 
 namespace {
 
-std::string test_json(const BatchTest& t, const SpbResult& s) {
-  JsonWriter j;
-  j.begin_object();
-  j.member("id", t.id);
-  j.member("original_size_for_t10_mm", 1e3 * (std::isfinite(s.press.height_m) ? s.press.height_m : s.envelope_height_m));
-  j.member("t10_percent", s.t10);
-  j.member("largest_fragment_mass_fraction", s.fragments.largest_mass_fraction);
-  j.key("fragments").begin_array();  // heaviest first
+ordered_json test_json(const BatchTest& t, const SpbResult& s) {
+  ordered_json j;
+  j["id"] = t.id;
+  j["original_size_for_t10_mm"] = json_value(1e3 * (std::isfinite(s.press.height_m) ? s.press.height_m : s.envelope_height_m));
+  j["t10_percent"] = json_value(s.t10);
+  j["largest_fragment_mass_fraction"] = json_value(s.fragments.largest_mass_fraction);
   std::vector<const engine::Fragment*> fr;
   for (const auto& f : s.fragments.fragments) fr.push_back(&f);
   std::stable_sort(fr.begin(), fr.end(), [](const auto* a, const auto* b) { return a->mass > b->mass; });
+  auto fragments = ordered_json::array();  // heaviest first
   for (const auto* f : fr) {
-    j.begin_object();
-    j.member("mass_g", 1e3 * f->mass);
-    j.member("diameter_mm", 1e3 * f->diameter);
-    j.member("spheres", static_cast<int>(f->sphere_count));
-    j.end_object();
+    fragments.push_back({{"mass_g", json_value(1e3 * f->mass)}, {"diameter_mm", json_value(1e3 * f->diameter)}, {"spheres", f->sphere_count}});
   }
-  j.end_array();
-  j.key("broken_bonds_over_time").begin_object();
-  j.key("time_s").begin_array();
-  for (const auto& b : s.breaks) j.value(b.time);
-  j.end_array();
-  j.key("mode").begin_array();
-  for (const auto& b : s.breaks) j.value(b.mode == engine::BreakMode::tension ? "tension" : "shear");
-  j.end_array();
-  j.key("position_mm").begin_array();
+  j["fragments"] = std::move(fragments);
+  auto time = ordered_json::array(), mode = ordered_json::array(), position = ordered_json::array();
   for (const auto& b : s.breaks) {
-    j.begin_array();
-    j.value(1e3 * b.position.x()).value(1e3 * b.position.y()).value(1e3 * b.position.z());
-    j.end_array();
+    time.push_back(json_value(b.time));
+    mode.push_back(b.mode == engine::BreakMode::tension ? "tension" : "shear");
+    position.push_back(json_value(std::vector<double>{1e3 * b.position.x(), 1e3 * b.position.y(), 1e3 * b.position.z()}));
   }
-  j.end_array();
-  j.end_object();
-  j.key("broken_bonds_per_sample").begin_array();
-  for (auto c : s.press.broken_bonds) j.value(static_cast<int>(c));
-  j.end_array();
-  j.end_object();
-  return j.str() + "\n";
+  j["broken_bonds_over_time"] = {{"time_s", std::move(time)}, {"mode", std::move(mode)}, {"position_mm", std::move(position)}};
+  j["broken_bonds_per_sample"] = s.press.broken_bonds;
+  return j;
 }
 
 }  // namespace
@@ -360,11 +352,11 @@ void write_batch(const BatchResult& r, const BatchPlan& plan, const SpbMaterial&
   write_dataset_folder(r.dataset, stage.path());
   std::filesystem::create_directories(stage.path() / "virtual");
   for (std::size_t k = 0; k < r.tests.size(); ++k) {
-    io::write_file_atomic(stage.path() / "virtual" / (r.tests[k].id + ".json"), test_json(r.tests[k], r.results[k]));
+    io::write_file_atomic(stage.path() / "virtual" / (r.tests[k].id + ".json"), json_text(test_json(r.tests[k], r.results[k])));
     if (vtk && !r.results[k].final_x.empty())
       write_paraview(r.results[k], stage.path() / "virtual" / r.tests[k].id);
   }
-  io::write_file_atomic(stage.path() / "summary.json", batch_summary_json(r, plan, m, o));
+  json_write_file_atomic(stage.path() / "summary.json", batch_summary_json(r, plan, m, o));
   stage.commit();
 }
 

@@ -21,6 +21,8 @@
 #include <string>
 #include <vector>
 
+#include <nlohmann/json.hpp>
+
 #include "calibration/labdata/dataset_checks.hpp"
 #include "calibration/protocols/spb_protocol.hpp"
 
@@ -69,9 +71,9 @@ BatchResult run_batch(const BatchPlan& plan, const SpbMaterial& m, const SpbOpti
 // The data set description of a batch (synthetic, generator table = the configuration).
 DatasetInfo batch_dataset_info(const BatchPlan& plan, const SpbMaterial& m, const SpbOptions& o);
 
-// summary.json text.
-std::string batch_summary_json(const BatchResult& r, const BatchPlan& plan, const SpbMaterial& m,
-                               const SpbOptions& o);
+// summary.json.
+nlohmann::ordered_json batch_summary_json(const BatchResult& r, const BatchPlan& plan, const SpbMaterial& m,
+                                          const SpbOptions& o);
 
 // Writes the folder atomically (see above); vtk: also ParaView files of the final states
 // (needs run_batch(..., keep_state = true)).

@@ -1,9 +1,12 @@
 // The library folder: add (no overwrite without force), lock under concurrent adds, corrupted
 // records named and skipped, remove, diff, exports checked against the SpbMaterial values.
+#include <algorithm>
 #include <atomic>
 #include <cmath>
 #include <thread>
 #include <vector>
+
+#include <nlohmann/json.hpp>
 
 #include "calibration/util/input_error.hpp"
 #include "calibration/util/number_text.hpp"
@@ -190,8 +193,14 @@ TEST_CASE("library: exports carry the SpbMaterial values in SI and the EDEM name
   CHECK(bpmcal::calib::parse_number(csv_row("parameter.bond.kn.standard_error")[1]).value() == 4.2e10);
   // json: the keyed numbers with their units.
   const std::string json = export_material(m, ExportFormat::json);
-  CHECK_THAT(json, Catch::Contains("\"key\": \"bond.ks\",\n      \"value\": 667000000000,\n      \"unit\": \"N/m3\""));
-  CHECK_THAT(json, Catch::Contains("\"standard_error\": null"));
+  const auto doc = nlohmann::json::parse(json);
+  const auto& spb = doc.at("spb_parameters");
+  const auto ks = std::find_if(spb.begin(), spb.end(), [](const auto& e) { return e.at("key") == "bond.ks"; });
+  REQUIRE(ks != spb.end());
+  CHECK(ks->at("value").get<double>() == 667000000000.0);
+  CHECK(ks->at("unit") == "N/m3");
+  const auto& parameters = doc.at("parameters");
+  CHECK(std::any_of(parameters.begin(), parameters.end(), [](const auto& p) { return p.at("standard_error").is_null(); }));
   // markdown: the calibrated parameter table.
   const std::string md = export_material(m, ExportFormat::markdown);
   CHECK(md_value(md, 0, "bond.sigma_c", 1) == Approx(s.formation.sigma_c.value).epsilon(1e-14));  // 15 digits for people
