@@ -1,7 +1,8 @@
 #pragma once
-// doe/ writes its doubles as they are into nlohmann::ordered_json: dump() prints the shortest
-// text that reads back to the same double and null for NaN and infinities. Only -0 is folded
-// into 0, so that a coded level or an effect that comes out as -0 prints as 0.
+// doe/ writes its doubles as they are into nlohmann::ordered_json: dump() prints a text that
+// reads back to the same double (Grisu2; the shortest for nearly every value) and null for NaN
+// and infinities. Only -0 is folded into 0, so that a coded level or an effect that comes out as
+// -0 prints as 0.
 #include <vector>
 
 #include <nlohmann/json.hpp>

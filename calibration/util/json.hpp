@@ -4,8 +4,10 @@
 //
 // Numbers keep the values our files have always carried: json_number rounds a double to the
 // 15 significant digits of format_number (number_text.hpp), so that a decimal read from an
-// input file prints back as the same decimal; nlohmann then prints that double in its shortest
-// round-trip form, which is the same digits. Non-finite numbers have no JSON form: null.
+// input file reads back as the same double; nlohmann prints that double with Grisu2, a text
+// that always reads back to the same double and is the shortest one for nearly every value
+// (a few get 16 or 17 digits: 0.0005932090012458219 for 0.000593209001245822). A whole number
+// prints as "1.0". Non-finite numbers have no JSON form: null.
 #include <filesystem>
 #include <string>
 #include <type_traits>
