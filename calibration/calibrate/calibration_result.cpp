@@ -8,6 +8,7 @@
 
 #include "calibration/util/atomic_file.hpp"
 #include "calibration/util/input_error.hpp"
+#include "calibration/util/json.hpp"
 #include "calibration/util/number_text.hpp"
 
 namespace bpmcal::calib {
@@ -16,12 +17,9 @@ namespace {
 
 using Json = nlohmann::ordered_json;
 
-// Numbers as the project's files have always printed them: 15 significant digits (DBL_DIG), so
-// a value read back prints as the same text (number_text.hpp); non-finite as null.
-Json num(double v) {
-  if (!std::isfinite(v)) return nullptr;
-  return *parse_number(format_number(v));
-}
+// Numbers as the project's files print them (util/json.hpp: 15 significant digits, non-finite
+// as null).
+Json num(double v) { return json_number_or_null(v); }
 
 Json numbers(const std::vector<double>& v, double scale = 1.0) {
   Json a = Json::array();
@@ -836,7 +834,7 @@ bool CalibrationResult::history_has_parameters() const {
 
 std::string calibration_json_text(const CalibrationResult& r) {
   // replace: a stray byte in a user's text (a description) must not make the result unwritable.
-  return result_json(r).dump(2, ' ', false, Json::error_handler_t::replace) + "\n";
+  return json_text(result_json(r));
 }
 
 void write_calibration_json(const std::filesystem::path& file, const CalibrationResult& r) {

@@ -8,8 +8,7 @@
 #include <stdexcept>
 #include <thread>
 
-#include <nlohmann/json.hpp>
-
+#include "calibration/util/json.hpp"
 #include "calibration/util/number_text.hpp"
 
 namespace bpmcal::calib {
@@ -21,8 +20,7 @@ namespace {
 std::string targets_json(const TargetEvaluation& t) {
   nlohmann::ordered_json o = nlohmann::ordered_json::object();
   for (const auto& r : t.rows)
-    o[target_name(r.kind)] = std::isfinite(r.achieved) ? nlohmann::ordered_json(*parse_number(format_number(r.achieved)))
-                                                       : nlohmann::ordered_json(nullptr);
+    o[target_name(r.kind)] = json_number_or_null(r.achieved);
   return o.dump();
 }
 

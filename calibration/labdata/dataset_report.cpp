@@ -1,5 +1,7 @@
 #include "calibration/labdata/dataset_report.hpp"
 
+#include "calibration/labdata/curve_features.hpp"
+
 #include <cmath>
 #include <sstream>
 
@@ -260,6 +262,7 @@ nlohmann::ordered_json statistics_json(const Dataset& ds, const std::string& sou
                       {"strength_MPa_vs_height_mm", power_json(st.strength_vs_height_fit)}};
   j["weibull"] = weibull_json(st);
   j["weibull_plot"] = weibull_plot_json(st);
+  j["curve_features"] = curve_features_json(st.curve_features);
   auto records = ordered_json::array();
   for (const auto& r : an.records) records.push_back(record_json(r));
   j["records"] = std::move(records);
