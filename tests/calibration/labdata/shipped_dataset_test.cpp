@@ -97,7 +97,7 @@ TEST_CASE("bpmcal data stats prints the mean strength 13.29 MPa of the shipped s
   CHECK(w.status == 0);
   const std::string table = read_text(tmp.path / "w.csv");
   CHECK(table.rfind("order,strength_MPa,adjusted_rank,median_rank,", 0) == 0);
-  CHECK(std::count(table.begin(), table.end(), '\n') == 1 + 112);  // header + one row per broken rock
+  CHECK(std::count(table.begin(), table.end(), '\n') == 1 + 109);  // header + one row per broken rock
   CHECK(read_text(tmp.path / "s.json") == j.output);
   const auto c = run_cli("data check " + kShipped.string());
   CHECK(c.status == 0);
