@@ -226,16 +226,21 @@ CompressionResult compress_bed(engine::World& w, std::size_t piston, std::size_t
   return res;
 }
 
-BedResult run_bed_test(const std::vector<ClusterTemplate>& templates, const SpbMaterial& mat, const BedGeometry& g,
-                       const BedFeed& feed, const BedOptions& o) {
-  BedResult res;
-  res.mass_scale = o.mass_scale;
-  const double die_r = 0.5 * g.die_diameter;
-  res.die_area_m2 = std::numbers::pi * die_r * die_r;
+namespace {
 
-  // 1. Feed: sizes, templates, orientations, scales.
-  engine::Rng rng_sizes(mix(feed.seed, 1)), rng_rot(mix(feed.seed, 2)), rng_drop(mix(feed.seed, 3));
-  const std::vector<double> sizes = draw_feed_sizes(feed_classes(feed.sieves), feed.particles, rng_sizes);
+// Gravity at the earth's surface (m/s^2); the settle raises it by gravity_factor.
+Vec3 earth_gravity() { return Vec3(0.0, 0.0, -9.81); }
+
+// 1. Feed: particle k is template k mod T about its volume-weighted centre, turned by a uniform
+// random rotation and scaled so that its equivalent diameter equals its drawn size.
+struct FeedBodies {
+  std::vector<DepositBody> bodies;
+  std::vector<BedParticle> particles;
+  double rmin = std::numeric_limits<double>::infinity(), rmax = 0.0;  // sphere radii (m)
+};
+
+FeedBodies shape_feed(const std::vector<ClusterTemplate>& templates, const std::vector<double>& sizes,
+                      engine::Rng& rng_rot) {
   std::vector<std::vector<Vec3>> centred(templates.size());
   std::vector<double> tdiam(templates.size());
   for (std::size_t t = 0; t < templates.size(); ++t) {
@@ -250,33 +255,272 @@ BedResult run_bed_test(const std::vector<ClusterTemplate>& templates, const SpbM
     for (const Vec3& x : templates[t].x) centred[t].push_back(x - c);
     tdiam[t] = equivalent_diameter(templates[t].r);
   }
-  std::vector<DepositBody> bodies(sizes.size());
-  double rmin = std::numeric_limits<double>::infinity(), rmax = 0.0;
+  FeedBodies fb;
+  fb.bodies.resize(sizes.size());
   for (std::size_t k = 0; k < sizes.size(); ++k) {
     const std::size_t t = k % templates.size();
     const double u1 = rng_rot.uniform01(), u2 = rng_rot.uniform01(), u3 = rng_rot.uniform01();
     const Eigen::Quaterniond q = uniform_rotation(u1, u2, u3);
     const double scale = sizes[k] / tdiam[t];
+    DepositBody& body = fb.bodies[k];
     for (std::size_t i = 0; i < templates[t].size(); ++i) {
-      bodies[k].x.push_back(q * (scale * centred[t][i]));
-      bodies[k].r.push_back(scale * templates[t].r[i]);
-      rmin = std::min(rmin, bodies[k].r.back());
-      rmax = std::max(rmax, bodies[k].r.back());
+      body.x.push_back(q * (scale * centred[t][i]));
+      body.r.push_back(scale * templates[t].r[i]);
+      fb.rmin = std::min(fb.rmin, body.r.back());
+      fb.rmax = std::max(fb.rmax, body.r.back());
     }
     BedParticle bp;
     bp.template_index = t;
-    bp.size_m = equivalent_diameter(bodies[k].r);
-    bp.spheres = bodies[k].r.size();
-    res.particles.push_back(bp);
+    bp.size_m = equivalent_diameter(body.r);
+    bp.spheres = body.r.size();
+    fb.particles.push_back(bp);
   }
+  return fb;
+}
 
-  // 2. Pour.
+// 2. Pour.
+Deposit pour(const std::vector<DepositBody>& bodies, double die_r, const SettleOptions& settle, double rmin,
+             engine::Rng& rng_drop) {
   DepositionParams dp;
   dp.die_radius = die_r;
-  dp.candidates = o.settle.candidates;
-  dp.orientations = o.settle.orientations;
+  dp.candidates = settle.candidates;
+  dp.orientations = settle.orientations;
   dp.clearance = 1e-3 * rmin;  // nothing overlaps at t = 0
-  const Deposit dep = deposit_bodies(bodies, dp, rng_drop);
+  return deposit_bodies(bodies, dp, rng_drop);
+}
+
+struct BedMaterials {
+  std::uint32_t rock = 0, steel = 0;  // indices in the world's material table
+  double rock_density = 0.0;          // mass-scaled (kg/m^3)
+};
+
+BedMaterials add_materials(engine::World& w, const SpbMaterial& mat, double mass_scale) {
+  w.materials.clear();
+  engine::Material rock = mat.rock, steel = mat.steel;
+  rock.density *= mass_scale;
+  BedMaterials bm;
+  bm.rock = w.materials.add(rock, mat.rock_rock);
+  bm.steel = w.materials.add(steel, mat.rock_steel);
+  w.materials.set_interaction(bm.rock, bm.steel, mat.rock_steel);
+  bm.rock_density = rock.density;
+  return bm;
+}
+
+// Every sphere of the poured bed in the world frame, with the particle it belongs to.
+struct PlacedSpheres {
+  std::vector<Vec3> x;
+  std::vector<double> r;
+  std::vector<std::uint32_t> particle;
+};
+
+PlacedSpheres place_spheres(const std::vector<DepositBody>& bodies, const Deposit& dep) {
+  PlacedSpheres ps;
+  for (std::size_t k = 0; k < bodies.size(); ++k)
+    for (std::size_t i = 0; i < bodies[k].x.size(); ++i) {
+      ps.x.push_back(dep.offset[k] + dep.rotation[k] * bodies[k].x[i]);
+      ps.r.push_back(bodies[k].r[i]);
+      ps.particle.push_back(static_cast<std::uint32_t>(k));
+    }
+  return ps;
+}
+
+// A cache-friendly sphere order that keeps every rock's spheres contiguous: the rocks along the
+// Morton curve of their centres, the spheres of each along the curve of theirs. Rocks whose
+// spheres are contiguous have bonds that touch disjoint index ranges, so the bond stage can
+// hand whole rocks to threads and add their loads directly (parallel_bond.hpp).
+std::vector<std::uint32_t> rock_contiguous_order(const std::vector<DepositBody>& bodies,
+                                                 const std::vector<Vec3>& rock_centres,
+                                                 const std::vector<Vec3>& all_x, double rmax) {
+  std::vector<std::uint32_t> order;
+  order.reserve(all_x.size());
+  std::vector<std::size_t> first(bodies.size() + 1, 0);
+  for (std::size_t k = 0; k < bodies.size(); ++k) first[k + 1] = first[k] + bodies[k].x.size();
+  const auto rock_order = engine::morton_order(rock_centres, 2.0 * rmax);
+  for (std::uint32_t k : rock_order) {
+    const std::vector<Vec3> xk(all_x.begin() + static_cast<long>(first[k]), all_x.begin() + static_cast<long>(first[k + 1]));
+    for (std::uint32_t q : engine::morton_order(xk, 2.0 * rmax))
+      order.push_back(static_cast<std::uint32_t>(first[k] + q));
+  }
+  return order;
+}
+
+// Adds the spheres in `order` and returns the particle of each world sphere; each sphere's
+// unscaled mass goes to its particle and to the bed.
+std::vector<std::uint32_t> add_spheres(engine::World& w, const PlacedSpheres& ps, const std::vector<std::uint32_t>& order,
+                                       const BedMaterials& bm, double mass_scale,
+                                       std::vector<BedParticle>& particles, double& bed_mass_kg) {
+  std::vector<std::uint32_t> inst;
+  inst.reserve(order.size());
+  for (std::uint32_t k : order) {
+    w.spheres.add(ps.x[k], ps.r[k], bm.rock_density, bm.rock, k);
+    inst.push_back(ps.particle[k]);
+    const double mk = w.spheres.mass.back() / mass_scale;
+    particles[ps.particle[k]].mass_kg += mk;
+    bed_mass_kg += mk;
+  }
+  return inst;
+}
+
+void set_settle_params(engine::WorldParams& params, const BedOptions& o, double rmin) {
+  params.gravity = o.settle.gravity_factor * earth_gravity();
+  params.dt = 0.0;
+  params.dt_fraction = o.dt_fraction;
+  params.threads = o.threads;
+  params.skin = o.skin_fraction * rmin;
+}
+
+// The floor (wall 0), the piston (wall 1) and, when confined, the die.
+void add_walls(engine::World& w, const BedGeometry& g, double deposit_top, std::uint32_t mat_steel) {
+  const double die_r = 0.5 * g.die_diameter;
+  engine::Wall floor = engine::Wall::infinite_plane(Vec3::Zero(), Vec3::UnitZ());
+  floor.name = "floor";
+  floor.material = mat_steel;
+  // The piston waits well above the deposit until settling is over.
+  engine::Wall piston = engine::Wall::infinite_plane(Vec3(0.0, 0.0, deposit_top + g.die_diameter), -Vec3::UnitZ());
+  piston.name = "piston";
+  piston.material = mat_steel;
+  w.walls.push_back(floor);
+  w.walls.push_back(piston);
+  if (g.confined) {
+    engine::Wall die = engine::Wall::cylinder_inner(Vec3::Zero(), Vec3::UnitZ(), die_r,
+                                                    deposit_top + 2.0 * g.die_diameter, false, false);
+    die.name = "die";
+    die.material = mat_steel;
+    w.walls.push_back(die);
+  }
+}
+
+void finish(BedResult& res, const engine::World& w, const std::string& reason, bool ok) {
+  res.ok = ok;
+  res.stop_reason = reason;
+  for (const auto& stg : w.stages) res.stage_seconds.emplace_back(stg.name, stg.seconds);
+}
+
+BedSnapshot snapshot_of(const engine::World& w, const engine::Bonds& bonds, const std::string& label) {
+  BedSnapshot s;
+  s.label = label;
+  s.time_s = w.time;
+  s.x = w.spheres.x;
+  s.fragments = engine::analyse_fragments(w.spheres, bonds);
+  s.bonds.i = bonds.i;
+  s.bonds.j = bonds.j;
+  s.bonds.intact = bonds.intact;
+  s.bonds.sigma = bonds.sigma;
+  return s;
+}
+
+// 3. Settle: until the kinetic energy per (scaled) mass is low after min_time, or max_time.
+// Returns the steps taken, and the engine's message when it went unstable.
+struct SettleRun {
+  std::uint64_t steps = 0;
+  bool ok = true;
+  std::string message;
+};
+
+SettleRun settle(engine::World& w, const SettleOptions& o) {
+  SettleRun run;
+  const std::uint64_t check_every = 100;
+  double scaled_mass = 0.0;
+  for (double mk : w.spheres.mass) scaled_mass += mk;
+  for (;;) {
+    const engine::StepStatus st = w.advance(check_every);
+    run.steps += check_every;
+    if (!st.ok) {
+      run.ok = false;
+      run.message = st.message;
+      return run;
+    }
+    const double ke = (w.energy.kinetic + w.energy.rotational) / scaled_mass;
+    if ((w.time >= o.min_time && ke < o.kinetic_per_mass) || w.time >= o.max_time) break;
+  }
+  return run;
+}
+
+// After settling: earth's gravity, the piston's damping, and the highest sphere surface (m).
+double end_settle(engine::World& w, double piston_damping) {
+  w.params.gravity = earth_gravity();
+  remove_stage(w, "local_damping");
+  if (piston_damping > 0.0) engine::install_local_damping(w, piston_damping);
+  double top = 0.0;
+  for (std::size_t k = 0; k < w.spheres.size(); ++k) top = std::max(top, w.spheres.x[k].z() + w.spheres.radius[k]);
+  return top;
+}
+
+// One point of the t10 curve: the fragments now, against the specific energy so far.
+BedEnergyPoint energy_point(const engine::World& w, const engine::Bonds& bonds, const BedSample& s, double bed_mass,
+                            double ref, const std::vector<double>& sieves) {
+  const engine::FragmentAnalysis fa = engine::analyse_fragments(w.spheres, bonds);
+  BedEnergyPoint p;
+  p.strain = s.strain;
+  p.force_N = s.force_N;
+  p.specific_energy_J_kg = s.work_J / bed_mass;
+  p.t10_percent = fa.t10(ref);
+  p.t10_sieved_percent = sieve_fragments(fa, sieves).passing_at(ref / 10.0);
+  p.largest_mass_fraction = fa.largest_mass_fraction;
+  p.fragments = fa.fragments.size();
+  p.broken_bonds = s.broken_bonds;
+  return p;
+}
+
+// What the t10 analysis and the product measure against.
+struct ProductMeasure {
+  double ref = 0.0;             // t10 reference size (m)
+  std::vector<double> sieves;   // product sieves (m)
+  double bed_mass = 0.0;        // unscaled (kg)
+};
+
+// 4. Compress: the piston is put just above the highest sphere (wall 1 over floor wall 0).
+CompressionResult compress(engine::World& w, const engine::Bonds& bonds, const PistonOptions& p, double die_area_m2,
+                           double top, double rmin, std::size_t snapshots, const ProductMeasure& pm,
+                           std::vector<BedEnergyPoint>& t10_curve, std::vector<BedSnapshot>& kept) {
+  w.walls[1].origin.z() = top + (p.start_clearance > 0.0 ? p.start_clearance : 0.1 * rmin);
+  w.rebuild_requested = true;
+  const std::size_t between = snapshots > 2 ? snapshots - 2 : 0;
+  return compress_bed(
+      w, 1, 0, die_area_m2, p, top, [&bonds]() { return static_cast<std::uint32_t>(bonds.broken_count()); },
+      [&](const BedSample& s) { t10_curve.push_back(energy_point(w, bonds, s, pm.bed_mass, pm.ref, pm.sieves)); },
+      between, [&](std::size_t k) { kept.push_back(snapshot_of(w, bonds, "step-" + std::to_string(k + 1))); });
+}
+
+// 5. Product: the final fragments (unscaled masses), their t10 and sieve table, the feed's.
+struct BedProduct {
+  engine::FragmentAnalysis fragments;
+  double t10_percent = 0.0;
+  SieveAnalysis product, feed;
+};
+
+BedProduct measure_product(const engine::World& w, const engine::Bonds& bonds, double mass_scale,
+                           const ProductMeasure& pm, const std::vector<BedParticle>& particles) {
+  BedProduct out;
+  out.fragments = engine::analyse_fragments(w.spheres, bonds);
+  for (auto& fr : out.fragments.fragments) fr.mass /= mass_scale;
+  out.fragments.total_mass /= mass_scale;
+  out.t10_percent = out.fragments.t10(pm.ref);
+  out.product = sieve_fragments(out.fragments, pm.sieves);
+  std::vector<double> fd, fm;
+  for (const BedParticle& p : particles) {
+    fd.push_back(p.size_m);
+    fm.push_back(p.mass_kg);
+  }
+  out.feed = sieve_sizes(fd, fm, pm.sieves);
+  return out;
+}
+
+}  // namespace
+
+BedResult run_bed_test(const std::vector<ClusterTemplate>& templates, const SpbMaterial& mat, const BedGeometry& g,
+                       const BedFeed& feed, const BedOptions& o) {
+  BedResult res;
+  res.mass_scale = o.mass_scale;
+  const double die_r = 0.5 * g.die_diameter;
+  res.die_area_m2 = std::numbers::pi * die_r * die_r;
+
+  engine::Rng rng_sizes(mix(feed.seed, 1)), rng_rot(mix(feed.seed, 2)), rng_drop(mix(feed.seed, 3));
+  const std::vector<double> sizes = draw_feed_sizes(feed_classes(feed.sieves), feed.particles, rng_sizes);
+  FeedBodies fb = shape_feed(templates, sizes, rng_rot);
+  res.particles = std::move(fb.particles);
+  const double rmin = fb.rmin, rmax = fb.rmax;
+  const Deposit dep = pour(fb.bodies, die_r, o.settle, rmin, rng_drop);
   if (!dep.error.empty()) {
     res.ok = false;
     res.stop_reason = "deposition: " + dep.error;
@@ -285,72 +529,15 @@ BedResult run_bed_test(const std::vector<ClusterTemplate>& templates, const SpbM
   res.deposit_top_m = dep.top_z;
 
   engine::World w;
-  w.materials.clear();
-  engine::Material rock = mat.rock, steel = mat.steel;
-  rock.density *= o.mass_scale;
-  const std::uint32_t mat_rock = w.materials.add(rock, mat.rock_rock);
-  const std::uint32_t mat_steel = w.materials.add(steel, mat.rock_steel);
-  w.materials.set_interaction(mat_rock, mat_steel, mat.rock_steel);
-  std::vector<Vec3> all_x;
-  std::vector<double> all_r;
-  std::vector<std::uint32_t> all_inst;
-  for (std::size_t k = 0; k < bodies.size(); ++k)
-    for (std::size_t i = 0; i < bodies[k].x.size(); ++i) {
-      all_x.push_back(dep.offset[k] + dep.rotation[k] * bodies[k].x[i]);
-      all_r.push_back(bodies[k].r[i]);
-      all_inst.push_back(static_cast<std::uint32_t>(k));
-    }
-  // A cache-friendly sphere order that keeps every rock's spheres contiguous: the rocks along the
-  // Morton curve of their centres, the spheres of each along the curve of theirs. Rocks whose
-  // spheres are contiguous have bonds that touch disjoint index ranges, so the bond stage can
-  // hand whole rocks to threads and add their loads directly (parallel_bond.hpp).
-  std::vector<std::uint32_t> order;
-  order.reserve(all_x.size());
-  {
-    std::vector<std::size_t> first(bodies.size() + 1, 0);
-    for (std::size_t k = 0; k < bodies.size(); ++k) first[k + 1] = first[k] + bodies[k].x.size();
-    const auto rock_order = engine::morton_order(dep.offset, 2.0 * rmax);
-    for (std::uint32_t k : rock_order) {
-      const std::vector<Vec3> xk(all_x.begin() + static_cast<long>(first[k]), all_x.begin() + static_cast<long>(first[k + 1]));
-      for (std::uint32_t q : engine::morton_order(xk, 2.0 * rmax))
-        order.push_back(static_cast<std::uint32_t>(first[k] + q));
-    }
-  }
-  std::vector<std::uint32_t> inst;
-  inst.reserve(order.size());
-  for (std::uint32_t k : order) {
-    w.spheres.add(all_x[k], all_r[k], rock.density, mat_rock, k);
-    inst.push_back(all_inst[k]);
-    const double mk = w.spheres.mass.back() / o.mass_scale;
-    res.particles[all_inst[k]].mass_kg += mk;
-    res.bed_mass_kg += mk;
-  }
+  const BedMaterials bm = add_materials(w, mat, o.mass_scale);
+  const PlacedSpheres ps = place_spheres(fb.bodies, dep);
+  const std::vector<std::uint32_t> order = rock_contiguous_order(fb.bodies, dep.offset, ps.x, rmax);
+  const std::vector<std::uint32_t> inst = add_spheres(w, ps, order, bm, o.mass_scale, res.particles, res.bed_mass_kg);
   res.spheres = w.spheres.size();
   res.radii = w.spheres.radius;
   for (double rk : res.radii) res.solid_volume_m3 += 4.0 / 3.0 * std::numbers::pi * rk * rk * rk;
-  const Vec3 g1(0.0, 0.0, -9.81);
-  w.params.gravity = o.settle.gravity_factor * g1;
-  w.params.dt = 0.0;
-  w.params.dt_fraction = o.dt_fraction;
-  w.params.threads = o.threads;
-  w.params.skin = o.skin_fraction * rmin;
-
-  engine::Wall floor = engine::Wall::infinite_plane(Vec3::Zero(), Vec3::UnitZ());
-  floor.name = "floor";
-  floor.material = mat_steel;
-  // The piston waits well above the deposit until settling is over.
-  engine::Wall piston = engine::Wall::infinite_plane(Vec3(0.0, 0.0, dep.top_z + g.die_diameter), -Vec3::UnitZ());
-  piston.name = "piston";
-  piston.material = mat_steel;
-  w.walls.push_back(floor);
-  w.walls.push_back(piston);
-  if (g.confined) {
-    engine::Wall die = engine::Wall::cylinder_inner(Vec3::Zero(), Vec3::UnitZ(), die_r,
-                                                    dep.top_z + 2.0 * g.die_diameter, false, false);
-    die.name = "die";
-    die.material = mat_steel;
-    w.walls.push_back(die);
-  }
+  set_settle_params(w.params, o, rmin);
+  add_walls(w, g, dep.top_z, bm.steel);
 
   // Bonds inside each particle only.
   engine::BondFormationParams formation = mat.formation;
@@ -362,100 +549,45 @@ BedResult run_bed_test(const std::vector<ClusterTemplate>& templates, const SpbM
   if (o.settle.local_damping > 0.0) engine::install_local_damping(w, o.settle.local_damping);
   const engine::StepStatus init = w.initialise();
   res.dt = w.dt;
-  auto finish = [&](const std::string& reason, bool ok) {
-    res.ok = ok;
-    res.stop_reason = reason;
-    for (const auto& stg : w.stages) res.stage_seconds.emplace_back(stg.name, stg.seconds);
-  };
   if (!init.ok) {
-    finish("unstable: " + init.message, false);
+    finish(res, w, "unstable: " + init.message, false);
     return res;
   }
 
-  auto keep_snapshot = [&](const std::string& label) {
-    BedSnapshot s;
-    s.label = label;
-    s.time_s = w.time;
-    s.x = w.spheres.x;
-    s.fragments = engine::analyse_fragments(w.spheres, bonds);
-    s.bonds.i = bonds.i;
-    s.bonds.j = bonds.j;
-    s.bonds.intact = bonds.intact;
-    s.bonds.sigma = bonds.sigma;
-    res.snapshots.push_back(std::move(s));
-  };
-
-  // 3. Settle.
-  const std::uint64_t check_every = 100;
-  double scaled_mass = 0.0;
-  for (double mk : w.spheres.mass) scaled_mass += mk;
-  for (;;) {
-    const engine::StepStatus st = w.advance(check_every);
-    res.settle_steps += check_every;
-    if (!st.ok) {
-      finish("unstable while settling: " + st.message, false);
-      return res;
-    }
-    const double ke = (w.energy.kinetic + w.energy.rotational) / scaled_mass;
-    if ((w.time >= o.settle.min_time && ke < o.settle.kinetic_per_mass) || w.time >= o.settle.max_time) break;
+  const SettleRun sr = settle(w, o.settle);
+  res.settle_steps += sr.steps;
+  if (!sr.ok) {
+    finish(res, w, "unstable while settling: " + sr.message, false);
+    return res;
   }
   res.settle_time_s = w.time;
   res.settle_broken_bonds = static_cast<std::uint32_t>(bonds.broken_count());
-  w.params.gravity = g1;
-  remove_stage(w, "local_damping");
-  if (o.piston.local_damping > 0.0) engine::install_local_damping(w, o.piston.local_damping);
-  double top = 0.0;
-  for (std::size_t k = 0; k < w.spheres.size(); ++k) top = std::max(top, w.spheres.x[k].z() + w.spheres.radius[k]);
+  const double top = end_settle(w, o.piston.local_damping);
   res.settled_top_m = top;
-  if (o.snapshots >= 2) keep_snapshot("settled");
+  if (o.snapshots >= 2) res.snapshots.push_back(snapshot_of(w, bonds, "settled"));
 
-  // 4. Compress: the piston is put just above the highest sphere.
-  w.walls[1].origin.z() = top + (o.piston.start_clearance > 0.0 ? o.piston.start_clearance : 0.1 * rmin);
-  w.rebuild_requested = true;
-  const double ref = o.t10_reference_m > 0.0 ? o.t10_reference_m : feed_reference_size(feed.sieves);
-  res.t10_reference_m = ref;
-  const double bed_mass = res.bed_mass_kg;
-  const std::vector<double> sieves =
-      o.product_sieves_m.empty() ? default_product_sieves(feed.sieves, 2.0 * rmin) : o.product_sieves_m;
-  const std::size_t between = o.snapshots > 2 ? o.snapshots - 2 : 0;
-  const CompressionResult cr = compress_bed(
-      w, 1, 0, res.die_area_m2, o.piston, top, [&bonds]() { return static_cast<std::uint32_t>(bonds.broken_count()); },
-      [&](const BedSample& s) {
-        const engine::FragmentAnalysis fa = engine::analyse_fragments(w.spheres, bonds);
-        BedEnergyPoint p;
-        p.strain = s.strain;
-        p.force_N = s.force_N;
-        p.specific_energy_J_kg = s.work_J / bed_mass;
-        p.t10_percent = fa.t10(ref);
-        p.t10_sieved_percent = sieve_fragments(fa, sieves).passing_at(ref / 10.0);
-        p.largest_mass_fraction = fa.largest_mass_fraction;
-        p.fragments = fa.fragments.size();
-        p.broken_bonds = s.broken_bonds;
-        res.t10_curve.push_back(p);
-      },
-      between, [&](std::size_t k) { keep_snapshot("step-" + std::to_string(k + 1)); });
+  ProductMeasure pm;
+  pm.ref = o.t10_reference_m > 0.0 ? o.t10_reference_m : feed_reference_size(feed.sieves);
+  res.t10_reference_m = pm.ref;
+  pm.bed_mass = res.bed_mass_kg;
+  pm.sieves = o.product_sieves_m.empty() ? default_product_sieves(feed.sieves, 2.0 * rmin) : o.product_sieves_m;
+  const CompressionResult cr =
+      compress(w, bonds, o.piston, res.die_area_m2, top, rmin, o.snapshots, pm, res.t10_curve, res.snapshots);
   res.samples = cr.samples;
   res.bed_height_m = cr.height_m;
   if (cr.height_m > 0.0) res.bed_solid_fraction = res.solid_volume_m3 / (res.die_area_m2 * cr.height_m);
   res.compress_steps = cr.steps;
-  if (!res.samples.empty()) res.specific_energy_J_kg = res.samples.back().work_J / bed_mass;
+  if (!res.samples.empty()) res.specific_energy_J_kg = res.samples.back().work_J / pm.bed_mass;
 
-  // 5. Product.
-  res.fragments = engine::analyse_fragments(w.spheres, bonds);
-  for (auto& fr : res.fragments.fragments) fr.mass /= o.mass_scale;
-  res.fragments.total_mass /= o.mass_scale;
-  res.t10_percent = res.fragments.t10(ref);
-  res.product = sieve_fragments(res.fragments, sieves);
-  std::vector<double> fd, fm;
-  for (const BedParticle& p : res.particles) {
-    fd.push_back(p.size_m);
-    fm.push_back(p.mass_kg);
-  }
-  res.feed = sieve_sizes(fd, fm, sieves);
+  BedProduct bp = measure_product(w, bonds, o.mass_scale, pm, res.particles);
+  res.fragments = std::move(bp.fragments);
+  res.t10_percent = bp.t10_percent;
+  res.product = std::move(bp.product);
+  res.feed = std::move(bp.feed);
   res.broken_bonds = bonds.broken_count();
   res.breaks = bonds.breaks;
-  if (o.snapshots >= 1) keep_snapshot("final");
-  finish(cr.stop_reason, cr.ok && cr.contact);
+  if (o.snapshots >= 1) res.snapshots.push_back(snapshot_of(w, bonds, "final"));
+  finish(res, w, cr.stop_reason, cr.ok && cr.contact);
   return res;
 }
 
