@@ -144,59 +144,70 @@ std::vector<double> screening_bootstrap(const doe::Design& design, const std::ve
   return fraction;
 }
 
-ScreeningResult run_screening(Evaluator& ev, const CalibrationSpec& spec) {
-  ScreeningResult s;
-  const auto free = spec.free_parameters();
-  const int k = static_cast<int>(free.size());
-  s.active.assign(static_cast<std::size_t>(k), true);
-  s.reason.assign(static_cast<std::size_t>(k), "active: screening off");
-  if (!spec.screening.enabled || k < 2) {
-    if (k < 2) s.reason.assign(static_cast<std::size_t>(k), "active: the only free parameter");
-    return s;
-  }
-  s.ran = true;
+namespace {
+
+// The two-level design: up to 11 factors the smallest minimum-aberration fraction of
+// resolution IV at least, more factors Plackett-Burman; then the centre points.
+void choose_design(int k, int center_points, doe::Design& design, std::string& label) {
   if (k <= 11) {
     const doe::FractionalChoice c = doe::choose_fractional(k, 0, 4);
-    s.design = doe::fractional_factorial(k, c.generators);
+    design = doe::fractional_factorial(k, c.generators);
     std::ostringstream os;
     os << "2^(" << k << "-" << (k - static_cast<int>(std::log2(c.runs))) << ") resolution "
        << (c.resolution >= 5 ? "V+" : c.resolution == 4 ? "IV" : "III") << " fraction";
     if (!c.generators.empty()) os << " (" << doe::generators_label(c.generators) << ")";
     os << ", " << c.runs << " runs";
-    s.design_label = os.str();
+    label = os.str();
   } else {
-    s.design = doe::plackett_burman(k);
-    s.design_label = "Plackett-Burman, " + std::to_string(s.design.runs()) + " runs";
+    design = doe::plackett_burman(k);
+    label = "Plackett-Burman, " + std::to_string(design.runs()) + " runs";
   }
-  doe::add_center_points(s.design, spec.screening.center_points);
-  if (spec.screening.center_points > 0)
-    s.design_label += " + " + std::to_string(spec.screening.center_points) + " centre points";
+  doe::add_center_points(design, center_points);
+  if (center_points > 0) label += " + " + std::to_string(center_points) + " centre points";
+}
 
-  const int n = s.design.runs();
+std::vector<EvaluationResult> run_design(Evaluator& ev, const doe::Design& design, int k, std::vector<int>& run_seq) {
+  const int n = design.runs();
   std::vector<EvaluationResult> runs;
   for (int i = 0; i < n; ++i) {
     std::vector<double> x(static_cast<std::size_t>(k));
-    for (int j = 0; j < k; ++j) x[static_cast<std::size_t>(j)] = s.design.coded(i, j);
+    for (int j = 0; j < k; ++j) x[static_cast<std::size_t>(j)] = design.coded(i, j);
     runs.push_back(ev.evaluate(x, "screening"));
-    s.run_seq.push_back(runs.back().seq);
+    run_seq.push_back(runs.back().seq);
   }
+  return runs;
+}
 
-  // Responses: every weighted target, and the objective (log).
+// Responses: every weighted target, and the objective (log).
+std::vector<std::pair<std::string, std::vector<double>>> responses_of(const std::vector<EvaluationResult>& runs,
+                                                                      const std::vector<TargetWeight>& targets) {
   std::vector<std::pair<std::string, std::vector<double>>> ys;
-  for (std::size_t t = 0; t < spec.targets.size(); ++t) {
+  for (std::size_t t = 0; t < targets.size(); ++t) {
     std::vector<double> y;
     for (const auto& r : runs) y.push_back(response_value(r.targets.rows[t]));
-    ys.emplace_back(target_name(spec.targets[t].kind), y);
+    ys.emplace_back(target_name(targets[t].kind), y);
   }
-  {
-    std::vector<double> y;
-    for (const auto& r : runs) y.push_back(std::log(std::max(r.objective, 1e-12)));
-    ys.emplace_back("objective", y);
-  }
-  std::vector<double> best_ratio(static_cast<std::size_t>(k), 0.0);
-  std::vector<std::string> best_on(static_cast<std::size_t>(k));
-  s.active.assign(static_cast<std::size_t>(k), false);
-  for (auto& [name, y] : ys) {
+  std::vector<double> y;
+  for (const auto& r : runs) y.push_back(std::log(std::max(r.objective, 1e-12)));
+  ys.emplace_back("objective", y);
+  return ys;
+}
+
+// The analysed responses, and per factor the response on which its main effect is largest
+// against Lenth's margin (Lenth 1989), with that ratio.
+struct AnalysedResponses {
+  std::vector<ScreeningResponse> responses;
+  std::vector<double> best_ratio;
+  std::vector<std::string> best_on;
+};
+
+AnalysedResponses analyse_responses(const std::vector<std::pair<std::string, std::vector<double>>>& ys,
+                                    const doe::Design& design, int k, double alpha) {
+  const int n = design.runs();
+  AnalysedResponses out;
+  out.best_ratio.assign(static_cast<std::size_t>(k), 0.0);
+  out.best_on.resize(static_cast<std::size_t>(k));
+  for (const auto& [name, y] : ys) {
     ScreeningResponse resp;
     resp.name = name;
     int m = 0;
@@ -206,13 +217,13 @@ ScreeningResult run_screening(Evaluator& ev, const CalibrationSpec& spec) {
     // filled by the main-effects model of the other runs, not their mean: see doe/missing_runs.hpp.
     Eigen::VectorXd yv(n);
     for (int i = 0; i < n; ++i) yv(i) = y[static_cast<std::size_t>(i)];
-    const doe::MissingRunFill filled = doe::fill_missing_runs(s.design, yv);
+    const doe::MissingRunFill filled = doe::fill_missing_runs(design, yv);
     yv = filled.y;
     resp.substituted = static_cast<int>(filled.filled.size());
     resp.substituted_from_model = filled.from_model;
     doe::AnalysisOptions ao;
-    ao.alpha = spec.screening.alpha;
-    resp.analysis = doe::analyze(s.design, yv, name, ao);
+    ao.alpha = alpha;
+    resp.analysis = doe::analyze(design, yv, name, ao);
     resp.margin = resp.analysis.lenth ? resp.analysis.lenth->me : 0.0;
     resp.main_effect.assign(static_cast<std::size_t>(k), 0.0);
     for (const auto& e : resp.analysis.effects)
@@ -221,36 +232,41 @@ ScreeningResult run_screening(Evaluator& ev, const CalibrationSpec& spec) {
           resp.main_effect[static_cast<std::size_t>(j)] = std::isfinite(e.effect) ? e.effect : 2.0 * e.coef;
     for (int j = 0; j < k; ++j) {
       const double ratio = resp.margin > 0 ? std::abs(resp.main_effect[static_cast<std::size_t>(j)]) / resp.margin : 0.0;
-      if (ratio > best_ratio[static_cast<std::size_t>(j)]) {
-        best_ratio[static_cast<std::size_t>(j)] = ratio;
-        best_on[static_cast<std::size_t>(j)] = name;
+      if (ratio > out.best_ratio[static_cast<std::size_t>(j)]) {
+        out.best_ratio[static_cast<std::size_t>(j)] = ratio;
+        out.best_on[static_cast<std::size_t>(j)] = name;
       }
     }
-    s.responses.push_back(std::move(resp));
+    out.responses.push_back(std::move(resp));
   }
-  // The decision (see screening.hpp): subset selection on the main effects of the weighted
-  // residuals, sqrt(w_t) x effect_tj (the residuals are relative, the responses logarithms: the
-  // same to first order), at most as many parameters as targets.
-  std::vector<int> rows_t;  // responses that are targets (the objective is their combination)
-  for (std::size_t r = 0; r < s.responses.size(); ++r)
-    if (s.responses[r].name != "objective") rows_t.push_back(static_cast<int>(r));
+  return out;
+}
+
+// The decision's matrix (see screening.hpp): the main effects of the weighted residuals,
+// sqrt(w_t) x effect_tj (the residuals are relative, the responses logarithms: the same to first
+// order), one row per response that is a target (the objective is their combination).
+Eigen::MatrixXd weighted_main_effects(const std::vector<ScreeningResponse>& responses,
+                                      const std::vector<TargetWeight>& targets, int k) {
+  std::vector<int> rows_t;
+  for (std::size_t r = 0; r < responses.size(); ++r)
+    if (responses[r].name != "objective") rows_t.push_back(static_cast<int>(r));
   Eigen::MatrixXd S = Eigen::MatrixXd::Zero(static_cast<Eigen::Index>(rows_t.size()), k);
   for (std::size_t a = 0; a < rows_t.size(); ++a) {
-    const ScreeningResponse& resp = s.responses[static_cast<std::size_t>(rows_t[a])];
+    const ScreeningResponse& resp = responses[static_cast<std::size_t>(rows_t[a])];
     double w = 0.0;
-    for (const auto& t : spec.targets)
+    for (const auto& t : targets)
       if (target_name(t.kind) == resp.name) w = t.weight;
     for (int j = 0; j < k; ++j)
       S(static_cast<Eigen::Index>(a), j) = std::sqrt(w) * resp.main_effect[static_cast<std::size_t>(j)];
   }
-  const int cap = spec.screening.max_active > 0 ? spec.screening.max_active : static_cast<int>(rows_t.size());
-  const doe::SubsetSelection sel = doe::select_columns(S, spec.screening.min_effect, std::max(cap, 1));
-  s.bootstrap_resamples = spec.screening.bootstrap;
-  s.bootstrap_fraction = screening_bootstrap(s.design, runs, ev.measured(), spec, spec.screening.bootstrap,
-                                             spec.seed ^ 0x9e3779b97f4a7c15ULL, &s.bootstrap_sets);
-  s.unique_effect = sel.unique;
-  s.total_effect = sel.norm;
-  s.active.assign(static_cast<std::size_t>(k), false);
+  return S;
+}
+
+// The reasons for the decision, one per free parameter, written into s.reason; a parameter the
+// selection did not choose is fixed at its centre. `cap` is the most active parameters allowed.
+void write_reasons(ScreeningResult& s, const doe::SubsetSelection& sel, const AnalysedResponses& ar,
+                   const std::vector<const CalibParameter*>& free, double min_effect, int cap) {
+  const int k = static_cast<int>(free.size());
   std::string before;  // the parameters chosen so far, for the reasons
   for (std::size_t c = 0; c < sel.chosen.size(); ++c) {
     const auto j = static_cast<std::size_t>(sel.chosen[c]);
@@ -258,8 +274,9 @@ ScreeningResult run_screening(Evaluator& ev, const CalibrationSpec& spec) {
     std::ostringstream os;
     os << "active: its effect on the weighted residuals is " << short_number(sel.norm[j]);
     if (!before.empty()) os << ", " << short_number(sel.unique[j]) << " of it not explained by " << before;
-    os << " (threshold " << short_number(spec.screening.min_effect) << ")";
-    if (!best_on[j].empty()) os << "; largest on " << best_on[j] << ", " << short_number(best_ratio[j]) << " x Lenth's margin";
+    os << " (threshold " << short_number(min_effect) << ")";
+    if (!ar.best_on[j].empty())
+      os << "; largest on " << ar.best_on[j] << ", " << short_number(ar.best_ratio[j]) << " x Lenth's margin";
     if (s.bootstrap_resamples > 0)
       os << "; chosen in " << short_number(100.0 * s.bootstrap_fraction[j]) << " % of " << s.bootstrap_resamples
          << " bootstrap resamples of the rocks";
@@ -273,10 +290,10 @@ ScreeningResult run_screening(Evaluator& ev, const CalibrationSpec& spec) {
     os << "fixed at the centre " << short_number(doe::to_natural(free[jj]->factor, 0.0)) << " "
        << free[jj]->factor.units << ": its effect on the weighted residuals is " << short_number(sel.norm[jj]);
     if (!before.empty()) os << ", " << short_number(sel.unique[jj]) << " of it not explained by " << before;
-    if (static_cast<int>(sel.chosen.size()) >= cap && sel.unique[jj] >= spec.screening.min_effect)
+    if (static_cast<int>(sel.chosen.size()) >= cap && sel.unique[jj] >= min_effect)
       os << " (already " << cap << " active: as many as the targets can determine)";
     else
-      os << " (threshold " << short_number(spec.screening.min_effect) << ")";
+      os << " (threshold " << short_number(min_effect) << ")";
     if (s.bootstrap_resamples > 0)
       os << "; chosen in " << short_number(100.0 * s.bootstrap_fraction[jj]) << " % of " << s.bootstrap_resamples
          << " bootstrap resamples of the rocks";
@@ -285,24 +302,61 @@ ScreeningResult run_screening(Evaluator& ev, const CalibrationSpec& spec) {
   if (sel.chosen.empty()) {
     const auto j = static_cast<std::size_t>(std::max_element(sel.norm.begin(), sel.norm.end()) - sel.norm.begin());
     s.active[j] = true;
-    s.reason[j] = "active: no effect reached the threshold " + short_number(spec.screening.min_effect) +
-                  "; kept the largest (" + short_number(sel.norm[j]) + ")";
+    s.reason[j] = "active: no effect reached the threshold " + short_number(min_effect) + "; kept the largest (" +
+                  short_number(sel.norm[j]) + ")";
   }
-  s.weighted = S;
-  s.dependence = dependence_of(S, s.active);
+}
+
+// models[0] is the decision; then the bootstrap's most frequent other sets chosen in at least
+// model_fraction of the resamples, up to `models` in all.
+void add_models(ScreeningResult& s, int k, int models, double model_fraction) {
   s.models.push_back(s.active);
   s.model_fraction.push_back(0.0);
   for (const auto& [set, n] : s.bootstrap_sets)
     if (set == std::vector<int>(act_indices(s.active))) s.model_fraction[0] = static_cast<double>(n) / s.bootstrap_resamples;
   for (const auto& [set, n] : s.bootstrap_sets) {
-    if (static_cast<int>(s.models.size()) >= spec.screening.models) break;
+    if (static_cast<int>(s.models.size()) >= models) break;
     const double f = static_cast<double>(n) / s.bootstrap_resamples;
-    if (set.empty() || set == act_indices(s.active) || !(f >= spec.screening.model_fraction)) continue;
+    if (set.empty() || set == act_indices(s.active) || !(f >= model_fraction)) continue;
     std::vector<bool> m(static_cast<std::size_t>(k), false);
     for (int j : set) m[static_cast<std::size_t>(j)] = true;
     s.models.push_back(m);
     s.model_fraction.push_back(f);
   }
+}
+
+}  // namespace
+
+ScreeningResult run_screening(Evaluator& ev, const CalibrationSpec& spec) {
+  ScreeningResult s;
+  const auto free = spec.free_parameters();
+  const int k = static_cast<int>(free.size());
+  s.active.assign(static_cast<std::size_t>(k), true);
+  s.reason.assign(static_cast<std::size_t>(k), "active: screening off");
+  if (!spec.screening.enabled || k < 2) {
+    if (k < 2) s.reason.assign(static_cast<std::size_t>(k), "active: the only free parameter");
+    return s;
+  }
+  s.ran = true;
+  choose_design(k, spec.screening.center_points, s.design, s.design_label);
+  const std::vector<EvaluationResult> runs = run_design(ev, s.design, k, s.run_seq);
+  AnalysedResponses ar = analyse_responses(responses_of(runs, spec.targets), s.design, k, spec.screening.alpha);
+  s.responses = std::move(ar.responses);
+  // The decision (see screening.hpp): subset selection on the weighted main effects, at most as
+  // many parameters as targets.
+  const Eigen::MatrixXd S = weighted_main_effects(s.responses, spec.targets, k);
+  const int cap = spec.screening.max_active > 0 ? spec.screening.max_active : static_cast<int>(S.rows());
+  const doe::SubsetSelection sel = doe::select_columns(S, spec.screening.min_effect, std::max(cap, 1));
+  s.bootstrap_resamples = spec.screening.bootstrap;
+  s.bootstrap_fraction = screening_bootstrap(s.design, runs, ev.measured(), spec, spec.screening.bootstrap,
+                                             spec.seed ^ 0x9e3779b97f4a7c15ULL, &s.bootstrap_sets);
+  s.unique_effect = sel.unique;
+  s.total_effect = sel.norm;
+  s.active.assign(static_cast<std::size_t>(k), false);
+  write_reasons(s, sel, ar, free, spec.screening.min_effect, cap);
+  s.weighted = S;
+  s.dependence = dependence_of(S, s.active);
+  add_models(s, k, spec.screening.models, spec.screening.model_fraction);
   return s;
 }
 
