@@ -12,6 +12,153 @@
 
 namespace bpmcal::calib {
 
+namespace {
+
+constexpr double kEdge = 0.005;  // coded: 0.25 % of a range's width
+
+// The model's evaluations: active coordinates, and log(1 + r) per relative target.
+struct ModelPoints {
+  std::vector<std::vector<double>> us, ys;
+};
+
+// Evaluations of the model: not screening runs, with the start's inactive parameters and every
+// relative target computable.
+ModelPoints model_points(const std::vector<EvaluationResult>& history, const EvaluationResult& start,
+                         const std::vector<int>& active, const std::vector<std::size_t>& rel, std::size_t m) {
+  std::vector<bool> is_active(start.coded.size(), false);
+  for (int a : active) is_active[static_cast<std::size_t>(a)] = true;
+  ModelPoints pts;
+  for (const EvaluationResult& e : history) {
+    if (e.stage == "screening" || e.coded.size() != start.coded.size() || e.targets.rows.size() != m) continue;
+    bool keep = true;
+    for (std::size_t k = 0; k < e.coded.size() && keep; ++k)
+      if (!is_active[k]) keep = std::abs(e.coded[k] - start.coded[k]) <= 1e-9;
+    std::vector<double> y;
+    for (std::size_t t : rel) {
+      const double r = e.targets.rows[t].residual;
+      if (!keep || !std::isfinite(r) || r <= -1.0) {
+        keep = false;
+        break;
+      }
+      y.push_back(std::log1p(r));
+    }
+    if (!keep) continue;
+    std::vector<double> u;
+    for (int a : active) u.push_back(e.coded[static_cast<std::size_t>(a)]);
+    pts.us.push_back(std::move(u));
+    pts.ys.push_back(std::move(y));
+  }
+  return pts;
+}
+
+// Planes by least squares (column-pivoted QR: a direction the points do not span is refused).
+// Returns false when refused; else B, (p + 1) x targets, and the planes' scatter in `out`.
+bool fit_planes(const ModelPoints& pts, int p, const std::vector<std::size_t>& rel, const std::vector<double>& weights,
+                Eigen::MatrixXd& B, SurfaceMinimum& out) {
+  const int n = static_cast<int>(pts.us.size());
+  Eigen::MatrixXd X(n, p + 1);
+  Eigen::MatrixXd Y(n, static_cast<int>(rel.size()));
+  for (int i = 0; i < n; ++i) {
+    X(i, 0) = 1.0;
+    for (int a = 0; a < p; ++a) X(i, a + 1) = pts.us[static_cast<std::size_t>(i)][static_cast<std::size_t>(a)];
+    for (std::size_t t = 0; t < rel.size(); ++t) Y(i, static_cast<int>(t)) = pts.ys[static_cast<std::size_t>(i)][t];
+  }
+  const Eigen::ColPivHouseholderQR<Eigen::MatrixXd> qr(X);
+  if (qr.rank() < p + 1) return false;
+  B = qr.solve(Y);
+  const Eigen::MatrixXd E = X * B - Y;
+  out.scatter = std::sqrt(E.squaredNorm() / (static_cast<double>(n) * static_cast<double>(rel.size())));
+  out.scatter_objective = 0.0;
+  for (std::size_t t = 0; t < rel.size(); ++t)
+    out.scatter_objective += weights[rel[t]] * E.col(static_cast<int>(t)).squaredNorm() / static_cast<double>(n);
+  return true;
+}
+
+// The span of the evaluations, per active parameter: the planes are not extrapolated past it
+// (a span within kEdge of a range's end reaches the end).
+void evaluation_span(const std::vector<std::vector<double>>& us, int p, std::vector<double>& low,
+                     std::vector<double>& high) {
+  low.assign(static_cast<std::size_t>(p), 1.0);
+  high.assign(static_cast<std::size_t>(p), -1.0);
+  for (const auto& u : us)
+    for (std::size_t a = 0; a < static_cast<std::size_t>(p); ++a)
+      low[a] = std::min(low[a], u[a]), high[a] = std::max(high[a], u[a]);
+  for (std::size_t a = 0; a < static_cast<std::size_t>(p); ++a) {
+    if (low[a] <= -1.0 + kEdge) low[a] = -1.0;
+    if (high[a] >= 1.0 - kEdge) high[a] = 1.0;
+  }
+}
+
+// Target rel[t]'s plane at u: log(1 + r).
+double plane_at(const Eigen::MatrixXd& B, std::size_t t, const std::vector<double>& u) {
+  const int p = static_cast<int>(B.rows()) - 1;
+  double y = B(0, static_cast<int>(t));
+  for (int a = 0; a < p; ++a) y += B(a + 1, static_cast<int>(t)) * u[static_cast<std::size_t>(a)];
+  return y;
+}
+
+// sum_t w_t r_t^2 with r_t = exp(plane) - 1: the objective the planes predict.
+double planes_objective(const Eigen::MatrixXd& B, const std::vector<std::size_t>& rel,
+                        const std::vector<double>& weights, const std::vector<double>& u) {
+  double f = 0.0;
+  for (std::size_t t = 0; t < rel.size(); ++t) {
+    const double r = std::expm1(plane_at(B, t, u));
+    f += weights[rel[t]] * r * r;
+  }
+  return f;
+}
+
+// A grid over the span first (the planes' objective may have several local minima in the box
+// once the exponentials bend), ~10^4 points at most, then BOBYQA from its best point.
+std::vector<double> grid_then_bobyqa(std::function<double(const std::vector<double>&)>& objective,
+                                     const std::vector<double>& low, const std::vector<double>& high,
+                                     const std::vector<double>& u0) {
+  const int p = static_cast<int>(u0.size());
+  const int per_axis = p <= 3 ? 21 : p == 4 ? 11 : p == 5 ? 7 : 5;
+  std::vector<double> best = u0, u(static_cast<std::size_t>(p));
+  double f_best = objective(u0);
+  std::vector<int> idx(static_cast<std::size_t>(p), 0);
+  for (;;) {
+    for (std::size_t a = 0; a < static_cast<std::size_t>(p); ++a)
+      u[a] = low[a] + (high[a] - low[a]) * idx[a] / (per_axis - 1);
+    const double f = objective(u);
+    if (f < f_best) f_best = f, best = u;
+    int a = 0;
+    while (a < p && ++idx[static_cast<std::size_t>(a)] == per_axis) idx[static_cast<std::size_t>(a++)] = 0;
+    if (a == p) break;
+  }
+  nlopt::opt local(nlopt::LN_BOBYQA, static_cast<unsigned>(p));
+  local.set_lower_bounds(low);
+  local.set_upper_bounds(high);
+  local.set_min_objective(
+      [](unsigned k, const double* x, double*, void* data) {
+        return (*static_cast<std::function<double(const std::vector<double>&)>*>(data))(std::vector<double>(x, x + k));
+      },
+      &objective);
+  local.set_maxeval(2000);
+  local.set_xtol_abs(1e-7);
+  std::vector<double> x = best;
+  double fx = f_best;
+  optimize_keeping_best(local, x, fx);
+  if (fx < f_best) best = x;
+  return best;
+}
+
+// The active parameter (index into `active`) whose minimum lies at an inner edge of the span
+// where the start does not, or -1.
+int edge_index(const std::vector<double>& best, const std::vector<double>& u0, const std::vector<double>& low,
+               const std::vector<double>& high) {
+  for (std::size_t a = 0; a < best.size(); ++a) {
+    const double b = best[a], s0 = u0[a];
+    const bool at_high = high[a] < 1.0 && b >= high[a] - kEdge && s0 < high[a] - kEdge;
+    const bool at_low = low[a] > -1.0 && b <= low[a] + kEdge && s0 > low[a] + kEdge;
+    if (at_high || at_low) return static_cast<int>(a);
+  }
+  return -1;
+}
+
+}  // namespace
+
 SurfaceMinimum surface_minimum(const std::vector<EvaluationResult>& history, const EvaluationResult& start,
                                const std::vector<int>& active, const std::vector<double>& weights,
                                const std::vector<bool>& distance, const SurfaceMinimumOptions& options) {
@@ -34,137 +181,40 @@ SurfaceMinimum surface_minimum(const std::vector<EvaluationResult>& history, con
     return out;
   }
 
-  std::vector<bool> is_active(start.coded.size(), false);
-  for (int a : active) is_active[static_cast<std::size_t>(a)] = true;
-  std::vector<std::vector<double>> us, ys;  // active coordinates; log(1 + r) per relative target
-  for (const EvaluationResult& e : history) {
-    if (e.stage == "screening" || e.coded.size() != start.coded.size() || e.targets.rows.size() != m) continue;
-    bool keep = true;
-    for (std::size_t k = 0; k < e.coded.size() && keep; ++k)
-      if (!is_active[k]) keep = std::abs(e.coded[k] - start.coded[k]) <= 1e-9;
-    std::vector<double> y;
-    for (std::size_t t : rel) {
-      const double r = e.targets.rows[t].residual;
-      if (!keep || !std::isfinite(r) || r <= -1.0) {
-        keep = false;
-        break;
-      }
-      y.push_back(std::log1p(r));
-    }
-    if (!keep) continue;
-    std::vector<double> u;
-    for (int a : active) u.push_back(e.coded[static_cast<std::size_t>(a)]);
-    us.push_back(std::move(u));
-    ys.push_back(std::move(y));
-  }
-  out.points = static_cast<int>(us.size());
+  const ModelPoints pts = model_points(history, start, active, rel, m);
+  out.points = static_cast<int>(pts.us.size());
   const int need = options.min_points_per_coefficient * (p + 1);
   if (out.points < need) {
     out.reason = std::to_string(out.points) + " evaluations of the model, fewer than " + std::to_string(need);
     return out;
   }
-
-  // Planes by least squares (column-pivoted QR: a direction the points do not span is refused).
-  const int n = out.points;
-  Eigen::MatrixXd X(n, p + 1);
-  Eigen::MatrixXd Y(n, static_cast<int>(rel.size()));
-  for (int i = 0; i < n; ++i) {
-    X(i, 0) = 1.0;
-    for (int a = 0; a < p; ++a) X(i, a + 1) = us[static_cast<std::size_t>(i)][static_cast<std::size_t>(a)];
-    for (std::size_t t = 0; t < rel.size(); ++t) Y(i, static_cast<int>(t)) = ys[static_cast<std::size_t>(i)][t];
-  }
-  const Eigen::ColPivHouseholderQR<Eigen::MatrixXd> qr(X);
-  if (qr.rank() < p + 1) {
+  Eigen::MatrixXd B;
+  if (!fit_planes(pts, p, rel, weights, B, out)) {
     out.reason = "the model's evaluations do not span every active direction";
     return out;
   }
-  const Eigen::MatrixXd B = qr.solve(Y);  // (p + 1) x targets
-  const Eigen::MatrixXd E = X * B - Y;
-  out.scatter = std::sqrt(E.squaredNorm() / (static_cast<double>(n) * static_cast<double>(rel.size())));
-  out.scatter_objective = 0.0;
-  for (std::size_t t = 0; t < rel.size(); ++t)
-    out.scatter_objective += weights[rel[t]] * E.col(static_cast<int>(t)).squaredNorm() / static_cast<double>(n);
-
-  // The span of the evaluations: the planes are not extrapolated past it.
-  constexpr double kEdge = 0.005;  // coded: 0.25 % of a range's width
-  out.low.assign(static_cast<std::size_t>(p), 1.0);
-  out.high.assign(static_cast<std::size_t>(p), -1.0);
-  for (const auto& u : us)
-    for (std::size_t a = 0; a < static_cast<std::size_t>(p); ++a)
-      out.low[a] = std::min(out.low[a], u[a]), out.high[a] = std::max(out.high[a], u[a]);
-  for (std::size_t a = 0; a < static_cast<std::size_t>(p); ++a) {
-    if (out.low[a] <= -1.0 + kEdge) out.low[a] = -1.0;
-    if (out.high[a] >= 1.0 - kEdge) out.high[a] = 1.0;
-  }
+  evaluation_span(pts.us, p, out.low, out.high);
   std::vector<double> u0;
   for (std::size_t a = 0; a < static_cast<std::size_t>(p); ++a)
     u0.push_back(std::clamp(start.coded[static_cast<std::size_t>(active[a])], out.low[a], out.high[a]));
-  auto planes_objective = [&](const std::vector<double>& u) {
-    double f = 0.0;
-    for (std::size_t t = 0; t < rel.size(); ++t) {
-      double y = B(0, static_cast<int>(t));
-      for (int a = 0; a < p; ++a) y += B(a + 1, static_cast<int>(t)) * u[static_cast<std::size_t>(a)];
-      const double r = std::expm1(y);
-      f += weights[rel[t]] * r * r;
-    }
-    return f;
-  };
   std::function<double(const std::vector<double>&)> objective = [&](const std::vector<double>& u) {
     double d2 = 0.0;
     for (int a = 0; a < p; ++a) d2 += (u[static_cast<std::size_t>(a)] - u0[static_cast<std::size_t>(a)]) *
                                       (u[static_cast<std::size_t>(a)] - u0[static_cast<std::size_t>(a)]);
-    return planes_objective(u) + options.tie_break * d2;
+    return planes_objective(B, rel, weights, u) + options.tie_break * d2;
   };
-
-  // A grid over the span first (the planes' objective may have several local minima in the box
-  // once the exponentials bend), ~10^4 points at most, then BOBYQA from its best point.
-  const int per_axis = p <= 3 ? 21 : p == 4 ? 11 : p == 5 ? 7 : 5;
-  std::vector<double> best = u0, u(static_cast<std::size_t>(p));
-  double f_best = objective(u0);
-  std::vector<int> idx(static_cast<std::size_t>(p), 0);
-  for (;;) {
-    for (std::size_t a = 0; a < static_cast<std::size_t>(p); ++a)
-      u[a] = out.low[a] + (out.high[a] - out.low[a]) * idx[a] / (per_axis - 1);
-    const double f = objective(u);
-    if (f < f_best) f_best = f, best = u;
-    int a = 0;
-    while (a < p && ++idx[static_cast<std::size_t>(a)] == per_axis) idx[static_cast<std::size_t>(a++)] = 0;
-    if (a == p) break;
-  }
-  nlopt::opt local(nlopt::LN_BOBYQA, static_cast<unsigned>(p));
-  local.set_lower_bounds(out.low);
-  local.set_upper_bounds(out.high);
-  local.set_min_objective(
-      [](unsigned k, const double* x, double*, void* data) {
-        return (*static_cast<std::function<double(const std::vector<double>&)>*>(data))(std::vector<double>(x, x + k));
-      },
-      &objective);
-  local.set_maxeval(2000);
-  local.set_xtol_abs(1e-7);
-  std::vector<double> x = best;
-  double fx = f_best;
-  optimize_keeping_best(local, x, fx);
-  if (fx < f_best) best = x;
+  const std::vector<double> best = grid_then_bobyqa(objective, out.low, out.high, u0);
 
   out.coded = start.coded;
   for (int a = 0; a < p; ++a) out.coded[static_cast<std::size_t>(active[static_cast<std::size_t>(a)])] = best[static_cast<std::size_t>(a)];
-  out.predicted_objective = planes_objective(best);
-  out.start_predicted_objective = planes_objective(u0);
+  out.predicted_objective = planes_objective(B, rel, weights, best);
+  out.start_predicted_objective = planes_objective(B, rel, weights, u0);
   out.predicted_residual.assign(m, kNaN);
-  for (std::size_t t = 0; t < rel.size(); ++t) {
-    double y = B(0, static_cast<int>(t));
-    for (int a = 0; a < p; ++a) y += B(a + 1, static_cast<int>(t)) * best[static_cast<std::size_t>(a)];
-    out.predicted_residual[rel[t]] = std::expm1(y);
-  }
-  for (std::size_t a = 0; a < static_cast<std::size_t>(p); ++a) {
-    const double b = best[a], s0 = u0[a];
-    const bool at_high = out.high[a] < 1.0 && b >= out.high[a] - kEdge && s0 < out.high[a] - kEdge;
-    const bool at_low = out.low[a] > -1.0 && b <= out.low[a] + kEdge && s0 > out.low[a] + kEdge;
-    if (at_high || at_low) {
-      out.edge_parameter = active[a];
-      out.reason = "the planes' minimum lies at the edge of the model's evaluations, where the candidate does not";
-      return out;
-    }
+  for (std::size_t t = 0; t < rel.size(); ++t) out.predicted_residual[rel[t]] = std::expm1(plane_at(B, t, best));
+  if (const int a = edge_index(best, u0, out.low, out.high); a >= 0) {
+    out.edge_parameter = active[static_cast<std::size_t>(a)];
+    out.reason = "the planes' minimum lies at the edge of the model's evaluations, where the candidate does not";
+    return out;
   }
   out.ok = true;
   return out;
