@@ -127,6 +127,9 @@ std::vector<double> grid_then_bobyqa(std::function<double(const std::vector<doub
     while (a < p && ++idx[static_cast<std::size_t>(a)] == per_axis) idx[static_cast<std::size_t>(a++)] = 0;
     if (a == p) break;
   }
+  // low + (high - low) * (n - 1) / (n - 1) may round past high: NLopt refuses a start outside
+  // its bounds (std::invalid_argument), so the start is put back inside them.
+  for (std::size_t a = 0; a < static_cast<std::size_t>(p); ++a) best[a] = std::clamp(best[a], low[a], high[a]);
   nlopt::opt local(nlopt::LN_BOBYQA, static_cast<unsigned>(p));
   local.set_lower_bounds(low);
   local.set_upper_bounds(high);
