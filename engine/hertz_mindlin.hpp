@@ -6,7 +6,8 @@
 //             F_nd = -2 sqrt(5/6) beta sqrt(S_n m*) v_n             Eq. 3, S_n = 2 E* sqrt(R* dn)  Eq. 8
 //   tangential F_t = -S_t delta_t                                   Eq. 9, S_t = 8 G* sqrt(R* dn)  Eq. 11
 //             F_td = -2 sqrt(5/6) beta sqrt(S_t m*) v_t             Eq. 10
-//   Coulomb   |F_t + F_td| <= mu_s F_n
+//   Coulomb   |F_t + F_td| <= mu_s F_n, F_n the total normal force applied (with no_tension
+//             clamped at 0, so that the friction impulse is mu_s x the normal impulse)
 //   rolling   tau_i = -mu_r F_n l_i w_i/|w_i|  (EDEM's constant directional torque)
 //
 // delta_t is the tangential spring, the time integral of the tangential relative velocity at
@@ -40,8 +41,9 @@ struct HertzMindlinResult {
   double friction_loss;        // dissipated by Coulomb slip this step (J)
 };
 
-// n: unit normal from j to i. dn > 0: overlap (m). li, lj: distances from the centres to the
-// contact point (m; lj unused for a wall). r_star, m_star: equivalent radius (m) and mass (kg).
+// n: unit normal from j to i. dn > 0: overlap (m). li, lj: lever arms from the centres (m; lj
+// unused for a wall): r - pc.lever dn, to the contact point r - dn/2 by default, or the radius
+// (Interaction::lever_arm). r_star, m_star: equivalent radius (m) and mass (kg).
 // v_rel: velocity of i relative to j at the contact point (m/s). wi, wj: angular velocities
 // (rad/s) for rolling friction (wj ignored when has_j is false). shear: the tangential spring
 // (m), updated in place. damping_force: the damping force on i of the previous step (N),

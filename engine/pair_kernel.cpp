@@ -25,7 +25,7 @@ struct Batch {
   alignas(64) double dx[B], dy[B], dz[B], d2[B], rsum[B], ra[B], rb[B], ima[B], imb[B];
   alignas(64) double dvx[B], dvy[B], dvz[B], wax[B], way[B], waz[B], wbx[B], wby[B], wbz[B];
   alignas(64) double sx[B], sy[B], sz[B], pdx[B], pdy[B], pdz[B];
-  alignas(64) double es[B], gs[B], cnf[B], ctf[B], mu[B], nt[B];
+  alignas(64) double es[B], gs[B], cnf[B], ctf[B], mu[B], nt[B], lv[B];
   // Outputs.
   alignas(64) double fx[B], fy[B], fz[B], tix[B], tiy[B], tiz[B], tjx[B], tjy[B], tjz[B];
   alignas(64) double fnv[B], lia[B], ljb[B], eel[B], edm[B], efr[B];
@@ -45,7 +45,9 @@ void batch_law(Batch& b, int m, double dt) {
     // to stream from memory, and the divisions run vectorised here.
     const double rstar = b.ra[q] * b.rb[q] / b.rsum[q];
     const double mstar = 1.0 / (b.ima[q] + b.imb[q]);
-    const double li = b.ra[q] - 0.5 * dn, lj = b.rb[q] - 0.5 * dn;
+    // Lever arms: to the middle of the overlap (lv = 0.5) or the radius (lv = 0, Chung & Ooi
+    // 2011's rigid-body arm); 0.5 * dn is the same rounding as the constant it replaced.
+    const double li = b.ra[q] - b.lv[q] * dn, lj = b.rb[q] - b.lv[q] * dn;
     // v_rel = (v_a - v_b) - (li w_a + lj w_b) x n
     const double cx = li * b.wax[q] + lj * b.wbx[q];
     const double cy = li * b.way[q] + lj * b.wby[q];
@@ -131,6 +133,7 @@ std::array<double, 4> pair_forces(const PairKernelArgs& a, long begin, long end)
       b.pdy[q] = damping[k].y();
       b.pdz[q] = damping[k].z();
       stage_pair_constants(b, q, pc);
+      b.lv[q] = pc.lever;
     }
     batch_law(b, m, dt);
     for (int q = 0; q < m; ++q) {

@@ -89,10 +89,12 @@ void wall_forces(const WallKernelArgs& a, WallContacts& c, long begin, long end)
     }
     c.touching[s] = 1;
     const double dn = r - pr.gap;
-    const double l = r - 0.5 * dn;
+    const PairConstants& pc = table[a.material[k] * a.materials + wl.material];
+    // The lever arm: to the middle of the overlap (lever 0.5) or the radius (lever 0, Chung &
+    // Ooi 2011's rigid-body arm); 0.5 * dn is the same rounding as the constant it replaced.
+    const double l = r - pc.lever * dn;
     // (as one Eigen expression, the same operations as the scalar law's callers)
     const Vec3 vrel = a.v[k] - l * a.w[k].cross(pr.n) - wl.velocity;
-    const PairConstants& pc = table[a.material[k] * a.materials + wl.material];
     b.idx[m] = e;
     b.nx[m] = pr.n.x();
     b.ny[m] = pr.n.y();

@@ -9,10 +9,18 @@
 using namespace bpmcal::engine;
 
 TEST_CASE("batched pair kernel matches the scalar Hertz-Mindlin law", "[contact][kernel]") {
+  // Both lever arms (Interaction::lever_arm); with the radius, rock-steel also takes the damping
+  // solved for the clamp (ClampedDamping::restitution).
+  const LeverArm arm = GENERATE(LeverArm::contact_point, LeverArm::radius);
   MaterialTable mt;  // rock, steel: Table 6 (with rolling friction)
   Interaction plate = Interaction::rock_steel();
   plate.no_tension = true;  // rock-steel pairs do not pull (the scalar law's clamp)
+  plate.lever_arm = arm;
+  if (arm == LeverArm::radius) plate.clamped_damping = ClampedDamping::restitution;
   mt.set_interaction(0, 1, plate);
+  Interaction rock = Interaction::rock_rock();
+  rock.lever_arm = arm;
+  mt.set_interaction(0, 0, rock);
   std::mt19937_64 rng(42);
   auto u = [&] { return static_cast<double>(rng() >> 11) * 0x1.0p-53 - 0.5; };
   const int n = 300;  // several batches, pairs touching and not, sliding and sticking
@@ -61,7 +69,8 @@ TEST_CASE("batched pair kernel matches the scalar Hertz-Mindlin law", "[contact]
     const double dist = d.norm();
     const Vec3 nrm = d * (1.0 / dist);
     const double dn = rs - dist;
-    const double li = s.radius[a] - 0.5 * dn, lj = s.radius[b] - 0.5 * dn;
+    const double half = arm == LeverArm::radius ? 0.0 : 0.5 * dn;  // the arm: r - dn/2 or r
+    const double li = s.radius[a] - half, lj = s.radius[b] - half;
     const Vec3 vrel = s.v[a] - s.v[b] - (li * s.w[a] + lj * s.w[b]).cross(nrm);
     Vec3 shear = before.shear[k], damping = before.damping[k];
     // Equivalent radius and mass, thesis Eq. 5-6.

@@ -33,7 +33,8 @@ Reference scalar_walls(const Wall& wl, const WallContacts& c, const Spheres& s, 
     }
     out.touching[e] = 1;
     const double dn = r - pr.gap;
-    const double l = r - 0.5 * dn;
+    const bool at_radius = mt.interaction(s.material[k], wl.material).lever_arm == LeverArm::radius;
+    const double l = at_radius ? r : r - 0.5 * dn;
     const Vec3 vrel = s.v[k] - l * s.w[k].cross(pr.n) - wl.velocity;
     const HertzMindlinResult res = hertz_mindlin(mt.pair(s.material[k], wl.material), pr.n, dn, l, 0.0, r,
                                                  s.mass[k], vrel, s.w[k], Vec3::Zero(), false, dt,
@@ -53,13 +54,19 @@ TEST_CASE("batched wall kernel gives the scalar Hertz-Mindlin law's bits", "[con
   plate.no_tension = true;
   const std::uint32_t sticky = mt.add(Material::steel(), Interaction::rock_steel());
   mt.set_interaction(0, sticky, plate);  // a non-adhesive wall material
+  // and one with the other contact options: forces at the radius, the damping solved for the clamp
+  Interaction arm = plate;
+  arm.lever_arm = LeverArm::radius;
+  arm.clamped_damping = ClampedDamping::restitution;
+  const std::uint32_t rigid_arm = mt.add(Material::steel(), arm);
+  mt.set_interaction(0, rigid_arm, arm);
   std::mt19937_64 rng(7);
   auto u = [&] { return static_cast<double>(rng() >> 11) * 0x1.0p-53 - 0.5; };
 
-  for (int shape = 0; shape < 2; ++shape) {
-    Wall wl = shape == 0 ? Wall::infinite_plane(Vec3(0, 0, 0), Vec3(0.1, -0.2, 1.0).normalized())
+  for (int shape = 0; shape < 3; ++shape) {  // plane, cylinder, plane with the radius arm
+    Wall wl = shape != 1 ? Wall::infinite_plane(Vec3(0, 0, 0), Vec3(0.1, -0.2, 1.0).normalized())
                          : Wall::cylinder_inner(Vec3::Zero(), Vec3::UnitZ(), 0.02, 0.05, true, false);
-    wl.material = shape == 0 ? sticky : 1;
+    wl.material = shape == 0 ? sticky : shape == 1 ? 1 : rigid_arm;
     wl.velocity = Vec3(0.01, 0.0, -0.05);
     Spheres s;
     WallContacts c;
@@ -69,7 +76,7 @@ TEST_CASE("batched wall kernel gives the scalar Hertz-Mindlin law's bits", "[con
       const double gap = r * (0.99 + 0.03 * u() + (k % 5 == 0 ? 0.05 : 0.0));  // most touch
       Vec3 x;
       std::uint8_t patch = 0;
-      if (shape == 0) {
+      if (shape != 1) {
         x = Vec3(0.02 * u(), 0.02 * u(), 0.0);
         x += (gap - x.dot(wl.normal)) * wl.normal;
       } else if (k % 2) {  // the tube
@@ -125,6 +132,6 @@ TEST_CASE("batched wall kernel gives the scalar Hertz-Mindlin law's bits", "[con
     REQUIRE(touching > 200);
     REQUIRE(sliding > 20);
     REQUIRE(touching - sliding - pulled > 20);
-    if (shape == 0) REQUIRE(pulled > 5);
+    if (shape != 1) REQUIRE(pulled > 5);
   }
 }
