@@ -169,7 +169,10 @@ SimResult run_scene(const SimOptions& o) {
       const engine::Interaction& in = w.materials.interaction(a, b);
       j << (first ? "" : ", ") << "{\"materials\": [" << json_string(w.materials.material(a).name) << ", "
         << json_string(w.materials.material(b).name) << "], \"friction\": " << num(in.friction)
-        << ", \"restitution\": " << num(in.restitution) << ", \"rolling_friction\": " << num(in.rolling_friction) << "}";
+        << ", \"restitution\": " << num(in.restitution) << ", \"rolling_friction\": " << num(in.rolling_friction)
+        << ", \"no_tension\": " << (in.no_tension ? "true" : "false") << ", \"clamped_damping\": \""
+        << (in.clamped_damping == engine::ClampedDamping::restitution ? "restitution" : "eq7")
+        << "\", \"lever_arm\": \"" << (in.lever_arm == engine::LeverArm::radius ? "radius" : "contact_point") << "\"}";
       first = false;
     }
   const engine::Energies& e = w.energy;

@@ -365,7 +365,8 @@ Scene load_scene(const std::filesystem::path& file) {
     for (const toml::node& e : *in->as_array()) {
       const toml::table& t = *e.as_table();
       const std::string where = "interaction[" + std::to_string(k++) + "].";
-      rd.keys(t, where, {"materials", "friction", "restitution", "rolling_friction"});
+      rd.keys(t, where, {"materials", "friction", "restitution", "rolling_friction", "no_tension", "clamped_damping",
+                         "lever_arm"});
       const toml::node* mn = t.get("materials");
       if (!mn || !mn->is_array() || mn->as_array()->size() != 2 || !mn->as_array()->get(0)->is_string() ||
           !mn->as_array()->get(1)->is_string())
@@ -379,9 +380,22 @@ Scene load_scene(const std::filesystem::path& file) {
       }
       engine::Interaction it = w.materials.interaction(ab[0], ab[1]);
       it.friction = rd.positive(t, "friction", where, it.friction, false, true);
-      it.restitution = rd.positive(t, "restitution", where, it.restitution);
-      if (it.restitution > 1.0) rd.fail(t.get("restitution"), where + "restitution", "expected 0 < restitution <= 1");
+      it.restitution = rd.positive(t, "restitution", where, it.restitution, false, true);
+      if (it.restitution > 1.0) rd.fail(t.get("restitution"), where + "restitution", "expected 0 <= restitution <= 1");
       it.rolling_friction = rd.positive(t, "rolling_friction", where, it.rolling_friction, false, true);
+      it.no_tension = rd.boolean(t, "no_tension", where, it.no_tension);
+      const std::string cd = rd.string(t, "clamped_damping", where, "eq7");
+      if (cd != "eq7" && cd != "restitution")
+        rd.fail(t.get("clamped_damping"), where + "clamped_damping", "expected \"eq7\" or \"restitution\"");
+      it.clamped_damping = cd == "eq7" ? engine::ClampedDamping::eq7 : engine::ClampedDamping::restitution;
+      const std::string la = rd.string(t, "lever_arm", where, "contact_point");
+      if (la != "contact_point" && la != "radius")
+        rd.fail(t.get("lever_arm"), where + "lever_arm", "expected \"contact_point\" or \"radius\"");
+      it.lever_arm = la == "radius" ? engine::LeverArm::radius : engine::LeverArm::contact_point;
+      if (const std::string msg = engine::validate(it); !msg.empty()) {
+        const char* key = msg.rfind("restitution", 0) == 0 ? "restitution" : "clamped_damping";
+        rd.fail(t.get(key) ? t.get(key) : &t, where + key, msg);
+      }
       w.materials.set_interaction(ab[0], ab[1], it);
     }
   }

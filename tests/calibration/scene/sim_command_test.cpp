@@ -120,6 +120,21 @@ TEST_CASE("bad scenes: one-line file:line:key errors, exit 2, nothing written", 
       {"unstable_step", "", "time_step = 1e-3\n", ":3: simulation.time_step: time step 0.001 s is above the critical step"},
       {"unknown_material", "material = \"granite\"\n", "", "wall[0].material: unknown material 'granite'"},
       {"inside_wall", "\n[[particles]]\nspheres = [[0.0, 0.0, 0.0002, 0.001]]\n", "", "starts inside wall 'floor'"},
+      // the contact-law options of [[interaction]] (engine/material.hpp)
+      {"no_tension_type", "\n[[interaction]]\nmaterials = [\"rock\", \"steel\"]\nno_tension = 1\n", "",
+       ":15: interaction[0].no_tension: expected true or false"},
+      {"lever_arm_value", "\n[[interaction]]\nmaterials = [\"rock\", \"steel\"]\nlever_arm = \"centre\"\n", "",
+       ":15: interaction[0].lever_arm: expected \"contact_point\" or \"radius\""},
+      {"clamped_damping_value", "\n[[interaction]]\nmaterials = [\"rock\", \"steel\"]\nclamped_damping = \"thornton\"\n",
+       "", ":15: interaction[0].clamped_damping: expected \"eq7\" or \"restitution\""},
+      {"clamped_damping_alone", "\n[[interaction]]\nmaterials = [\"rock\", \"steel\"]\nclamped_damping = \"restitution\"\n",
+       "", ":15: interaction[0].clamped_damping: clamped_damping = \"restitution\": needs no_tension = true"},
+      {"clamped_restitution_floor",
+       "\n[[interaction]]\nmaterials = [\"rock\", \"steel\"]\nno_tension = true\nclamped_damping = \"restitution\"\n"
+       "restitution = 0.001\n",
+       "", ":17: interaction[0].restitution: restitution = 0.001: expected >= 0.01"},
+      {"restitution_range", "\n[[interaction]]\nmaterials = [\"rock\", \"steel\"]\nrestitution = -0.1\n", "",
+       ":15: interaction[0].restitution: expected a number >= 0"},
   };
   for (const Case& c : cases) {
     const fs::path scene = scene_with(c.name, c.extra, c.sim_extra);
@@ -163,4 +178,24 @@ TEST_CASE("bpmcal sim runs the shipped rocks example: library rocks break on imp
   std::snprintf(expect, sizeof expect, "\"bonds_formed\": %.0f, \"bonds_broken\": %.0f", rows[0][intact], broken);
   CHECK(summary.find(expect) != std::string::npos);
   CHECK(summary.find("\"material\": \"table6-example\"") != std::string::npos);
+}
+
+TEST_CASE("scene [[interaction]] contact-law options reach the run and are echoed in summary.json", "[sim]") {
+  // restitution 0 is accepted (Eq. 7's limit, critical damping); the options are echoed.
+  const fs::path scene = scene_with(
+      "interaction_options",
+      "\n[[interaction]]\nmaterials = [\"rock\", \"steel\"]\nrestitution = 0.0\nno_tension = true\n"
+      "lever_arm = \"radius\"\n\n[[interaction]]\nmaterials = [\"rock\", \"rock\"]\nno_tension = true\n"
+      "clamped_damping = \"restitution\"\nrestitution = 0.5\n");
+  const fs::path out = scratch("interaction_options_out");
+  const Run r = run_sim(scene.string() + " --quiet --out " + out.string());
+  INFO(r.output);
+  REQUIRE(r.status == 0);
+  const std::string summary = slurp(out / "summary.json");
+  CHECK(summary.find("\"materials\": [\"rock\", \"steel\"], \"friction\": 0.7, \"restitution\": 0, "
+                     "\"rolling_friction\": 0.001, \"no_tension\": true, \"clamped_damping\": \"eq7\", "
+                     "\"lever_arm\": \"radius\"") != std::string::npos);
+  CHECK(summary.find("\"materials\": [\"rock\", \"rock\"], \"friction\": 0.5, \"restitution\": 0.5, "
+                     "\"rolling_friction\": 0.001, \"no_tension\": true, \"clamped_damping\": \"restitution\", "
+                     "\"lever_arm\": \"contact_point\"") != std::string::npos);
 }
