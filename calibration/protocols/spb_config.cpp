@@ -75,10 +75,23 @@ struct Reader : io::TomlReader {
   void interaction(const toml::table& root, const char* key, engine::Interaction& in) const {
     if (const toml::table* t = table(root, key)) {
       const std::string w = std::string(key) + ".";
-      keys(*t, w, {"friction", "restitution", "rolling_friction"});
+      keys(*t, w, {"friction", "restitution", "rolling_friction", "no_tension", "clamped_damping", "lever_arm"});
       number(*t, "friction", w, in.friction);
       number(*t, "restitution", w, in.restitution);
       number(*t, "rolling_friction", w, in.rolling_friction);
+      // The contact-law options (engine/material.hpp), absent from records written before them.
+      boolean(*t, "no_tension", w, in.no_tension);
+      std::string option;
+      if (text(*t, "clamped_damping", w, option)) {
+        if (option != "eq7" && option != "restitution")
+          fail(t->get("clamped_damping"), w + "clamped_damping", "expected \"eq7\" or \"restitution\"");
+        in.clamped_damping = option == "eq7" ? engine::ClampedDamping::eq7 : engine::ClampedDamping::restitution;
+      }
+      if (text(*t, "lever_arm", w, option)) {
+        if (option != "contact_point" && option != "radius")
+          fail(t->get("lever_arm"), w + "lever_arm", "expected \"contact_point\" or \"radius\"");
+        in.lever_arm = option == "radius" ? engine::LeverArm::radius : engine::LeverArm::contact_point;
+      }
     }
   }
 };
@@ -272,6 +285,10 @@ std::string spb_tables_toml(const SpbConfig& cfg) {
     s += std::string("\n[") + key + "]  # coefficients of static friction, restitution, rolling friction (-)\n";
     s += "friction = " + n(in.friction) + "\nrestitution = " + n(in.restitution) + "\nrolling_friction = " +
          n(in.rolling_friction) + "\n";
+    // The contact-law options only when not the defaults, so that existing records read back unchanged.
+    if (in.no_tension) s += "no_tension = true\n";
+    if (in.clamped_damping == engine::ClampedDamping::restitution) s += "clamped_damping = \"restitution\"\n";
+    if (in.lever_arm == engine::LeverArm::radius) s += "lever_arm = \"radius\"\n";
   };
   interaction("rock_rock", m.rock_rock);
   interaction("rock_steel", m.rock_steel);
@@ -325,12 +342,9 @@ void validate_spb_config(const SpbConfig& cfg, const std::string& source) {
   positive(cfg.material.rock.shear_modulus, "rock.shear_modulus");
   positive(cfg.material.steel.density, "steel.density");
   positive(cfg.material.steel.shear_modulus, "steel.shear_modulus");
-  for (const auto* in : {&cfg.material.rock_rock, &cfg.material.rock_steel}) {
-    if (!(in->restitution > 0.0 && in->restitution <= 1.0))
-      throw InputError(source, 0, "restitution", "expected a coefficient in (0, 1]");
-    if (!(in->friction >= 0.0) || !(in->rolling_friction >= 0.0))
-      throw InputError(source, 0, "friction", "expected non-negative coefficients");
-  }
+  for (const auto& [key, in] : {std::pair<const char*, const engine::Interaction*>{"rock_rock", &cfg.material.rock_rock},
+                                {"rock_steel", &cfg.material.rock_steel}})
+    check(engine::validate(*in), key);
   for (const auto& t : cfg.plan.templates) check(validate_template(t, cfg.material, cfg.options), "cluster");
 }
 

@@ -16,8 +16,10 @@
 //       # weibull {modulus, scale}
 //   [rock]   density, shear_modulus, poisson        (kg/m3, Pa, -)
 //   [steel]  density, shear_modulus, poisson
-//   [rock_rock]  friction, restitution, rolling_friction   (-)
-//   [rock_steel] friction, restitution, rolling_friction
+//   [rock_rock]  friction, restitution, rolling_friction   (-); no_tension (bool),
+//                clamped_damping ("eq7" | "restitution"), lever_arm ("contact_point" | "radius"):
+//                engine/material.hpp's Interaction options, defaults false, "eq7", "contact_point"
+//   [rock_steel] the same (the protocol's plates never pull: no_tension is on for them whatever is set)
 //   [test]   speed (m/s), staircase (bool), stroke_fraction, contact_threshold_N,
 //            compression_limit (0-1), stop_force_fraction, extra_stroke, gravity (bool),
 //            dt_fraction, mass_scale, local_damping, overlap_tolerance, skin_fraction,
