@@ -4,7 +4,7 @@
 #include <cmath>
 
 #include "engine/hertz_mindlin_lane.hpp"
-#include "engine/world.hpp"
+#include "engine/contact_lists.hpp"
 
 namespace bpmcal::engine {
 

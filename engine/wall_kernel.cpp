@@ -3,7 +3,7 @@
 #include <cmath>
 
 #include "engine/hertz_mindlin_lane.hpp"
-#include "engine/world.hpp"
+#include "engine/contact_lists.hpp"
 
 namespace bpmcal::engine {
 

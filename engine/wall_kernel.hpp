@@ -10,13 +10,12 @@
 #include <cstddef>
 #include <cstdint>
 
+#include "engine/contact_lists.hpp"
 #include "engine/material.hpp"
 #include "engine/spheres.hpp"
 #include "engine/wall.hpp"
 
 namespace bpmcal::engine {
-
-struct WallContacts;
 
 struct WallKernelArgs {
   const Wall* wall;
