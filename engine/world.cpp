@@ -2,8 +2,10 @@
 
 #include <algorithm>
 #include <array>
+#include <cassert>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <limits>
 
 #include "engine/pair_kernel.hpp"
@@ -76,8 +78,31 @@ World::World() {
 void World::add_stage(const std::string& after, Stage stage) {
   auto it = std::find_if(stages.begin(), stages.end(),
                          [&](const Stage& s) { return s.name == after; });
-  if (it == stages.end()) stages.push_back(std::move(stage));
-  else stages.insert(it + 1, std::move(stage));
+  if (it != stages.end()) {
+    stages.insert(it + 1, std::move(stage));
+    return;
+  }
+  it = std::find_if(stages.begin(), stages.end(), [](const Stage& s) { return s.name == "walls"; });
+  stages.insert(it, std::move(stage));
+}
+
+std::string stage_order_error(const std::vector<Stage>& stages) {
+  std::size_t next = 0;  // the next of kStepStages expected
+  for (const Stage& s : stages) {
+    const auto core = std::find_if(kStepStages.begin(), kStepStages.end(),
+                                   [&](const char* name) { return s.name == name; });
+    if (core == kStepStages.end()) {
+      // a force stage: after contacts (index 2) has run, before walls (3)
+      if (next != 3) return "stage '" + s.name + "' runs outside contacts .. walls, where force stages belong";
+      continue;
+    }
+    const auto k = static_cast<std::size_t>(core - kStepStages.begin());
+    if (next == kStepStages.size()) return "stage '" + s.name + "' appears twice";
+    if (k != next) return "stage '" + s.name + "' out of order: expected '" + kStepStages[next] + "'";
+    ++next;
+  }
+  if (next != kStepStages.size()) return std::string("stage '") + kStepStages[next] + "' is missing";
+  return {};
 }
 
 Stage* World::find_stage(const std::string& name) {
@@ -123,6 +148,12 @@ double World::critical_time_step() const {
 }
 
 StepStatus World::initialise() {
+  if (const std::string bad = stage_order_error(stages); !bad.empty()) {
+    // A programmer error (a model inserted its stage in the wrong place): stop here rather than
+    // compute forces that a later stage overwrites.
+    std::fprintf(stderr, "bpmcal engine: the step's stages are out of order: %s\n", bad.c_str());
+    std::abort();
+  }
   status = {};
   if (params.threads < 1) params.threads = 1;
   double rmin = std::numeric_limits<double>::infinity();
@@ -182,6 +213,7 @@ StepStatus World::initialise() {
 }
 
 StepStatus World::step() {
+  assert(stage_order_error(stages).empty());  // checked for good by initialise()
   for (Stage& s : stages) {
     const auto t0 = std::chrono::steady_clock::now();
     s.run(*this);

@@ -23,6 +23,9 @@
 //   walls       sums the force and torque on each wall and the work walls do.
 //   integrate   second half kick with the new forces and gravity; speed caps; t += dt.
 //   record      energies, contact count, blow-up check.
+// The sequence is fixed (kStepStages); other models add force stages between contacts and walls
+// only, and initialise() aborts on any other order (a programmer error, stage_order_error says
+// which stage is out of place).
 //
 // Why this order: forces need the drifted positions (velocity Verlet); bonds come after contacts
 // because contacts overwrite f and t and bonds add to them; wall signals are read after every
@@ -32,6 +35,7 @@
 //
 // Error channels: step() returns a StepStatus (a run that went unstable is normal use); the
 // physics trusts validated input (the scene parser validates).
+#include <array>
 #include <chrono>
 #include <cstdint>
 #include <functional>
@@ -77,6 +81,16 @@ struct Stage {
   // incremental bond model that must not add an increment at t = 0 leaves this false).
   bool in_initial_forces = false;
 };
+
+// The step's own stages, in the order they run. A stage another model adds (add_stage) is a
+// force stage and runs between contacts and walls: after contacts, which overwrite f and t, and
+// before walls, which read the forces on the spheres. initialise() asserts this order.
+inline constexpr std::array<const char*, 6> kStepStages = {"predict", "neighbours", "contacts",
+                                                           "walls",   "integrate",  "record"};
+
+// Empty if `stages` holds kStepStages once each and in that order, with every other stage between
+// contacts and walls; else what is out of place.
+std::string stage_order_error(const std::vector<Stage>& stages);
 
 // A stable time-step bound another model contributes (e.g. bond stiffness), in seconds.
 using TimeStepLimit = std::function<double(const World&)>;
@@ -125,7 +139,8 @@ public:
   double critical_time_step() const;
   double rayleigh_time_step() const;
 
-  // Inserts `stage` right after the stage called `after` (at the end if there is none).
+  // Inserts `stage` right after the stage called `after` (a force stage: right before walls if
+  // there is none).
   void add_stage(const std::string& after, Stage stage);
   Stage* find_stage(const std::string& name);
 

@@ -53,3 +53,29 @@ TEST_CASE("pair search with a contact radius above the physical one", "[neighbou
   CHECK(w.pairs.size() == 3);  // 0-1, 0-2, 0-3 (the others are more than 6 % apart)
   CHECK(w.contact_count == 1);  // only 0-3 touches: the widened list does not widen the law
 }
+
+TEST_CASE("the step's stage order is fixed: force stages only between contacts and walls", "[world][hooks]") {
+  World w;
+  CHECK(stage_order_error(w.stages).empty());
+  const auto noop = [](World&) {};
+  // A stage asked to follow a stage that does not exist is a force stage: it goes before walls.
+  w.add_stage("no such stage", Stage{"extra", noop, 0.0, false});
+  std::vector<std::string> names;
+  for (const Stage& s : w.stages) names.push_back(s.name);
+  CHECK(names == std::vector<std::string>{"predict", "neighbours", "contacts", "extra", "walls", "integrate",
+                                          "record"});
+  CHECK(stage_order_error(w.stages).empty());
+  // Any other place is named.
+  World late;
+  late.add_stage("integrate", Stage{"late", noop, 0.0, false});
+  CHECK(stage_order_error(late.stages) == "stage 'late' runs outside contacts .. walls, where force stages belong");
+  World swapped;
+  std::swap(swapped.stages[3], swapped.stages[4]);  // integrate before walls
+  CHECK(stage_order_error(swapped.stages) == "stage 'integrate' out of order: expected 'walls'");
+  World missing;
+  missing.stages.pop_back();
+  CHECK(stage_order_error(missing.stages) == "stage 'record' is missing");
+  World twice;
+  twice.stages.push_back(twice.stages.back());
+  CHECK(stage_order_error(twice.stages) == "stage 'record' appears twice");
+}
