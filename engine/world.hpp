@@ -23,6 +23,9 @@
 //   walls       sums the force and torque on each wall and the work walls do.
 //   integrate   second half kick with the new forces and gravity; speed caps; t += dt.
 //   record      energies, contact count, blow-up check.
+// The sequence is fixed (kStepStages); other models add force stages between contacts and walls
+// only, and initialise() aborts on any other order (a programmer error, stage_order_error says
+// which stage is out of place).
 //
 // Why this order: forces need the drifted positions (velocity Verlet); bonds come after contacts
 // because contacts overwrite f and t and bonds add to them; wall signals are read after every
@@ -32,6 +35,7 @@
 //
 // Error channels: step() returns a StepStatus (a run that went unstable is normal use); the
 // physics trusts validated input (the scene parser validates).
+#include <array>
 #include <chrono>
 #include <cstdint>
 #include <functional>
@@ -39,6 +43,7 @@
 #include <unordered_set>
 #include <vector>
 
+#include "engine/contact_lists.hpp"
 #include "engine/energy.hpp"
 #include "engine/material.hpp"
 #include "engine/pair_search.hpp"
@@ -59,48 +64,6 @@ struct WorldParams {
   double blowup_speed = 0.0;    // a speed above this stops the run (m/s); 0: automatic
 };
 
-// The particle-particle Verlet list and the persistent contact record of each listed pair.
-struct PairContacts {
-  static constexpr std::uint8_t excluded = 1;  // bonded: Hertz–Mindlin does not act
-  static constexpr std::uint8_t touching = 2;  // overlapping after the last contacts stage
-
-  std::vector<std::uint32_t> i, j;   // i < j, sorted by (i, j)
-  std::vector<Vec3> shear;           // tangential spring (m)
-  std::vector<Vec3> damping;         // damping force on i at the last step (N), energy account
-  std::vector<std::uint8_t> flags;
-  // Energy of the last contacts stage summed per fixed chunk of pairs within each pass (in
-  // order, so the totals do not depend on the thread count): elastic (J), damping loss (J),
-  // friction loss (J), touching count, four numbers a chunk.
-  std::vector<double> chunk_energy;
-  // The passes of the contacts stage (stage_contacts), set when the list is built: with
-  // split_pair = the first pair whose i >= split_sphere, pass A is pairs [0, split_pair) with
-  // j < split_sphere, pass B pairs [split_pair, size()), pass C pairs [0, split_pair) with
-  // j >= split_sphere. A and B touch disjoint spheres (they run in parallel); C runs after both.
-  // A short list (split false) has pass A alone, over every pair.
-  bool split = false;
-  std::uint32_t split_sphere = 0;
-  std::size_t split_pair = 0;
-  // Pass C's pairs, so that it visits them alone instead of scanning pass A's range again: the
-  // pairs k < split_pair with j >= split_sphere, ascending; those of the range's chunk c (of
-  // kChunk pairs, the chunking of chunk_energy) are cross[cross_chunk[c] .. cross_chunk[c + 1]).
-  std::vector<std::uint32_t> cross;
-  std::vector<std::uint32_t> cross_chunk;
-
-  std::size_t size() const { return i.size(); }
-  long find(std::uint32_t a, std::uint32_t b) const;  // pair index, or -1
-};
-
-// Per wall, the spheres near enough to touch it before the next neighbour build.
-struct WallContacts {
-  std::vector<std::uint32_t> sphere;  // ascending
-  std::vector<std::uint8_t> patch;    // wall patch (see wall_patch_count)
-  std::vector<Vec3> shear;            // tangential spring (m)
-  std::vector<Vec3> damping;          // damping force on the sphere at the last step (N)
-  std::vector<std::uint8_t> touching;
-  std::vector<Vec3> force, torque;    // on the sphere (N, N m)
-  std::vector<Eigen::Vector3d> energy;
-};
-
 struct StepStatus {
   bool ok = true;
   std::uint64_t step = 0;
@@ -118,6 +81,16 @@ struct Stage {
   // incremental bond model that must not add an increment at t = 0 leaves this false).
   bool in_initial_forces = false;
 };
+
+// The step's own stages, in the order they run. A stage another model adds (add_stage) is a
+// force stage and runs between contacts and walls: after contacts, which overwrite f and t, and
+// before walls, which read the forces on the spheres. initialise() asserts this order.
+inline constexpr std::array<const char*, 6> kStepStages = {"predict", "neighbours", "contacts",
+                                                           "walls",   "integrate",  "record"};
+
+// Empty if `stages` holds kStepStages once each and in that order, with every other stage between
+// contacts and walls; else what is out of place.
+std::string stage_order_error(const std::vector<Stage>& stages);
 
 // A stable time-step bound another model contributes (e.g. bond stiffness), in seconds.
 using TimeStepLimit = std::function<double(const World&)>;
@@ -166,7 +139,8 @@ public:
   double critical_time_step() const;
   double rayleigh_time_step() const;
 
-  // Inserts `stage` right after the stage called `after` (at the end if there is none).
+  // Inserts `stage` right after the stage called `after` (a force stage: right before walls if
+  // there is none).
   void add_stage(const std::string& after, Stage stage);
   Stage* find_stage(const std::string& name);
 
