@@ -326,7 +326,16 @@ TEST_CASE("campaign sections: a bare campaign (one parameter and no screening or
   c.name = "bare";
   c.provenance.bpmcal_version = "0.1.0";
   c.provenance.evaluations = 3;
-  c.parameters = {{"sigma_c", "Pa", 5e7, 0.0, 1e7, 1e8, "log", true, "active: the only free parameter", std::nan(""), false}};
+  CampaignParameter sigma;
+  sigma.name = "sigma_c";
+  sigma.units = "Pa";
+  sigma.value = 5e7;
+  sigma.low = 1e7;
+  sigma.high = 1e8;
+  sigma.scale = "log";
+  sigma.active = true;
+  sigma.screening = "active: the only free parameter";
+  c.parameters = {sigma};
   c.targets = {{bpmcal::calib::TargetKind::strength_distance, "strength_distance", "-", 1.0, 0.0, 0.05, 0.05, std::nan("")}};
   c.objective = 0.0025;
   c.best_evaluation = 3;

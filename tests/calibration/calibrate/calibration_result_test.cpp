@@ -14,6 +14,22 @@ using namespace bpmcal::calib;
 
 namespace {
 
+ParameterResult parameter(const std::string& name, const std::string& units, double value, double coded, double low,
+                          double high, const std::string& scale, bool active, const std::string& screening, double se) {
+  ParameterResult p;
+  p.name = name;
+  p.units = units;
+  p.value = value;
+  p.coded = coded;
+  p.low = low;
+  p.high = high;
+  p.scale = scale;
+  p.active = active;
+  p.screening = screening;
+  p.standard_error = se;
+  return p;
+}
+
 CalibrationResult sample_result() {
   CalibrationResult r;
   r.name = "granite";
@@ -30,13 +46,15 @@ CalibrationResult sample_result() {
   r.provenance.ranks = 2;
   r.provenance.run_time_s = 125.5;
   r.provenance.date = "2000-01-01";
-  ParameterResult kn{"kn", "N/m3", 1.5e13, 0.25, 1e12, 1e14, "log", true, "active: effect 0.3", 2e12, true};
+  ParameterResult kn = parameter("kn", "N/m3", 1.5e13, 0.25, 1e12, 1e14, "log", true, "active: effect 0.3", 2e12);
+  kn.identifiable = true;
   kn.rocks_factor = 2.5;
   kn.at_range_end = "upper";
   kn.dependence_known = true;
   kn.fixed_range_error = 1e12;
   kn.depends_on = {{"shear_modulus", 0.1, 1.2e13, 1.8e13}};
-  ParameterResult g{"shear_modulus", "Pa", 3e10, 0.0, 1e10, 5e10, "linear", false, "fixed: no effect", std::nan(""), false};
+  const ParameterResult g =
+      parameter("shear_modulus", "Pa", 3e10, 0.0, 1e10, 5e10, "linear", false, "fixed: no effect", std::nan(""));
   r.parameters = {kn, g};
   r.fixed = {{"poisson", 0.25}};
   r.mass_scale = 17.95;

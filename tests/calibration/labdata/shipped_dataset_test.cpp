@@ -18,13 +18,15 @@ namespace {
 const fs::path kShipped = fs::path(BPMCAL_SOURCE_DIR) / "data/spb/kallered-synthetic";
 }
 
-TEST_CASE("Shipped SPB data set regenerates bit-identically from its recorded command", "[labdata]") {
-  REQUIRE(fs::exists(kShipped / "dataset.toml"));
-  const Dataset ds = read_dataset_folder(kShipped);
+// The folder regenerates bit for bit from the command its dataset.toml records (relative to the
+// source root); README.md and SOURCES.md are written by people and left out.
+static void check_regenerates(const fs::path& folder, const std::string& relative) {
+  REQUIRE(fs::exists(folder / "dataset.toml"));
+  const Dataset ds = read_dataset_folder(folder);
   std::string command;
   for (const auto& [k, v] : ds.info.generator)
     if (k == "command") command = v;
-  const std::string prefix = "bpmcal data synth ", out_flag = " --out data/spb/kallered-synthetic";
+  const std::string prefix = "bpmcal data synth ", out_flag = " --out " + relative;
   REQUIRE(command.rfind(prefix, 0) == 0);
   REQUIRE(command.size() > out_flag.size());
   REQUIRE(command.substr(command.size() - out_flag.size()) == out_flag);
@@ -34,10 +36,9 @@ TEST_CASE("Shipped SPB data set regenerates bit-identically from its recorded co
   INFO(r.output);
   REQUIRE(r.status == 0);
   int files = 0;
-  for (const auto& e : fs::recursive_directory_iterator(kShipped)) {
-    // README.md and SOURCES.md (what each generator feature rests on) are written by people.
+  for (const auto& e : fs::recursive_directory_iterator(folder)) {
     if (!e.is_regular_file() || e.path().filename() == "README.md" || e.path().filename() == "SOURCES.md") continue;
-    const fs::path rel = fs::relative(e.path(), kShipped);
+    const fs::path rel = fs::relative(e.path(), folder);
     INFO(rel.string());
     REQUIRE(fs::exists(tmp.path / "ks" / rel));
     CHECK(read_text(e.path()) == read_text(tmp.path / "ks" / rel));
@@ -47,6 +48,22 @@ TEST_CASE("Shipped SPB data set regenerates bit-identically from its recorded co
   int regenerated = 0;
   for (const auto& e : fs::recursive_directory_iterator(tmp.path / "ks")) regenerated += e.is_regular_file() ? 1 : 0;
   CHECK(regenerated == files);
+}
+
+TEST_CASE("Shipped SPB data set regenerates bit-identically from its recorded command", "[labdata]") {
+  check_regenerates(kShipped, "data/spb/kallered-synthetic");
+}
+
+TEST_CASE("The curve-model-2 reconstruction regenerates bit-identically and keeps the thesis's figures", "[labdata]") {
+  const fs::path curves = fs::path(BPMCAL_SOURCE_DIR) / "data/spb/kallered-synthetic-curves";
+  check_regenerates(curves, "data/spb/kallered-synthetic-curves");
+  const Dataset ds = read_dataset_folder(curves);
+  CHECK(ds.records.size() == 116);  // thesis 5.1
+  const DatasetAnalysis an = analyse_dataset(ds, analysis_options_for(ds.info));
+  CHECK(an.errors == 0);
+  CHECK(an.warnings == 0);
+  const DatasetStatistics st = dataset_statistics(an);
+  CHECK(st.strength_Pa.mean == Approx(13.29e6).epsilon(0.005));  // thesis 5.1: 13.29 MPa
 }
 
 TEST_CASE("Shipped SPB data set honours the thesis", "[labdata]") {
@@ -97,7 +114,7 @@ TEST_CASE("bpmcal data stats prints the mean strength 13.29 MPa of the shipped s
   CHECK(w.status == 0);
   const std::string table = read_text(tmp.path / "w.csv");
   CHECK(table.rfind("order,strength_MPa,adjusted_rank,median_rank,", 0) == 0);
-  CHECK(std::count(table.begin(), table.end(), '\n') == 1 + 109);  // header + one row per broken rock
+  CHECK(std::count(table.begin(), table.end(), '\n') == 1 + 112);  // header + one row per broken rock
   CHECK(read_text(tmp.path / "s.json") == j.output);
   const auto c = run_cli("data check " + kShipped.string());
   CHECK(c.status == 0);
