@@ -4,9 +4,9 @@
 
 #include <string>
 
-#include "calibration/input_error.hpp"
+#include "calibration/util/input_error.hpp"
 #include "calibration/protocols/spb_config.hpp"
-#include "calibration/protocols/spb_test.hpp"
+#include "calibration/protocols/spb_protocol.hpp"
 
 using namespace bpmcal;
 using namespace bpmcal::calib;
