@@ -274,411 +274,509 @@ engine::WallMotion read_motion(const Reader& rd, const toml::table& t, const std
   return m;
 }
 
-}  // namespace
+// The scene file's text, echoed into the output folder.
+std::string read_text(const std::filesystem::path& file) {
+  std::ifstream in(file);
+  if (!in) throw InputError(file.string(), 0, "", "cannot open the scene file");
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
 
-Scene load_scene(const std::filesystem::path& file) {
-  Scene sc;
-  sc.file = file;
-  Reader rd{file.string()};
-  {
-    std::ifstream in(file);
-    if (!in) throw InputError(file.string(), 0, "", "cannot open the scene file");
-    std::stringstream ss;
-    ss << in.rdbuf();
-    sc.source_text = ss.str();
-  }
-  toml::table root;
+toml::table parse_toml(const std::string& text, const std::filesystem::path& file) {
   try {
-    root = toml::parse(sc.source_text, file.string());
+    return toml::parse(text, file.string());
   } catch (const toml::parse_error& e) {
     throw InputError(file.string(), static_cast<long>(e.source().begin.line), "",
                      "TOML syntax: " + std::string(e.description()));
   }
-  rd.keys(root, "", {"simulation", "output", "material", "interaction", "particles", "rocks", "wall"});
-  engine::World& w = sc.world;
+}
 
-  // [simulation]
-  const toml::table& sim = rd.table(root, "simulation", "");
+// [simulation]: the stop rule and the engine's step parameters.
+void read_simulation(const Reader& rd, const toml::table& sim, engine::WorldParams& p, SceneStop& stop) {
   const std::string ws = "simulation.";
   rd.keys(sim, ws, {"duration", "time_step", "time_step_fraction", "gravity", "threads", "max_speed",
                     "max_angular_speed_deg", "skin", "stop_kinetic_energy", "stop_min_time"});
-  sc.stop.duration = rd.positive(sim, "duration", ws, 0, true);
-  w.params.dt = rd.positive(sim, "time_step", ws, 0.0);
-  w.params.dt_fraction = rd.positive(sim, "time_step_fraction", ws, 0.2);
-  if (w.params.dt_fraction > 1.0) rd.fail(sim.get("time_step_fraction"), ws + "time_step_fraction", "expected a fraction of the critical step <= 1");
-  w.params.gravity = rd.vec3(sim, "gravity", ws, Vec3(0, 0, -9.81));
+  stop.duration = rd.positive(sim, "duration", ws, 0, true);
+  p.dt = rd.positive(sim, "time_step", ws, 0.0);
+  p.dt_fraction = rd.positive(sim, "time_step_fraction", ws, 0.2);
+  if (p.dt_fraction > 1.0) rd.fail(sim.get("time_step_fraction"), ws + "time_step_fraction", "expected a fraction of the critical step <= 1");
+  p.gravity = rd.vec3(sim, "gravity", ws, Vec3(0, 0, -9.81));
   const long threads = rd.integer(sim, "threads", ws, 1);
   if (threads < 1 || threads > 1024) rd.fail(sim.get("threads"), ws + "threads", "expected 1..1024");
-  w.params.threads = static_cast<int>(threads);
-  w.params.max_speed = rd.positive(sim, "max_speed", ws, 0.0);
-  w.params.max_angular_speed = rd.positive(sim, "max_angular_speed_deg", ws, 0.0) * pi / 180.0;
-  w.params.skin = rd.positive(sim, "skin", ws, 0.0);
-  sc.stop.kinetic_below = rd.positive(sim, "stop_kinetic_energy", ws, -1.0);
-  sc.stop.min_time = rd.positive(sim, "stop_min_time", ws, 0.0, false, true);
+  p.threads = static_cast<int>(threads);
+  p.max_speed = rd.positive(sim, "max_speed", ws, 0.0);
+  p.max_angular_speed = rd.positive(sim, "max_angular_speed_deg", ws, 0.0) * pi / 180.0;
+  p.skin = rd.positive(sim, "skin", ws, 0.0);
+  stop.kinetic_below = rd.positive(sim, "stop_kinetic_energy", ws, -1.0);
+  stop.min_time = rd.positive(sim, "stop_min_time", ws, 0.0, false, true);
+}
 
-  // [output]
-  if (root.get("output")) {
-    const toml::table& out = rd.table(root, "output", "");
-    rd.keys(out, "output.", {"series_interval", "snapshot_interval"});
-    sc.output.series_interval = rd.positive(out, "series_interval", "output.", 0.0);
-    sc.output.snapshot_interval = rd.positive(out, "snapshot_interval", "output.", 0.0);
+// [output]
+SceneOutput read_output(const Reader& rd, const toml::table& root) {
+  SceneOutput o;
+  if (!root.get("output")) return o;
+  const toml::table& out = rd.table(root, "output", "");
+  rd.keys(out, "output.", {"series_interval", "snapshot_interval"});
+  o.series_interval = rd.positive(out, "series_interval", "output.", 0.0);
+  o.snapshot_interval = rd.positive(out, "snapshot_interval", "output.", 0.0);
+  return o;
+}
+
+// [[material]]: without any, thesis Table 6 rock (0) and steel (1).
+void read_materials(const Reader& rd, const toml::table& root, engine::MaterialTable& mats) {
+  const toml::node* mn = root.get("material");
+  if (!mn) return;
+  if (!mn->is_array_of_tables()) rd.fail(mn, "material", "expected [[material]] tables");
+  mats.clear();
+  std::size_t k = 0;
+  for (const toml::node& e : *mn->as_array()) {
+    const toml::table& t = *e.as_table();
+    const std::string where = "material[" + std::to_string(k++) + "].";
+    rd.keys(t, where, {"name", "density", "shear_modulus", "poisson"});
+    const std::string name = rd.string(t, "name", where, "", true);
+    if (mats.find(name) >= 0) rd.fail(t.get("name"), where + "name", "duplicate material name '" + name + "'");
+    const bool preset = name == "rock" || name == "steel";
+    engine::Material m = name == "steel" ? engine::Material::steel() : engine::Material::rock();
+    m.name = name;
+    m.density = rd.positive(t, "density", where, m.density, !preset);
+    m.shear_modulus = rd.positive(t, "shear_modulus", where, m.shear_modulus, !preset);
+    m.poisson = rd.number(t, "poisson", where, m.poisson, !preset);
+    if (m.poisson <= -1.0 || m.poisson >= 0.5) rd.fail(t.get("poisson"), where + "poisson", "expected -1 < poisson < 0.5");
+    mats.add(m, engine::Interaction::rock_rock());
   }
+  // Table 6 rock-steel between the presets when both exist.
+  const long rock = mats.find("rock"), steel = mats.find("steel");
+  if (rock >= 0 && steel >= 0)
+    mats.set_interaction(static_cast<std::uint32_t>(rock), static_cast<std::uint32_t>(steel),
+                         engine::Interaction::rock_steel());
+}
 
-  // [[material]]: without any, thesis Table 6 rock (0) and steel (1).
-  if (const toml::node* mn = root.get("material")) {
-    if (!mn->is_array_of_tables()) rd.fail(mn, "material", "expected [[material]] tables");
-    w.materials.clear();
-    std::size_t k = 0;
-    for (const toml::node& e : *mn->as_array()) {
-      const toml::table& t = *e.as_table();
-      const std::string where = "material[" + std::to_string(k++) + "].";
-      rd.keys(t, where, {"name", "density", "shear_modulus", "poisson"});
-      const std::string name = rd.string(t, "name", where, "", true);
-      if (w.materials.find(name) >= 0) rd.fail(t.get("name"), where + "name", "duplicate material name '" + name + "'");
-      const bool preset = name == "rock" || name == "steel";
-      engine::Material m = name == "steel" ? engine::Material::steel() : engine::Material::rock();
-      m.name = name;
-      m.density = rd.positive(t, "density", where, m.density, !preset);
-      m.shear_modulus = rd.positive(t, "shear_modulus", where, m.shear_modulus, !preset);
-      m.poisson = rd.number(t, "poisson", where, m.poisson, !preset);
-      if (m.poisson <= -1.0 || m.poisson >= 0.5) rd.fail(t.get("poisson"), where + "poisson", "expected -1 < poisson < 0.5");
-      w.materials.add(m, engine::Interaction::rock_rock());
-    }
-    // Table 6 rock-steel between the presets when both exist.
-    const long rock = w.materials.find("rock"), steel = w.materials.find("steel");
-    if (rock >= 0 && steel >= 0)
-      w.materials.set_interaction(static_cast<std::uint32_t>(rock), static_cast<std::uint32_t>(steel),
-                                  engine::Interaction::rock_steel());
+// The material named by t.key (def when absent), as an index of `mats`.
+std::uint32_t material_index(const Reader& rd, const engine::MaterialTable& mats, const toml::table& t,
+                             const char* key, const std::string& where, const std::string& def) {
+  const std::string name = rd.string(t, key, where, def);
+  const long i = mats.find(name);
+  if (i < 0) rd.fail(t.get(key) ? t.get(key) : &t, where + key, "unknown material '" + name + "'");
+  return static_cast<std::uint32_t>(i);
+}
+
+// One [[interaction]] table: the pair it names and its laws, over the pair's current ones.
+void read_interaction(const Reader& rd, const toml::table& t, const std::string& where,
+                      engine::MaterialTable& mats) {
+  rd.keys(t, where, {"materials", "friction", "restitution", "rolling_friction", "no_tension", "clamped_damping",
+                     "lever_arm"});
+  const toml::node* mn = t.get("materials");
+  if (!mn || !mn->is_array() || mn->as_array()->size() != 2 || !mn->as_array()->get(0)->is_string() ||
+      !mn->as_array()->get(1)->is_string())
+    rd.fail(mn ? mn : &t, where + "materials", "expected two material names");
+  std::uint32_t ab[2];
+  for (int q = 0; q < 2; ++q) {
+    const std::string nm = mn->as_array()->get(static_cast<std::size_t>(q))->value<std::string>().value();
+    const long i = mats.find(nm);
+    if (i < 0) rd.fail(mn, where + "materials", "unknown material '" + nm + "'");
+    ab[q] = static_cast<std::uint32_t>(i);
   }
-  auto material_index = [&](const toml::table& t, const char* key, const std::string& where,
-                            const std::string& def) -> std::uint32_t {
-    const std::string name = rd.string(t, key, where, def);
-    const long i = w.materials.find(name);
-    if (i < 0) rd.fail(t.get(key) ? t.get(key) : &t, where + key, "unknown material '" + name + "'");
-    return static_cast<std::uint32_t>(i);
-  };
-
-  // [[interaction]]
-  if (const toml::node* in = root.get("interaction")) {
-    if (!in->is_array_of_tables()) rd.fail(in, "interaction", "expected [[interaction]] tables");
-    std::size_t k = 0;
-    for (const toml::node& e : *in->as_array()) {
-      const toml::table& t = *e.as_table();
-      const std::string where = "interaction[" + std::to_string(k++) + "].";
-      rd.keys(t, where, {"materials", "friction", "restitution", "rolling_friction", "no_tension", "clamped_damping",
-                         "lever_arm"});
-      const toml::node* mn = t.get("materials");
-      if (!mn || !mn->is_array() || mn->as_array()->size() != 2 || !mn->as_array()->get(0)->is_string() ||
-          !mn->as_array()->get(1)->is_string())
-        rd.fail(mn ? mn : &t, where + "materials", "expected two material names");
-      std::uint32_t ab[2];
-      for (int q = 0; q < 2; ++q) {
-        const std::string nm = mn->as_array()->get(static_cast<std::size_t>(q))->value<std::string>().value();
-        const long i = w.materials.find(nm);
-        if (i < 0) rd.fail(mn, where + "materials", "unknown material '" + nm + "'");
-        ab[q] = static_cast<std::uint32_t>(i);
-      }
-      engine::Interaction it = w.materials.interaction(ab[0], ab[1]);
-      it.friction = rd.positive(t, "friction", where, it.friction, false, true);
-      it.restitution = rd.positive(t, "restitution", where, it.restitution, false, true);
-      if (it.restitution > 1.0) rd.fail(t.get("restitution"), where + "restitution", "expected 0 <= restitution <= 1");
-      it.rolling_friction = rd.positive(t, "rolling_friction", where, it.rolling_friction, false, true);
-      it.no_tension = rd.boolean(t, "no_tension", where, it.no_tension);
-      const std::string cd = rd.string(t, "clamped_damping", where, "eq7");
-      if (cd != "eq7" && cd != "restitution")
-        rd.fail(t.get("clamped_damping"), where + "clamped_damping", "expected \"eq7\" or \"restitution\"");
-      it.clamped_damping = cd == "eq7" ? engine::ClampedDamping::eq7 : engine::ClampedDamping::restitution;
-      const std::string la = rd.string(t, "lever_arm", where, "contact_point");
-      if (la != "contact_point" && la != "radius")
-        rd.fail(t.get("lever_arm"), where + "lever_arm", "expected \"contact_point\" or \"radius\"");
-      it.lever_arm = la == "radius" ? engine::LeverArm::radius : engine::LeverArm::contact_point;
-      if (const std::string msg = engine::validate(it); !msg.empty()) {
-        const char* key = msg.rfind("restitution", 0) == 0 ? "restitution" : "clamped_damping";
-        rd.fail(t.get(key) ? t.get(key) : &t, where + key, msg);
-      }
-      w.materials.set_interaction(ab[0], ab[1], it);
-    }
+  engine::Interaction it = mats.interaction(ab[0], ab[1]);
+  it.friction = rd.positive(t, "friction", where, it.friction, false, true);
+  it.restitution = rd.positive(t, "restitution", where, it.restitution, false, true);
+  if (it.restitution > 1.0) rd.fail(t.get("restitution"), where + "restitution", "expected 0 <= restitution <= 1");
+  it.rolling_friction = rd.positive(t, "rolling_friction", where, it.rolling_friction, false, true);
+  it.no_tension = rd.boolean(t, "no_tension", where, it.no_tension);
+  const std::string cd = rd.string(t, "clamped_damping", where, "eq7");
+  if (cd != "eq7" && cd != "restitution")
+    rd.fail(t.get("clamped_damping"), where + "clamped_damping", "expected \"eq7\" or \"restitution\"");
+  it.clamped_damping = cd == "eq7" ? engine::ClampedDamping::eq7 : engine::ClampedDamping::restitution;
+  const std::string la = rd.string(t, "lever_arm", where, "contact_point");
+  if (la != "contact_point" && la != "radius")
+    rd.fail(t.get("lever_arm"), where + "lever_arm", "expected \"contact_point\" or \"radius\"");
+  it.lever_arm = la == "radius" ? engine::LeverArm::radius : engine::LeverArm::contact_point;
+  if (const std::string msg = engine::validate(it); !msg.empty()) {
+    const char* key = msg.rfind("restitution", 0) == 0 ? "restitution" : "clamped_damping";
+    rd.fail(t.get(key) ? t.get(key) : &t, where + key, msg);
   }
+  mats.set_interaction(ab[0], ab[1], it);
+}
 
-  // [[particles]]
+// [[interaction]]
+void read_interactions(const Reader& rd, const toml::table& root, engine::MaterialTable& mats) {
+  const toml::node* in = root.get("interaction");
+  if (!in) return;
+  if (!in->is_array_of_tables()) rd.fail(in, "interaction", "expected [[interaction]] tables");
+  std::size_t k = 0;
+  for (const toml::node& e : *in->as_array())
+    read_interaction(rd, *e.as_table(), "interaction[" + std::to_string(k++) + "].", mats);
+}
+
+// The spheres of [[particles]] and [[rocks]], one entry per sphere in the scene's order.
+struct SceneSpheres {
   std::vector<SphereRecord> all;
   std::vector<std::uint32_t> mat_of;
-  std::vector<Vec3> vel_of, spin_of;
-  std::vector<long> instance_of;  // per entry of `all`: the rock it belongs to, -1 for a loose sphere
+  std::vector<Vec3> vel_of, spin_of;  // (m/s), (rad/s)
+  std::vector<long> instance_of;      // the rock it belongs to, -1 for a loose sphere
+
+  void add(const SphereRecord& s, std::uint32_t mat, const Vec3& vel, const Vec3& spin, long rock) {
+    all.push_back(s);
+    mat_of.push_back(mat);
+    vel_of.push_back(vel);
+    spin_of.push_back(spin);
+    instance_of.push_back(rock);
+  }
+};
+
+// The spheres of one [[particles]] table, from its one source: spheres, file or generate.
+std::vector<SphereRecord> read_particle_set(const Reader& rd, const toml::table& t, const std::string& where,
+                                            const std::filesystem::path& file,
+                                            const std::vector<SphereRecord>& existing) {
+  std::vector<SphereRecord> set;
+  if (const toml::node* sn = t.get("spheres")) {
+    if (!sn->is_array()) rd.fail(sn, where + "spheres", "expected an array of [x, y, z, r] (m)");
+    for (const toml::node& s : *sn->as_array()) {
+      if (!s.is_array() || s.as_array()->size() != 4) rd.fail(&s, where + "spheres", "expected [x, y, z, r] (m)");
+      double v[4];
+      for (int c = 0; c < 4; ++c) {
+        const toml::node* q = s.as_array()->get(static_cast<std::size_t>(c));
+        if (!q->is_number()) rd.fail(q, where + "spheres", "expected [x, y, z, r] numbers (m)");
+        v[c] = q->value<double>().value();
+      }
+      if (!(v[3] > 0.0)) rd.fail(&s, where + "spheres", "expected a positive radius, found " + std::to_string(v[3]));
+      set.push_back({Vec3(v[0], v[1], v[2]), v[3], rd.line(&s)});
+    }
+  } else if (const toml::node* fn = t.get("file")) {
+    if (!fn->is_string()) rd.fail(fn, where + "file", "expected a file name");
+    std::filesystem::path p = fn->value<std::string>().value();
+    if (p.is_relative()) p = file.parent_path() / p;
+    set = read_sphere_file(p);
+  } else {
+    const toml::node* g = t.get("generate");
+    if (!g->is_table()) rd.fail(g, where + "generate", "expected a table");
+    set = pour(rd, *g->as_table(), where + "generate.", existing);
+  }
+  return set;
+}
+
+// [[particles]]
+void read_particles(const Reader& rd, const toml::table& root, const std::filesystem::path& file,
+                    const engine::MaterialTable& mats, SceneSpheres& out) {
   const toml::node* pn = root.get("particles");
   if (pn && !pn->is_array_of_tables()) rd.fail(pn, "particles", "expected [[particles]] tables");
   if (!pn && !root.get("rocks"))
     rd.fail(&root, "particles", "expected at least one [[particles]] or [[rocks]] table");
-  if (pn) {
-    std::size_t k = 0;
-    for (const toml::node& e : *pn->as_array()) {
-      const toml::table& t = *e.as_table();
-      const std::string where = "particles[" + std::to_string(k++) + "].";
-      rd.keys(t, where, {"material", "velocity", "angular_velocity", "spheres", "file", "generate"});
-      const std::uint32_t mat = material_index(t, "material", where, w.materials.material(0).name);
-      const Vec3 vel = rd.vec3(t, "velocity", where, Vec3::Zero());
-      const Vec3 spin = rd.vec3(t, "angular_velocity", where, Vec3::Zero());
-      const int sources = (t.get("spheres") ? 1 : 0) + (t.get("file") ? 1 : 0) + (t.get("generate") ? 1 : 0);
-      if (sources != 1) rd.fail(&t, where.substr(0, where.size() - 1), "expected exactly one of spheres, file, generate");
-      std::vector<SphereRecord> set;
-      if (const toml::node* sn = t.get("spheres")) {
-        if (!sn->is_array()) rd.fail(sn, where + "spheres", "expected an array of [x, y, z, r] (m)");
-        for (const toml::node& s : *sn->as_array()) {
-          if (!s.is_array() || s.as_array()->size() != 4) rd.fail(&s, where + "spheres", "expected [x, y, z, r] (m)");
-          double v[4];
-          for (int c = 0; c < 4; ++c) {
-            const toml::node* q = s.as_array()->get(static_cast<std::size_t>(c));
-            if (!q->is_number()) rd.fail(q, where + "spheres", "expected [x, y, z, r] numbers (m)");
-            v[c] = q->value<double>().value();
-          }
-          if (!(v[3] > 0.0)) rd.fail(&s, where + "spheres", "expected a positive radius, found " + std::to_string(v[3]));
-          set.push_back({Vec3(v[0], v[1], v[2]), v[3], rd.line(&s)});
-        }
-      } else if (const toml::node* fn = t.get("file")) {
-        if (!fn->is_string()) rd.fail(fn, where + "file", "expected a file name");
-        std::filesystem::path p = fn->value<std::string>().value();
-        if (p.is_relative()) p = file.parent_path() / p;
-        set = read_sphere_file(p);
-      } else {
-        const toml::node* g = t.get("generate");
-        if (!g->is_table()) rd.fail(g, where + "generate", "expected a table");
-        set = pour(rd, *g->as_table(), where + "generate.", all);
-      }
-      for (const auto& s : set) {
-        all.push_back(s);
-        mat_of.push_back(mat);
-        vel_of.push_back(vel);
-        spin_of.push_back(spin);
-        instance_of.push_back(-1);
-      }
-    }
+  if (!pn) return;
+  std::size_t k = 0;
+  for (const toml::node& e : *pn->as_array()) {
+    const toml::table& t = *e.as_table();
+    const std::string where = "particles[" + std::to_string(k++) + "].";
+    rd.keys(t, where, {"material", "velocity", "angular_velocity", "spheres", "file", "generate"});
+    const std::uint32_t mat = material_index(rd, mats, t, "material", where, mats.material(0).name);
+    const Vec3 vel = rd.vec3(t, "velocity", where, Vec3::Zero());
+    const Vec3 spin = rd.vec3(t, "angular_velocity", where, Vec3::Zero());
+    const int sources = (t.get("spheres") ? 1 : 0) + (t.get("file") ? 1 : 0) + (t.get("generate") ? 1 : 0);
+    if (sources != 1) rd.fail(&t, where.substr(0, where.size() - 1), "expected exactly one of spheres, file, generate");
+    for (const auto& s : read_particle_set(rd, t, where, file, out.all)) out.add(s, mat, vel, spin, -1);
   }
+}
 
-  // [[rocks]]: bonded meta-particles of a calibrated material from the library, the record's
-  // cluster templates placed (particle replacement, thesis 3.2.3) and bonded inside each rock
-  // with the record's parallel-bond parameters.
-  std::string rock_name;
-  SpbMaterial rock_material;
+// What [[rocks]] found: the one library material of every rock and how many rocks.
+struct SceneRocks {
+  std::string name;
+  SpbMaterial material;
   std::uint64_t bond_seed = 1;
-  long rocks = 0;
-  if (const toml::node* rn = root.get("rocks")) {
-    if (!rn->is_array_of_tables()) rd.fail(rn, "rocks", "expected [[rocks]] tables");
-    std::size_t k = 0;
-    for (const toml::node& e : *rn->as_array()) {
-      const toml::table& t = *e.as_table();
-      const std::string where = "rocks[" + std::to_string(k++) + "].";
-      rd.keys(t, where, {"material", "library", "positions", "height", "template", "orientation", "seed", "velocity",
-                         "angular_velocity"});
-      const std::string name = rd.string(t, "material", where, "", true);
-      if (!rock_name.empty() && name != rock_name)
-        rd.fail(t.get("material"), where + "material",
-                "one library material per scene (the bond model has one parameter set); found '" + name +
-                    "' after '" + rock_name + "'");
-      std::string lib_dir = rd.string(t, "library", where, "");
-      if (!lib_dir.empty() && std::filesystem::path(lib_dir).is_relative())
-        lib_dir = (file.parent_path() / lib_dir).string();
-      SpbConfig cfg;
-      try {
-        const Library lib(Library::resolve_root(lib_dir));
-        cfg = spb_config_of(load_material(lib, name));
-      } catch (const std::exception& ex) {
-        rd.fail(t.get("material"), where + "material", ex.what());
-      }
-      const long seed = rd.integer(t, "seed", where, 1);
-      if (rock_name.empty()) {
-        rock_name = name;
-        rock_material = cfg.material;
-        bond_seed = static_cast<std::uint64_t>(seed);
-        // The record's own density, not its mass-scaled one: mass scaling is a choice of the SPB
-        // protocol that made it quasi-static, not a property of the rock.
-        if (w.materials.find(name) >= 0)
-          rd.fail(t.get("material"), where + "material", "a [[material]] is already named '" + name + "'");
-        engine::Material m = cfg.material.rock;
-        m.name = name;
-        w.materials.add(m, cfg.material.rock_rock);
-        const long steel = w.materials.find("steel");
-        if (steel >= 0)
-          w.materials.set_interaction(static_cast<std::uint32_t>(w.materials.find(name)),
-                                      static_cast<std::uint32_t>(steel), cfg.material.rock_steel);
-      }
-      const std::uint32_t mat = static_cast<std::uint32_t>(w.materials.find(name));
-      const auto& templates = cfg.plan.templates;
-      const long tcount = static_cast<long>(templates.size());
-      const long tfixed = rd.integer(t, "template", where, -1);
-      if (t.get("template") && (tfixed < 0 || tfixed >= tcount))
-        rd.fail(t.get("template"), where + "template",
-                "expected a template index 0.." + std::to_string(tcount - 1) + " of material '" + name + "'");
-      const double height = rd.positive(t, "height", where, 0.0);
-      const std::string orient = rd.string(t, "orientation", where, "random");
-      if (orient != "random" && orient != "template")
-        rd.fail(t.get("orientation"), where + "orientation", "expected \"random\" or \"template\"");
-      const Vec3 vel = rd.vec3(t, "velocity", where, Vec3::Zero());
-      const Vec3 spin = rd.vec3(t, "angular_velocity", where, Vec3::Zero());
-      const toml::node* ps = t.get("positions");
-      if (!ps || !ps->is_array() || ps->as_array()->empty())
-        rd.fail(ps ? ps : &t, where + "positions", "expected an array of rock centres [[x, y, z], ...] (m)");
-      Random rng(static_cast<std::uint64_t>(seed));
-      long q = 0;
-      for (const toml::node& pe : *ps->as_array()) {
-        const Vec3 at = rd.vec3(&pe, where + "positions");
-        const ClusterTemplate& tp = templates[static_cast<std::size_t>(tfixed >= 0 ? tfixed : q % tcount)];
-        ++q;
-        // Pivot on the volume centre of the spheres; scale so the rotated envelope's extent
-        // along z is `height` (the SPB height convention).
-        const Vec3 c = volume_centre(tp);
-        const double u1 = rng.uniform(), u2 = rng.uniform(), u3 = rng.uniform();
-        const Eigen::Quaterniond rot =
-            orient == "random" ? uniform_rotation(u1, u2, u3) : Eigen::Quaterniond::Identity();
-        double zlo = HUGE_VAL, zhi = -HUGE_VAL;
-        for (std::size_t i = 0; i < tp.size(); ++i) {
-          const double z = (rot * (tp.x[i] - c)).z();
-          zlo = std::min(zlo, z - tp.r[i]);
-          zhi = std::max(zhi, z + tp.r[i]);
-        }
-        const double scale = height > 0.0 ? height / (zhi - zlo) : 1.0;
-        const long line = rd.line(&pe);
-        for (std::size_t i = 0; i < tp.size(); ++i) {
-          all.push_back({at + scale * (rot * (tp.x[i] - c)), scale * tp.r[i], line});
-          mat_of.push_back(mat);
-          vel_of.push_back(vel);
-          spin_of.push_back(spin);
-          instance_of.push_back(rocks);
-        }
-        ++rocks;
-      }
-    }
-  }
+  long count = 0;
+};
 
-  // [[wall]]
+// The library record named by a [[rocks]] table, as an SPB configuration.
+SpbConfig load_rock_config(const Reader& rd, const toml::table& t, const std::string& where,
+                           const std::filesystem::path& file, const std::string& name) {
+  std::string lib_dir = rd.string(t, "library", where, "");
+  if (!lib_dir.empty() && std::filesystem::path(lib_dir).is_relative())
+    lib_dir = (file.parent_path() / lib_dir).string();
+  try {
+    const Library lib(Library::resolve_root(lib_dir));
+    return spb_config_of(load_material(lib, name));
+  } catch (const std::exception& ex) {
+    rd.fail(t.get("material"), where + "material", ex.what());
+  }
+}
+
+// The first [[rocks]] table's material joins the table, with its rock-steel laws when steel exists.
+void add_rock_material(const Reader& rd, const toml::table& t, const std::string& where, const std::string& name,
+                       const SpbConfig& cfg, engine::MaterialTable& mats) {
+  // The record's own density, not its mass-scaled one: mass scaling is a choice of the SPB
+  // protocol that made it quasi-static, not a property of the rock.
+  if (mats.find(name) >= 0)
+    rd.fail(t.get("material"), where + "material", "a [[material]] is already named '" + name + "'");
+  engine::Material m = cfg.material.rock;
+  m.name = name;
+  mats.add(m, cfg.material.rock_rock);
+  const long steel = mats.find("steel");
+  if (steel >= 0)
+    mats.set_interaction(static_cast<std::uint32_t>(mats.find(name)), static_cast<std::uint32_t>(steel),
+                         cfg.material.rock_steel);
+}
+
+// The rocks of one [[rocks]] table: a template per position, rotated and scaled, numbered from
+// `rocks` on (advanced past them).
+void place_rocks(const Reader& rd, const toml::table& t, const std::string& where, const std::string& name,
+                 const std::vector<ClusterTemplate>& templates, std::uint32_t mat, long seed, SceneSpheres& out,
+                 long& rocks) {
+  const long tcount = static_cast<long>(templates.size());
+  const long tfixed = rd.integer(t, "template", where, -1);
+  if (t.get("template") && (tfixed < 0 || tfixed >= tcount))
+    rd.fail(t.get("template"), where + "template",
+            "expected a template index 0.." + std::to_string(tcount - 1) + " of material '" + name + "'");
+  const double height = rd.positive(t, "height", where, 0.0);
+  const std::string orient = rd.string(t, "orientation", where, "random");
+  if (orient != "random" && orient != "template")
+    rd.fail(t.get("orientation"), where + "orientation", "expected \"random\" or \"template\"");
+  const Vec3 vel = rd.vec3(t, "velocity", where, Vec3::Zero());
+  const Vec3 spin = rd.vec3(t, "angular_velocity", where, Vec3::Zero());
+  const toml::node* ps = t.get("positions");
+  if (!ps || !ps->is_array() || ps->as_array()->empty())
+    rd.fail(ps ? ps : &t, where + "positions", "expected an array of rock centres [[x, y, z], ...] (m)");
+  Random rng(static_cast<std::uint64_t>(seed));
+  long q = 0;
+  for (const toml::node& pe : *ps->as_array()) {
+    const Vec3 at = rd.vec3(&pe, where + "positions");
+    const ClusterTemplate& tp = templates[static_cast<std::size_t>(tfixed >= 0 ? tfixed : q % tcount)];
+    ++q;
+    // Pivot on the volume centre of the spheres; scale so the rotated envelope's extent
+    // along z is `height` (the SPB height convention).
+    const Vec3 c = volume_centre(tp);
+    const double u1 = rng.uniform(), u2 = rng.uniform(), u3 = rng.uniform();
+    const Eigen::Quaterniond rot =
+        orient == "random" ? uniform_rotation(u1, u2, u3) : Eigen::Quaterniond::Identity();
+    double zlo = HUGE_VAL, zhi = -HUGE_VAL;
+    for (std::size_t i = 0; i < tp.size(); ++i) {
+      const double z = (rot * (tp.x[i] - c)).z();
+      zlo = std::min(zlo, z - tp.r[i]);
+      zhi = std::max(zhi, z + tp.r[i]);
+    }
+    const double scale = height > 0.0 ? height / (zhi - zlo) : 1.0;
+    const long line = rd.line(&pe);
+    for (std::size_t i = 0; i < tp.size(); ++i)
+      out.add({at + scale * (rot * (tp.x[i] - c)), scale * tp.r[i], line}, mat, vel, spin, rocks);
+    ++rocks;
+  }
+}
+
+// [[rocks]]: bonded meta-particles of a calibrated material from the library, the record's
+// cluster templates placed (particle replacement, thesis 3.2.3) and bonded inside each rock
+// with the record's parallel-bond parameters.
+SceneRocks read_rocks(const Reader& rd, const toml::table& root, const std::filesystem::path& file,
+                      engine::MaterialTable& mats, SceneSpheres& out) {
+  SceneRocks rocks;
+  const toml::node* rn = root.get("rocks");
+  if (!rn) return rocks;
+  if (!rn->is_array_of_tables()) rd.fail(rn, "rocks", "expected [[rocks]] tables");
+  std::size_t k = 0;
+  for (const toml::node& e : *rn->as_array()) {
+    const toml::table& t = *e.as_table();
+    const std::string where = "rocks[" + std::to_string(k++) + "].";
+    rd.keys(t, where, {"material", "library", "positions", "height", "template", "orientation", "seed", "velocity",
+                       "angular_velocity"});
+    const std::string name = rd.string(t, "material", where, "", true);
+    if (!rocks.name.empty() && name != rocks.name)
+      rd.fail(t.get("material"), where + "material",
+              "one library material per scene (the bond model has one parameter set); found '" + name +
+                  "' after '" + rocks.name + "'");
+    const SpbConfig cfg = load_rock_config(rd, t, where, file, name);
+    const long seed = rd.integer(t, "seed", where, 1);
+    if (rocks.name.empty()) {
+      rocks.name = name;
+      rocks.material = cfg.material;
+      rocks.bond_seed = static_cast<std::uint64_t>(seed);
+      add_rock_material(rd, t, where, name, cfg, mats);
+    }
+    const std::uint32_t mat = static_cast<std::uint32_t>(mats.find(name));
+    place_rocks(rd, t, where, name, cfg.plan.templates, mat, seed, out, rocks.count);
+  }
+  return rocks;
+}
+
+// The shape of a [[wall]] table of type "plane": infinite, or a rectangle with half_size and u.
+engine::Wall read_plane(const Reader& rd, const toml::table& t, const std::string& where) {
+  engine::Wall wl;
+  const Vec3 p = rd.vec3(t, "point", where, Vec3::Zero(), true);
+  const Vec3 n = rd.vec3(t, "normal", where, Vec3::Zero(), true);
+  if (n.norm() == 0.0) rd.fail(t.get("normal"), where + "normal", "expected a non-zero vector");
+  if (const toml::node* hs = t.get("half_size")) {
+    if (!hs->is_array() || hs->as_array()->size() != 2 || !hs->as_array()->get(0)->is_number() ||
+        !hs->as_array()->get(1)->is_number())
+      rd.fail(hs, where + "half_size", "expected [half_u, half_v] (m)");
+    const double a = hs->as_array()->get(0)->value<double>().value();
+    const double b = hs->as_array()->get(1)->value<double>().value();
+    if (!(a > 0 && b > 0)) rd.fail(hs, where + "half_size", "expected positive half sizes");
+    const Vec3 u = rd.vec3(t, "u", where, Vec3::Zero(), true);
+    if ((u - u.dot(n.normalized()) * n.normalized()).norm() < 1e-9 * u.norm() || u.norm() == 0.0)
+      rd.fail(t.get("u"), where + "u", "expected a vector not parallel to the normal");
+    wl = engine::Wall::rectangle(p, n, u, a, b);
+  } else {
+    if (t.get("u")) rd.fail(t.get("u"), where + "u", "only with half_size (a finite plane)");
+    wl = engine::Wall::infinite_plane(p, n);
+  }
+  for (const char* c : {"base", "axis", "radius", "length", "cap_bottom", "cap_top"})
+    if (t.get(c)) rd.fail(t.get(c), where + c, "is a cylinder key; this wall is a plane");
+  return wl;
+}
+
+// The shape of a [[wall]] table of type "cylinder" (contact on its inner side).
+engine::Wall read_cylinder(const Reader& rd, const toml::table& t, const std::string& where) {
+  const Vec3 b = rd.vec3(t, "base", where, Vec3::Zero(), true);
+  const Vec3 a = rd.vec3(t, "axis", where, Vec3::Zero(), true);
+  if (a.norm() == 0.0) rd.fail(t.get("axis"), where + "axis", "expected a non-zero vector");
+  const double r = rd.positive(t, "radius", where, 0, true);
+  const double len = rd.positive(t, "length", where, std::numeric_limits<double>::infinity());
+  engine::Wall wl = engine::Wall::cylinder_inner(b, a, r, len, rd.boolean(t, "cap_bottom", where, false),
+                                                 rd.boolean(t, "cap_top", where, false));
+  for (const char* c : {"point", "normal", "u", "half_size"})
+    if (t.get(c)) rd.fail(t.get(c), where + c, "is a plane key; this wall is a cylinder");
+  return wl;
+}
+
+// [[wall]]: appended to `walls`; returns each wall's source line.
+std::vector<long> read_walls(const Reader& rd, const toml::table& root, const engine::MaterialTable& mats,
+                             std::vector<engine::Wall>& walls) {
   std::vector<long> wall_line;
-  if (const toml::node* wn = root.get("wall")) {
-    if (!wn->is_array_of_tables()) rd.fail(wn, "wall", "expected [[wall]] tables");
-    std::size_t k = 0;
-    for (const toml::node& e : *wn->as_array()) {
-      const toml::table& t = *e.as_table();
-      const std::string where = "wall[" + std::to_string(k) + "].";
-      rd.keys(t, where, {"type", "name", "material", "point", "normal", "u", "half_size", "base", "axis",
-                         "radius", "length", "cap_bottom", "cap_top", "motion"});
-      const std::string type = rd.string(t, "type", where, "", true);
-      engine::Wall wl;
-      if (type == "plane") {
-        const Vec3 p = rd.vec3(t, "point", where, Vec3::Zero(), true);
-        const Vec3 n = rd.vec3(t, "normal", where, Vec3::Zero(), true);
-        if (n.norm() == 0.0) rd.fail(t.get("normal"), where + "normal", "expected a non-zero vector");
-        if (const toml::node* hs = t.get("half_size")) {
-          if (!hs->is_array() || hs->as_array()->size() != 2 || !hs->as_array()->get(0)->is_number() ||
-              !hs->as_array()->get(1)->is_number())
-            rd.fail(hs, where + "half_size", "expected [half_u, half_v] (m)");
-          const double a = hs->as_array()->get(0)->value<double>().value();
-          const double b = hs->as_array()->get(1)->value<double>().value();
-          if (!(a > 0 && b > 0)) rd.fail(hs, where + "half_size", "expected positive half sizes");
-          const Vec3 u = rd.vec3(t, "u", where, Vec3::Zero(), true);
-          if ((u - u.dot(n.normalized()) * n.normalized()).norm() < 1e-9 * u.norm() || u.norm() == 0.0)
-            rd.fail(t.get("u"), where + "u", "expected a vector not parallel to the normal");
-          wl = engine::Wall::rectangle(p, n, u, a, b);
-        } else {
-          if (t.get("u")) rd.fail(t.get("u"), where + "u", "only with half_size (a finite plane)");
-          wl = engine::Wall::infinite_plane(p, n);
-        }
-        for (const char* c : {"base", "axis", "radius", "length", "cap_bottom", "cap_top"})
-          if (t.get(c)) rd.fail(t.get(c), where + c, "is a cylinder key; this wall is a plane");
-      } else if (type == "cylinder") {
-        const Vec3 b = rd.vec3(t, "base", where, Vec3::Zero(), true);
-        const Vec3 a = rd.vec3(t, "axis", where, Vec3::Zero(), true);
-        if (a.norm() == 0.0) rd.fail(t.get("axis"), where + "axis", "expected a non-zero vector");
-        const double r = rd.positive(t, "radius", where, 0, true);
-        const double len = rd.positive(t, "length", where, std::numeric_limits<double>::infinity());
-        wl = engine::Wall::cylinder_inner(b, a, r, len, rd.boolean(t, "cap_bottom", where, false),
-                                          rd.boolean(t, "cap_top", where, false));
-        for (const char* c : {"point", "normal", "u", "half_size"})
-          if (t.get(c)) rd.fail(t.get(c), where + c, "is a plane key; this wall is a cylinder");
-      } else {
-        rd.fail(t.get("type"), where + "type", "expected \"plane\" or \"cylinder\"");
-      }
-      wl.name = rd.string(t, "name", where, "wall" + std::to_string(k));
-      for (const engine::Wall& o : w.walls)
-        if (o.name == wl.name) rd.fail(t.get("name") ? t.get("name") : &t, where + "name", "duplicate wall name '" + wl.name + "'");
-      wl.material = material_index(t, "material", where, w.materials.material(w.materials.size() > 1 ? 1 : 0).name);
-      if (const toml::node* mn = t.get("motion")) {
-        if (!mn->is_table()) rd.fail(mn, where + "motion", "expected a table");
-        wl.motion = read_motion(rd, *mn->as_table(), where + "motion.");
-      }
-      // Two coincident planes make the contact with either ambiguous.
-      for (std::size_t q = 0; q < w.walls.size(); ++q) {
-        const engine::Wall& o = w.walls[q];
-        if (o.shape == engine::Wall::Shape::plane && wl.shape == engine::Wall::Shape::plane &&
-            std::abs(std::abs(o.normal.dot(wl.normal)) - 1.0) < 1e-12 &&
-            std::abs((wl.origin - o.origin).dot(o.normal)) < 1e-12 && !o.finite() && !wl.finite())
-          rd.fail(&t, where.substr(0, where.size() - 1), "overlaps wall '" + o.name + "' (the same plane)");
-      }
-      w.walls.push_back(wl);
-      wall_line.push_back(rd.line(&t));
-      ++k;
+  const toml::node* wn = root.get("wall");
+  if (!wn) return wall_line;
+  if (!wn->is_array_of_tables()) rd.fail(wn, "wall", "expected [[wall]] tables");
+  std::size_t k = 0;
+  for (const toml::node& e : *wn->as_array()) {
+    const toml::table& t = *e.as_table();
+    const std::string where = "wall[" + std::to_string(k) + "].";
+    rd.keys(t, where, {"type", "name", "material", "point", "normal", "u", "half_size", "base", "axis",
+                       "radius", "length", "cap_bottom", "cap_top", "motion"});
+    const std::string type = rd.string(t, "type", where, "", true);
+    engine::Wall wl;
+    if (type == "plane") {
+      wl = read_plane(rd, t, where);
+    } else if (type == "cylinder") {
+      wl = read_cylinder(rd, t, where);
+    } else {
+      rd.fail(t.get("type"), where + "type", "expected \"plane\" or \"cylinder\"");
     }
+    wl.name = rd.string(t, "name", where, "wall" + std::to_string(k));
+    for (const engine::Wall& o : walls)
+      if (o.name == wl.name) rd.fail(t.get("name") ? t.get("name") : &t, where + "name", "duplicate wall name '" + wl.name + "'");
+    wl.material = material_index(rd, mats, t, "material", where, mats.material(mats.size() > 1 ? 1 : 0).name);
+    if (const toml::node* mn = t.get("motion")) {
+      if (!mn->is_table()) rd.fail(mn, where + "motion", "expected a table");
+      wl.motion = read_motion(rd, *mn->as_table(), where + "motion.");
+    }
+    // Two coincident planes make the contact with either ambiguous.
+    for (std::size_t q = 0; q < walls.size(); ++q) {
+      const engine::Wall& o = walls[q];
+      if (o.shape == engine::Wall::Shape::plane && wl.shape == engine::Wall::Shape::plane &&
+          std::abs(std::abs(o.normal.dot(wl.normal)) - 1.0) < 1e-12 &&
+          std::abs((wl.origin - o.origin).dot(o.normal)) < 1e-12 && !o.finite() && !wl.finite())
+        rd.fail(&t, where.substr(0, where.size() - 1), "overlaps wall '" + o.name + "' (the same plane)");
+    }
+    walls.push_back(wl);
+    wall_line.push_back(rd.line(&t));
+    ++k;
   }
+  return wall_line;
+}
 
-  // Spheres: cache-friendly order, ids = 0..N-1 in the scene's own order.
+// Spheres join the world in a cache-friendly order, ids = 0..N-1 in the scene's own order;
+// returns the rock of each, by World index.
+std::vector<long> add_spheres(const SceneSpheres& s, engine::World& w) {
+  const std::vector<SphereRecord>& all = s.all;
   std::vector<Vec3> pos(all.size());
   double rmin = std::numeric_limits<double>::infinity();
   for (std::size_t k = 0; k < all.size(); ++k) {
     pos[k] = all[k].x;
     rmin = std::min(rmin, all[k].r);
   }
-  std::vector<long> rock_of_sphere;  // by World index
+  std::vector<long> rock_of_sphere;
   for (std::uint32_t k : engine::morton_order(pos, 4.0 * rmin)) {
-    const std::size_t i = w.spheres.add(all[k].x, all[k].r, w.materials.material(mat_of[k]).density,
-                                        mat_of[k], static_cast<std::uint64_t>(k));
-    w.spheres.v[i] = vel_of[k];
-    w.spheres.w[i] = spin_of[k];
-    rock_of_sphere.push_back(instance_of[k]);
+    const std::size_t i = w.spheres.add(all[k].x, all[k].r, w.materials.material(s.mat_of[k]).density,
+                                        s.mat_of[k], static_cast<std::uint64_t>(k));
+    w.spheres.v[i] = s.vel_of[k];
+    w.spheres.w[i] = s.spin_of[k];
+    rock_of_sphere.push_back(s.instance_of[k]);
   }
-  // Rocks may touch at the start (bonds form inside each rock only) but not interpenetrate:
-  // sphere pairs of two rocks are compared only where the rocks' bounding spheres meet.
-  if (rocks > 1) {
-    std::vector<std::vector<std::size_t>> members(static_cast<std::size_t>(rocks));
-    for (std::size_t k = 0; k < all.size(); ++k)
-      if (instance_of[k] >= 0) members[static_cast<std::size_t>(instance_of[k])].push_back(k);
-    std::vector<Vec3> centre(members.size(), Vec3::Zero());
-    std::vector<double> reach(members.size(), 0.0);
-    for (std::size_t a = 0; a < members.size(); ++a) {
-      for (std::size_t k : members[a]) centre[a] += all[k].x;
-      centre[a] /= static_cast<double>(members[a].size());
-      for (std::size_t k : members[a]) reach[a] = std::max(reach[a], (all[k].x - centre[a]).norm() + all[k].r);
+  return rock_of_sphere;
+}
+
+// Rocks may touch at the start (bonds form inside each rock only) but not interpenetrate:
+// sphere pairs of two rocks are compared only where the rocks' bounding spheres meet.
+void check_rocks_apart(const std::string& file, const SceneSpheres& s, long rocks) {
+  const std::vector<SphereRecord>& all = s.all;
+  std::vector<std::vector<std::size_t>> members(static_cast<std::size_t>(rocks));
+  for (std::size_t k = 0; k < all.size(); ++k)
+    if (s.instance_of[k] >= 0) members[static_cast<std::size_t>(s.instance_of[k])].push_back(k);
+  std::vector<Vec3> centre(members.size(), Vec3::Zero());
+  std::vector<double> reach(members.size(), 0.0);
+  for (std::size_t a = 0; a < members.size(); ++a) {
+    for (std::size_t k : members[a]) centre[a] += all[k].x;
+    centre[a] /= static_cast<double>(members[a].size());
+    for (std::size_t k : members[a]) reach[a] = std::max(reach[a], (all[k].x - centre[a]).norm() + all[k].r);
+  }
+  for (std::size_t a = 0; a < members.size(); ++a)
+    for (std::size_t b = a + 1; b < members.size(); ++b) {
+      if ((centre[a] - centre[b]).norm() >= reach[a] + reach[b]) continue;
+      for (std::size_t k : members[a])
+        for (std::size_t l : members[b]) {
+          const double d = all[k].r + all[l].r;
+          if ((all[k].x - all[l].x).squaredNorm() < 0.81 * d * d)  // deeper than 10 % of the radii sum
+            throw InputError(file, all[l].line, "rocks",
+                             "rock " + std::to_string(a) + " and rock " + std::to_string(b) +
+                                 " overlap; move their positions apart");
+        }
     }
-    for (std::size_t a = 0; a < members.size(); ++a)
-      for (std::size_t b = a + 1; b < members.size(); ++b) {
-        if ((centre[a] - centre[b]).norm() >= reach[a] + reach[b]) continue;
-        for (std::size_t k : members[a])
-          for (std::size_t l : members[b]) {
-            const double d = all[k].r + all[l].r;
-            if ((all[k].x - all[l].x).squaredNorm() < 0.81 * d * d)  // deeper than 10 % of the radii sum
-              throw InputError(file.string(), all[l].line, "rocks",
-                               "rock " + std::to_string(a) + " and rock " + std::to_string(b) +
-                                   " overlap; move their positions apart");
-          }
-      }
-  }
-  if (rocks > 0) {
-    sc.rock_material = rock_name;
-    engine::BondFormationParams f = rock_material.formation;
-    f.seed = bond_seed;
-    sc.bonds = engine::install_bonds(w, f, rock_material.bond, [&rock_of_sphere](std::uint32_t a, std::uint32_t b) {
-      return rock_of_sphere[a] >= 0 && rock_of_sphere[a] == rock_of_sphere[b];
-    });
-  }
-  // A sphere may touch a wall but not start deep inside it (more than 5 % of its radius).
-  for (std::size_t q = 0; q < w.walls.size(); ++q) {
-    const engine::Wall& wl = w.walls[q];
+}
+
+// A sphere may touch a wall but not start deep inside it (more than 5 % of its radius).
+void check_walls_clear(const std::string& file, const std::vector<engine::Wall>& walls,
+                       const std::vector<long>& wall_line, const std::vector<SphereRecord>& all) {
+  for (std::size_t q = 0; q < walls.size(); ++q) {
+    const engine::Wall& wl = walls[q];
     for (std::size_t k = 0; k < all.size(); ++k)
       for (int pt = 0; pt < engine::wall_patch_count(wl); ++pt) {
         const engine::WallProximity p = engine::wall_proximity(wl, pt, all[k].x);
         if (p.gap < 0.95 * all[k].r)
-          throw InputError(file.string(), wall_line[q], "wall[" + std::to_string(q) + "]",
+          throw InputError(file, wall_line[q], "wall[" + std::to_string(q) + "]",
                            "sphere " + std::to_string(k) + " (line " + std::to_string(all[k].line) +
                                ") starts inside wall '" + wl.name + "' (gap " + std::to_string(p.gap) +
                                " m, radius " + std::to_string(all[k].r) + " m)");
       }
   }
+}
+
+}  // namespace
+
+Scene load_scene(const std::filesystem::path& file) {
+  Scene sc;
+  sc.file = file;
+  Reader rd{file.string()};
+  sc.source_text = read_text(file);
+  const toml::table root = parse_toml(sc.source_text, file);
+  rd.keys(root, "", {"simulation", "output", "material", "interaction", "particles", "rocks", "wall"});
+  engine::World& w = sc.world;
+
+  const toml::table& sim = rd.table(root, "simulation", "");
+  read_simulation(rd, sim, w.params, sc.stop);
+  sc.output = read_output(rd, root);
+  read_materials(rd, root, w.materials);
+  read_interactions(rd, root, w.materials);
+  SceneSpheres spheres;
+  read_particles(rd, root, file, w.materials, spheres);
+  const SceneRocks rocks = read_rocks(rd, root, file, w.materials, spheres);
+  const std::vector<long> wall_line = read_walls(rd, root, w.materials, w.walls);
+
+  const std::vector<long> rock_of_sphere = add_spheres(spheres, w);
+  if (rocks.count > 1) check_rocks_apart(file.string(), spheres, rocks.count);
+  if (rocks.count > 0) {
+    sc.rock_material = rocks.name;
+    engine::BondFormationParams f = rocks.material.formation;
+    f.seed = rocks.bond_seed;
+    sc.bonds = engine::install_bonds(w, f, rocks.material.bond, [&rock_of_sphere](std::uint32_t a, std::uint32_t b) {
+      return rock_of_sphere[a] >= 0 && rock_of_sphere[a] == rock_of_sphere[b];
+    });
+  }
+  check_walls_clear(file.string(), w.walls, wall_line, spheres.all);
 
   const engine::StepStatus st = w.initialise();
   if (!st.ok) {
