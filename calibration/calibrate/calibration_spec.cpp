@@ -59,27 +59,31 @@ int planned_design_evaluations(const CalibrationSpec& s) {
   return n;
 }
 
-CalibrationSpec read_calibration_spec(const fs::path& path) {
-  CalibrationSpec s;
-  s.file = path.string();
+namespace {
+
+// A path of the spec, relative to the spec's folder unless absolute.
+fs::path resolve(const fs::path& dir, const std::string& p) {
+  return fs::path(p).is_absolute() ? fs::path(p) : dir / p;
+}
+
+std::string read_text(const fs::path& path, const std::string& file) {
   std::ifstream in(path, std::ios::binary);
-  if (!in) throw InputError(s.file, 0, "", "cannot read the calibration spec");
+  if (!in) throw InputError(file, 0, "", "cannot read the calibration spec");
   std::stringstream ss;
   ss << in.rdbuf();
-  s.text = ss.str();
-  toml::table root;
+  return ss.str();
+}
+
+toml::table parse_toml(const std::string& text, const std::string& file) {
   try {
-    root = toml::parse(s.text, s.file);
+    return toml::parse(text, file);
   } catch (const toml::parse_error& e) {
-    throw InputError(s.file, static_cast<long>(e.source().begin.line), "", std::string(e.description()));
+    throw InputError(file, static_cast<long>(e.source().begin.line), "", std::string(e.description()));
   }
-  Reader rd;
-  rd.file = s.file;
-  const fs::path dir = path.parent_path();
-  auto resolve = [&](const std::string& p) { return fs::path(p).is_absolute() ? fs::path(p) : dir / p; };
-  io::reject_unknown_keys(s.file, root, "",
-                          {"name", "description", "dataset", "base", "seed", "plan", "mass_scaling", "parameters",
-                           "targets", "screening", "fitting", "refinement", "validation", "budget", "bed"});
+}
+
+// The top-level keys: name, description, dataset, base (its parameter file read) and seed.
+void read_top_level(const Reader& rd, const toml::table& root, const fs::path& dir, CalibrationSpec& s) {
   rd.text(root, "name", "", s.name);
   if (s.name.empty() || s.name.find_first_of("/\\ \t") != std::string::npos)
     rd.fail(root.get("name"), "name", "expected a material name without spaces or slashes");
@@ -87,13 +91,13 @@ CalibrationSpec read_calibration_spec(const fs::path& path) {
   std::string ds;
   rd.text(root, "dataset", "", ds);
   if (ds.empty()) rd.fail(nullptr, "dataset", "the lab data set folder is required");
-  s.dataset = resolve(ds);
+  s.dataset = resolve(dir, ds);
   if (!fs::is_directory(s.dataset))
     rd.fail(root.get("dataset"), "dataset", "no data set folder " + s.dataset.string());
   std::string base;
   rd.text(root, "base", "", base);
   if (!base.empty()) {
-    s.base = resolve(base);
+    s.base = resolve(dir, base);
     if (!fs::is_regular_file(s.base)) rd.fail(root.get("base"), "base", "no parameter file " + s.base.string());
     read_spb_config(s.base, s.base_config);
   }
@@ -101,14 +105,35 @@ CalibrationSpec read_calibration_spec(const fs::path& path) {
     if (!n->is_integer() || n->value<long long>().value() < 0) rd.fail(n, "seed", "expected a non-negative integer");
     s.seed = static_cast<std::uint64_t>(n->value<long long>().value());
   }
+}
 
+// plan.heights: "dataset" (the default) or a list of heights in mm, kept in metres.
+void read_plan_heights(const Reader& rd, const toml::node& n, bool& from_dataset, std::vector<double>& heights_m) {
+  if (n.is_string()) {
+    if (n.value<std::string>().value() != "dataset")
+      rd.fail(&n, "plan.heights", "expected \"dataset\" or a list of heights in mm");
+  } else if (n.is_array()) {
+    from_dataset = false;
+    for (const auto& e : *n.as_array()) {
+      if (!e.is_number() || !(e.value<double>().value() > 0.0))
+        rd.fail(&e, "plan.heights", "expected positive heights in mm");
+      heights_m.push_back(1e-3 * e.value<double>().value());
+    }
+    if (heights_m.empty()) rd.fail(&n, "plan.heights", "expected at least one height");
+  } else {
+    rd.fail(&n, "plan.heights", "expected \"dataset\" or a list of heights in mm");
+  }
+}
+
+// [plan]: the cluster templates (read) and the virtual tests' counts, heights and orientation.
+void read_plan(const Reader& rd, const toml::table& root, const fs::path& dir, CalibrationSpec& s) {
   if (const toml::table* t = rd.table(root, "plan")) {
-    io::reject_unknown_keys(s.file, *t, "plan.", {"clusters", "tests", "heights", "orientation", "threads", "min_coordination"});
+    io::reject_unknown_keys(rd.file, *t, "plan.", {"clusters", "tests", "heights", "orientation", "threads", "min_coordination"});
     if (const toml::node* n = t->get("clusters")) {
       if (!n->is_array() || n->as_array()->empty()) rd.fail(n, "plan.clusters", "expected a list of cluster files");
       for (const auto& e : *n->as_array()) {
         if (!e.is_string()) rd.fail(&e, "plan.clusters", "expected file names (strings)");
-        const fs::path p = resolve(e.value<std::string>().value());
+        const fs::path p = resolve(dir, e.value<std::string>().value());
         if (!fs::is_regular_file(p)) rd.fail(&e, "plan.clusters", "no cluster file " + p.string());
         s.clusters.push_back(p);
         s.templates.push_back(read_cluster_template(p));
@@ -123,244 +148,282 @@ CalibrationSpec read_calibration_spec(const fs::path& path) {
     else if (orient == "template") s.random_orientation = false;
     else if (orient != "uniform")
       rd.fail(t->get("orientation"), "plan.orientation", "expected \"resting\", \"uniform\" or \"template\"");
-    if (const toml::node* n = t->get("heights")) {
-      if (n->is_string()) {
-        if (n->value<std::string>().value() != "dataset")
-          rd.fail(n, "plan.heights", "expected \"dataset\" or a list of heights in mm");
-      } else if (n->is_array()) {
-        s.heights_from_dataset = false;
-        for (const auto& e : *n->as_array()) {
-          if (!e.is_number() || !(e.value<double>().value() > 0.0))
-            rd.fail(&e, "plan.heights", "expected positive heights in mm");
-          s.heights_m.push_back(1e-3 * e.value<double>().value());
-        }
-        if (s.heights_m.empty()) rd.fail(n, "plan.heights", "expected at least one height");
-      } else {
-        rd.fail(n, "plan.heights", "expected \"dataset\" or a list of heights in mm");
-      }
-    }
+    if (const toml::node* n = t->get("heights")) read_plan_heights(rd, *n, s.heights_from_dataset, s.heights_m);
   }
   if (s.clusters.empty()) rd.fail(root.get("plan"), "plan.clusters", "at least one cluster template is needed");
+}
 
-  if (const toml::table* t = rd.table(root, "mass_scaling")) {
-    io::reject_unknown_keys(s.file, *t, "mass_scaling.", {"enabled", "reference_kn", "reference_shear_modulus"});
-    rd.boolean(*t, "enabled", "mass_scaling.", s.mass_scaling.enabled);
-    if (rd.number(*t, "reference_kn", "mass_scaling.", s.mass_scaling.reference_kn) && !(s.mass_scaling.reference_kn > 0))
-      rd.fail(t->get("reference_kn"), "mass_scaling.reference_kn", "expected a positive stiffness (N/m3)");
-    if (rd.number(*t, "reference_shear_modulus", "mass_scaling.", s.mass_scaling.reference_shear_modulus) &&
-        !(s.mass_scaling.reference_shear_modulus > 0))
-      rd.fail(t->get("reference_shear_modulus"), "mass_scaling.reference_shear_modulus",
-              "expected a positive modulus (Pa)");
+// [mass_scaling]
+void read_mass_scaling(const Reader& rd, const toml::table& root, MassScaling& m) {
+  const toml::table* t = rd.table(root, "mass_scaling");
+  if (!t) return;
+  io::reject_unknown_keys(rd.file, *t, "mass_scaling.", {"enabled", "reference_kn", "reference_shear_modulus"});
+  rd.boolean(*t, "enabled", "mass_scaling.", m.enabled);
+  if (rd.number(*t, "reference_kn", "mass_scaling.", m.reference_kn) && !(m.reference_kn > 0))
+    rd.fail(t->get("reference_kn"), "mass_scaling.reference_kn", "expected a positive stiffness (N/m3)");
+  if (rd.number(*t, "reference_shear_modulus", "mass_scaling.", m.reference_shear_modulus) &&
+      !(m.reference_shear_modulus > 0))
+    rd.fail(t->get("reference_shear_modulus"), "mass_scaling.reference_shear_modulus",
+            "expected a positive modulus (Pa)");
+}
+
+// One parameters.<name> table: fixed (value) or free (low, high, scale), inside its admissible range.
+CalibParameter read_parameter(const Reader& rd, const toml::key& k, const toml::node& v) {
+  const std::string name(k.str());
+  const std::string key = "parameters." + name;
+  const ParameterInfo* info = find_parameter(name);
+  if (!info)
+    throw InputError(rd.file, static_cast<long>(k.source().begin.line), key,
+                     "unknown parameter (known: " + known_parameter_names() + ")");
+  if (!v.is_table()) rd.fail(&v, key, "expected { low = , high = , scale = } or { value = }");
+  const toml::table& t = *v.as_table();
+  io::reject_unknown_keys(rd.file, t, key + ".", {"low", "high", "scale", "value"});
+  CalibParameter p;
+  p.name = name;
+  auto admissible = [&](double x, const char* which) {
+    if (x < info->min || x > info->max)
+      rd.fail(&v, key + "." + which,
+              "value " + std::to_string(x) + " outside the admissible " + std::to_string(info->min) + " to " +
+                  std::to_string(info->max) + " " + info->units);
+  };
+  if (t.get("value")) {
+    if (t.get("low") || t.get("high")) rd.fail(&v, key, "give either value (fixed) or low and high (free)");
+    p.fixed = true;
+    rd.number(t, "value", key + ".", p.value);
+    admissible(p.value, "value");
+  } else {
+    p.factor.name = name;
+    p.factor.units = info->units;
+    if (!rd.number(t, "low", key + ".", p.factor.low) || !rd.number(t, "high", key + ".", p.factor.high))
+      rd.fail(&v, key, "a free parameter needs low and high");
+    admissible(p.factor.low, "low");
+    admissible(p.factor.high, "high");
+    if (!(p.factor.low < p.factor.high))
+      rd.fail(t.get("low"), key + ".low",
+              "low " + std::to_string(p.factor.low) + " must be below high " + std::to_string(p.factor.high));
+    std::string scale = "linear";
+    rd.text(t, "scale", key + ".", scale);
+    if (scale == "log") {
+      p.factor.scale = doe::Scale::log;
+      if (!(p.factor.low > 0.0)) rd.fail(t.get("low"), key + ".low", "a log scale needs low > 0");
+    } else if (scale != "linear") {
+      rd.fail(t.get("scale"), key + ".scale", "expected \"linear\" or \"log\"");
+    }
   }
+  return p;
+}
 
+// [parameters]: in spec order, each named once, at least one free.
+void read_parameters(const Reader& rd, const toml::table& root, CalibrationSpec& s) {
   const toml::table* params = rd.table(root, "parameters");
   if (!params || params->empty()) rd.fail(nullptr, "parameters", "at least one parameter to calibrate is needed");
   for (auto&& [k, v] : *params) {
-    const std::string name(k.str());
-    const std::string key = "parameters." + name;
-    const ParameterInfo* info = find_parameter(name);
-    if (!info)
-      throw InputError(s.file, static_cast<long>(k.source().begin.line), key,
-                       "unknown parameter (known: " + known_parameter_names() + ")");
-    if (!v.is_table()) rd.fail(&v, key, "expected { low = , high = , scale = } or { value = }");
-    const toml::table& t = *v.as_table();
-    io::reject_unknown_keys(s.file, t, key + ".", {"low", "high", "scale", "value"});
-    CalibParameter p;
-    p.name = name;
-    auto admissible = [&](double x, const char* which) {
-      if (x < info->min || x > info->max)
-        rd.fail(&v, key + "." + which,
-                "value " + std::to_string(x) + " outside the admissible " + std::to_string(info->min) + " to " +
-                    std::to_string(info->max) + " " + info->units);
-    };
-    if (t.get("value")) {
-      if (t.get("low") || t.get("high")) rd.fail(&v, key, "give either value (fixed) or low and high (free)");
-      p.fixed = true;
-      rd.number(t, "value", key + ".", p.value);
-      admissible(p.value, "value");
-    } else {
-      p.factor.name = name;
-      p.factor.units = info->units;
-      if (!rd.number(t, "low", key + ".", p.factor.low) || !rd.number(t, "high", key + ".", p.factor.high))
-        rd.fail(&v, key, "a free parameter needs low and high");
-      admissible(p.factor.low, "low");
-      admissible(p.factor.high, "high");
-      if (!(p.factor.low < p.factor.high))
-        rd.fail(t.get("low"), key + ".low",
-                "low " + std::to_string(p.factor.low) + " must be below high " + std::to_string(p.factor.high));
-      std::string scale = "linear";
-      rd.text(t, "scale", key + ".", scale);
-      if (scale == "log") {
-        p.factor.scale = doe::Scale::log;
-        if (!(p.factor.low > 0.0)) rd.fail(t.get("low"), key + ".low", "a log scale needs low > 0");
-      } else if (scale != "linear") {
-        rd.fail(t.get("scale"), key + ".scale", "expected \"linear\" or \"log\"");
-      }
-    }
+    CalibParameter p = read_parameter(rd, k, v);
     for (const auto& q : s.parameters)
-      if (q.name == name) rd.fail(&v, key, "given twice");
+      if (q.name == p.name) rd.fail(&v, "parameters." + p.name, "given twice");
     s.parameters.push_back(p);
   }
   if (s.free_parameters().empty()) rd.fail(params, "parameters", "at least one parameter must be free (low, high)");
+}
 
+// [targets]: the weights > 0, or the default four when the table is absent.
+void read_targets(const Reader& rd, const toml::table& root, std::vector<TargetWeight>& targets) {
   if (const toml::table* t = rd.table(root, "targets")) {
     for (auto&& [k, v] : *t) {
       TargetKind kind;
       if (!parse_target(std::string(k.str()), kind))
-        throw InputError(s.file, static_cast<long>(k.source().begin.line), "targets." + std::string(k.str()),
+        throw InputError(rd.file, static_cast<long>(k.source().begin.line), "targets." + std::string(k.str()),
                          "unknown target (known: " + target_names() + ")");
       if (!v.is_number() || !(v.value<double>().value() >= 0.0))
         rd.fail(&v, "targets." + std::string(k.str()), "expected a weight >= 0");
-      if (v.value<double>().value() > 0.0) s.targets.push_back({kind, v.value<double>().value()});
+      if (v.value<double>().value() > 0.0) targets.push_back({kind, v.value<double>().value()});
     }
   } else {
-    s.targets = {{TargetKind::mean_strength, 1.0},
-                 {TargetKind::weibull_modulus, 1.0},
-                 {TargetKind::median_compression, 1.0},
-                 {TargetKind::strength_distance, 0.5}};
+    targets = {{TargetKind::mean_strength, 1.0},
+               {TargetKind::weibull_modulus, 1.0},
+               {TargetKind::median_compression, 1.0},
+               {TargetKind::strength_distance, 0.5}};
   }
-  if (s.targets.empty()) rd.fail(root.get("targets"), "targets", "at least one target needs a positive weight");
+  if (targets.empty()) rd.fail(root.get("targets"), "targets", "at least one target needs a positive weight");
+}
 
-  // [bed]: a virtual bed test against one lab bed record, for the bed_* targets.
+// The lab bed data set, checked: its analysis fails on its first error.
+void check_bed_dataset(const Reader& rd, const toml::table& t, const BedDataset& lab, const BedDatasetAnalysis& an) {
+  if (an.errors > 0) {
+    std::string first;
+    for (const auto& p : an.problems)
+      if (p.severity == Severity::error) {
+        first = p.text();
+        break;
+      }
+    rd.fail(t.get("dataset"), "bed.dataset",
+            "the bed data set fails its checks (" + std::to_string(an.errors) + " errors; first: " + first +
+                "; bpmcal bed --check)");
+  }
+  if (lab.records.empty()) rd.fail(t.get("dataset"), "bed.dataset", "the bed data set has no records");
+}
+
+// bed.strains: the compared strains, in (0, 1) and ascending; empty when not given.
+std::vector<double> read_bed_strains(const Reader& rd, const toml::table& t) {
+  std::vector<double> strains;
+  if (const toml::node* n = t.get("strains")) {
+    if (!n->is_array() || n->as_array()->empty()) rd.fail(n, "bed.strains", "expected a list of bed strains (-)");
+    for (const auto& e : *n->as_array()) {
+      if (!e.is_number() || !(e.value<double>().value() > 0.0) || !(e.value<double>().value() < 1.0))
+        rd.fail(&e, "bed.strains", "expected strains between 0 and 1, ascending");
+      if (!strains.empty() && !(e.value<double>().value() > strains.back()))
+        rd.fail(&e, "bed.strains", "expected strains between 0 and 1, ascending");
+      strains.push_back(e.value<double>().value());
+    }
+  }
+  return strains;
+}
+
+// A [bed] table: the bed spec, the lab record and its measured targets.
+void read_bed_table(const Reader& rd, const toml::table& t, const fs::path& dir,
+                    const std::vector<TargetWeight>& targets, BedCalibration& b) {
+  b.enabled = true;
+  std::string f;
+  rd.text(t, "spec", "bed.", f);
+  if (f.empty()) rd.fail(&t, "bed.spec", "expected the bpmcal bed spec file (data/bed/README.md)");
+  b.spec_file = resolve(dir, f);
+  if (!fs::is_regular_file(b.spec_file)) rd.fail(t.get("spec"), "bed.spec", "no bed spec " + b.spec_file.string());
+  b.spec = read_bed_spec(b.spec_file);  // its own file:line: key errors
+  std::string d;
+  rd.text(t, "dataset", "bed.", d);
+  if (d.empty()) rd.fail(&t, "bed.dataset", "expected the lab bed data set folder (data/bed/README.md)");
+  b.dataset = resolve(dir, d);
+  if (!fs::is_directory(b.dataset)) rd.fail(t.get("dataset"), "bed.dataset", "no bed data set folder " + b.dataset.string());
+  const BedDataset lab = read_bed_dataset(b.dataset);
+  const BedDatasetAnalysis an = analyse_bed_dataset(lab);
+  check_bed_dataset(rd, t, lab, an);
+  std::size_t rec = 0;
+  rd.text(t, "record", "bed.", b.record);
+  if (!b.record.empty()) {
+    rec = lab.records.size();
+    for (std::size_t k = 0; k < lab.records.size(); ++k)
+      if (lab.records[k].id == b.record) rec = k;
+    if (rec == lab.records.size()) rd.fail(t.get("record"), "bed.record", "no record '" + b.record + "' in " + b.dataset.string());
+  }
+  b.record = lab.records[rec].id;
+  const std::vector<double> strains = read_bed_strains(rd, t);
+  double energy = kNaN;
+  if (rd.number(t, "energy_J_kg", "bed.", energy) && !(energy > 0.0))
+    rd.fail(t.get("energy_J_kg"), "bed.energy_J_kg", "expected a positive specific energy (J/kg)");
+  const std::string why = measure_bed_record(lab.records[rec], an.records[rec], strains, energy, b.measured);
+  if (!why.empty()) {
+    // A given strain the record cannot answer is the strains' fault, anything else the record's.
+    const bool strain_fault = t.get("strains") && (why.rfind("strain ", 0) == 0 || why.rfind("the record's force", 0) == 0);
+    rd.fail(t.get(strain_fault ? "strains" : "dataset"), strain_fault ? "bed.strains" : "bed.dataset", why);
+  }
+  for (const auto& w : targets)
+    if (w.kind == TargetKind::bed_t10 && !(b.measured.t10_percent > 0.0))
+      rd.fail(t.get("dataset"), "bed.dataset", "record " + b.record + " has t10 0 %: bed_t10 needs a relative error");
+  // The run must reach the largest compared strain when the piston stops at a strain.
+  const PistonOptions& po = b.spec.options.piston;
+  if (po.target == BedTarget::strain && !b.measured.strains.empty() &&
+      po.target_value < b.measured.strains.back() * (1.0 - 1e-9))
+    rd.fail(t.get("strains") ? t.get("strains") : t.get("spec"), t.get("strains") ? "bed.strains" : "bed.spec",
+            "the bed spec stops at strain " + std::to_string(po.target_value) + ", below the compared strain " +
+                std::to_string(b.measured.strains.back()));
+  b.dataset_sha256 = io::sha256_tree(b.dataset);
+}
+
+// [bed]: a virtual bed test against one lab bed record, for the bed_* targets.
+void read_bed(const Reader& rd, const toml::table& root, const fs::path& dir,
+              const std::vector<TargetWeight>& targets, BedCalibration& b) {
   bool bed_target = false;
-  for (const auto& t : s.targets) bed_target = bed_target || target_is_bed(t.kind);
+  for (const auto& t : targets) bed_target = bed_target || target_is_bed(t.kind);
   if (const toml::table* t = rd.table(root, "bed")) {
-    io::reject_unknown_keys(s.file, *t, "bed.", {"spec", "dataset", "record", "strains", "energy_J_kg"});
+    io::reject_unknown_keys(rd.file, *t, "bed.", {"spec", "dataset", "record", "strains", "energy_J_kg"});
     if (!bed_target)
       rd.fail(t, "bed", "a [bed] table needs a bed target with a weight (bed_force_curve, bed_product_curve, bed_t10)");
-    BedCalibration& b = s.bed;
-    b.enabled = true;
-    std::string f;
-    rd.text(*t, "spec", "bed.", f);
-    if (f.empty()) rd.fail(t, "bed.spec", "expected the bpmcal bed spec file (data/bed/README.md)");
-    b.spec_file = resolve(f);
-    if (!fs::is_regular_file(b.spec_file)) rd.fail(t->get("spec"), "bed.spec", "no bed spec " + b.spec_file.string());
-    b.spec = read_bed_spec(b.spec_file);  // its own file:line: key errors
-    std::string d;
-    rd.text(*t, "dataset", "bed.", d);
-    if (d.empty()) rd.fail(t, "bed.dataset", "expected the lab bed data set folder (data/bed/README.md)");
-    b.dataset = resolve(d);
-    if (!fs::is_directory(b.dataset)) rd.fail(t->get("dataset"), "bed.dataset", "no bed data set folder " + b.dataset.string());
-    const BedDataset lab = read_bed_dataset(b.dataset);
-    const BedDatasetAnalysis an = analyse_bed_dataset(lab);
-    if (an.errors > 0) {
-      std::string first;
-      for (const auto& p : an.problems)
-        if (p.severity == Severity::error) {
-          first = p.text();
-          break;
-        }
-      rd.fail(t->get("dataset"), "bed.dataset",
-              "the bed data set fails its checks (" + std::to_string(an.errors) + " errors; first: " + first +
-                  "; bpmcal bed --check)");
-    }
-    if (lab.records.empty()) rd.fail(t->get("dataset"), "bed.dataset", "the bed data set has no records");
-    std::size_t rec = 0;
-    rd.text(*t, "record", "bed.", b.record);
-    if (!b.record.empty()) {
-      rec = lab.records.size();
-      for (std::size_t k = 0; k < lab.records.size(); ++k)
-        if (lab.records[k].id == b.record) rec = k;
-      if (rec == lab.records.size()) rd.fail(t->get("record"), "bed.record", "no record '" + b.record + "' in " + b.dataset.string());
-    }
-    b.record = lab.records[rec].id;
-    std::vector<double> strains;
-    if (const toml::node* n = t->get("strains")) {
-      if (!n->is_array() || n->as_array()->empty()) rd.fail(n, "bed.strains", "expected a list of bed strains (-)");
-      for (const auto& e : *n->as_array()) {
-        if (!e.is_number() || !(e.value<double>().value() > 0.0) || !(e.value<double>().value() < 1.0))
-          rd.fail(&e, "bed.strains", "expected strains between 0 and 1, ascending");
-        if (!strains.empty() && !(e.value<double>().value() > strains.back()))
-          rd.fail(&e, "bed.strains", "expected strains between 0 and 1, ascending");
-        strains.push_back(e.value<double>().value());
-      }
-    }
-    double energy = kNaN;
-    if (rd.number(*t, "energy_J_kg", "bed.", energy) && !(energy > 0.0))
-      rd.fail(t->get("energy_J_kg"), "bed.energy_J_kg", "expected a positive specific energy (J/kg)");
-    const std::string why = measure_bed_record(lab.records[rec], an.records[rec], strains, energy, b.measured);
-    if (!why.empty()) {
-      // A given strain the record cannot answer is the strains' fault, anything else the record's.
-      const bool strain_fault = t->get("strains") && (why.rfind("strain ", 0) == 0 || why.rfind("the record's force", 0) == 0);
-      rd.fail(t->get(strain_fault ? "strains" : "dataset"), strain_fault ? "bed.strains" : "bed.dataset", why);
-    }
-    for (const auto& w : s.targets)
-      if (w.kind == TargetKind::bed_t10 && !(b.measured.t10_percent > 0.0))
-        rd.fail(t->get("dataset"), "bed.dataset", "record " + b.record + " has t10 0 %: bed_t10 needs a relative error");
-    // The run must reach the largest compared strain when the piston stops at a strain.
-    const PistonOptions& po = b.spec.options.piston;
-    if (po.target == BedTarget::strain && !b.measured.strains.empty() &&
-        po.target_value < b.measured.strains.back() * (1.0 - 1e-9))
-      rd.fail(t->get("strains") ? t->get("strains") : t->get("spec"), t->get("strains") ? "bed.strains" : "bed.spec",
-              "the bed spec stops at strain " + std::to_string(po.target_value) + ", below the compared strain " +
-                  std::to_string(b.measured.strains.back()));
-    b.dataset_sha256 = io::sha256_tree(b.dataset);
+    read_bed_table(rd, *t, dir, targets, b);
   } else if (bed_target) {
-    for (const auto& w : s.targets)
+    for (const auto& w : targets)
       if (target_is_bed(w.kind))
         rd.fail(root.get("targets"), std::string("targets.") + target_name(w.kind),
                 "a bed target needs a [bed] table (spec, dataset)");
   }
+}
 
+// [screening]
+void read_screening(const Reader& rd, const toml::table& root, ScreeningOptions& sc) {
   if (const toml::table* t = rd.table(root, "screening")) {
-    io::reject_unknown_keys(s.file, *t, "screening.", {"enabled", "center_points", "alpha", "min_effect", "max_active", "bootstrap",
+    io::reject_unknown_keys(rd.file, *t, "screening.", {"enabled", "center_points", "alpha", "min_effect", "max_active", "bootstrap",
                                                           "models", "model_fraction"});
-    rd.boolean(*t, "enabled", "screening.", s.screening.enabled);
-    rd.integer(*t, "center_points", "screening.", s.screening.center_points, 0);
-    if (rd.number(*t, "alpha", "screening.", s.screening.alpha) &&
-        !(s.screening.alpha > 0.0 && s.screening.alpha < 0.5))
+    rd.boolean(*t, "enabled", "screening.", sc.enabled);
+    rd.integer(*t, "center_points", "screening.", sc.center_points, 0);
+    if (rd.number(*t, "alpha", "screening.", sc.alpha) &&
+        !(sc.alpha > 0.0 && sc.alpha < 0.5))
       rd.fail(t->get("alpha"), "screening.alpha", "expected a level between 0 and 0.5");
-    if (rd.number(*t, "min_effect", "screening.", s.screening.min_effect) && !(s.screening.min_effect >= 0.0))
+    if (rd.number(*t, "min_effect", "screening.", sc.min_effect) && !(sc.min_effect >= 0.0))
       rd.fail(t->get("min_effect"), "screening.min_effect", "expected a non-negative effect (weighted residual)");
-    rd.integer(*t, "max_active", "screening.", s.screening.max_active, 0);
-    rd.integer(*t, "bootstrap", "screening.", s.screening.bootstrap, 0);
-    rd.integer(*t, "models", "screening.", s.screening.models, 1);
-    if (rd.number(*t, "model_fraction", "screening.", s.screening.model_fraction) &&
-        !(s.screening.model_fraction > 0.0 && s.screening.model_fraction <= 1.0))
+    rd.integer(*t, "max_active", "screening.", sc.max_active, 0);
+    rd.integer(*t, "bootstrap", "screening.", sc.bootstrap, 0);
+    rd.integer(*t, "models", "screening.", sc.models, 1);
+    if (rd.number(*t, "model_fraction", "screening.", sc.model_fraction) &&
+        !(sc.model_fraction > 0.0 && sc.model_fraction <= 1.0))
       rd.fail(t->get("model_fraction"), "screening.model_fraction", "expected a fraction of the resamples in (0, 1]");
   }
-  if (s.screening.models > 1 && s.screening.bootstrap <= 0)
+  if (sc.models > 1 && sc.bootstrap <= 0)
     rd.fail(root.get("screening"), "screening.models", "more than one model needs the bootstrap (screening.bootstrap > 0)");
-  if (const toml::table* t = rd.table(root, "fitting")) {
-    io::reject_unknown_keys(s.file, *t, "fitting.", {"lhs_runs", "max_iterations", "trust_shrink", "tolerance", "min_r2"});
-    rd.integer(*t, "lhs_runs", "fitting.", s.fitting.lhs_runs, 0);
-    rd.integer(*t, "max_iterations", "fitting.", s.fitting.max_iterations, 0);
-    if (rd.number(*t, "trust_shrink", "fitting.", s.fitting.trust_shrink) &&
-        !(s.fitting.trust_shrink > 0.0 && s.fitting.trust_shrink < 1.0))
-      rd.fail(t->get("trust_shrink"), "fitting.trust_shrink", "expected a factor between 0 and 1");
-    rd.number(*t, "tolerance", "fitting.", s.fitting.tolerance);
-    rd.number(*t, "min_r2", "fitting.", s.fitting.min_r2);
+}
+
+// [fitting]
+void read_fitting(const Reader& rd, const toml::table& root, FittingOptions& f) {
+  const toml::table* t = rd.table(root, "fitting");
+  if (!t) return;
+  io::reject_unknown_keys(rd.file, *t, "fitting.", {"lhs_runs", "max_iterations", "trust_shrink", "tolerance", "min_r2"});
+  rd.integer(*t, "lhs_runs", "fitting.", f.lhs_runs, 0);
+  rd.integer(*t, "max_iterations", "fitting.", f.max_iterations, 0);
+  if (rd.number(*t, "trust_shrink", "fitting.", f.trust_shrink) &&
+      !(f.trust_shrink > 0.0 && f.trust_shrink < 1.0))
+    rd.fail(t->get("trust_shrink"), "fitting.trust_shrink", "expected a factor between 0 and 1");
+  rd.number(*t, "tolerance", "fitting.", f.tolerance);
+  rd.number(*t, "min_r2", "fitting.", f.min_r2);
+}
+
+// [refinement]
+void read_refinement(const Reader& rd, const toml::table& root, RefinementOptions& r) {
+  const toml::table* t = rd.table(root, "refinement");
+  if (!t) return;
+  io::reject_unknown_keys(rd.file, *t, "refinement.", {"enabled", "step", "max_iterations", "jacobian_radius"});
+  rd.boolean(*t, "enabled", "refinement.", r.enabled);
+  if (rd.number(*t, "step", "refinement.", r.step) && !(r.step > 0.0 && r.step < 0.5))
+    rd.fail(t->get("step"), "refinement.step", "expected a coded step between 0 and 0.5");
+  rd.integer(*t, "max_iterations", "refinement.", r.max_iterations, 0);
+  if (rd.number(*t, "jacobian_radius", "refinement.", r.jacobian_radius) &&
+      !(r.jacobian_radius >= 0.0 && r.jacobian_radius <= 2.0))
+    rd.fail(t->get("jacobian_radius"), "refinement.jacobian_radius", "expected a coded radius between 0 and 2 (0: central differences)");
+}
+
+// [validation]: its seed, when given, must differ from the plan's (`plan_seed`).
+void read_validation(const Reader& rd, const toml::table& root, std::uint64_t plan_seed, ValidationOptions& v) {
+  const toml::table* t = rd.table(root, "validation");
+  if (!t) return;
+  io::reject_unknown_keys(rd.file, *t, "validation.", {"candidates", "tests", "seed", "surface", "surface_tie_break"});
+  rd.boolean(*t, "surface", "validation.", v.surface);
+  if (rd.number(*t, "surface_tie_break", "validation.", v.surface_tie_break) &&
+      !(v.surface_tie_break >= 0.0 && v.surface_tie_break <= 1.0))
+    rd.fail(t->get("surface_tie_break"), "validation.surface_tie_break", "expected an objective per coded unit squared between 0 and 1");
+  rd.integer(*t, "candidates", "validation.", v.candidates, 0);
+  rd.integer(*t, "tests", "validation.", v.tests, 1);
+  if (const toml::node* n = t->get("seed")) {
+    if (!n->is_integer() || n->value<long long>().value() < 0)
+      rd.fail(n, "validation.seed", "expected a non-negative integer");
+    v.seed = static_cast<std::uint64_t>(n->value<long long>().value());
+    v.seed_given = true;
+    if (v.seed == plan_seed)
+      rd.fail(n, "validation.seed", "expected another seed than the plan's (" + std::to_string(plan_seed) +
+                                        "): the validation rocks must be other rocks");
   }
-  if (const toml::table* t = rd.table(root, "refinement")) {
-    io::reject_unknown_keys(s.file, *t, "refinement.", {"enabled", "step", "max_iterations", "jacobian_radius"});
-    rd.boolean(*t, "enabled", "refinement.", s.refinement.enabled);
-    if (rd.number(*t, "step", "refinement.", s.refinement.step) && !(s.refinement.step > 0.0 && s.refinement.step < 0.5))
-      rd.fail(t->get("step"), "refinement.step", "expected a coded step between 0 and 0.5");
-    rd.integer(*t, "max_iterations", "refinement.", s.refinement.max_iterations, 0);
-    if (rd.number(*t, "jacobian_radius", "refinement.", s.refinement.jacobian_radius) &&
-        !(s.refinement.jacobian_radius >= 0.0 && s.refinement.jacobian_radius <= 2.0))
-      rd.fail(t->get("jacobian_radius"), "refinement.jacobian_radius", "expected a coded radius between 0 and 2 (0: central differences)");
-  }
-  if (const toml::table* t = rd.table(root, "validation")) {
-    io::reject_unknown_keys(s.file, *t, "validation.", {"candidates", "tests", "seed", "surface", "surface_tie_break"});
-    rd.boolean(*t, "surface", "validation.", s.validation.surface);
-    if (rd.number(*t, "surface_tie_break", "validation.", s.validation.surface_tie_break) &&
-        !(s.validation.surface_tie_break >= 0.0 && s.validation.surface_tie_break <= 1.0))
-      rd.fail(t->get("surface_tie_break"), "validation.surface_tie_break", "expected an objective per coded unit squared between 0 and 1");
-    rd.integer(*t, "candidates", "validation.", s.validation.candidates, 0);
-    rd.integer(*t, "tests", "validation.", s.validation.tests, 1);
-    if (const toml::node* n = t->get("seed")) {
-      if (!n->is_integer() || n->value<long long>().value() < 0)
-        rd.fail(n, "validation.seed", "expected a non-negative integer");
-      s.validation.seed = static_cast<std::uint64_t>(n->value<long long>().value());
-      s.validation.seed_given = true;
-      if (s.validation.seed == s.seed)
-        rd.fail(n, "validation.seed", "expected another seed than the plan's (" + std::to_string(s.seed) +
-                                          "): the validation rocks must be other rocks");
-    }
-  }
+}
+
+// [budget], checked against the design it must pay for.
+void read_budget(const Reader& rd, const toml::table& root, CalibrationSpec& s) {
   if (const toml::table* t = rd.table(root, "budget")) {
-    io::reject_unknown_keys(s.file, *t, "budget.", {"evaluations"});
+    io::reject_unknown_keys(rd.file, *t, "budget.", {"evaluations"});
     rd.integer(*t, "evaluations", "budget.", s.budget, 1);
   }
   const int need = planned_design_evaluations(s);
@@ -370,14 +433,46 @@ CalibrationSpec read_calibration_spec(const fs::path& path) {
             std::to_string(s.budget) + " is too small for the chosen design: screening and the fitting design of " +
                 std::to_string(k) + " free parameters need " + std::to_string(need) +
                 " evaluations, plus at least one verification run");
-  for (auto& t : s.templates) {
+}
+
+// The templates pruned of weakly bonded spheres; each must keep at least 8.
+void prune_templates(const std::string& file, double contact_factor, int min_coordination,
+                     std::vector<ClusterTemplate>& templates, std::vector<int>& pruned) {
+  for (auto& t : templates) {
     int removed = 0;
-    t = prune_weakly_bonded(t, s.base_config.material.formation.contact_factor, s.min_coordination, &removed);
-    s.pruned.push_back(removed);
+    t = prune_weakly_bonded(t, contact_factor, min_coordination, &removed);
+    pruned.push_back(removed);
     if (t.size() < 8)
-      throw InputError(s.file, 0, "plan.min_coordination",
+      throw InputError(file, 0, "plan.min_coordination",
                        "template " + t.name + " keeps only " + std::to_string(t.size()) + " spheres after pruning");
   }
+}
+
+}  // namespace
+
+CalibrationSpec read_calibration_spec(const fs::path& path) {
+  CalibrationSpec s;
+  s.file = path.string();
+  s.text = read_text(path, s.file);
+  const toml::table root = parse_toml(s.text, s.file);
+  Reader rd;
+  rd.file = s.file;
+  const fs::path dir = path.parent_path();
+  io::reject_unknown_keys(s.file, root, "",
+                          {"name", "description", "dataset", "base", "seed", "plan", "mass_scaling", "parameters",
+                           "targets", "screening", "fitting", "refinement", "validation", "budget", "bed"});
+  read_top_level(rd, root, dir, s);
+  read_plan(rd, root, dir, s);
+  read_mass_scaling(rd, root, s.mass_scaling);
+  read_parameters(rd, root, s);
+  read_targets(rd, root, s.targets);
+  read_bed(rd, root, dir, s.targets, s.bed);
+  read_screening(rd, root, s.screening);
+  read_fitting(rd, root, s.fitting);
+  read_refinement(rd, root, s.refinement);
+  read_validation(rd, root, s.seed, s.validation);
+  read_budget(rd, root, s);
+  prune_templates(s.file, s.base_config.material.formation.contact_factor, s.min_coordination, s.templates, s.pruned);
   s.base_config.plan.templates = s.templates;
   s.base_config.plan.tests = s.tests;
   validate_spb_config(s.base_config, s.base.empty() ? s.file : s.base.string());
