@@ -28,18 +28,11 @@ std::string design_text(const doe::Design& d) {
   return s + ", " + std::to_string(d.k) + " factors";
 }
 
-}  // namespace
 
-DoeView doe_view(const doe::AnalysisResult& a, const doe::Design& design, const std::vector<doe::Factor>& factors,
-                 const std::string& unit, double alpha) {
-  DoeView v;
-  v.response = a.response;
-  v.title = a.response;
-  v.unit = unit;
-  v.runs = a.runs;
-  v.design = design_text(design);
-  v.alpha = alpha;
-  for (int j = 0; j < a.k; ++j) {
+// One view per analysed factor, named from `factors` where given; none when `factors` is empty.
+std::vector<FactorView> factor_views(int k, const std::vector<doe::Factor>& factors) {
+  std::vector<FactorView> out;
+  for (int j = 0; j < k; ++j) {
     FactorView f;
     f.letter = std::string(1, doe::factor_letter(j));
     if (static_cast<std::size_t>(j) < factors.size()) {
@@ -50,11 +43,14 @@ DoeView doe_view(const doe::AnalysisResult& a, const doe::Design& design, const 
       f.high = src.high;
       f.scale = doe::scale_name(src.scale);
     }
-    v.factors.push_back(f);
+    out.push_back(f);
   }
-  if (factors.empty()) v.factors.clear();
+  if (factors.empty()) out.clear();
+  return out;
+}
 
-  // Pareto scale: the one the analysis ordered by.
+// The Pareto chart: effects on the scale the analysis ordered by, with its reference lines.
+void add_effects(const doe::AnalysisResult& a, double alpha, DoeView& v) {
   const std::string& basis = a.pareto_basis;
   v.basis = basis == "lenth_t" ? "effect / PSE" : basis == "t" ? "t" : "coefficient";
   std::vector<double> half_q(a.effects.size(), std::nan(""));
@@ -88,6 +84,10 @@ DoeView doe_view(const doe::AnalysisResult& a, const doe::Design& design, const 
     v.ref_individual_label = "t crit";
     v.ref_simultaneous_label = "Bonferroni";
   }
+}
+
+// The aliases of each main effect and two-factor interaction; higher orders only counted.
+void add_aliases(const doe::AnalysisResult& a, DoeView& v) {
   for (const auto& al : a.fit.aliased) {
     // Term order = number of factor letters (labels are letters, with ^n for powers).
     const auto order = std::count_if(al.term.begin(), al.term.end(), [](char c) { return c >= 'A' && c <= 'Z'; });
@@ -102,13 +102,15 @@ DoeView doe_view(const doe::AnalysisResult& a, const doe::Design& design, const 
     }
     v.aliases.emplace_back(al.term, s);
   }
+}
 
-  for (const auto& m : a.main_effects) v.main_effects.push_back({m.factor, m.levels, m.means});
-  // The interactions the Pareto order ranks highest (at most four plots).
+// The interactions the Pareto order ranks highest (at most four plots).
+std::vector<InteractionView> interaction_views(const doe::AnalysisResult& a, const std::vector<EffectView>& effects) {
+  std::vector<InteractionView> out;
   std::vector<const doe::InteractionMeans*> inter;
   for (const auto& im : a.interactions) inter.push_back(&im);
   auto strength = [&](const doe::InteractionMeans& im) {
-    for (const auto& e : v.effects) {
+    for (const auto& e : effects) {
       if (e.term == im.factor_a + im.factor_b) return std::abs(e.standardised);
     }
     return 0.0;
@@ -122,69 +124,96 @@ DoeView doe_view(const doe::AnalysisResult& a, const doe::Design& design, const 
       for (std::size_t ia = 0; ia < im.levels_a.size(); ++ia) line.push_back(im.means[ia][jb]);
       iv.means.push_back(line);
     }
-    v.interactions.push_back(std::move(iv));
+    out.push_back(std::move(iv));
   }
+  return out;
+}
 
-  // Response surface over the two factors with the largest standardised main effects.
-  if (a.k >= 2) {
-    std::vector<std::pair<double, int>> rank;
-    for (int j = 0; j < a.k; ++j) {
-      const std::string letter(1, doe::factor_letter(j));
-      double s = 0;
-      for (const auto& e : v.effects) {
-        if (e.term == letter) s = std::abs(e.standardised);
-      }
-      rank.push_back({-s, j});
+// The two factors with the largest standardised main effects, in factor order.
+std::pair<int, int> surface_axes(int k, const std::vector<EffectView>& effects) {
+  std::vector<std::pair<double, int>> rank;
+  for (int j = 0; j < k; ++j) {
+    const std::string letter(1, doe::factor_letter(j));
+    double s = 0;
+    for (const auto& e : effects) {
+      if (e.term == letter) s = std::abs(e.standardised);
     }
-    std::sort(rank.begin(), rank.end());
-    int jx = rank[0].second, jy = rank[1].second;
-    if (jx > jy) std::swap(jx, jy);
-    SurfaceView s;
-    s.factor_x = std::string(1, doe::factor_letter(jx));
-    s.factor_y = std::string(1, doe::factor_letter(jy));
-    // Other factors: at the stationary point when the model has one inside the region (so the
-    // plotted slice passes through it), else at their centre.
-    Eigen::VectorXd x = Eigen::VectorXd::Zero(a.k);
-    const bool through_stationary = a.canonical && a.canonical->stationary.size() == a.k && a.canonical->inside_region;
-    if (through_stationary) x = a.canonical->stationary;
-    if (a.k > 2) s.held = through_stationary ? "other factors at the stationary point" : "other factors at their centre, coded 0";
-    // The design's coded extent along the two axes (beyond +-1 for circumscribed CCDs).
-    const double ex = std::max(1.0, design.coded.col(jx).cwiseAbs().maxCoeff());
-    const double ey = std::max(1.0, design.coded.col(jy).cwiseAbs().maxCoeff());
-    const int n = 41;
-    for (int i = 0; i < n; ++i) s.grid.x.push_back(-ex + 2 * ex * i / (n - 1));
-    for (int i = 0; i < n; ++i) s.grid.y.push_back(-ey + 2 * ey * i / (n - 1));
-    for (double yv : s.grid.y) {
-      for (double xv : s.grid.x) {
-        x(jx) = xv;
-        x(jy) = yv;
-        s.grid.z.push_back(a.fit.predict(x));
-      }
-    }
-    if (a.canonical && a.canonical->stationary.size() == a.k) {
-      const auto& c = *a.canonical;
-      s.nature = "stationary point (" + c.nature + ")";
-      s.opt_x = c.stationary(jx);
-      s.opt_y = c.stationary(jy);
-      s.opt_value = c.predicted;
-      if (std::abs(*s.opt_x) > ex || std::abs(*s.opt_y) > ey) {
-        v.notes.push_back("The stationary point (" + c.nature + ") lies outside the plotted region.");
-        s.opt_x.reset();
-        s.opt_y.reset();
-      }
-    } else {
-      // No second-order model: mark the best predicted point of the plotted region.
-      const auto best = std::max_element(s.grid.z.begin(), s.grid.z.end()) - s.grid.z.begin();
-      s.opt_x = s.grid.x[static_cast<std::size_t>(best) % s.grid.x.size()];
-      s.opt_y = s.grid.y[static_cast<std::size_t>(best) / s.grid.x.size()];
-      s.opt_value = s.grid.z[static_cast<std::size_t>(best)];
-      s.nature = "largest predicted response";
-    }
-    s.r2 = a.fit.r2;
-    s.r2_adj = a.fit.r2_adj;
-    s.r2_pred = a.fit.r2_pred;
-    if (s.grid.valid()) v.surface = std::move(s);
+    rank.push_back({-s, j});
   }
+  std::sort(rank.begin(), rank.end());
+  int jx = rank[0].second, jy = rank[1].second;
+  if (jx > jy) std::swap(jx, jy);
+  return {jx, jy};
+}
+
+// Response surface over the two strongest factors (a.k >= 2); a note when its stationary point
+// lies outside the plotted region.
+void add_surface(const doe::AnalysisResult& a, const doe::Design& design, DoeView& v) {
+  const auto [jx, jy] = surface_axes(a.k, v.effects);
+  SurfaceView s;
+  s.factor_x = std::string(1, doe::factor_letter(jx));
+  s.factor_y = std::string(1, doe::factor_letter(jy));
+  // Other factors: at the stationary point when the model has one inside the region (so the
+  // plotted slice passes through it), else at their centre.
+  Eigen::VectorXd x = Eigen::VectorXd::Zero(a.k);
+  const bool through_stationary = a.canonical && a.canonical->stationary.size() == a.k && a.canonical->inside_region;
+  if (through_stationary) x = a.canonical->stationary;
+  if (a.k > 2) s.held = through_stationary ? "other factors at the stationary point" : "other factors at their centre, coded 0";
+  // The design's coded extent along the two axes (beyond +-1 for circumscribed CCDs).
+  const double ex = std::max(1.0, design.coded.col(jx).cwiseAbs().maxCoeff());
+  const double ey = std::max(1.0, design.coded.col(jy).cwiseAbs().maxCoeff());
+  const int n = 41;
+  for (int i = 0; i < n; ++i) s.grid.x.push_back(-ex + 2 * ex * i / (n - 1));
+  for (int i = 0; i < n; ++i) s.grid.y.push_back(-ey + 2 * ey * i / (n - 1));
+  for (double yv : s.grid.y) {
+    for (double xv : s.grid.x) {
+      x(jx) = xv;
+      x(jy) = yv;
+      s.grid.z.push_back(a.fit.predict(x));
+    }
+  }
+  if (a.canonical && a.canonical->stationary.size() == a.k) {
+    const auto& c = *a.canonical;
+    s.nature = "stationary point (" + c.nature + ")";
+    s.opt_x = c.stationary(jx);
+    s.opt_y = c.stationary(jy);
+    s.opt_value = c.predicted;
+    if (std::abs(*s.opt_x) > ex || std::abs(*s.opt_y) > ey) {
+      v.notes.push_back("The stationary point (" + c.nature + ") lies outside the plotted region.");
+      s.opt_x.reset();
+      s.opt_y.reset();
+    }
+  } else {
+    // No second-order model: mark the best predicted point of the plotted region.
+    const auto best = std::max_element(s.grid.z.begin(), s.grid.z.end()) - s.grid.z.begin();
+    s.opt_x = s.grid.x[static_cast<std::size_t>(best) % s.grid.x.size()];
+    s.opt_y = s.grid.y[static_cast<std::size_t>(best) / s.grid.x.size()];
+    s.opt_value = s.grid.z[static_cast<std::size_t>(best)];
+    s.nature = "largest predicted response";
+  }
+  s.r2 = a.fit.r2;
+  s.r2_adj = a.fit.r2_adj;
+  s.r2_pred = a.fit.r2_pred;
+  if (s.grid.valid()) v.surface = std::move(s);
+}
+
+}  // namespace
+
+DoeView doe_view(const doe::AnalysisResult& a, const doe::Design& design, const std::vector<doe::Factor>& factors,
+                 const std::string& unit, double alpha) {
+  DoeView v;
+  v.response = a.response;
+  v.title = a.response;
+  v.unit = unit;
+  v.runs = a.runs;
+  v.design = design_text(design);
+  v.alpha = alpha;
+  v.factors = factor_views(a.k, factors);
+  add_effects(a, alpha, v);
+  add_aliases(a, v);
+  for (const auto& m : a.main_effects) v.main_effects.push_back({m.factor, m.levels, m.means});
+  v.interactions = interaction_views(a, v.effects);
+  if (a.k >= 2) add_surface(a, design, v);
   return v;
 }
 
