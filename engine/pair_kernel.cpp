@@ -70,6 +70,58 @@ void batch_law(Batch& b, int m, double dt) {
   }
 }
 
+// Stages the inputs of touching pair k (spheres i, j) at slot q of the batch. Inlined into the
+// gather loop, so its loads and stores stay those of the loop written out in place.
+[[gnu::always_inline]] inline void gather_pair(Batch& b, int q, long k, std::uint32_t i, std::uint32_t j,
+                                               const PairConstants& pc, const double* __restrict radius,
+                                               const double* __restrict inv_mass, const Vec3* __restrict v,
+                                               const Vec3* __restrict w, const Vec3* __restrict shear,
+                                               const Vec3* __restrict damping) {
+  b.ra[q] = radius[i];
+  b.rb[q] = radius[j];
+  b.ima[q] = inv_mass[i];
+  b.imb[q] = inv_mass[j];
+  const Vec3 dv = v[i] - v[j];
+  b.dvx[q] = dv.x();
+  b.dvy[q] = dv.y();
+  b.dvz[q] = dv.z();
+  b.wax[q] = w[i].x();
+  b.way[q] = w[i].y();
+  b.waz[q] = w[i].z();
+  b.wbx[q] = w[j].x();
+  b.wby[q] = w[j].y();
+  b.wbz[q] = w[j].z();
+  b.sx[q] = shear[k].x();
+  b.sy[q] = shear[k].y();
+  b.sz[q] = shear[k].z();
+  b.pdx[q] = damping[k].x();
+  b.pdy[q] = damping[k].y();
+  b.pdz[q] = damping[k].z();
+  stage_pair_constants(b, q, pc);
+  b.lv[q] = pc.lever;
+}
+
+// Rolling resistance (hertz_mindlin.hpp) of a touching pair with rolling friction coefficient
+// `rolling` > 0 and normal force fn > 0 (N): a torque against each sphere's spin wi, wj (rad/s)
+// with lever arms li, lj (m), and its dissipated energy over the step added to loss_fric (J),
+// i's term first. Rare enough to stay scalar.
+[[gnu::always_inline]] inline void rolling_resistance(double rolling, double fn, double li, double lj,
+                                                      const Vec3& wi, const Vec3& wj, double dt, PairLoad& l,
+                                                      double& loss_fric) {
+  const double wi2 = wi.squaredNorm();
+  if (wi2 > 0.0) {
+    const double wn = std::sqrt(wi2);
+    l.torque_i -= (rolling * fn * li / wn) * wi;
+    loss_fric += rolling * fn * li * wn * dt;
+  }
+  const double wj2 = wj.squaredNorm();
+  if (wj2 > 0.0) {
+    const double wn = std::sqrt(wj2);
+    l.torque_j -= (rolling * fn * lj / wn) * wj;
+    loss_fric += rolling * fn * lj * wn * dt;
+  }
+}
+
 }  // namespace
 
 std::array<double, 4> pair_forces(const PairKernelArgs& a, long begin, long end) {
@@ -111,29 +163,7 @@ std::array<double, 4> pair_forces(const PairKernelArgs& a, long begin, long end)
     for (int q = 0; q < m; ++q) {
       const long k = b.idx[q];
       const std::uint32_t i = pi[k], j = pj[k];
-      const PairConstants& pc = table[material[i] * nm + material[j]];
-      b.ra[q] = radius[i];
-      b.rb[q] = radius[j];
-      b.ima[q] = inv_mass[i];
-      b.imb[q] = inv_mass[j];
-      const Vec3 dv = v[i] - v[j];
-      b.dvx[q] = dv.x();
-      b.dvy[q] = dv.y();
-      b.dvz[q] = dv.z();
-      b.wax[q] = w[i].x();
-      b.way[q] = w[i].y();
-      b.waz[q] = w[i].z();
-      b.wbx[q] = w[j].x();
-      b.wby[q] = w[j].y();
-      b.wbz[q] = w[j].z();
-      b.sx[q] = shear[k].x();
-      b.sy[q] = shear[k].y();
-      b.sz[q] = shear[k].z();
-      b.pdx[q] = damping[k].x();
-      b.pdy[q] = damping[k].y();
-      b.pdz[q] = damping[k].z();
-      stage_pair_constants(b, q, pc);
-      b.lv[q] = pc.lever;
+      gather_pair(b, q, k, i, j, table[material[i] * nm + material[j]], radius, inv_mass, v, w, shear, damping);
     }
     batch_law(b, m, dt);
     for (int q = 0; q < m; ++q) {
@@ -143,23 +173,9 @@ std::array<double, 4> pair_forces(const PairKernelArgs& a, long begin, long end)
                            Vec3(b.tjx[q], b.tjy[q], b.tjz[q])};
       double loss_fric = b.efr[q];
       if (rolling) {
-        // Rolling resistance (hertz_mindlin.hpp), rare enough to stay scalar.
         const PairConstants& pc = table[material[i] * nm + material[j]];
         const double fn = b.fnv[q];
-        if (pc.rolling > 0.0 && fn > 0.0) {
-          const double wi2 = w[i].squaredNorm();
-          if (wi2 > 0.0) {
-            const double wn = std::sqrt(wi2);
-            l.torque_i -= (pc.rolling * fn * b.lia[q] / wn) * w[i];
-            loss_fric += pc.rolling * fn * b.lia[q] * wn * dt;
-          }
-          const double wj2 = w[j].squaredNorm();
-          if (wj2 > 0.0) {
-            const double wn = std::sqrt(wj2);
-            l.torque_j -= (pc.rolling * fn * b.ljb[q] / wn) * w[j];
-            loss_fric += pc.rolling * fn * b.ljb[q] * wn * dt;
-          }
-        }
+        if (pc.rolling > 0.0 && fn > 0.0) rolling_resistance(pc.rolling, fn, b.lia[q], b.ljb[q], w[i], w[j], dt, l, loss_fric);
       }
       fo[i] += l.force;
       to[i] += l.torque_i;
