@@ -1,4 +1,5 @@
 #include "engine/bond_time_step.hpp"
+#include "engine/geometry/random.hpp"
 
 #include <Eigen/Eigenvalues>
 
@@ -101,13 +102,10 @@ std::pair<double, int> largest_eigenvalue(const std::vector<BondSpring>& springs
     for (std::size_t k = 0; k < n; ++k) av[k] = scale[k] * kq[k];
   };
   // seeded start vector (splitmix64), zero on the DOFs that take no part
-  std::uint64_t state = 0x9E3779B97F4A7C15ull;
+  std::uint64_t state = kSplitMix64Gamma;
   for (std::size_t k = 0; k < n; ++k) {
-    state += 0x9E3779B97F4A7C15ull;
-    std::uint64_t z = state;
-    z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
-    z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
-    z ^= z >> 31;
+    state += kSplitMix64Gamma;
+    const std::uint64_t z = splitmix64_mix(state);
     q[k] = scale[k] > 0.0 ? static_cast<double>(z >> 11) * 0x1.0p-53 - 0.5 : 0.0;
   }
   const double q_norm = std::sqrt(dot(q, q));

@@ -9,18 +9,14 @@
 #include "calibration/labdata/hiramatsu_oka.hpp"
 #include "calibration/util/number_text.hpp"
 #include "calibration/util/random_stream.hpp"
+#include "engine/geometry/random.hpp"
 
 namespace bpmcal::calib {
 
 namespace {
 
-// SplitMix64 (Steele, Lea & Flood 2014): decorrelated seeds for the per-rock streams.
-std::uint64_t splitmix(std::uint64_t x) {
-  x += 0x9E3779B97F4A7C15ull;
-  x = (x ^ (x >> 30)) * 0xBF58476D1CE4E5B9ull;
-  x = (x ^ (x >> 27)) * 0x94D049BB133111EBull;
-  return x ^ (x >> 31);
-}
+// Decorrelated seeds for the per-rock streams (engine/geometry/random.hpp).
+std::uint64_t splitmix(std::uint64_t x) { return engine::splitmix64(x); }
 
 std::uint64_t stream_seed(std::uint64_t seed, int rock, int stream) {
   return splitmix(splitmix(seed) ^ splitmix(static_cast<std::uint64_t>(rock) * 4 + static_cast<std::uint64_t>(stream)));

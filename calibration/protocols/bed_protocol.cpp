@@ -10,6 +10,7 @@
 #include "engine/bond_damping.hpp"
 #include "engine/bond_model.hpp"
 #include "engine/spatial_order.hpp"
+#include "engine/geometry/random.hpp"
 
 namespace bpmcal::calib {
 
@@ -17,12 +18,10 @@ using engine::Vec3;
 
 namespace {
 
-// SplitMix64 (Steele, Lea & Flood 2014): independent seeds for the test's random streams.
+// Independent seeds for the test's random streams: SplitMix64's finaliser over the stream's
+// counter (engine/geometry/random.hpp).
 std::uint64_t mix(std::uint64_t seed, std::uint64_t stream) {
-  std::uint64_t z = seed + 0x9E3779B97F4A7C15ull * (stream + 1);
-  z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
-  z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
-  return z ^ (z >> 31);
+  return engine::splitmix64_mix(seed + engine::kSplitMix64Gamma * (stream + 1));
 }
 
 double equivalent_diameter(const std::vector<double>& r) {

@@ -20,18 +20,14 @@
 #include "calibration/util/number_text.hpp"
 #include "calibration/protocols/paraview_output.hpp"
 #include "engine/bond_strength_distribution.hpp"
+#include "engine/geometry/random.hpp"
 
 namespace bpmcal::calib {
 
 namespace {
 
-// SplitMix64 (Steele, Lea & Flood 2014): decorrelates the per-test seeds (seed, k).
-std::uint64_t splitmix64(std::uint64_t x) {
-  x += 0x9E3779B97F4A7C15ull;
-  x = (x ^ (x >> 30)) * 0xBF58476D1CE4E5B9ull;
-  x = (x ^ (x >> 27)) * 0x94D049BB133111EBull;
-  return x ^ (x >> 31);
-}
+// Decorrelates the per-test seeds (seed, k): SplitMix64 (engine/geometry/random.hpp).
+using engine::splitmix64;
 
 std::string distribution_text(const engine::StrengthDistribution& d) {
   using K = engine::StrengthDistribution::Kind;

@@ -8,6 +8,17 @@
 
 namespace bpmcal::engine {
 
+// SplitMix64 (Steele, Lea & Flood 2014): the finaliser that turns counters into decorrelated
+// 64-bit seeds, so that independent streams (per test, per rock, per purpose) can be derived
+// from one seed. splitmix64 advances by the golden-ratio increment first, as the generator does.
+constexpr std::uint64_t splitmix64_mix(std::uint64_t z) {
+  z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
+  z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
+  return z ^ (z >> 31);
+}
+constexpr std::uint64_t kSplitMix64Gamma = 0x9E3779B97F4A7C15ull;
+constexpr std::uint64_t splitmix64(std::uint64_t x) { return splitmix64_mix(x + kSplitMix64Gamma); }
+
 class Rng {
 public:
   explicit Rng(std::uint64_t seed) : engine_(seed) {}
