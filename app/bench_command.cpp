@@ -1,4 +1,4 @@
-// `bpmcal bench settle`: the settling benchmark of issue 2 (data/bench/README.md). A bed of
+// `bpmcal bench settle`: the settling benchmark (data/bench/README.md, docs/performance.md). A bed of
 // spheres read from a plain `x y z r` file settles under gravity in a cylinder 0.12 m across
 // with a floor; rock of thesis Table 6 with restitution 0.5, friction 0.5, no rolling friction,
 // dt = 1e-6 s. Prints particle-steps per second per core (median of --repeat runs) and where

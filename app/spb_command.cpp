@@ -404,8 +404,8 @@ void run_bench_spb(const BenchSpbOptions& b) {
     const calib::SpbOptions o = bench_options(b, 0.05);
     bench_single("b (40 mm ball, 36/24 MPa, 0.05 m/s to 10 %)", calib::read_cluster_template(b.ball), ball_material(b),
                  o, {}, b.repeat);
-    std::printf("case b reference: Yade 2023.02a 9.9e5 particle-steps/s on one core at this step, 2026-12-18 "
-                "(tests/bench/peers/run_yade_spb_ball.sh; README performance section)\n");
+    std::printf("case b reference: Yade 2023.02a 9.9e5 particle-steps/s on one core at this step "
+                "(tests/bench/peers/run_yade_spb_ball.sh; docs/performance.md)\n");
   }
   if (b.quasi_static || b.time_step_check) {
     // The quasi-static check: halving the plate speed must change the mean critical force of a
