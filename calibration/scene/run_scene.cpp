@@ -3,11 +3,13 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <sstream>
 #include <stdexcept>
 
 #include "calibration/util/input_error.hpp"
 #include "calibration/util/atomic_file.hpp"
+#include "calibration/util/json.hpp"
 #include "calibration/scene/scene.hpp"
 #include "engine/snapshot_writer.hpp"
 
@@ -15,38 +17,92 @@ namespace bpmcal::calib {
 
 namespace {
 
-std::string json_string(const std::string& s) {
-  std::string o = "\"";
-  for (const char c : s) {
-    switch (c) {
-      case '"': o += "\\\""; break;
-      case '\\': o += "\\\\"; break;
-      case '\n': o += "\\n"; break;
-      case '\t': o += "\\t"; break;
-      default:
-        if (static_cast<unsigned char>(c) < 0x20) {
-          char b[8];
-          std::snprintf(b, sizeof b, "\\u%04x", c);
-          o += b;
-        } else {
-          o += c;
-        }
-    }
-  }
-  return o + "\"";
-}
-
-std::string num(double v) {
+// Numbers of summary.json at the 10 significant digits it has always carried; non-finite as
+// null (nlohmann prints the parsed double in its shortest form).
+std::string num_text(double v) {
   if (!std::isfinite(v)) return "null";
   char b[32];
   std::snprintf(b, sizeof b, "%.10g", v);
   return b;
 }
 
-std::string vec(const engine::Vec3& v) {
-  std::string s = "[";
-  s.append(num(v.x())).append(", ").append(num(v.y())).append(", ").append(num(v.z())).append("]");
-  return s;
+nlohmann::ordered_json num(double v) {
+  if (!std::isfinite(v)) return nullptr;
+  return std::strtod(num_text(v).c_str(), nullptr);
+}
+
+nlohmann::ordered_json vec(const engine::Vec3& v) { return nlohmann::ordered_json::array({num(v.x()), num(v.y()), num(v.z())}); }
+
+// summary.json: the effective configuration echoed, the final state, the profile.
+nlohmann::ordered_json summary_json(const SimOptions& o, const Scene& sc, const engine::World& w, const engine::BondModel* bonds,
+                                    const SimResult& res, int snapshots) {
+  using Json = nlohmann::ordered_json;
+  Json j{{"bpmcal_version", BPMCAL_VERSION},
+         {"scene", o.scene.string()},
+         {"status", "completed"},
+         {"stop_reason", res.stop_reason},
+         {"spheres", w.spheres.size()},
+         {"time_step_s", num(w.dt)},
+         {"critical_time_step_s", num(w.critical_time_step())},
+         {"rayleigh_time_step_s", num(w.rayleigh_time_step())},
+         {"steps", w.step_count},
+         {"simulated_time_s", num(w.time)},
+         {"wall_clock_s", num(res.wall_seconds)},
+         {"threads", w.params.threads},
+         {"gravity_m_per_s2", vec(w.params.gravity)},
+         {"skin_m", num(w.skin)},
+         {"neighbour_builds", w.neighbour_builds},
+         {"max_speed_m_per_s", num(w.params.max_speed)},
+         {"max_angular_speed_rad_per_s", num(w.params.max_angular_speed)}};
+  Json materials = Json::array();
+  for (std::size_t k = 0; k < w.materials.size(); ++k) {
+    const engine::Material& m = w.materials.material(static_cast<std::uint32_t>(k));
+    materials.push_back({{"name", m.name}, {"density_kg_per_m3", num(m.density)}, {"shear_modulus_Pa", num(m.shear_modulus)},
+                         {"poisson", num(m.poisson)}});
+  }
+  j["materials"] = materials;
+  Json interactions = Json::array();
+  for (std::uint32_t a = 0; a < w.materials.size(); ++a)
+    for (std::uint32_t b = a; b < w.materials.size(); ++b) {
+      const engine::Interaction& in = w.materials.interaction(a, b);
+      interactions.push_back(
+          {{"materials", Json::array({w.materials.material(a).name, w.materials.material(b).name})},
+           {"friction", num(in.friction)},
+           {"restitution", num(in.restitution)},
+           {"rolling_friction", num(in.rolling_friction)},
+           {"no_tension", in.no_tension},
+           {"clamped_damping", in.clamped_damping == engine::ClampedDamping::restitution ? "restitution" : "eq7"},
+           {"lever_arm", in.lever_arm == engine::LeverArm::radius ? "radius" : "contact_point"}});
+    }
+  j["interactions"] = interactions;
+  const engine::Energies& e = w.energy;
+  j["final_energy_J"] = {{"kinetic", num(e.kinetic)},         {"rotational", num(e.rotational)},
+                         {"gravity_potential", num(e.gravity_potential)}, {"elastic", num(e.elastic)},
+                         {"damping_loss", num(e.damping_loss)}, {"friction_loss", num(e.friction_loss)},
+                         {"wall_work", num(e.wall_work)},       {"total", num(e.total())}};
+  j["contacts"] = w.contact_count;
+  if (bonds) {
+    std::size_t tension = 0;
+    for (const auto& br : bonds->bonds.breaks) tension += br.mode == engine::BreakMode::tension ? 1 : 0;
+    j["rocks"] = {{"material", sc.rock_material},
+                  {"bonds_formed", bonds->bonds.size()},
+                  {"bonds_broken", bonds->bonds.broken_count()},
+                  {"broken_in_tension", tension},
+                  {"broken_in_shear", bonds->bonds.breaks.size() - tension}};
+  }
+  Json walls = Json::array();
+  for (const engine::Wall& wl : w.walls)
+    walls.push_back({{"name", wl.name},
+                     {"force_N", vec(wl.force)},
+                     {"torque_N_m", vec(wl.torque)},
+                     {"displacement_m", vec(wl.displacement)},
+                     {"work_J", num(wl.work)}});
+  j["walls"] = walls;
+  Json stages = Json::object();
+  for (const auto& st : w.stages) stages[st.name] = num(st.seconds);
+  j["stage_seconds"] = stages;
+  j["snapshots"] = snapshots;
+  return j;
 }
 
 std::string series_header(const engine::World& w, const engine::BondModel* bonds) {
@@ -119,7 +175,7 @@ SimResult run_scene(const SimOptions& o) {
     if (sc.stop.kinetic_below >= 0.0 && w.time >= sc.stop.min_time &&
         w.energy.kinetic + w.energy.rotational < sc.stop.kinetic_below) {
       stop = true;
-      res.stop_reason = std::string("kinetic energy below ").append(num(sc.stop.kinetic_below)).append(" J");
+      res.stop_reason = std::string("kinetic energy below ").append(num_text(sc.stop.kinetic_below)).append(" J");
     }
     if (w.step_count % series_every == 0 || last || stop) series_row(series, w, bonds);
     if ((snap_every > 0 && w.step_count % snap_every == 0) || last || stop) snaps.write(w.spheres, w.time);
@@ -142,66 +198,8 @@ SimResult run_scene(const SimOptions& o) {
   res.steps = w.step_count;
   res.time = w.time;
 
-  // summary.json: the effective configuration echoed, the final state, the profile.
-  std::ostringstream j;
-  j << "{\n  \"bpmcal_version\": " << json_string(BPMCAL_VERSION) << ",\n"
-    << "  \"scene\": " << json_string(o.scene.string()) << ",\n"
-    << "  \"status\": \"completed\",\n  \"stop_reason\": " << json_string(res.stop_reason) << ",\n"
-    << "  \"spheres\": " << w.spheres.size() << ",\n"
-    << "  \"time_step_s\": " << num(w.dt) << ",\n  \"critical_time_step_s\": " << num(w.critical_time_step()) << ",\n"
-    << "  \"rayleigh_time_step_s\": " << num(w.rayleigh_time_step()) << ",\n"
-    << "  \"steps\": " << w.step_count << ",\n  \"simulated_time_s\": " << num(w.time) << ",\n"
-    << "  \"wall_clock_s\": " << num(res.wall_seconds) << ",\n  \"threads\": " << w.params.threads << ",\n"
-    << "  \"gravity_m_per_s2\": " << vec(w.params.gravity) << ",\n"
-    << "  \"skin_m\": " << num(w.skin) << ",\n  \"neighbour_builds\": " << w.neighbour_builds << ",\n"
-    << "  \"max_speed_m_per_s\": " << num(w.params.max_speed) << ",\n"
-    << "  \"max_angular_speed_rad_per_s\": " << num(w.params.max_angular_speed) << ",\n"
-    << "  \"materials\": [";
-  for (std::size_t k = 0; k < w.materials.size(); ++k) {
-    const engine::Material& m = w.materials.material(static_cast<std::uint32_t>(k));
-    j << (k ? ", " : "") << "{\"name\": " << json_string(m.name) << ", \"density_kg_per_m3\": " << num(m.density)
-      << ", \"shear_modulus_Pa\": " << num(m.shear_modulus) << ", \"poisson\": " << num(m.poisson) << "}";
-  }
-  j << "],\n  \"interactions\": [";
-  bool first = true;
-  for (std::uint32_t a = 0; a < w.materials.size(); ++a)
-    for (std::uint32_t b = a; b < w.materials.size(); ++b) {
-      const engine::Interaction& in = w.materials.interaction(a, b);
-      j << (first ? "" : ", ") << "{\"materials\": [" << json_string(w.materials.material(a).name) << ", "
-        << json_string(w.materials.material(b).name) << "], \"friction\": " << num(in.friction)
-        << ", \"restitution\": " << num(in.restitution) << ", \"rolling_friction\": " << num(in.rolling_friction)
-        << ", \"no_tension\": " << (in.no_tension ? "true" : "false") << ", \"clamped_damping\": \""
-        << (in.clamped_damping == engine::ClampedDamping::restitution ? "restitution" : "eq7")
-        << "\", \"lever_arm\": \"" << (in.lever_arm == engine::LeverArm::radius ? "radius" : "contact_point") << "\"}";
-      first = false;
-    }
-  const engine::Energies& e = w.energy;
-  j << "],\n  \"final_energy_J\": {\"kinetic\": " << num(e.kinetic) << ", \"rotational\": " << num(e.rotational)
-    << ", \"gravity_potential\": " << num(e.gravity_potential) << ", \"elastic\": " << num(e.elastic)
-    << ", \"damping_loss\": " << num(e.damping_loss) << ", \"friction_loss\": " << num(e.friction_loss)
-    << ", \"wall_work\": " << num(e.wall_work) << ", \"total\": " << num(e.total()) << "},\n"
-    << "  \"contacts\": " << w.contact_count << ",\n";
-  if (bonds) {
-    std::size_t tension = 0;
-    for (const auto& b : bonds->bonds.breaks) tension += b.mode == engine::BreakMode::tension ? 1 : 0;
-    j << "  \"rocks\": {\"material\": " << json_string(sc.rock_material) << ", \"bonds_formed\": " << bonds->bonds.size()
-      << ", \"bonds_broken\": " << bonds->bonds.broken_count() << ", \"broken_in_tension\": " << tension
-      << ", \"broken_in_shear\": " << bonds->bonds.breaks.size() - tension << "},\n";
-  }
-  j << "  \"walls\": [";
-  for (std::size_t k = 0; k < w.walls.size(); ++k) {
-    const engine::Wall& wl = w.walls[k];
-    j << (k ? ", " : "") << "{\"name\": " << json_string(wl.name) << ", \"force_N\": " << vec(wl.force)
-      << ", \"torque_N_m\": " << vec(wl.torque) << ", \"displacement_m\": " << vec(wl.displacement)
-      << ", \"work_J\": " << num(wl.work) << "}";
-  }
-  j << "],\n  \"stage_seconds\": {";
-  for (std::size_t k = 0; k < w.stages.size(); ++k)
-    j << (k ? ", " : "") << json_string(w.stages[k].name) << ": " << num(w.stages[k].seconds);
-  j << "},\n  \"snapshots\": " << snaps.count() << "\n}\n";
-
   io::write_file_atomic(dir.path() / "series.csv", series);
-  io::write_file_atomic(dir.path() / "summary.json", j.str());
+  io::write_file_atomic(dir.path() / "summary.json", json_text(summary_json(o, sc, w, bonds, res, snaps.count())));
   io::write_file_atomic(dir.path() / "scene.toml", sc.source_text);
   dir.commit();
   return res;
