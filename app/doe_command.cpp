@@ -42,7 +42,8 @@ void setup_doe(CLI::App& app) {
   design->add_option("--seed", d->seed, "seed of the run-order randomisation and the LHS")->capture_default_str();
   design->add_flag("--no-randomize", *no_rand, "keep the run order = standard order");
   design->add_option("--lhs-iterations", d->lhs_iterations, "lhs: swap attempts (default 200 n k)");
-  design->add_option("-o,--output", d->output, "design CSV to write")->required();
+  design->add_option("-o,--output", d->output, "design CSV to write (an existing file is refused without --force)")->required();
+  design->add_flag("--force", d->force, "replace existing -o / --json files");
   design->add_option("--json", d->json, "also write a design summary JSON here");
   design->callback([d, res, no_rand, design]() {
     d->resolution = res->empty() ? 0 : parse_resolution(*res);

@@ -14,7 +14,8 @@ void setup(CLI::App& app) {
   auto opts = std::make_shared<calib::SimOptions>();
   auto* sim = app.add_subcommand("sim", "run a DEM scene file and write series, summary and snapshots");
   sim->add_option("scene", opts->scene, "scene file (TOML)")->required();
-  sim->add_option("--out", opts->out, "output folder (appears only when the run completed)")->required();
+  sim->add_option("--out", opts->out, "output folder (appears only when the run completed; an existing one is refused without --force)")->required();
+  sim->add_flag("--force", opts->force, "replace an existing output folder (only once the new one is complete)");
   sim->add_flag("--quiet", opts->quiet, "no progress line");
   sim->add_option("--threads", opts->threads, "OpenMP threads (overrides simulation.threads)");
   sim->callback([opts] {

@@ -2,8 +2,10 @@
 
 #include <algorithm>
 #include <cmath>
+#include <filesystem>
 #include <functional>
 #include <sstream>
+#include <utility>
 
 #include "calibration/design_io/design_csv.hpp"
 #include "calibration/design_io/factor_file.hpp"
@@ -51,6 +53,12 @@ doe::Word parse_foldover(const std::string& s, const std::vector<doe::Factor>& f
 
 int run_doe_design(const DoeDesignOptions& o, std::ostream& out) {
   if (o.output.empty()) throw InputError("", 0, "-o", "an output file for the design CSV is required");
+  // Refused before any work so that an existing file is never lost without --force.
+  for (const auto& [key, file] : {std::pair<const char*, const std::string*>{"-o", &o.output}, {"--json", &o.json}})
+    if (!file->empty() && std::filesystem::exists(*file)) {
+      if (std::filesystem::is_directory(*file)) throw InputError(*file, 0, key, "is a folder, not a file");
+      if (!o.force) throw InputError(*file, 0, key, "exists already (pass --force to replace it)");
+    }
   const auto factors = read_factor_file(o.factors_file);
   const int k = static_cast<int>(factors.size());
   const bool two_level_type = o.type == "full" || o.type == "fractional";

@@ -25,6 +25,7 @@ struct DoeDesignOptions {
   int lhs_iterations = -1;
   std::string output;                // design CSV (required)
   std::string json;                  // optional design summary JSON
+  bool force = false;                // replace an existing output / json file
   std::string command_line;          // echoed into the CSV
 };
 

@@ -14,6 +14,7 @@
 namespace bpmcal::calib {
 
 namespace {
+namespace fs = std::filesystem;
 
 std::string json_string(const std::string& s) {
   std::string o = "\"";
@@ -87,14 +88,24 @@ std::uint64_t steps_for(double interval, double dt, std::uint64_t fallback) {
   return std::max<std::uint64_t>(1, static_cast<std::uint64_t>(std::llround(interval / dt)));
 }
 
+// Checked before the scene is read, so that a refused output costs no simulation time.
+void check_output(const SimOptions& o) {
+  if (o.out.empty()) throw InputError("", 0, "--out", "an output folder is required");
+  if (!fs::exists(o.out)) return;
+  if (!fs::is_directory(o.out))
+    throw InputError(o.out.string(), 0, "--out", "exists and is not a folder (it is never replaced)");
+  if (!o.force) throw InputError(o.out.string(), 0, "--out", "exists already (pass --force to replace it)");
+}
+
 }  // namespace
 
 SimResult run_scene(const SimOptions& o) {
+  check_output(o);
   Scene sc = load_scene(o.scene);
   engine::World& w = sc.world;
   if (o.threads > 0) w.params.threads = o.threads;
 
-  io::StagingDir dir(o.out);
+  io::StagingDir dir(o.out, o.force);
   const std::uint64_t total_steps =
       static_cast<std::uint64_t>(std::ceil(sc.stop.duration / w.dt - 1e-9));
   const std::uint64_t series_every = steps_for(sc.output.series_interval, w.dt, std::max<std::uint64_t>(1, total_steps / 1000));

@@ -6,7 +6,8 @@
 //   DIR/snapshots.h5 + DIR/snapshots.xmf   particle snapshots for ParaView
 //   DIR/scene.toml     the scene as read
 // The folder appears only when the run completed (io::StagingDir): a bad scene or a blow-up
-// leaves nothing behind.
+// leaves nothing behind. An existing output is refused unless `force`; with `force` an existing
+// folder is replaced only once the new one is complete, and an existing file is never replaced.
 #include <filesystem>
 #include <string>
 
@@ -16,6 +17,7 @@ struct SimOptions {
   std::filesystem::path scene;
   std::filesystem::path out;
   bool quiet = false;      // no progress line
+  bool force = false;      // replace an existing output folder
   bool progress = false;   // progress line on stderr (the CLI sets it when stderr is a terminal)
   int threads = 0;         // > 0 overrides simulation.threads
 };
