@@ -12,6 +12,7 @@
 #include <thread>
 #include <vector>
 
+#include "app/checked_option.hpp"
 #include "app/command_registry.hpp"
 #include "calibration/util/input_error.hpp"
 #include "calibration/labdata/dataset_folder.hpp"
@@ -44,6 +45,8 @@ double cpu_seconds() {
 // ---------------------------------------------------------------------------------------------
 // bpmcal spb
 
+// A numeric field's default (-1, 0) means "not given": add_checked_option never stores an
+// out-of-range value, so a sentinel cannot come from the command line.
 struct SpbCommandOptions {
   std::string params;                 // TOML parameter file
   std::string material;               // a library record instead of --params
@@ -123,12 +126,7 @@ calib::SpbConfig effective_config(const SpbCommandOptions& c) {
   auto& o = cfg.options;
   if (c.speed > 0) o.press.speed = c.speed;
   if (c.staircase) o.press.staircase = true;
-  if (c.compression_percent >= 0) {
-    if (!(c.compression_percent > 0.0 && c.compression_percent < 100.0))
-      throw InputError("", 0, "--compression",
-                       "expected a compression limit between 0 and 100 %, found " + std::to_string(c.compression_percent));
-    o.press.compression_limit = 0.01 * c.compression_percent;
-  }
+  if (c.compression_percent >= 0) o.press.compression_limit = 0.01 * c.compression_percent;
   if (c.gravity) o.gravity = true;
   if (c.mass_scale > 0) o.mass_scale = c.mass_scale;
   if (c.tests >= 0) cfg.plan.tests = c.tests;
@@ -441,26 +439,33 @@ void setup(CLI::App& app) {
   spb->add_option("--cluster", c->clusters, "cluster template, one sphere a line: x y z r (m); repeatable");
   spb->add_flag("--generated-rock", c->generated_rock, "add the generated 26 mm bimodal rock as a template");
   spb->add_option("--cylinder", c->cylinder, "BPM_coarse cylinder test (thesis 5.2.2): bed D,H (mm); orientation fixed");
-  spb->add_option("--cylinder-unit", c->cylinder_unit, "cylinder bed's nominal fraction radius (mm, default 2)");
+  add_checked_option(spb, "--cylinder-unit", c->cylinder_unit, positive("radius (mm)"), "cylinder bed's nominal fraction radius (mm, default 2)");
   spb->add_flag("--diametral", c->diametral, "load the cylinder on its side instead of its ends");
-  spb->add_option("--tests", c->tests, "number of virtual tests (default 32)");
-  spb->add_option("--seed", c->seed, "batch seed: orientations, sizes, bond strengths (default 1)");
-  spb->add_option("--speed", c->speed, "top plate speed (m/s)");
+  add_checked_option(spb, "--tests", c->tests, at_least(1, "a whole number of tests >= 1"), "number of virtual tests (default 32)");
+  add_checked_option(spb, "--seed", c->seed, at_least(0, "a whole number >= 0"), "batch seed: orientations, sizes, bond strengths (default 1)");
+  add_checked_option(spb, "--speed", c->speed, positive("plate speed (m/s)"), "top plate speed (m/s)");
   spb->add_flag("--staircase", c->staircase, "lab-like staircase (manual pump) plate programme");
-  spb->add_option("--compression", c->compression_percent, "compression limit (% of the height, default 10)");
+  add_checked_option(spb, "--compression", c->compression_percent,
+                     open_interval(0.0, 100.0, "a compression limit between 0 and 100 % (exclusive)"),
+                     "compression limit (% of the height, default 10)");
   spb->add_option("--heights", c->heights, "rock heights to draw from (mm), comma-separated");
   spb->add_option("--heights-from", c->heights_from, "draw rock heights from a lab data set folder");
-  spb->add_option("--kn", c->kn, "bond normal stiffness (N/m3)");
-  spb->add_option("--ks", c->ks, "bond shear stiffness (N/m3)");
-  spb->add_option("--sigma-c", c->sigma_c, "bond normal strength, constant (Pa)");
-  spb->add_option("--tau-c", c->tau_c, "bond shear strength, constant (Pa)");
-  spb->add_option("--bond-radius-multiplier", c->radius_multiplier, "bond radius / smaller sphere radius (-)");
-  spb->add_option("--bond-radius", c->radius, "absolute bond radius (m)");
-  spb->add_option("--contact-factor", c->contact_factor, "contact radius factor for bond formation (-)");
-  spb->add_option("--bond-damping", c->bond_damping, "bond damping ratio (-)");
+  add_checked_option(spb, "--kn", c->kn, positive("stiffness (N/m3)"), "bond normal stiffness (N/m3)");
+  add_checked_option(spb, "--ks", c->ks, positive("stiffness (N/m3)"), "bond shear stiffness (N/m3)");
+  add_checked_option(spb, "--sigma-c", c->sigma_c, positive("strength (Pa)"), "bond normal strength, constant (Pa)");
+  add_checked_option(spb, "--tau-c", c->tau_c, positive("strength (Pa)"), "bond shear strength, constant (Pa)");
+  add_checked_option(spb, "--bond-radius-multiplier", c->radius_multiplier, positive("ratio (-)"),
+                     "bond radius / smaller sphere radius (-)");
+  add_checked_option(spb, "--bond-radius", c->radius, positive("radius (m)"), "absolute bond radius (m)");
+  add_checked_option(spb, "--contact-factor", c->contact_factor, positive("factor (-)"),
+                     "contact radius factor for bond formation (-)");
+  add_checked_option(spb, "--bond-damping", c->bond_damping, at_least(0.0, "a finite damping ratio >= 0"),
+                     "bond damping ratio (-)");
   spb->add_flag("--gravity", c->gravity, "gravity on (default off)");
-  spb->add_option("--mass-scale", c->mass_scale, "density multiplier (>= 1, reported in the outputs)");
-  spb->add_option("--threads", c->threads, "tests in parallel (default: all cores)");
+  add_checked_option(spb, "--mass-scale", c->mass_scale, at_least(1.0, "a finite density multiplier >= 1"),
+                     "density multiplier (>= 1, reported in the outputs)");
+  add_checked_option(spb, "--threads", c->threads, at_least(1, "a whole number of threads >= 1"),
+                     "tests in parallel (default: all cores)");
   spb->add_option("--out", c->out, "output folder (appears only when complete)");
   spb->add_flag("--force", c->force, "replace an existing output folder");
   spb->add_flag("--vtk", c->vtk, "also write ParaView files of the final states (virtual/<id>_*.vtk)");

@@ -4,12 +4,15 @@
 
 #include "tests/cli_run.hpp"
 
+#include <algorithm>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
 #include <string>
 #include <unistd.h>
+#include <utility>
+#include <vector>
 
 #include "calibration/protocols/cluster_source.hpp"
 
@@ -126,6 +129,56 @@ TEST_CASE("bpmcal spb: bad input gives one line and a non-zero exit and no outpu
   CHECK(r.status != 0);
   CHECK_THAT(r.output, Catch::Contains("q.toml:2: bond.tau_c"));
   CHECK_FALSE(fs::exists(out));
+}
+
+TEST_CASE("bpmcal spb: a numeric option out of its range stops the command (exit 2, names the option)") {
+  const fs::path d = scratch("range");
+  const std::string ball = ball_file(d);
+  const fs::path out = d / "out";
+  fs::create_directories(out);
+  write(out / "keep.txt", "kept\n");
+  // Each value used to fall through "use it only when > 0" and run with the default.
+  const std::vector<std::pair<std::string, std::string>> cases = {
+      {"--tests -4", "--tests: expected a whole number of tests >= 1, found -4"},
+      {"--tests 0", "--tests: expected a whole number of tests >= 1, found 0"},
+      {"--tests 2.5", "--tests: expected a whole number of tests >= 1, found 2.5"},
+      {"--seed -1", "--seed: expected a whole number >= 0, found -1"},
+      {"--threads 0", "--threads: expected a whole number of threads >= 1, found 0"},
+      {"--kn -1e12", "--kn: expected a positive finite stiffness (N/m3), found -1e12"},
+      {"--kn 0", "--kn: expected a positive finite stiffness (N/m3), found 0"},
+      {"--ks inf", "--ks: expected a positive finite stiffness (N/m3), found inf"},
+      {"--kn 1e400", "--kn: expected a positive finite stiffness (N/m3), found 1e400"},
+      {"--kn 12x", "--kn: expected a positive finite stiffness (N/m3), found 12x"},
+      {"--sigma-c nan", "--sigma-c: expected a positive finite strength (Pa), found nan"},
+      {"--tau-c -5e6", "--tau-c: expected a positive finite strength (Pa), found -5e6"},
+      {"--speed -0.25", "--speed: expected a positive finite plate speed (m/s), found -0.25"},
+      {"--speed 0", "--speed: expected a positive finite plate speed (m/s), found 0"},
+      {"--speed nan", "--speed: expected a positive finite plate speed (m/s), found nan"},
+      {"--compression -5", "--compression: expected a compression limit between 0 and 100 % (exclusive), found -5"},
+      {"--compression 100", "--compression: expected a compression limit between 0 and 100 % (exclusive), found 100"},
+      {"--bond-radius-multiplier -1", "--bond-radius-multiplier: expected a positive finite ratio (-), found -1"},
+      {"--bond-radius 0", "--bond-radius: expected a positive finite radius (m), found 0"},
+      {"--contact-factor 0", "--contact-factor: expected a positive finite factor (-), found 0"},
+      {"--bond-damping -1", "--bond-damping: expected a finite damping ratio >= 0, found -1"},
+      {"--mass-scale nan", "--mass-scale: expected a finite density multiplier >= 1, found nan"},
+      {"--mass-scale 0", "--mass-scale: expected a finite density multiplier >= 1, found 0"},
+      {"--cylinder-unit -2", "--cylinder-unit: expected a positive finite radius (mm), found -2"},
+  };
+  for (const auto& [option, message] : cases) {
+    const Run r = run_cli("spb --cluster " + ball + " " + option + " --force --out " + out.string());
+    INFO(option << "\n" << r.output);
+    CHECK(r.status == 2);
+    CHECK(lines(r.output) == 1);
+    CHECK_THAT(r.output, Catch::Contains("bpmcal: error: " + message));
+  }
+  // Refused before any simulation: the folder given as --out (with --force) is as it was.
+  std::vector<std::string> names;
+  for (const auto& e : fs::directory_iterator(out)) names.push_back(e.path().filename().string());
+  CHECK(names == std::vector<std::string>{"keep.txt"});
+  std::vector<std::string> beside;
+  for (const auto& e : fs::directory_iterator(d)) beside.push_back(e.path().filename().string());
+  std::sort(beside.begin(), beside.end());
+  CHECK(beside == std::vector<std::string>{"ball.xyzr", "out"});
 }
 
 // Unbreakable bonds make the rock an elastic body: squeezed to 10 % slowly, the force is the
