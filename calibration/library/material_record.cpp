@@ -342,7 +342,10 @@ CalibratedMaterial parse_v0(const toml::table& root, const In& in) {
       m.material.formation.radius_absolute = 1e-3 * v;
     }
     in.number(*p, "contact_radius_factor", w, m.material.formation.contact_factor);
+    // Checked here, with its line: a density <= 0 would otherwise surface as an unstable run.
     in.number(*p, "density_kg_per_m3", w, m.material.rock.density);
+    if (!(m.material.rock.density > 0.0) || !std::isfinite(m.material.rock.density))
+      in.fail(p->get("density_kg_per_m3"), w + "density_kg_per_m3", "expected a positive density (kg/m3)");
     in.number(*p, "plate_speed_m_per_s", w, m.options.press.speed);
   }
   if (const toml::array* a = in.array(root, "cluster", "")) {

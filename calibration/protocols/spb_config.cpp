@@ -63,22 +63,38 @@ struct Reader : io::TomlReader {
       fail(n, k, "expected a number (Pa) or a distribution table");
     }
   }
+  // Reads `key` like number() and refuses a value outside [low, high] (ends open where asked)
+  // here, where the line is known: out of range, the contact law gives a negative or infinite
+  // stiffness and every test later fails as "unstable", naming neither the file nor the key.
+  void ranged(const toml::table& t, const char* key, const std::string& where, double& out, double low, bool low_open,
+              double high, bool high_open, const char* expected) const {
+    if (!number(t, key, where, out)) return;
+    const bool above = low_open ? out > low : out >= low;
+    const bool below = high_open ? out < high : out <= high;
+    if (!above || !below) {
+      std::ostringstream found;
+      found << out;
+      fail(t.get(key), where + key, std::string("expected ") + expected + ", found " + found.str());
+    }
+  }
   void material(const toml::table& root, const char* key, engine::Material& m) const {
     if (const toml::table* t = table(root, key)) {
       const std::string w = std::string(key) + ".";
+      constexpr double inf = HUGE_VAL;
       keys(*t, w, {"density", "shear_modulus", "poisson"});
-      number(*t, "density", w, m.density);
-      number(*t, "shear_modulus", w, m.shear_modulus);
-      number(*t, "poisson", w, m.poisson);
+      ranged(*t, "density", w, m.density, 0.0, true, inf, true, "a positive density (kg/m3)");
+      ranged(*t, "shear_modulus", w, m.shear_modulus, 0.0, true, inf, true, "a positive shear modulus (Pa)");
+      ranged(*t, "poisson", w, m.poisson, -1.0, true, 0.5, true, "-1 < poisson < 0.5");
     }
   }
   void interaction(const toml::table& root, const char* key, engine::Interaction& in) const {
     if (const toml::table* t = table(root, key)) {
       const std::string w = std::string(key) + ".";
       keys(*t, w, {"friction", "restitution", "rolling_friction", "no_tension", "clamped_damping", "lever_arm"});
-      number(*t, "friction", w, in.friction);
-      number(*t, "restitution", w, in.restitution);
-      number(*t, "rolling_friction", w, in.rolling_friction);
+      constexpr double inf = HUGE_VAL;
+      ranged(*t, "friction", w, in.friction, 0.0, false, inf, true, "a friction coefficient >= 0");
+      ranged(*t, "restitution", w, in.restitution, 0.0, false, 1.0, false, "0 <= restitution <= 1");
+      ranged(*t, "rolling_friction", w, in.rolling_friction, 0.0, false, inf, true, "a rolling friction coefficient >= 0");
       // The contact-law options (engine/material.hpp), absent from records written before them.
       boolean(*t, "no_tension", w, in.no_tension);
       std::string option;
@@ -92,6 +108,7 @@ struct Reader : io::TomlReader {
           fail(t->get("lever_arm"), w + "lever_arm", "expected \"contact_point\" or \"radius\"");
         in.lever_arm = option == "radius" ? engine::LeverArm::radius : engine::LeverArm::contact_point;
       }
+      if (std::string msg = engine::validate(in); !msg.empty()) fail(t, key, msg);
     }
   }
 };

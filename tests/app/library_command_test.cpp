@@ -1,6 +1,8 @@
 // `bpmcal library ...` and `bpmcal spb --material` through the executable: the commands work
 // on a scratch library, several processes adding at once lose nothing, and bad input gives one
 // line and exit status 2.
+#include <algorithm>
+
 #include "calibration/library/material_library.hpp"
 #include "tests/calibration/library/library_test_util.hpp"
 
@@ -22,6 +24,19 @@ int count(const std::string& s, const std::string& what) {
   int n = 0;
   for (auto at = s.find(what); at != std::string::npos; at = s.find(what, at + 1)) ++n;
   return n;
+}
+
+// `text` with the value of `key` in table [table] replaced; `line` gets that line's number.
+std::string with_value(std::string text, const std::string& table, const std::string& key, const std::string& value,
+                       long& line) {
+  const auto t = text.find("\n[" + table + "]");
+  REQUIRE(t != std::string::npos);
+  const auto k = text.find("\n" + key + " = ", t + 1);
+  REQUIRE(k != std::string::npos);
+  const auto from = k + 1 + key.size() + 3;
+  text.replace(from, text.find('\n', from) - from, value);
+  line = 1 + std::count(text.begin(), text.begin() + static_cast<long>(k) + 1, '\n');
+  return text;
 }
 
 }  // namespace
@@ -186,4 +201,48 @@ TEST_CASE("bpmcal spb --material: the record alone runs and the data set reads w
   REQUIRE(direct.status == 0);
   CHECK(slurp(out / "records" / "v0001.csv") == slurp(out2 / "records" / "v0001.csv"));
   CHECK(slurp(out / "records" / "v0002.csv") == slurp(out2 / "records" / "v0002.csv"));
+}
+
+// Out of range, these made every test fail later as "unstable ... reduce the time step", naming
+// neither the file nor the key; `sim` already refused the same values.
+TEST_CASE("bpmcal library add and spb --params refuse a material value out of its physical range") {
+  const fs::path d = scratch("range");
+  const std::string lib = " --library " + (d / "lib").string();
+  const std::string good = slurp(draft_file(d, make_material("ball")));
+  struct Case {
+    std::string table, key, value, expect;
+  };
+  const std::vector<Case> cases = {
+      {"rock", "poisson", "1.0", "expected -1 < poisson < 0.5, found 1"},
+      {"rock", "poisson", "-1.0", "expected -1 < poisson < 0.5, found -1"},
+      {"steel", "poisson", "0.5", "expected -1 < poisson < 0.5, found 0.5"},
+      {"rock", "density", "0.0", "expected a positive density (kg/m3), found 0"},
+      {"steel", "density", "-7800.0", "expected a positive density (kg/m3), found -7800"},
+      {"rock", "shear_modulus", "-1e9", "expected a positive shear modulus (Pa), found -1e+09"},
+      {"rock_rock", "friction", "-0.5", "expected a friction coefficient >= 0, found -0.5"},
+      {"rock_steel", "restitution", "1.5", "expected 0 <= restitution <= 1, found 1.5"},
+      {"rock_rock", "rolling_friction", "-0.001", "expected a rolling friction coefficient >= 0, found -0.001"},
+  };
+  for (const auto& c : cases) {
+    long line = 0;
+    const fs::path draft = d / "bad-draft.toml";
+    write(draft, with_value(good, c.table, c.key, c.value, line));
+    const std::string where = draft.string() + ":" + std::to_string(line) + ": " + c.table + "." + c.key + ": ";
+    Run r = run_cli("library add " + draft.string() + lib);
+    INFO(c.table << "." << c.key << " = " << c.value << "\n" << r.output);
+    CHECK(r.status == 2);
+    CHECK(lines(r.output) == 1);
+    CHECK_THAT(r.output, Catch::Contains(where + c.expect));
+    CHECK_FALSE(fs::exists(d / "lib" / "ball.toml"));
+
+    // The same table in a parameter file: refused with its own line, before any test runs.
+    const fs::path params = d / "p.toml";
+    write(params, "[" + c.table + "]\n" + c.key + " = " + c.value + "\n");
+    r = run_cli("spb --generated-rock --tests 1 --params " + params.string() + " --out " + (d / "o").string());
+    CHECK(r.status == 2);
+    CHECK(lines(r.output) == 1);
+    CHECK_THAT(r.output, Catch::Contains(params.string() + ":2: " + c.table + "." + c.key + ": " + c.expect));
+    CHECK_FALSE(fs::exists(d / "o"));
+  }
+  CHECK_FALSE(fs::exists(d / "lib" / "ball.toml"));
 }
