@@ -159,6 +159,15 @@ calib::SpbConfig effective_config(const SpbCommandOptions& c) {
     const Eigen::Quaterniond q = calib::cylinder_placement(cs, 1).rotation;
     for (auto& x : bed.x) x = q * x;
     if (c.diametral) bed.name += "-diametral";
+    // The cylinder runs at the D,H asked for: heights from --params or a material rescale the
+    // rock templates only (they used to shrink an 80 mm bed to the file's 26 mm silently).
+    bed.fixed_size = true;
+    if (cfg.plan.templates.empty() && (!c.heights.empty() || !c.heights_from.empty()))
+      throw InputError("", 0, !c.heights.empty() ? "--heights" : "--heights-from",
+                       "rescales rock templates only, and --cylinder D,H is the only template (its size is D,H)");
+    if (!cfg.plan.heights_m.empty() && !c.quiet)
+      std::fprintf(stderr, "note: --cylinder: the batch heights apply to the rock templates only; the cylinder runs at %s mm\n",
+                   c.cylinder.c_str());
     cfg.plan.templates.push_back(std::move(bed));
     cfg.plan.random_orientation = false;  // the cylinder is loaded as specified
   }

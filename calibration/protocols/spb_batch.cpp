@@ -156,7 +156,8 @@ std::vector<BatchTest> plan_tests(const BatchPlan& p) {
     else if (p.random_orientation)
       t.placement.rotation = uniform_rotation(u1, u2, u3);
     const double uh = engine::uniform01(rng);
-    if (!p.heights_m.empty()) {
+    // uh is drawn for every test, so that fixing one template's size changes no other draw.
+    if (!p.heights_m.empty() && !p.templates[t.template_index].fixed_size) {
       const auto idx = std::min(p.heights_m.size() - 1, static_cast<std::size_t>(uh * static_cast<double>(p.heights_m.size())));
       t.placement.height_m = p.heights_m[idx];
     }

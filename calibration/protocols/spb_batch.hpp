@@ -32,7 +32,8 @@ struct BatchPlan {
   std::vector<ClusterTemplate> templates;
   int tests = 32;
   std::uint64_t seed = 1;
-  std::vector<double> heights_m;      // sizes to draw from (m); empty: templates as they are
+  std::vector<double> heights_m;      // sizes to draw from (m); empty: templates as they are.
+                                      // A template with fixed_size keeps its size regardless.
   bool random_orientation = true;     // false: every rock in its template orientation
   // With random_orientation: true lays each rock as it comes to rest on a plate — its thinnest
   // direction (smallest principal axis of the sphere volumes) vertical, face up or down at

@@ -44,6 +44,9 @@ struct ClusterTemplate {
   std::string name;             // e.g. the file stem, written into the outputs
   std::vector<engine::Vec3> x;  // centres in the template frame (m)
   std::vector<double> r;        // radii (m)
+  // true: a batch's heights (BatchPlan::heights_m) do not rescale it; a specimen of a size
+  // given on purpose (the --cylinder D,H bed) runs at that size.
+  bool fixed_size = false;
   std::size_t size() const { return x.size(); }
 };
 

@@ -181,6 +181,53 @@ TEST_CASE("bpmcal spb: a numeric option out of its range stops the command (exit
   CHECK(beside == std::vector<std::string>{"ball.xyzr", "out"});
 }
 
+// Issue 30: table6.toml's heights_mm = [22, 26, 30] used to rescale the cylinder template too,
+// so --cylinder 80,80 ran a 26 mm bed and said nothing.
+TEST_CASE("bpmcal spb --cylinder D,H runs that cylinder whether or not a parameter file gives heights") {
+  const fs::path d = scratch("cylinder");
+  const std::string params = std::string(BPMCAL_SOURCE_DIR) + "/data/spb-examples/table6.toml";
+  const std::string base = "spb --cylinder 20,20 --cylinder-unit 1 --tests 2 --compression 1 --threads 1 ";
+  const Run plain = run_cli(base + "--quiet --out " + (d / "plain").string());
+  INFO(plain.output);
+  REQUIRE(plain.status == 0);
+  const Run with = run_cli(base + "--params " + params + " --out " + (d / "params").string());
+  INFO(with.output);
+  REQUIRE(with.status == 0);
+  CHECK_THAT(with.output, Catch::Contains("note: --cylinder: the batch heights apply to the rock templates only; "
+                                          "the cylinder runs at 20,20 mm"));
+  // mass_g, height_mm, gap0_mm of each record: the same bed (same spheres) at the same size.
+  auto sizes = [](const fs::path& index) {
+    std::ifstream in(index);
+    std::string line;
+    std::vector<std::string> rows;
+    std::getline(in, line);
+    while (std::getline(in, line)) {
+      std::stringstream ss(line);
+      std::string id, mass, height, gap;
+      std::getline(ss, id, ',');
+      std::getline(ss, mass, ',');
+      std::getline(ss, height, ',');
+      std::getline(ss, gap, ',');
+      rows.push_back(mass + "," + height + "," + gap);
+      CHECK(std::stod(height) == Approx(20.0).margin(0.1));
+    }
+    return rows;
+  };
+  const auto a = sizes(d / "plain" / "index.csv");
+  CHECK(a.size() == 2);
+  CHECK(a == sizes(d / "params" / "index.csv"));
+
+  // The cylinder alone with --heights: nothing for the heights to rescale, refused before any run.
+  const fs::path out = d / "refused";
+  const Run r = run_cli(base + "--heights 26 --out " + out.string());
+  INFO(r.output);
+  CHECK(r.status == 2);
+  CHECK(lines(r.output) == 1);
+  CHECK_THAT(r.output, Catch::Contains("bpmcal: error: --heights: rescales rock templates only, and --cylinder D,H is "
+                                       "the only template (its size is D,H)"));
+  CHECK_FALSE(fs::exists(out));
+}
+
 // Unbreakable bonds make the rock an elastic body: squeezed to 10 % slowly, the force is the
 // elastic one whatever the speed; at 40 m/s (a plate crossing 10 % of a 30 mm rock in 75 us,
 // about two elastic wave transits) inertia more than doubles it. The check must see both. (At
