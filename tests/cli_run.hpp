@@ -20,8 +20,9 @@ inline CliRun run_cli(const std::string& args) {
   FILE* p = popen(cmd.c_str(), "r");
   REQUIRE(p);
   std::string out;
+  // fread, not fgets: every byte comes back, so a test can see a NUL the command printed.
   char buf[4096];
-  while (std::fgets(buf, sizeof buf, p)) out += buf;
+  for (std::size_t n; (n = std::fread(buf, 1, sizeof buf, p)) > 0;) out.append(buf, n);
   const int rc = pclose(p);
   return {WIFEXITED(rc) ? WEXITSTATUS(rc) : -1, out};
 }

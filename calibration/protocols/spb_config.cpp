@@ -9,6 +9,7 @@
 #include <toml++/toml.h>
 
 #include "calibration/util/input_error.hpp"
+#include "calibration/util/number_text.hpp"
 #include "calibration/util/toml_keys.hpp"
 #include "calibration/util/toml_reader.hpp"
 #include "calibration/util/toml_string.hpp"
@@ -226,8 +227,10 @@ std::string toml_number(double v) {
   if (std::isnan(v)) return "nan";
   if (std::isinf(v)) return v > 0 ? "inf" : "-inf";
   std::array<char, 64> buf{};
-  auto [end, ec] = std::to_chars(buf.data(), buf.data() + buf.size(), v);
-  (void)ec;
+  // The shortest round-trip text of a double is at most 24 characters; a failure is still not
+  // allowed to hand back the buffer's unwritten bytes.
+  const auto [end, ec] = std::to_chars(buf.data(), buf.data() + buf.size(), v);
+  if (ec != std::errc()) return format_number(v);
   std::string s(buf.data(), end);
   if (s.find_first_of(".e") == std::string::npos) s += ".0";
   return s;
@@ -240,9 +243,8 @@ namespace {
 std::string mm_text(double m) {
   const double mm = 1e3 * m;
   std::array<char, 64> buf{};
-  auto [end, ec] = std::to_chars(buf.data(), buf.data() + buf.size(), mm, std::chars_format::general, 15);
-  (void)ec;
-  const std::string short_text(buf.data(), end);
+  const auto [end, ec] = std::to_chars(buf.data(), buf.data() + buf.size(), mm, std::chars_format::general, 15);
+  const std::string short_text = ec == std::errc() ? std::string(buf.data(), end) : format_number(mm);
   double back = 0.0;
   std::from_chars(short_text.data(), short_text.data() + short_text.size(), back);
   if (1e-3 * back == m) {

@@ -1,9 +1,11 @@
 #include "calibration/util/number_text.hpp"
 
+#include <algorithm>
 #include <array>
 #include <charconv>
 #include <cmath>
 #include <cstdio>
+#include <limits>
 #include <string>
 
 namespace bpmcal::calib {
@@ -12,26 +14,35 @@ std::string format_number(double v) {
   if (std::isnan(v)) return "nan";
   if (std::isinf(v)) return v > 0 ? "inf" : "-inf";
   if (v == 0.0) return "0";  // also folds -0 into 0
+  // 15 significant digits in general format take at most 22 characters; checked all the same,
+  // so that a failed conversion can never hand back the buffer's unwritten bytes.
   std::array<char, 64> buf{};
-  auto [end, ec] = std::to_chars(buf.data(), buf.data() + buf.size(), v, std::chars_format::general, 15);
-  (void)ec;
+  const auto [end, ec] = std::to_chars(buf.data(), buf.data() + buf.size(), v, std::chars_format::general, 15);
+  if (ec != std::errc()) return format_significant(v, 15);
   return std::string(buf.data(), end);
 }
 
 std::string format_fixed(double v, int decimals) {
   if (std::isnan(v)) return "nan";
   if (std::isinf(v)) return v > 0 ? "inf" : "-inf";
-  std::array<char, 128> buf{};
-  auto [end, ec] = std::to_chars(buf.data(), buf.data() + buf.size(), v, std::chars_format::fixed, decimals);
-  (void)ec;
-  std::string s(buf.data(), end);
+  // Room for the longest fixed text: sign, 309 integer digits of DBL_MAX, point, decimals. A
+  // fixed-size buffer let to_chars fail on large values (1e308), and its untouched zero bytes
+  // were then printed as ~128 NULs.
+  // From 1e15 on, a double has no digits after the point and those past the 17th before it
+  // are noise: the general form ("1e+308") says the same in a readable width.
+  if (std::abs(v) >= 1e15) return format_number(v);
+  decimals = std::max(decimals, 0);
+  std::string s(static_cast<std::size_t>(std::numeric_limits<double>::max_exponent10 + 4 + decimals), '\0');
+  const auto [end, ec] = std::to_chars(s.data(), s.data() + s.size(), v, std::chars_format::fixed, decimals);
+  if (ec != std::errc()) return format_number(v);
+  s.resize(static_cast<std::size_t>(end - s.data()));
   if (s.find_first_not_of("-0.") == std::string::npos && s.front() == '-') s.erase(0, 1);  // "-0.00"
   return s;
 }
 
 std::string format_significant(double v, int digits) {
-  char b[64];
-  std::snprintf(b, sizeof b, "%.*g", digits, v);
+  char b[64];  // %.17g needs at most 24 characters
+  std::snprintf(b, sizeof b, "%.*g", std::clamp(digits, 1, 17), v);
   return b;
 }
 

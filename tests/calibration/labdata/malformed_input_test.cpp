@@ -1,11 +1,15 @@
 // Every malformed input gives its message (file, line, column), a non-zero exit status, and
 // leaves nothing half-written.
 #include <catch2/catch.hpp>
+#include <algorithm>
 #include <functional>
+#include <string>
+#include <vector>
 
 #include "calibration/labdata/dataset_folder.hpp"
 #include "calibration/labdata/hdf5_bundle.hpp"
 #include "calibration/labdata/spb_synth.hpp"
+#include "calibration/util/number_text.hpp"
 #include "labdata_test_util.hpp"
 
 using namespace bpmcal::calib;
@@ -135,6 +139,43 @@ TEST_CASE("Checks that keep the record: warnings and the censored note", "[labda
   CHECK(chk.output.find("records/spb003.csv:30:2: warning: record spb003: displacement_mm: displacement goes backwards") !=
         std::string::npos);
   CHECK(run_cli("data check --strict " + tmp.str("ds")).status == 1);
+}
+
+// Issue 30: a height of 1e308 made format_fixed's fixed-size buffer overflow, and the warning
+// and the stats printed its unwritten bytes as NULs.
+TEST_CASE("A record with a height of 1e308 gives readable warnings and stats, no NUL byte", "[labdata]") {
+  TempDir tmp("huge_height");
+  good_folder(tmp.path / "ds");
+  const fs::path d = tmp.path / "ds";
+  std::string idx = read_text(d / "index.csv");
+  const std::size_t l2 = idx.find('\n') + 1;
+  const std::size_t h1 = idx.find(',', idx.find(',', l2) + 1) + 1, h2 = idx.find(',', h1);
+  idx.replace(h1, h2 - h1, "1e308");
+  write_text(d / "index.csv", idx);
+  const auto before = read_text(d / "index.csv");
+  for (const char* command : {"data check ", "data stats "}) {
+    const auto r = run_cli(command + tmp.str("ds"));
+    INFO(command << "\n" << r.output);
+    CHECK(r.status == 0);  // warnings only
+    CHECK(r.output.find('\0') == std::string::npos);
+    if (std::string(command) == "data check ")
+      CHECK(r.output.find("index.csv:2: warning: record spb001: height_mm: stated height 1e+308 mm") != std::string::npos);
+  }
+  CHECK(read_text(d / "index.csv") == before);
+  std::vector<std::string> names;
+  for (const auto& e : fs::directory_iterator(d)) names.push_back(e.path().filename().string());
+  std::sort(names.begin(), names.end());
+  CHECK(names == std::vector<std::string>{"dataset.toml", "index.csv", "records"});
+}
+
+TEST_CASE("format_fixed: a number of any size gives its digits and nothing else") {
+  CHECK(format_fixed(1e308, 2) == "1e+308");
+  CHECK(format_fixed(-1.7976931348623157e308, 3) == "-1.79769313486232e+308");
+  CHECK(format_fixed(123456789012345.0, 2) == "123456789012345.00");
+  CHECK(format_fixed(2.5, 1) == "2.5");
+  CHECK(format_fixed(-0.001, 2) == "0.00");
+  for (double v : {1e15, 1e100, 1e308})
+    for (int decimals : {0, 2, 17}) CHECK(format_fixed(v, decimals).find('\0') == std::string::npos);
 }
 
 TEST_CASE("Command-line errors: message and exit status 2", "[labdata]") {
