@@ -9,6 +9,7 @@
 #include <toml++/toml.h>
 
 #include "calibration/util/input_error.hpp"
+#include "calibration/util/number_text.hpp"
 #include "calibration/util/toml_keys.hpp"
 #include "calibration/util/toml_reader.hpp"
 #include "calibration/util/toml_string.hpp"
@@ -63,22 +64,38 @@ struct Reader : io::TomlReader {
       fail(n, k, "expected a number (Pa) or a distribution table");
     }
   }
+  // Reads `key` like number() and refuses a value outside [low, high] (ends open where asked)
+  // here, where the line is known: out of range, the contact law gives a negative or infinite
+  // stiffness and every test later fails as "unstable", naming neither the file nor the key.
+  void ranged(const toml::table& t, const char* key, const std::string& where, double& out, double low, bool low_open,
+              double high, bool high_open, const char* expected) const {
+    if (!number(t, key, where, out)) return;
+    const bool above = low_open ? out > low : out >= low;
+    const bool below = high_open ? out < high : out <= high;
+    if (!above || !below) {
+      std::ostringstream found;
+      found << out;
+      fail(t.get(key), where + key, std::string("expected ") + expected + ", found " + found.str());
+    }
+  }
   void material(const toml::table& root, const char* key, engine::Material& m) const {
     if (const toml::table* t = table(root, key)) {
       const std::string w = std::string(key) + ".";
+      constexpr double inf = HUGE_VAL;
       keys(*t, w, {"density", "shear_modulus", "poisson"});
-      number(*t, "density", w, m.density);
-      number(*t, "shear_modulus", w, m.shear_modulus);
-      number(*t, "poisson", w, m.poisson);
+      ranged(*t, "density", w, m.density, 0.0, true, inf, true, "a positive density (kg/m3)");
+      ranged(*t, "shear_modulus", w, m.shear_modulus, 0.0, true, inf, true, "a positive shear modulus (Pa)");
+      ranged(*t, "poisson", w, m.poisson, -1.0, true, 0.5, true, "-1 < poisson < 0.5");
     }
   }
   void interaction(const toml::table& root, const char* key, engine::Interaction& in) const {
     if (const toml::table* t = table(root, key)) {
       const std::string w = std::string(key) + ".";
       keys(*t, w, {"friction", "restitution", "rolling_friction", "no_tension", "clamped_damping", "lever_arm"});
-      number(*t, "friction", w, in.friction);
-      number(*t, "restitution", w, in.restitution);
-      number(*t, "rolling_friction", w, in.rolling_friction);
+      constexpr double inf = HUGE_VAL;
+      ranged(*t, "friction", w, in.friction, 0.0, false, inf, true, "a friction coefficient >= 0");
+      ranged(*t, "restitution", w, in.restitution, 0.0, false, 1.0, false, "0 <= restitution <= 1");
+      ranged(*t, "rolling_friction", w, in.rolling_friction, 0.0, false, inf, true, "a rolling friction coefficient >= 0");
       // The contact-law options (engine/material.hpp), absent from records written before them.
       boolean(*t, "no_tension", w, in.no_tension);
       std::string option;
@@ -92,6 +109,7 @@ struct Reader : io::TomlReader {
           fail(t->get("lever_arm"), w + "lever_arm", "expected \"contact_point\" or \"radius\"");
         in.lever_arm = option == "radius" ? engine::LeverArm::radius : engine::LeverArm::contact_point;
       }
+      if (std::string msg = engine::validate(in); !msg.empty()) fail(t, key, msg);
     }
   }
 };
@@ -209,8 +227,10 @@ std::string toml_number(double v) {
   if (std::isnan(v)) return "nan";
   if (std::isinf(v)) return v > 0 ? "inf" : "-inf";
   std::array<char, 64> buf{};
-  auto [end, ec] = std::to_chars(buf.data(), buf.data() + buf.size(), v);
-  (void)ec;
+  // The shortest round-trip text of a double is at most 24 characters; a failure is still not
+  // allowed to hand back the buffer's unwritten bytes.
+  const auto [end, ec] = std::to_chars(buf.data(), buf.data() + buf.size(), v);
+  if (ec != std::errc()) return format_number(v);
   std::string s(buf.data(), end);
   if (s.find_first_of(".e") == std::string::npos) s += ".0";
   return s;
@@ -223,9 +243,8 @@ namespace {
 std::string mm_text(double m) {
   const double mm = 1e3 * m;
   std::array<char, 64> buf{};
-  auto [end, ec] = std::to_chars(buf.data(), buf.data() + buf.size(), mm, std::chars_format::general, 15);
-  (void)ec;
-  const std::string short_text(buf.data(), end);
+  const auto [end, ec] = std::to_chars(buf.data(), buf.data() + buf.size(), mm, std::chars_format::general, 15);
+  const std::string short_text = ec == std::errc() ? std::string(buf.data(), end) : format_number(mm);
   double back = 0.0;
   std::from_chars(short_text.data(), short_text.data() + short_text.size(), back);
   if (1e-3 * back == m) {

@@ -4,12 +4,15 @@
 
 #include "tests/cli_run.hpp"
 
+#include <algorithm>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
 #include <string>
 #include <unistd.h>
+#include <utility>
+#include <vector>
 
 #include "calibration/protocols/cluster_source.hpp"
 
@@ -125,6 +128,103 @@ TEST_CASE("bpmcal spb: bad input gives one line and a non-zero exit and no outpu
   r = run_cli("spb --cluster " + ball + " --params " + (d / "q.toml").string() + " --out " + out.string());
   CHECK(r.status != 0);
   CHECK_THAT(r.output, Catch::Contains("q.toml:2: bond.tau_c"));
+  CHECK_FALSE(fs::exists(out));
+}
+
+TEST_CASE("bpmcal spb: a numeric option out of its range stops the command (exit 2, names the option)") {
+  const fs::path d = scratch("range");
+  const std::string ball = ball_file(d);
+  const fs::path out = d / "out";
+  fs::create_directories(out);
+  write(out / "keep.txt", "kept\n");
+  // Each value used to fall through "use it only when > 0" and run with the default.
+  const std::vector<std::pair<std::string, std::string>> cases = {
+      {"--tests -4", "--tests: expected a whole number of tests >= 1, found -4"},
+      {"--tests 0", "--tests: expected a whole number of tests >= 1, found 0"},
+      {"--tests 2.5", "--tests: expected a whole number of tests >= 1, found 2.5"},
+      {"--seed -1", "--seed: expected a whole number >= 0, found -1"},
+      {"--threads 0", "--threads: expected a whole number of threads >= 1, found 0"},
+      {"--kn -1e12", "--kn: expected a positive finite stiffness (N/m3), found -1e12"},
+      {"--kn 0", "--kn: expected a positive finite stiffness (N/m3), found 0"},
+      {"--ks inf", "--ks: expected a positive finite stiffness (N/m3), found inf"},
+      {"--kn 1e400", "--kn: expected a positive finite stiffness (N/m3), found 1e400"},
+      {"--kn 12x", "--kn: expected a positive finite stiffness (N/m3), found 12x"},
+      {"--sigma-c nan", "--sigma-c: expected a positive finite strength (Pa), found nan"},
+      {"--tau-c -5e6", "--tau-c: expected a positive finite strength (Pa), found -5e6"},
+      {"--speed -0.25", "--speed: expected a positive finite plate speed (m/s), found -0.25"},
+      {"--speed 0", "--speed: expected a positive finite plate speed (m/s), found 0"},
+      {"--speed nan", "--speed: expected a positive finite plate speed (m/s), found nan"},
+      {"--compression -5", "--compression: expected a compression limit between 0 and 100 % (exclusive), found -5"},
+      {"--compression 100", "--compression: expected a compression limit between 0 and 100 % (exclusive), found 100"},
+      {"--bond-radius-multiplier -1", "--bond-radius-multiplier: expected a positive finite ratio (-), found -1"},
+      {"--bond-radius 0", "--bond-radius: expected a positive finite radius (m), found 0"},
+      {"--contact-factor 0", "--contact-factor: expected a positive finite factor (-), found 0"},
+      {"--bond-damping -1", "--bond-damping: expected a finite damping ratio >= 0, found -1"},
+      {"--mass-scale nan", "--mass-scale: expected a finite density multiplier >= 1, found nan"},
+      {"--mass-scale 0", "--mass-scale: expected a finite density multiplier >= 1, found 0"},
+      {"--cylinder-unit -2", "--cylinder-unit: expected a positive finite radius (mm), found -2"},
+  };
+  for (const auto& [option, message] : cases) {
+    const Run r = run_cli("spb --cluster " + ball + " " + option + " --force --out " + out.string());
+    INFO(option << "\n" << r.output);
+    CHECK(r.status == 2);
+    CHECK(lines(r.output) == 1);
+    CHECK_THAT(r.output, Catch::Contains("bpmcal: error: " + message));
+  }
+  // Refused before any simulation: the folder given as --out (with --force) is as it was.
+  std::vector<std::string> names;
+  for (const auto& e : fs::directory_iterator(out)) names.push_back(e.path().filename().string());
+  CHECK(names == std::vector<std::string>{"keep.txt"});
+  std::vector<std::string> beside;
+  for (const auto& e : fs::directory_iterator(d)) beside.push_back(e.path().filename().string());
+  std::sort(beside.begin(), beside.end());
+  CHECK(beside == std::vector<std::string>{"ball.xyzr", "out"});
+}
+
+// Issue 30: table6.toml's heights_mm = [22, 26, 30] used to rescale the cylinder template too,
+// so --cylinder 80,80 ran a 26 mm bed and said nothing.
+TEST_CASE("bpmcal spb --cylinder D,H runs that cylinder whether or not a parameter file gives heights") {
+  const fs::path d = scratch("cylinder");
+  const std::string params = std::string(BPMCAL_SOURCE_DIR) + "/data/spb-examples/table6.toml";
+  const std::string base = "spb --cylinder 20,20 --cylinder-unit 1 --tests 2 --compression 1 --threads 1 ";
+  const Run plain = run_cli(base + "--quiet --out " + (d / "plain").string());
+  INFO(plain.output);
+  REQUIRE(plain.status == 0);
+  const Run with = run_cli(base + "--params " + params + " --out " + (d / "params").string());
+  INFO(with.output);
+  REQUIRE(with.status == 0);
+  CHECK_THAT(with.output, Catch::Contains("note: --cylinder: the batch heights apply to the rock templates only; "
+                                          "the cylinder runs at 20,20 mm"));
+  // mass_g, height_mm, gap0_mm of each record: the same bed (same spheres) at the same size.
+  auto sizes = [](const fs::path& index) {
+    std::ifstream in(index);
+    std::string line;
+    std::vector<std::string> rows;
+    std::getline(in, line);
+    while (std::getline(in, line)) {
+      std::stringstream ss(line);
+      std::string id, mass, height, gap;
+      std::getline(ss, id, ',');
+      std::getline(ss, mass, ',');
+      std::getline(ss, height, ',');
+      std::getline(ss, gap, ',');
+      rows.push_back(mass + "," + height + "," + gap);
+      CHECK(std::stod(height) == Approx(20.0).margin(0.1));
+    }
+    return rows;
+  };
+  const auto a = sizes(d / "plain" / "index.csv");
+  CHECK(a.size() == 2);
+  CHECK(a == sizes(d / "params" / "index.csv"));
+
+  // The cylinder alone with --heights: nothing for the heights to rescale, refused before any run.
+  const fs::path out = d / "refused";
+  const Run r = run_cli(base + "--heights 26 --out " + out.string());
+  INFO(r.output);
+  CHECK(r.status == 2);
+  CHECK(lines(r.output) == 1);
+  CHECK_THAT(r.output, Catch::Contains("bpmcal: error: --heights: rescales rock templates only, and --cylinder D,H is "
+                                       "the only template (its size is D,H)"));
   CHECK_FALSE(fs::exists(out));
 }
 
