@@ -1,6 +1,7 @@
 // `bpmcal sim`: the shipped example runs and its output is physical; bad scenes give one-line
 // file:line:key errors, a non-zero exit, and no output folder.
 #include <catch2/catch.hpp>
+#include <nlohmann/json.hpp>
 
 #include "tests/cli_run.hpp"
 
@@ -173,11 +174,10 @@ TEST_CASE("bpmcal sim runs the shipped rocks example: library rocks break on imp
   }
   const double broken = rows[0][intact] - rows.back()[intact];
   CHECK(broken > 0);
-  const std::string summary = slurp(out / "summary.json");
-  char expect[200];
-  std::snprintf(expect, sizeof expect, "\"bonds_formed\": %.0f, \"bonds_broken\": %.0f", rows[0][intact], broken);
-  CHECK(summary.find(expect) != std::string::npos);
-  CHECK(summary.find("\"material\": \"table6-example\"") != std::string::npos);
+  const auto summary = nlohmann::json::parse(slurp(out / "summary.json"));
+  CHECK(summary["rocks"]["bonds_formed"].get<double>() == rows[0][intact]);
+  CHECK(summary["rocks"]["bonds_broken"].get<double>() == broken);
+  CHECK(summary["rocks"]["material"] == "table6-example");
 }
 
 TEST_CASE("scene [[interaction]] contact-law options reach the run and are echoed in summary.json", "[sim]") {
@@ -191,11 +191,24 @@ TEST_CASE("scene [[interaction]] contact-law options reach the run and are echoe
   const Run r = run_sim(scene.string() + " --quiet --out " + out.string());
   INFO(r.output);
   REQUIRE(r.status == 0);
-  const std::string summary = slurp(out / "summary.json");
-  CHECK(summary.find("\"materials\": [\"rock\", \"steel\"], \"friction\": 0.7, \"restitution\": 0, "
-                     "\"rolling_friction\": 0.001, \"no_tension\": true, \"clamped_damping\": \"eq7\", "
-                     "\"lever_arm\": \"radius\"") != std::string::npos);
-  CHECK(summary.find("\"materials\": [\"rock\", \"rock\"], \"friction\": 0.5, \"restitution\": 0.5, "
-                     "\"rolling_friction\": 0.001, \"no_tension\": true, \"clamped_damping\": \"restitution\", "
-                     "\"lever_arm\": \"contact_point\"") != std::string::npos);
+  const auto summary = nlohmann::json::parse(slurp(out / "summary.json"));
+  auto interaction = [&](const char* a, const char* b) {
+    for (const auto& i : summary["interactions"])
+      if (i["materials"] == nlohmann::json::array({a, b})) return i;
+    FAIL("no interaction " << a << "-" << b << " in summary.json");
+    return nlohmann::json();
+  };
+  const auto rs = interaction("rock", "steel");
+  CHECK(rs["friction"] == 0.7);
+  CHECK(rs["restitution"] == 0.0);
+  CHECK(rs["rolling_friction"] == 0.001);
+  CHECK(rs["no_tension"] == true);
+  CHECK(rs["clamped_damping"] == "eq7");
+  CHECK(rs["lever_arm"] == "radius");
+  const auto rr = interaction("rock", "rock");
+  CHECK(rr["friction"] == 0.5);
+  CHECK(rr["restitution"] == 0.5);
+  CHECK(rr["no_tension"] == true);
+  CHECK(rr["clamped_damping"] == "restitution");
+  CHECK(rr["lever_arm"] == "contact_point");
 }
