@@ -23,6 +23,16 @@ find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 # Debian ships the C and the C++ NLopt configs side by side; ask for the C++ one.
 find_package(NLopt 2.7 REQUIRED CONFIG PATHS /usr/lib/${CMAKE_LIBRARY_ARCHITECTURE}/cmake/nlopt_cxx NO_DEFAULT_PATH)
 find_package(Ceres 2.1 REQUIRED)
+# Debian's Ceres config imports the static libceres.a, which carries its own (unsanitised)
+# instances of Eigen's inline allocator: where the archive precedes one of our layers on the link
+# line, the linker keeps those instances, and a sanitizer build frees Eigen memory through
+# another allocator than the one that made it. The shared library beside it exports no Eigen
+# symbol, so its Eigen stays its own.
+find_library(BPMCAL_CERES_SHARED NAMES ceres PATHS /usr/lib/${CMAKE_LIBRARY_ARCHITECTURE} NO_DEFAULT_PATH
+             NAMES_PER_DIR)
+if(BPMCAL_CERES_SHARED MATCHES "\\.so$")
+  set_target_properties(Ceres::ceres PROPERTIES IMPORTED_LOCATION_RELEASE "${BPMCAL_CERES_SHARED}")
+endif()
 find_package(HDF5 1.10 REQUIRED COMPONENTS C CXX)
 find_package(CLI11 2.1 REQUIRED CONFIG)
 find_package(tomlplusplus 3.3 REQUIRED CONFIG)
