@@ -1,71 +1,20 @@
 #include "calibration/labdata/dataset_bytes.hpp"
 
 #include <cstdint>
-#include <cstring>
 
 #include "calibration/util/input_error.hpp"
+#include "engine/geometry/byte_stream.hpp"
 
 namespace bpmcal::calib {
 
 namespace {
 
-struct Writer {
-  std::string out;
-  void raw(const void* p, std::size_t n) { out.append(static_cast<const char*>(p), n); }
-  void u64(std::uint64_t v) { raw(&v, sizeof v); }
-  void num(double v) { raw(&v, sizeof v); }
-  void str(const std::string& s) {
-    u64(s.size());
-    out += s;
-  }
-  void vec(const std::vector<double>& v) {
-    u64(v.size());
-    if (!v.empty()) raw(v.data(), v.size() * sizeof(double));
-  }
-};
-
-struct Reader {
-  const std::string& in;
-  const std::string& file;
-  std::size_t at = 0;
-  void raw(void* p, std::size_t n) {
-    if (in.size() - at < n) throw InputError(file, 0, "", "the bundle reader's answer is cut short");
-    std::memcpy(p, in.data() + at, n);
-    at += n;
-  }
-  std::uint64_t u64() {
-    std::uint64_t v = 0;
-    raw(&v, sizeof v);
-    return v;
-  }
-  double num() {
-    double v = 0;
-    raw(&v, sizeof v);
-    return v;
-  }
-  // Sizes are checked against the bytes left before anything is allocated.
-  std::size_t count(std::size_t item) {
-    const std::uint64_t n = u64();
-    if (n > (in.size() - at) / item) throw InputError(file, 0, "", "the bundle reader's answer is cut short");
-    return static_cast<std::size_t>(n);
-  }
-  std::string str() {
-    const std::size_t n = count(1);
-    std::string s = in.substr(at, n);
-    at += n;
-    return s;
-  }
-  std::vector<double> vec() {
-    std::vector<double> v(count(sizeof(double)));
-    if (!v.empty()) raw(v.data(), v.size() * sizeof(double));
-    return v;
-  }
-};
+[[noreturn]] void cut_short(const std::string& file) { throw InputError(file, 0, "", "the bundle reader's answer is cut short"); }
 
 }  // namespace
 
 std::string encode_dataset(const Dataset& ds) {
-  Writer w;
+  engine::ByteWriter w;
   const DatasetInfo& i = ds.info;
   for (const std::string* s : {&i.name, &i.description, &i.rock, &i.provenance, &i.rig, &i.notes}) w.str(*s);
   w.u64(i.synthetic ? 1 : 0);
@@ -90,7 +39,7 @@ std::string encode_dataset(const Dataset& ds) {
 }
 
 Dataset decode_dataset(const std::string& bytes, const std::string& file) {
-  Reader r{bytes, file};
+  engine::ByteReader r{bytes, [&file] { cut_short(file); }};
   Dataset ds;
   DatasetInfo& i = ds.info;
   for (std::string* s : {&i.name, &i.description, &i.rock, &i.provenance, &i.rig, &i.notes}) *s = r.str();
@@ -111,9 +60,9 @@ Dataset decode_dataset(const std::string& bytes, const std::string& file) {
     rec.broken = r.u64() != 0;
     rec.mode = r.str();
     rec.notes = r.str();
-    rec.time_s = r.vec();
-    rec.displacement_m = r.vec();
-    rec.force_N = r.vec();
+    rec.time_s = r.vec<double>();
+    rec.displacement_m = r.vec<double>();
+    rec.force_N = r.vec<double>();
     ds.records.push_back(std::move(rec));
   }
   if (r.at != bytes.size()) throw InputError(file, 0, "", "the bundle reader's answer has trailing bytes");

@@ -133,6 +133,10 @@ std::vector<double> get_vector(const Ctx& c, hid_t group, const std::string& nam
   H5Sget_simple_extent_dims(space, dims, nullptr);
   // A declared size is not storage: a damaged file may claim 1e18 samples.
   if (dims[0] > 100000000) c.fail(name, "more than 1e8 samples (" + std::to_string(dims[0]) + "): a damaged file?");
+  // Nor is a declared element type: libhdf5 sizes its conversion buffer by it (a 4 GB float in a
+  // damaged cluster file took 4.2 GB; engine/geometry/cluster_io.cpp, read_dataset).
+  Handle ftype(c.check(H5Dget_type(d), name), H5Tclose);
+  if (H5Tget_class(ftype) != H5T_FLOAT || H5Tget_size(ftype) > 8) c.fail(name, "expected floating-point values of at most 8 bytes");
   std::vector<double> v(dims[0]);
   if (!v.empty()) c.check(H5Dread(d, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, v.data()), name, 0);
   return v;

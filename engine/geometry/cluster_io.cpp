@@ -8,8 +8,10 @@
 #include <fstream>
 #include <sstream>
 
+#include "engine/geometry/cluster_bytes.hpp"
 #include "engine/geometry/format_error.hpp"
 #include "engine/geometry/hdf5_attribute_list.hpp"
+#include "engine/geometry/hdf5_isolated_call.hpp"
 #include "engine/geometry/hdf5_memory_file.hpp"
 
 namespace bpmcal::engine {
@@ -183,6 +185,13 @@ std::vector<T> read_dataset(hid_t loc, const std::string& name, hid_t memtype, i
   if (rank == 2) check(dims[1] == cols, file, name + ": expected " + std::to_string(cols) + " columns");
   // A declared size is not storage: a damaged file may claim 1e18 rows.
   check(dims[0] <= 100000000, file, name + ": more than 1e8 rows (" + std::to_string(dims[0]) + "): a damaged file?");
+  // Nor is a declared element type: libhdf5 sizes its conversion buffer by it, and a damaged file
+  // declaring a 4 GB float made H5Dread take 4.2 GB and 10 s before failing (fuzz_cluster_h5,
+  // tests/fuzz/regressions/cluster_h5/float_of_4_gb_conversion_buffer.h5).
+  H5Handle ftype(H5Dget_type(ds), H5Tclose);
+  const bool is_float = H5Tget_class(memtype) == H5T_FLOAT;
+  check(ftype >= 0 && H5Tget_class(ftype) == H5Tget_class(memtype) && H5Tget_size(ftype) <= 8, file,
+        name + ": expected " + (is_float ? "floating-point" : "integer") + " values of at most 8 bytes");
   std::vector<T> out(dims[0] * (rank == 2 ? cols : 1));
   if (!out.empty()) check(H5Dread(ds, memtype, H5S_ALL, H5S_ALL, H5P_DEFAULT, out.data()) >= 0, file, "cannot read " + name);
   return out;
@@ -226,7 +235,9 @@ void write_cluster_h5(const std::filesystem::path& path, const ClusterTemplate& 
   mf.write();
 }
 
-ClusterTemplate read_cluster_h5(const std::filesystem::path& path) {
+namespace {
+
+ClusterTemplate read_cluster_here(const std::filesystem::path& path) {
   QuietHdf5 quiet;
   const std::string file = path.string();
   std::error_code ec;  // no filesystem_error on a name the system refuses (too long)
@@ -272,6 +283,23 @@ ClusterTemplate read_cluster_h5(const std::filesystem::path& path) {
     }
   }
   return c;
+}
+
+}  // namespace
+
+// Read in a child process with a CPU-time limit (hdf5_isolated_call.hpp), as a data set's bundle
+// is: libhdf5 over-reads a damaged object header opening an attribute by name (H5Aopen ->
+// H5O__attr_open_by_name -> H5O__msg_iterate_real, found by fuzz_cluster_h5 reading in process;
+// tests/fuzz/regressions/cluster_h5/h5aopen_format_heap_overflow.h5), not only listing them, so
+// this process makes no libhdf5 call on the file.
+ClusterTemplate read_cluster_h5(const std::filesystem::path& path) {
+  const std::string file = path.string();
+  std::error_code ec;
+  const auto bytes_on_disk = std::filesystem::file_size(path, ec);
+  const std::string bytes = run_isolated(
+      file, "reading the cluster", [&] { return encode_cluster(read_cluster_here(path)); },
+      hdf5_cpu_limit_s(ec ? 0 : bytes_on_disk));
+  return decode_cluster(bytes, file);
 }
 
 }  // namespace bpmcal::engine

@@ -21,6 +21,24 @@ namespace bpmcal::engine {
 
 namespace {
 
+Hdf5Isolation isolation = Hdf5Isolation::child;
+
+// The work's result, or its exception as the FormatError message the child would send: one
+// mapping for both places the work runs.
+std::string run_work(const std::string& file, const std::string& what, const std::function<std::string()>& work,
+                     bool& failed) {
+  failed = false;
+  try {
+    return work();
+  } catch (const std::bad_alloc&) {
+    failed = true;
+    return file + ": out of memory " + what + " (a damaged file?)";
+  } catch (const std::exception& e) {
+    failed = true;
+    return e.what();
+  }
+}
+
 void write_all(int fd, const std::string& bytes) {
   for (std::size_t done = 0; done < bytes.size();) {
     const ssize_t n = ::write(fd, bytes.data() + done, bytes.size() - done);
@@ -47,15 +65,9 @@ void write_all(int fd, const std::string& bytes) {
   // Soft limit: SIGXCPU; hard limit one second later: SIGKILL, should SIGXCPU be blocked.
   const rlimit cpu{static_cast<rlim_t>(cpu_limit_s), static_cast<rlim_t>(cpu_limit_s) + 1};
   ::setrlimit(RLIMIT_CPU, &cpu);
-  std::string out;
-  try {
-    out = "R" + work();
-  } catch (const std::bad_alloc&) {
-    out = "E" + file + ": out of memory " + what + " (a damaged file?)";
-  } catch (const std::exception& e) {
-    out = "E" + std::string(e.what());
-  }
-  write_all(fd, out);
+  bool failed = false;
+  const std::string result = run_work(file, what, work, failed);
+  write_all(fd, (failed ? "E" : "R") + result);
   ::_exit(0);  // no atexit handlers: the parent's stdio buffers and HDF5 state stay the parent's
 }
 
@@ -78,12 +90,20 @@ bool read_until(int fd, std::chrono::steady_clock::time_point deadline, std::str
 
 }  // namespace
 
+void set_hdf5_isolation(Hdf5Isolation mode) { isolation = mode; }
+
 int hdf5_cpu_limit_s(unsigned long long bytes) {
   return 5 + static_cast<int>(bytes / (32ull << 20));
 }
 
 std::string run_isolated(const std::string& file, const std::string& what, const std::function<std::string()>& work,
                          int cpu_limit_s) {
+  if (isolation == Hdf5Isolation::in_process) {
+    bool failed = false;
+    std::string result = run_work(file, what, work, failed);
+    if (failed) throw FormatError(result);
+    return result;
+  }
   int fds[2];
   if (::pipe(fds) != 0) throw FormatError(file, 0, "cannot start " + what + ": pipe: " + std::strerror(errno));
   const pid_t pid = ::fork();

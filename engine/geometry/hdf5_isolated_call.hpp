@@ -25,4 +25,13 @@ int hdf5_cpu_limit_s(unsigned long long bytes);
 std::string run_isolated(const std::string& file, const std::string& what, const std::function<std::string()>& work,
                          int cpu_limit_s);
 
+// Where run_isolated runs its work. The product always forks (`child`, the default). A libFuzzer
+// target may choose `in_process` (tests/fuzz/fuzz_hdf5_bundle.cpp, fuzz_cluster_h5.cpp): the
+// child's coverage counters are its own copy, so libFuzzer sees nothing of the code run there and
+// mutates blind. In process, the work runs unguarded and its exceptions become the same
+// FormatErrors as the child's; libhdf5's crashes and loops on damaged files then end the fuzzing
+// process, as libFuzzer crashes and timeouts (tests/fuzz/README.md says how they are triaged).
+enum class Hdf5Isolation { child, in_process };
+void set_hdf5_isolation(Hdf5Isolation mode);
+
 }  // namespace bpmcal::engine

@@ -130,6 +130,10 @@ TEST_CASE("malformed lab data: refused with file, line and key; nothing written"
        {"$T/plain/out: cannot create the folder $T/plain"}},
       {"long CSV non-finite force", {{"l.csv", "id,time_s,displacement_mm,force_N\nr1,0,0,nan\n"}},
        "data import $T/l.csv --out $T/out", {"l.csv:2:"}},
+      // A bundle whose force_N is stored as 16-byte floats (tests/fuzz/corpus/hdf5_bundle/): the
+      // element-type check that keeps libhdf5 from sizing a conversion buffer by a damaged type.
+      {"bundle with a 16-byte float dataset", {{"b.h5", source("tests/fuzz/corpus/hdf5_bundle/bad_float_16_bytes.h5")}},
+       "data import $T/b.h5 --out $T/out", {"b.h5: force_N: expected floating-point values of at most 8 bytes"}},
       {"--confidence 1.5", folder(toml, one), "data stats $T/ds --confidence 1.5", {"--confidence: expected a confidence level in (0, 1)"}},
       {"--confidence nan", folder(toml, one), "data stats $T/ds --confidence nan", {"--confidence:"}},
   };
@@ -242,6 +246,22 @@ TEST_CASE("malformed STL, clusters and scenes: refused before a run, naming file
        // Whether libhdf5 crashes in the child that lists the attributes depends on the heap, so the
        // refusal is either that crash or the missing dataset after it: both name the file.
        {"segv_attribute_name_index.h5: "}},
+      // Found by fuzz_cluster_h5 reading in process: spheres/radius declares a 4 GB float, and
+      // H5Dread sized its conversion buffer by it (4.2 GB, 10 s) before failing.
+      {"cluster HDF5 with a 4 GB element type (fuzz regression)", {}, "spb --cluster " + std::string(BPMCAL_SOURCE_DIR) +
+           "/tests/fuzz/regressions/cluster_h5/float_of_4_gb_conversion_buffer.h5 --tests 1 --out $T/out",
+       {"float_of_4_gb_conversion_buffer.h5: spheres/radius: expected floating-point values of at most 8 bytes"}},
+      // Found by fuzz_cluster_h5 reading in process: libhdf5 reads past a heap block opening the
+      // attribute "format" of this damaged header (H5Aopen -> H5O__msg_iterate_real); silent in
+      // Release, an ASan report under a sanitizer. The whole file is now read in the child.
+      {"libhdf5 over-read opening an attribute (fuzz regression)", {}, "spb --cluster " + std::string(BPMCAL_SOURCE_DIR) +
+           "/tests/fuzz/regressions/cluster_h5/h5aopen_format_heap_overflow.h5 --tests 1 --out $T/out",
+       {"h5aopen_format_heap_overflow.h5: "}},
+      // Found by fuzz_cluster_h5: H5Fopen asks for 8 GB on this damaged superblock (in libhdf5,
+      // before any check of bpmcal's); glibc maps it lazily and the open fails.
+      {"cluster HDF5 whose superblock asks for 8 GB (fuzz regression)", {}, "spb --cluster " + std::string(BPMCAL_SOURCE_DIR) +
+           "/tests/fuzz/regressions/cluster_h5/superblock_8_gb_metadata_allocation.h5 --tests 1 --out $T/out",
+       {"superblock_8_gb_metadata_allocation.h5: cannot open the HDF5 file"}},
       // Found by fuzz_hdf5_bundle: libhdf5 loops forever (flat memory) reading a variable-length
       // string through this bundle's damaged global heap. The bundle is read in a child with a
       // CPU-time limit (engine/geometry/hdf5_isolated_call.hpp): the loop becomes a refusal.

@@ -6,6 +6,7 @@
 #include <filesystem>
 #include <fstream>
 
+#include "engine/geometry/cluster_bytes.hpp"
 #include "engine/geometry/cluster_io.hpp"
 #include "engine/geometry/format_error.hpp"
 #include "engine/geometry/overlap_check.hpp"
@@ -110,4 +111,22 @@ TEST_CASE("overlap validation reports the pairs beyond tolerance", "[geometry][c
   CHECK(o[0].relative == Approx(0.1).epsilon(1e-9));
   CHECK(find_overlaps(c.positions, c.radii, 0.005).size() == 2);
   CHECK(max_relative_overlap(c.positions, c.radii) == Approx(0.1).epsilon(1e-9));
+}
+
+TEST_CASE("a cluster as bytes (out of the reading child): exact both ways, cut bytes refused", "[geometry][cluster]") {
+  auto c = sample_cluster(7);
+  c.bonds.pairs = {{0, 1}, {3, 6}};
+  c.bonds.values.push_back({"radius", "m", {1e-3, 0.1 + 0.2}});
+  c.metadata = {{"command", std::string("a\0b", 3)}};
+  const std::string bytes = bpmcal::engine::encode_cluster(c);
+  const auto r = bpmcal::engine::decode_cluster(bytes, "c.h5");
+  CHECK(r.positions == c.positions);
+  CHECK(r.radii == c.radii);
+  CHECK(r.bonds.pairs == c.bonds.pairs);
+  REQUIRE(r.bonds.values.size() == 1);
+  CHECK(r.bonds.values[0].values == c.bonds.values[0].values);  // 0.1 + 0.2 to the bit
+  CHECK(r.metadata == c.metadata);
+  for (const std::size_t keep : {std::size_t{0}, std::size_t{5}, bytes.size() / 2, bytes.size() - 1})
+    CHECK_THROWS_WITH(bpmcal::engine::decode_cluster(bytes.substr(0, keep), "c.h5"),
+                      "c.h5: the cluster reader's answer is cut short");
 }

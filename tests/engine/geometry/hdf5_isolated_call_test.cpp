@@ -62,3 +62,27 @@ TEST_CASE("hdf5_cpu_limit_s: 5 s, plus 1 s per 32 MiB", "[hdf5_isolated]") {
   CHECK(bpmcal::engine::hdf5_cpu_limit_s(32ull << 20) == 6);
   CHECK(bpmcal::engine::hdf5_cpu_limit_s(1ull << 30) == 37);
 }
+
+TEST_CASE("set_hdf5_isolation(in_process): the work runs in this process, with the child's refusals", "[hdf5_isolated]") {
+  using bpmcal::engine::Hdf5Isolation;
+  using bpmcal::engine::set_hdf5_isolation;
+  // A side effect of the work is seen here only when it ran in this process (a child's writes
+  // stay in the child's copy of memory): the test that the fuzz targets' coverage can see it.
+  int calls = 0;
+  const auto work = [&] {
+    ++calls;
+    return std::string("a\0b", 3);
+  };
+  CHECK(run_isolated("f.h5", "x", work, 5) == std::string("a\0b", 3));
+  CHECK(calls == 0);
+  set_hdf5_isolation(Hdf5Isolation::in_process);
+  CHECK(run_isolated("f.h5", "x", work, 5) == std::string("a\0b", 3));
+  CHECK(calls == 1);
+  // The same messages as from the child (the test above).
+  CHECK(refusal([]() -> std::string { throw FormatError("f.h5", 3, "bad attribute"); }, 5) == "f.h5:3: bad attribute");
+  CHECK(refusal([]() -> std::string { throw std::bad_alloc(); }, 5) ==
+        "f.h5: out of memory reading the thing (a damaged file?)");
+  set_hdf5_isolation(Hdf5Isolation::child);
+  CHECK(run_isolated("f.h5", "x", work, 5) == std::string("a\0b", 3));
+  CHECK(calls == 1);
+}
