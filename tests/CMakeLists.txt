@@ -9,3 +9,10 @@ bpmcal_test_suite(bpm_calibration_tests calibration bpm_calibrate bpm_scene)
 bpmcal_test_suite(bpm_reports_tests reports bpm_reports)
 set(BPMCAL_TEST_TIMEOUT_bpm_app_tests 1800)
 bpmcal_test_suite(bpm_app_tests app bpm_app)
+
+# The thesis replication's own checks (drop counter, order reading, VTK reader, bond centre:
+# hand-computed cases; scripts/replicate_thesis.py --self-test). Python 3.11 for tomllib.
+find_package(Python3 3.11 COMPONENTS Interpreter)
+if(Python3_FOUND)
+  add_test(NAME replicate_thesis_self_test COMMAND Python3::Interpreter ${PROJECT_SOURCE_DIR}/scripts/replicate_thesis.py --self-test)
+endif()
