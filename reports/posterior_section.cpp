@@ -40,10 +40,15 @@ void add_run(HtmlReport& r, const calib::PosteriorSection& p) {
            "below may be too narrow or misplaced.", "warning");
   if (p.emulators.empty()) return;
   Table t;
-  t.caption = "The emulators: leave-one-out predicted R² of each target's Gaussian process.";
-  t.columns = {{"Target", "", false}, {"Evaluations", ""}, {"Predicted R²", ""}};
+  t.caption = "The emulators: leave-one-out predicted R² of each target's Gaussian process, over all its evaluations "
+              "and over those not at a corner of the parameter box (leaving a corner out asks for an extrapolation "
+              "beyond every other evaluation), and the part of each evaluation's noise that is independent between "
+              "evaluations (fitted: with common random numbers the rest is an offset they share).";
+  t.columns = {{"Target", "", false}, {"Evaluations", ""}, {"Predicted R²", ""}, {"Not at a corner", ""}, {"Predicted R² there", ""},
+               {"Independent noise", "%"}};
   for (const auto& e : p.emulators) {
-    t.rows.push_back({e.target, std::to_string(e.points), fmt(e.predicted_r2, 3)});
+    t.rows.push_back({e.target, std::to_string(e.points), fmt(e.predicted_r2, 3), std::to_string(e.interior_points),
+                      fmt(e.interior_predicted_r2, 3), pct(e.independent_noise_fraction, 0)});
     t.row_classes.push_back(std::isfinite(e.predicted_r2) && e.predicted_r2 >= 0.9 ? "" : "warning");
   }
   r.table(t);
@@ -82,6 +87,19 @@ void add_directions(HtmlReport& r, const calib::PosteriorSection& p) {
     t.rows.push_back({d.text, pct(d.relative_half_width95), pct(d.prior_fraction, 0), d.not_identified ? "no" : "yes"});
     t.row_classes.push_back(d.not_identified ? "warning" : "");
   }
+  r.table(t);
+}
+
+// The named groups' best-known products (strength, stiffness) beside the lab's floor for each.
+void add_combinations(HtmlReport& r, const calib::PosteriorSection& p) {
+  if (p.combinations.empty()) return;
+  Table t;
+  t.caption = "The best-known product of each named group of parameters (the lead's exponent 1) with its 95 % interval, "
+              "and the half-width the lab's own errors alone would leave (the emulators exact, no batch offset): more "
+              "evaluations narrow a product towards that floor, only more lab rocks below it.";
+  t.columns = {{"Group", "", false}, {"Product, median and 95 % interval", "", false}, {"95 % half-width", "%"},
+               {"Lab's floor", "%"}};
+  for (const auto& c : p.combinations) t.rows.push_back({c.label, c.text, pct(c.relative_half_width95), pct(c.lab_floor_half_width95)});
   r.table(t);
 }
 
@@ -183,6 +201,7 @@ void add_posterior_section(HtmlReport& r, const CampaignView& c) {
     add_run(r, c.posterior);
     add_parameters(r, c);
     add_directions(r, c.posterior);
+    add_combinations(r, c.posterior);
     add_information(r, c.posterior);
   } else {
     r.note("The campaign carries no posterior (calibration.json written before the posterior stage).", "info");

@@ -268,7 +268,12 @@ Json matrix_json(const std::vector<std::vector<double>>& m) {
 Json posterior_json(const PosteriorSection& p) {
   Json emulators = Json::array();
   for (const auto& e : p.emulators)
-    emulators.push_back({{"target", e.target}, {"points", e.points}, {"predicted_r2", num(e.predicted_r2)}});
+    emulators.push_back({{"target", e.target},
+                         {"points", e.points},
+                         {"predicted_r2", num(e.predicted_r2)},
+                         {"interior_points", e.interior_points},
+                         {"interior_predicted_r2", num(e.interior_predicted_r2)},
+                         {"independent_noise_fraction", num(e.independent_noise_fraction)}});
   Json params = Json::array();
   for (const auto& q : p.parameters)
     params.push_back({{"name", q.name},
@@ -294,7 +299,8 @@ Json posterior_json(const PosteriorSection& p) {
                       {"median", num(c.median)},
                       {"lower95", num(c.lower95)},
                       {"upper95", num(c.upper95)},
-                      {"relative_half_width95", num(c.relative_half_width95)}});
+                      {"relative_half_width95", num(c.relative_half_width95)},
+                      {"lab_floor_half_width95", num(c.lab_floor_half_width95)}});
   Json anchor = Json::array();
   for (const auto& a : p.anchor)
     anchor.push_back({{"target", a.target},
@@ -816,7 +822,10 @@ PosteriorSection read_posterior(const Reader& r, const Json& po) {
   const Json& em = r.array(po, "emulators", P);
   for (std::size_t i = 0; i < em.size(); ++i) {
     const std::string at = Reader::index("posterior.emulators", i);
-    p.emulators.push_back({r.text(em[i], "target", at), r.integer(em[i], "points", at), r.number(em[i], "predicted_r2", at)});
+    p.emulators.push_back({r.text(em[i], "target", at), r.integer(em[i], "points", at), r.number(em[i], "predicted_r2", at),
+                           r.integer_or(em[i], "interior_points", at, 0),
+                           r.number_or(em[i], "interior_predicted_r2", at, std::nan("")),
+                           r.number_or(em[i], "independent_noise_fraction", at, std::nan(""))});
   }
   const Json& params = r.array(po, "parameters", P);
   for (std::size_t i = 0; i < params.size(); ++i) {
@@ -847,7 +856,7 @@ PosteriorSection read_posterior(const Reader& r, const Json& po) {
       const std::string at = Reader::index("posterior.combinations", i);
       p.combinations.push_back({r.text(cs[i], "label", at), r.text(cs[i], "text", at), r.named_values(cs[i], "exponents", at),
                                 r.texts(cs[i], "linear", at), r.number(cs[i], "median", at), r.number(cs[i], "lower95", at), r.number(cs[i], "upper95", at),
-                                r.number(cs[i], "relative_half_width95", at)});
+                                r.number(cs[i], "relative_half_width95", at), r.number_or(cs[i], "lab_floor_half_width95", at, std::nan(""))});
     }
     p.r_hat = r.named_values(po, "r_hat", P);
     p.effective_sample_size = r.named_values(po, "effective_sample_size", P);

@@ -220,6 +220,9 @@ struct EmulatorSummary {
   std::string target;
   int points = 0;
   double predicted_r2 = std::nan("");  // leave-one-out
+  int interior_points = 0;             // those not at a corner of the coded box
+  double interior_predicted_r2 = std::nan("");  // leave-one-out over them (posterior_stage.hpp)
+  double independent_noise_fraction = std::nan("");  // lambda: the part of the batches' noise independent between evaluations (gp_emulator.hpp)
 };
 
 struct PosteriorParameter {
@@ -245,6 +248,9 @@ struct PosteriorCombination {
   std::vector<std::string> linear;    // those entering as exp(e theta) instead of theta^e
   double median = 0, lower95 = 0, upper95 = 0;  // of the product (natural units' product)
   double relative_half_width95 = 0;
+  // The same group's best-known product with the lab's errors alone (posterior_stage.hpp, "The
+  // lab's floor"): how narrow more evaluations could make it; NaN when not computed.
+  double lab_floor_half_width95 = std::nan("");
 };
 
 // The anchor's measurement of the batch's shared offset of one target (posterior_stage.hpp), in

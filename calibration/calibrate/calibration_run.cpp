@@ -490,7 +490,8 @@ PosteriorSection posterior_section(const CalibrationSpec& spec, const PosteriorS
   out.present = true;
   out.ran = p.ran;
   out.message = p.message;
-  for (const auto& e : p.emulators) out.emulators.push_back({e.target, e.points, e.predicted_r2});
+  for (const auto& e : p.emulators)
+    out.emulators.push_back({e.target, e.points, e.predicted_r2, e.interior_points, e.interior_predicted_r2, e.independent_noise});
   for (std::size_t j = 0; j < p.summary.parameters.size() && j < free.size(); ++j) {
     const ParameterSummary& q = p.summary.parameters[j];
     out.parameters.push_back({q.name, free[j]->factor.units, q.median, q.lower95, q.upper95, q.prior_fraction, q.not_identified});
@@ -515,6 +516,8 @@ PosteriorSection posterior_section(const CalibrationSpec& spec, const PosteriorS
   for (const auto& c : p.summary.combinations) {
     if (!c.ok) continue;
     PosteriorCombination x{c.label, c.text, {}, {}, c.median, c.lower95, c.upper95, c.relative_half_width95};
+    for (const auto& f : p.floor)
+      if (f.ok && f.label == c.label) x.lab_floor_half_width95 = f.relative_half_width95;
     for (std::size_t i = 0; i < c.names.size(); ++i) {
       x.exponents.push_back({c.names[i], c.exponents(static_cast<Eigen::Index>(i))});
       if (c.linear[i]) x.linear.push_back(c.names[i]);
@@ -723,6 +726,13 @@ CalibratedMaterial library_record(const CalibrationSpec& spec, const Calibration
     }
   }
   for (const auto& t : r.targets) cm.targets.push_back({t.name, t.units, t.measured, t.achieved});
+  if (r.posterior.ran && r.posterior.samples > 0) {
+    cm.posterior.samples = r.posterior.samples;
+    cm.posterior.max_r_hat = r.posterior.max_r_hat;
+    for (const auto& q : r.posterior.parameters) cm.posterior.parameters.push_back({q.name, q.units, q.median, q.lower95, q.upper95, !q.not_identified});
+    for (const auto& c : r.posterior.combinations)
+      cm.posterior.combinations.push_back({c.label, c.text, c.median, c.lower95, c.upper95, c.relative_half_width95, c.lab_floor_half_width95});
+  }
   if (!spec.heights_m.empty()) {
     cm.validity.height_min_m = *std::min_element(spec.heights_m.begin(), spec.heights_m.end());
     cm.validity.height_max_m = *std::max_element(spec.heights_m.begin(), spec.heights_m.end());

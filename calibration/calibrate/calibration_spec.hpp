@@ -96,10 +96,13 @@ struct ValidationOptions {
 // (its shared offset) so that the posterior carries that offset's error once, shrunk by the
 // fresh rocks, instead of the whole batch's sampling error. -1 (not given): ten times the
 // plan's tests; 0: no anchor (the batch's full error stays in the likelihood).
+// 48 design points by default: with 12 the emulators' own variance along the ridge was most of
+// the strength combination's width on the main job (+-27 %; +-23.5 % with 48; +-16 % without
+// any emulator variance: docs/notes/2026-12-25-posterior-width.md).
 struct PosteriorOptions {
   bool enabled = true;
-  int rounds = 3;
-  int points_per_round = 4;
+  int rounds = 8;
+  int points_per_round = 6;
   int anchor_tests = -1;
 };
 

@@ -227,7 +227,14 @@ void print_posterior(const CalibrationResult& r, std::ostream& out) {
   }
   std::string em;
   for (const auto& e : p.emulators)
-    em += (em.empty() ? "" : ", ") + e.target + " " + fmt4(e.predicted_r2) + " (" + std::to_string(e.points) + " points)";
+    em += (em.empty() ? "" : ", ") + e.target + " " + fmt4(e.predicted_r2) + " (" + std::to_string(e.points) + " points" +
+          (e.interior_points > 0 && e.interior_points < e.points
+               ? "; " + fmt4(e.interior_predicted_r2) + " on the " + std::to_string(e.interior_points) + " not at a corner"
+               : std::string()) +
+          (std::isfinite(e.independent_noise_fraction)
+               ? "; " + std::to_string(static_cast<int>(std::lround(100.0 * e.independent_noise_fraction))) + " % of the noise independent"
+               : std::string()) +
+          ")";
   char head[200];
   std::snprintf(head, sizeof head, "%d samples, R-hat %.3g, %d evaluations added where it was uncertain", p.samples, p.max_r_hat,
                 p.added_evaluations);
@@ -244,7 +251,16 @@ void print_posterior(const CalibrationResult& r, std::ostream& out) {
   for (const auto& d : p.directions)
     if (!d.not_identified) fixed += "\n    " + d.text;
   if (!fixed.empty()) out << "  what the data fix (95 %, combinations of ln parameters, best known first):" << fixed << "\n";
-  for (const auto& c : p.combinations) out << "  best-known " << c.label << " combination: " << c.text << "\n";
+  for (const auto& c : p.combinations) {
+    out << "  best-known " << c.label << " combination: " << c.text;
+    if (std::isfinite(c.lab_floor_half_width95)) {
+      char floor[160];
+      std::snprintf(floor, sizeof floor, " (the lab's own errors alone: +-%.3g %%; below that only more lab rocks help)",
+                    100.0 * c.lab_floor_half_width95);
+      out << floor;
+    }
+    out << "\n";
+  }
   print_anchor(p, out);
   bool any_unidentified = false;
   for (const auto& q : p.parameters) any_unidentified |= q.not_identified;

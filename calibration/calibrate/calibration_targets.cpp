@@ -73,6 +73,16 @@ void curve_median(const FeatureStatistic& m, const FeatureStatistic& s, TargetRo
   sse = s.median_se;
 }
 
+// The mean where the rocks' values spread over a decade or more with few near the middle: the
+// virtual rocks' secant stiffness at a twin's result runs from 1.4e8 to 3e9 Pa (5 to 95 %), and
+// medians of 32 of them scatter by +-45 % against +-14 % for their means (29 blocks of 960).
+void curve_mean(const FeatureStatistic& m, const FeatureStatistic& s, TargetRow& row, double& mse, double& sse) {
+  row.measured = m.mean;
+  row.achieved = s.n >= 3 ? s.mean : kNaN;
+  mse = m.mean_se;
+  sse = s.mean_se;
+}
+
 }  // namespace
 
 const char* target_name(TargetKind k) { return kTargets[static_cast<int>(k)].name; }
@@ -239,10 +249,10 @@ TargetEvaluation evaluate_targets(const StrengthSample& m, const StrengthSample&
         row.achieved = bed ? bed->t10_percent : kNaN;
         break;
       case TargetKind::secant_stiffness:
-        curve_median(m.curve.secant_stiffness_Pa, s.curve.secant_stiffness_Pa, row, mse, sse);
+        curve_mean(m.curve.secant_stiffness_Pa, s.curve.secant_stiffness_Pa, row, mse, sse);
         break;
       case TargetKind::tangent_stiffness:
-        curve_median(m.curve.tangent_stiffness_Pa, s.curve.tangent_stiffness_Pa, row, mse, sse);
+        curve_mean(m.curve.tangent_stiffness_Pa, s.curve.tangent_stiffness_Pa, row, mse, sse);
         break;
       case TargetKind::specific_energy:
         curve_median(m.curve.specific_energy_J_per_kg, s.curve.specific_energy_J_per_kg, row, mse, sse);

@@ -17,8 +17,8 @@
 //   bed_force_curve      RMS relative piston-force error at fixed bed strains (-), a distance
 //   bed_product_curve    RMS error of the product's passing fraction at the lab sieves (-), a distance
 //   bed_t10              t10 (%) at the lab bed record's specific energy
-//   secant_stiffness     median size-normalised secant stiffness F / (delta D) to 50 % of Fc (Pa)
-//   tangent_stiffness    median size-normalised tangent stiffness at 50 % of Fc (Pa)
+//   secant_stiffness     mean size-normalised secant stiffness F / (delta D) to 50 % of Fc (Pa)
+//   tangent_stiffness    mean size-normalised tangent stiffness at 50 % of Fc (Pa)
 //   specific_energy      median work to breakage per unit rock mass (J/kg)
 //   curve_shape          mean F / Fc at delta / delta_c = 0.5 (-): 0.354 for a Hertzian curve,
 //                        0.5 for a linear one, lower for a start softened by crumbling

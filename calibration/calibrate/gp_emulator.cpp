@@ -118,8 +118,8 @@ GpEmulator make_gp_emulator(const GpData& data, const GpOptions& options, const 
   Eigen::MatrixXd K(n, n);
   for (Eigen::Index i = 0; i < n; ++i)
     for (Eigen::Index j = 0; j <= i; ++j) K(i, j) = K(j, i) = g.kernel_of_r2(g.scaled_r2(g.ut_.col(i).data(), g.ut_.col(j).data()));
-  // Heteroscedastic nugget: each evaluation's own noise plus the common one.
-  K.diagonal() += data.noise_variance + Eigen::VectorXd::Constant(n, hyper.common_noise_variance);
+  // Heteroscedastic nugget: the independent part of each evaluation's own noise plus the common one.
+  K.diagonal() += std::exp(hyper.log_noise_scale) * data.noise_variance + Eigen::VectorXd::Constant(n, hyper.common_noise_variance);
   if (!cholesky_with_jitter(K, options.jitter * sf2, options.max_jitter * sf2, g.L_, g.jitter_)) {
     g.message_ = "the covariance is not positive definite with a jitter of " + std::to_string(options.max_jitter) +
                  " x signal variance (duplicate noise-free points, or length scales far longer than the spacing)";
@@ -162,7 +162,7 @@ GpPrediction GpEmulator::predict(const Eigen::VectorXd& u, double noise_variance
   const Eigen::VectorXd R = h - KinvH_.transpose() * ks;
   var += LA_.triangularView<Eigen::Lower>().solve(R).squaredNorm();
   p.latent_variance = std::max(var, 0.0);
-  p.observation_variance = p.latent_variance + noise_variance + hyper_.common_noise_variance;
+  p.observation_variance = p.latent_variance + std::exp(hyper_.log_noise_scale) * noise_variance + hyper_.common_noise_variance;
   return p;
 }
 
@@ -187,6 +187,21 @@ Eigen::VectorXd GpEmulator::mean_gradient(const Eigen::VectorXd& u) const {
     g.array() -= alpha_(i) * c * delta.array() * inv_length2_.array();
   }
   return g;
+}
+
+double predicted_r2_over(const Eigen::VectorXd& y, const GpLeaveOneOut& loo, const std::vector<bool>& keep) {
+  double sum = 0.0, press = 0.0;
+  int n = 0;
+  for (Eigen::Index i = 0; i < y.size(); ++i)
+    if (keep[static_cast<std::size_t>(i)]) {
+      sum += y(i);
+      press += loo.residual(i) * loo.residual(i);
+      ++n;
+    }
+  double ss = 0.0;
+  for (Eigen::Index i = 0; i < y.size(); ++i)
+    if (keep[static_cast<std::size_t>(i)]) ss += (y(i) - sum / n) * (y(i) - sum / n);
+  return n >= 3 && ss > 0.0 ? 1.0 - press / ss : std::numeric_limits<double>::quiet_NaN();
 }
 
 GpLeaveOneOut GpEmulator::leave_one_out() const {
@@ -231,14 +246,16 @@ GpEmulator GpEmulator::conditioned_on(const Eigen::VectorXd& u, double noise_var
 GpEmulator fit_gp_emulator(const GpData& data, const GpOptions& options) {
   validate(data, options);
   const Eigen::Index n = data.u.rows(), d = data.u.cols();
-  const bool common = options.fit_common_noise;
+  const bool common = options.fit_common_noise, scaled = options.fit_noise_scale;
   const Eigen::Index m = options.mean == GpMean::constant ? 1 : d + 1;
   if (n <= m) {  // nothing to maximise: make_gp_emulator says why
     GpHyperparameters h;
     h.log_length = Eigen::VectorXd::Zero(d);
     return make_gp_emulator(data, options, h);
   }
-  const unsigned dim = static_cast<unsigned>(d + 1 + (common ? 1 : 0));
+  // x = (ln lengths, ln signal variance, [ln s_c^2], [ln lambda]).
+  const Eigen::Index ic = d + 1, is = d + 1 + (common ? 1 : 0);
+  const unsigned dim = static_cast<unsigned>(is + (scaled ? 1 : 0));
   // The scale of the signal: the sample variance of y, or the noise where y barely varies.
   const double var_y = n > 1 ? (data.y.array() - data.y.mean()).square().sum() / static_cast<double>(n - 1) : 0.0;
   const double s2 = std::max({var_y, data.noise_variance.mean(), 1e-12 * (1.0 + data.y.squaredNorm() / static_cast<double>(n))});
@@ -246,13 +263,15 @@ GpEmulator fit_gp_emulator(const GpData& data, const GpOptions& options) {
   std::vector<double> lo(dim), hi(dim);
   for (Eigen::Index j = 0; j < d; ++j) lo[j] = std::log(options.min_length), hi[j] = std::log(options.max_length);
   lo[d] = std::log(s2) - std::log(1e6), hi[d] = std::log(s2) + std::log(1e3);
-  if (common) lo[d + 1] = std::log(s2) - std::log(1e8), hi[d + 1] = std::log(s2);
+  if (common) lo[ic] = std::log(s2) - std::log(1e8), hi[ic] = std::log(s2);
+  if (scaled) lo[is] = std::log(1e-3), hi[is] = 0.0;
 
   auto hyper_of = [&](const double* x) {
     GpHyperparameters h;
     h.log_length = Eigen::Map<const Eigen::VectorXd>(x, d);
     h.log_signal_variance = x[d];
-    h.common_noise_variance = common ? std::exp(x[d + 1]) : 0.0;
+    h.common_noise_variance = common ? std::exp(x[ic]) : 0.0;
+    h.log_noise_scale = scaled ? x[is] : 0.0;
     return h;
   };
   std::function<double(const double*)> objective = [&](const double* x) {
@@ -268,7 +287,8 @@ GpEmulator fit_gp_emulator(const GpData& data, const GpOptions& options) {
     std::vector<double> x(dim);
     for (Eigen::Index j = 0; j < d; ++j) x[j] = std::clamp(std::log(kStartLengths[s]), lo[j], hi[j]);
     x[d] = std::log(s2);
-    if (common) x[d + 1] = std::log(s2) - std::log(100.0);
+    if (common) x[ic] = std::log(s2) - std::log(100.0);
+    if (scaled) x[is] = std::log(0.5);
     nlopt::opt opt(nlopt::LN_BOBYQA, dim);
     opt.set_lower_bounds(lo);
     opt.set_upper_bounds(hi);

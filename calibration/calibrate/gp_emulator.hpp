@@ -11,12 +11,19 @@
 // and the posterior (posterior_sampler.hpp) carries both into the parameters' intervals.
 //
 // Model (Rasmussen & Williams 2006, "Gaussian Processes for Machine Learning", hereafter R&W):
-//   y_i = h(u_i)' beta + f(u_i) + e_i,   f ~ GP(0, k),   e_i ~ N(0, s_i^2 + s_c^2)
+//   y_i = h(u_i)' beta + f(u_i) + e_i,   f ~ GP(0, k),   e_i ~ N(0, lambda s_i^2 + s_c^2)
 // with u in [-1, 1]^d (doe/factor.hpp coding), h(u) = (1) or (1, u_1, ..., u_d) (constant or
 // linear mean), k an ARD squared-exponential or Matern-5/2 kernel (R&W eqs. 5.1 and 4.17 with
 // one length scale per coded parameter), s_i^2 the per-point noise variance given by the
-// caller (heteroscedastic nugget) and s_c^2 an optional extra noise common to all points (for
-// scatter the bootstrap does not see, e.g. the correlation that common random numbers leave).
+// caller (heteroscedastic nugget), lambda an optional fitted scale of it, and s_c^2 an optional
+// extra noise common to all points (for scatter the bootstrap does not see).
+// Why lambda. Common random numbers give every evaluation the same rocks, so most of a batch's
+// sampling error (its bootstrap variance s_i^2) is shared between evaluations, an offset of the
+// whole surface, and only a part lambda of it is independent from point to point. The nugget is
+// that independent part; the shared offset is the posterior's to carry once (posterior_stage.hpp,
+// "The anchor"). Taking lambda = 1 counts the shared part again at every point and makes the
+// emulator's own variance too large between the points. lambda is in [1e-3, 1] and maximises
+// the marginal likelihood with the other hyperparameters.
 // The mean's coefficients beta have a vague prior (R&W section 2.7): beta is the generalised
 // least-squares estimate, and the prediction variance, the marginal likelihood and the
 // leave-one-out residuals all account for its being estimated. Those three are one model:
@@ -55,6 +62,7 @@ struct GpOptions {
   GpKernel kernel = GpKernel::matern52;
   GpMean mean = GpMean::linear;
   bool fit_common_noise = false;   // add s_c^2, common to all points, as a hyperparameter
+  bool fit_noise_scale = false;    // scale the given noise variances by a fitted lambda in [1e-3, 1]
   int starts = 4;                  // deterministic starts of the likelihood maximisation (1..6)
   int max_evaluations = 300;       // likelihood evaluations per start
   double min_length = 0.1;         // bounds on each length scale (coded units; the box is 2 wide)
@@ -70,12 +78,13 @@ struct GpHyperparameters {
   Eigen::VectorXd log_length;           // ln of the d length scales (coded units)
   double log_signal_variance = 0.0;     // ln sigma_f^2 (units of the target squared)
   double common_noise_variance = 0.0;   // s_c^2 (units of the target squared); 0 unless fitted
+  double log_noise_scale = 0.0;         // ln lambda, the given noise variances' scale (-); 0 unless fitted
 };
 
 struct GpPrediction {
   double mean = 0.0;                  // predicted target (units of the target)
   double latent_variance = 0.0;       // of the noise-free target h' beta + f (units squared)
-  double observation_variance = 0.0;  // of a new evaluation there: latent + its noise + s_c^2
+  double observation_variance = 0.0;  // of a new evaluation there: latent + lambda x its noise + s_c^2
 };
 
 struct GpLeaveOneOut {
@@ -85,6 +94,10 @@ struct GpLeaveOneOut {
   double predicted_r2 = 0.0; // 1 - PRESS / sum (y_i - mean y)^2
 };
 
+// 1 - PRESS / SS over the points i with keep[i] only (their leave-one-out residuals, the sum of
+// squares about their own mean); NaN for fewer than 3 such points or no spread among them.
+double predicted_r2_over(const Eigen::VectorXd& y, const GpLeaveOneOut& loo, const std::vector<bool>& keep);
+
 class GpEmulator {
 public:
   GpEmulator() = default;
@@ -93,6 +106,7 @@ public:
   // Why the factorisation failed, or how the fit ended (starts that converged, jitter used).
   const std::string& message() const { return message_; }
 
+  // `noise_variance`: a new evaluation's own, unscaled (lambda applies, as to the data's).
   GpPrediction predict(const Eigen::VectorXd& u, double noise_variance = 0.0) const;
   // d(mean)/du at u (target units per coded unit), analytic.
   Eigen::VectorXd mean_gradient(const Eigen::VectorXd& u) const;
@@ -137,12 +151,13 @@ private:
   double log_ml_ = 0.0;
 };
 
-// The emulator at given hyperparameters (no optimisation). ok() is false when K or A cannot be
+// The emulator at given hyperparameters (no optimisation; lambda = exp(log_noise_scale) applies
+// whatever options.fit_noise_scale says). ok() is false when K or A cannot be
 // factorised within max_jitter, or when there are no more points than mean coefficients.
 GpEmulator make_gp_emulator(const GpData& data, const GpOptions& options, const GpHyperparameters& hyper);
 // Hyperparameters by maximum marginal likelihood (R&W eq. 2.45), BOBYQA from options.starts
 // fixed starts (all length scales equal to 0.5, 1, 2, 0.25, 4, 8 coded units in turn; signal
-// variance the sample variance of y).
+// variance the sample variance of y; lambda 0.5).
 GpEmulator fit_gp_emulator(const GpData& data, const GpOptions& options);
 
 }  // namespace bpmcal::calib

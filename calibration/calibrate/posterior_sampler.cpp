@@ -165,7 +165,8 @@ double calibration_log_likelihood(const std::vector<TargetModel>& targets, const
   double ll = 0.0;
   for (const TargetModel& t : targets) {
     const GpPrediction p = t.emulator->predict(u);
-    const double v = t.measured_se * t.measured_se + p.latent_variance + (t.batch_variance ? t.batch_variance(u) : 0.0);
+    const double v = t.measured_se * t.measured_se + (t.emulator_variance ? p.latent_variance : 0.0) +
+                     (t.batch_variance ? t.batch_variance(u) : 0.0);
     const double r = t.measured - p.mean;
     ll += -0.5 * r * r / v - 0.5 * (kLog2Pi + std::log(v));
   }

@@ -44,6 +44,10 @@ struct TargetModel {
   double measured_se = 0.0;              // s_k (units of the target), > 0
   // sigma^2_k,batch(u) (units of the target squared); empty: 0.
   std::function<double(const Eigen::VectorXd& u)> batch_variance;
+  // false: mu_k taken as exact (sigma^2_k,emulator = 0). With an empty batch_variance too, only
+  // the lab's own error s_k is left: the posterior that infinitely many evaluations of infinitely
+  // many rocks would give, the floor that the lab's data set (posterior_stage.hpp, "The lab's floor").
+  bool emulator_variance = true;
 };
 
 // ln L(u) above; -infinity outside [-1, 1]^d.

@@ -62,6 +62,18 @@ std::vector<TargetData> collect(const std::vector<EvaluationResult>& history, co
   return out;
 }
 
+bool box_corner(const Eigen::MatrixXd& u, Eigen::Index i) {
+  return (u.row(i).array().abs() - 1.0).abs().maxCoeff() < 1e-9;
+}
+
+// The predicted R2 over the points that are not corners of the box (EmulatorFit).
+void interior_r2(const GpData& d, const GpLeaveOneOut& l, EmulatorFit& f) {
+  std::vector<bool> keep(static_cast<std::size_t>(d.y.size()));
+  for (Eigen::Index i = 0; i < d.y.size(); ++i) keep[static_cast<std::size_t>(i)] = !box_corner(d.u, i);
+  f.interior_points = static_cast<int>(std::count(keep.begin(), keep.end(), true));
+  f.interior_predicted_r2 = predicted_r2_over(d.y, l, keep);
+}
+
 struct Emulated {
   std::vector<std::unique_ptr<GpEmulator>> emulators;
   std::vector<TargetModel> models;
@@ -86,13 +98,35 @@ AnchorOffset anchor_offset(const TargetData& t, const GpEmulator& g, const Ancho
   return batch_offset(t.name, p.mean, p.latent_variance, std::log(r.achieved), r.achieved_se / r.achieved, t.batch_variance);
 }
 
+// The nugget is the independent part of each evaluation's noise, fitted (gp_emulator.hpp, "Why
+// lambda"): with common random numbers most of a batch's error is the surface's shared offset,
+// which the likelihood carries once as the batch term. On the main job's final emulators the
+// marginal likelihood puts lambda at 0.21 (median compression), 0.57 (mean strength) and 0.74
+// (Weibull modulus), 6-20 higher than at lambda = 1; a common noise s_c^2 beside it lowered the
+// predicted R2. It does not narrow the posterior (docs/notes/2026-12-25-noise-scale-and-floor.md).
+GpOptions emulator_options() {
+  GpOptions o;
+  o.fit_noise_scale = true;
+  return o;
+}
+
 Emulated emulate(const std::vector<TargetData>& targets, const Anchor* anchor) {
   Emulated e;
   for (const auto& t : targets) {
-    e.emulators.push_back(std::make_unique<GpEmulator>(fit_gp_emulator(t.data, GpOptions{})));
+    e.emulators.push_back(std::make_unique<GpEmulator>(fit_gp_emulator(t.data, emulator_options())));
     const GpEmulator& g = *e.emulators.back();
-    EmulatorFit f{t.name, static_cast<int>(t.data.y.size()), kNaN, g.ok(), g.message()};
-    if (g.ok()) f.predicted_r2 = g.leave_one_out().predicted_r2;
+    EmulatorFit f;
+    f.target = t.name;
+    f.points = static_cast<int>(t.data.y.size());
+    f.predicted_r2 = kNaN;
+    f.ok = g.ok();
+    f.message = g.message();
+    f.independent_noise = std::exp(g.hyperparameters().log_noise_scale);
+    if (g.ok()) {
+      const GpLeaveOneOut l = g.leave_one_out();
+      f.predicted_r2 = l.predicted_r2;
+      interior_r2(t.data, l, f);
+    }
     e.fits.push_back(f);
     if (!g.ok()) continue;
     double measured = t.measured_ln, batch = t.batch_variance;
@@ -131,16 +165,17 @@ int design_round(Evaluator& ev, const std::vector<TargetData>& targets, const Em
 
 // The emulators make a density evaluation cost microseconds, so the final posterior is sampled
 // long enough for every parameter's split R-hat to fall below 1.1 on a bent ridge: 4 ensembles
-// of 32 walkers, 1500 steps of burn-in and 3000 kept at every 10th (the stretch + DE moves'
-// autocorrelation on the twins' posteriors is some tens of steps). The design rounds only need
-// where the posterior's weight is.
+// of 32 walkers, 3000 steps of burn-in and 6000 kept at every 20th (the stretch + DE moves'
+// autocorrelation on the twins' posteriors is some tens of steps; with 48 design points the
+// ridge is sharper, and half this length left R-hat at 1.15-1.17 on two of eight twins). The
+// design rounds only need where the posterior's weight is.
 SamplerOptions sampler_options(int d, std::uint64_t seed, bool final_run) {
   SamplerOptions o;
   o.walkers = std::max(32, 2 * d + 4);  // even and above the stretch move's 2 d + 2
   o.chains = final_run ? 4 : 3;
-  o.burn_in = final_run ? 1500 : 300;
-  o.steps = final_run ? 3000 : 600;
-  o.thin = final_run ? 10 : 4;
+  o.burn_in = final_run ? 3000 : 300;
+  o.steps = final_run ? 6000 : 600;
+  o.thin = final_run ? 20 : 4;
   o.seed = seed;
   o.find_mode = final_run;
   return o;
@@ -149,11 +184,40 @@ SamplerOptions sampler_options(int d, std::uint64_t seed, bool final_run) {
 // The products the data fix, named for the user: the bond strength with the bond's size,
 // shear-to-tensile ratio and spread (the critical bond force, Potyondy & Cundall 2004, eq. 7;
 // the spread lowers a rock's strength, its weakest bonds breaking first) and the contact
-// modulus with the bond stiffness (a rock's stiffness under the platens).
+// modulus with the bond stiffness (a rock's stiffness under the platens). The strength also
+// over every free parameter: how well it is known once the others are set (its conditional
+// width), since a rock's strength also moves with the stiffnesses that carry the load to its
+// bonds, which these targets leave open. (The stiffness over every parameter is not given: on
+// eight twins its intervals held the truth in 6, and its product mixed the strengths in.)
 SummaryOptions summary_options() {
   SummaryOptions o;
-  o.combinations = {{"strength", {"sigma_c", "radius_multiplier", "tau_ratio", "strength_cov"}}, {"stiffness", {"shear_modulus", "kn"}}};
+  const std::vector<std::string> strength = {"sigma_c", "radius_multiplier", "tau_ratio", "strength_cov"};
+  const std::vector<std::string> stiffness = {"shear_modulus", "kn", "ks_ratio"};
+  auto join = [](std::vector<std::string> a, const std::vector<std::string>& b) {
+    a.insert(a.end(), b.begin(), b.end());
+    return a;
+  };
+  o.combinations = {{"strength", strength},
+                    {"stiffness", {"shear_modulus", "kn"}},
+                    {"strength (every parameter)", join(strength, stiffness)}};
   return o;
+}
+
+// The lab's floor (posterior_stage.hpp): the named combinations over the posterior with the
+// emulators taken as exact and no batch term.
+std::vector<ParameterCombination> lab_floor(std::vector<TargetModel> models, const std::vector<doe::Factor>& factors, int d,
+                                            std::uint64_t seed) {
+  for (auto& m : models) {
+    m.emulator_variance = false;
+    m.batch_variance = {};
+  }
+  SamplerOptions so = sampler_options(d, seed, true);
+  so.find_mode = false;
+  const PosteriorSamples s = sample_posterior(calibration_log_posterior(models), d, so);
+  std::vector<ParameterCombination> out;
+  if (!s.ok) return out;
+  for (const auto& c : summary_options().combinations) out.push_back(best_combination(s.u, factors, c));
+  return out;
 }
 
 }  // namespace
@@ -225,6 +289,7 @@ PosteriorStageResult run_posterior(Evaluator& ev, const CalibrationSpec& spec, c
   std::vector<doe::Factor> factors;
   for (const auto* p : free) factors.push_back(p->factor);
   r.summary = summarise_posterior(s.u, factors, summary_options());
+  r.floor = lab_floor(em.models, factors, d, o.seed + 2000);
   r.information = target_information(em.models, s.mode);
   for (std::size_t k = 0; k < targets.size(); ++k)
     if (em.fits[k].ok) r.targets.push_back(targets[k].name);

@@ -28,7 +28,15 @@
 // the measured ln target plus delta, and carries var delta once in place of b^2. This is the
 // discrepancy idea of Kennedy & O'Hagan (2001, J. R. Stat. Soc. B 63) for the batch: the offset
 // is taken as constant near the result, where the posterior's weight is.
+//
+// The lab's floor. The same posterior again with the emulators' means taken as exact and no
+// batch term (TargetModel::emulator_variance = false): what infinitely many evaluations on
+// infinitely many rocks would leave, the lab's own standard errors alone. Each named
+// combination's best-known product over those samples is the narrowest the lab's data set
+// allows: more design points or rocks per evaluation narrow the reported one towards it, and
+// only more lab rocks below it.
 #include <cstdint>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -39,8 +47,8 @@ namespace bpmcal::calib {
 
 struct PosteriorStageOptions {
   bool enabled = true;
-  int rounds = 3;            // sequential-design rounds before the final posterior
-  int points_per_round = 4;  // evaluations added per round
+  int rounds = 8;            // sequential-design rounds before the final posterior
+  int points_per_round = 6;  // evaluations added per round
   std::uint64_t seed = 1;    // of the sampler and the design's candidates
 };
 
@@ -48,6 +56,12 @@ struct EmulatorFit {
   std::string target;
   int points = 0;               // evaluations it was fitted to
   double predicted_r2 = 0.0;    // leave-one-out (1 - PRESS / SS)
+  // The same over the points that are not corners of the coded box (every coordinate at +-1,
+  // the screening fraction's): leaving a corner out asks the others for an extrapolation beyond
+  // all of them, which is not what the posterior asks of the emulator inside the box.
+  int interior_points = 0;
+  double interior_predicted_r2 = std::numeric_limits<double>::quiet_NaN();
+  double independent_noise = 1.0;  // lambda: the fitted part of each evaluation's noise independent between them (-)
   bool ok = false;
   std::string message;
 };
@@ -68,6 +82,9 @@ struct PosteriorStageResult {
   std::vector<EmulatorFit> emulators;
   std::vector<std::string> targets;  // those in the likelihood, in row order of `information`
   PosteriorSummary summary;          // parameters in the spec's free order
+  // The lab's floor (above): each of summary.combinations again over the floor's samples, same
+  // order; empty when that sampler did not run.
+  std::vector<ParameterCombination> floor;
   TargetInformation information;
   int samples = 0;
   double acceptance_rate = 0.0, max_r_hat = 0.0;

@@ -107,10 +107,16 @@ ParameterCombination best_combination(const Eigen::MatrixXd& coded, const std::v
     }
   const Eigen::MatrixXd centred = x.rowwise() - x.colwise().mean();
   const Eigen::MatrixXd C = centred.transpose() * centred / static_cast<double>(x.rows() - 1);
-  const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> es(C);  // ascending: column 0 best known
-  const Eigen::VectorXd e = es.eigenvectors().col(0);
-  if (std::abs(e(0)) < 1e-6) return c;  // the lead plays no part in the best-known product
-  c.exponents = e / e(0);
+  // The least variance of ln(lead) + sum_j e_j x_j over the others' exponents is the lead's
+  // conditional variance, 1 / P_00 (P = C^-1), at e = P_0. / P_00: the regression of the lead on
+  // the others (Anderson 2003, sec. 2.5). The group's least eigenvector scaled to the lead's 1
+  // is another such product, no narrower, and much wider where the lead has a small share in it.
+  c.exponents = Eigen::VectorXd::Ones(x.cols());
+  if (x.cols() > 1) {
+    const Eigen::Index r = x.cols() - 1;
+    const Eigen::MatrixXd Crr = C.bottomRightCorner(r, r);
+    c.exponents.tail(r) = -Crr.completeOrthogonalDecomposition().solve(C.col(0).tail(r));
+  }
   const Eigen::VectorXd z = x * c.exponents;  // ln of the product at each sample
   const std::vector<double> v(z.data(), z.data() + z.size());
   c.median = std::exp(quantile(v, 0.5));

@@ -31,11 +31,11 @@ namespace bpmcal::calib {
 
 // The best-known product of powers of a named group of parameters (e.g. the bond strength with
 // the radius multiplier and the shear-to-tensile ratio: Potyondy & Cundall 2004, eq. 7, puts the
-// critical bond force at sigma_c (rm R)^2): of all unit vectors e over the group's coordinates
-// x_j (ln theta_j where the range is positive, theta_j itself where it starts at 0, as the
-// strength spread does), the one whose sum e' x has the least posterior variance, i.e. the
-// eigenvector of the group's block of their covariance with the least eigenvalue, scaled so
-// that the lead (the group's first, a positive one) has exponent 1. Its value
+// critical bond force at sigma_c (rm R)^2): of all exponent vectors e over the group's
+// coordinates x_j (ln theta_j where the range is positive, theta_j itself where it starts at 0,
+// as the strength spread does), the one with the lead's (the group's first, a positive one) exponent 1
+// whose sum e' x has the least posterior variance: the regression of the lead's ln on the
+// others', e = P_0. / P_00 with P the inverse of the group's covariance block. Its value
 // prod theta_j^e_j x exp(sum e_j theta_j) (the second product over the linear ones: a spread of
 // bond strengths lowers a rock's strength as exp(-b cov), the weakest bonds breaking first) is
 // summarised by the quantiles of the samples' values, so the other parameters' uncertainty is

@@ -138,6 +138,38 @@ ordered_json templates_json(const CalibratedMaterial& m) {
   return a;
 }
 
+ordered_json posterior_json(const MaterialPosterior& p) {
+  auto params = ordered_json::array();
+  for (const auto& q : p.parameters)
+    params.push_back({{"name", q.name}, {"unit", q.unit}, {"median", json_value(q.median)}, {"lower95", json_value(q.lower95)},
+                      {"upper95", json_value(q.upper95)}, {"identified", q.identified}});
+  auto combos = ordered_json::array();
+  for (const auto& c : p.combinations)
+    combos.push_back({{"label", c.label}, {"text", c.text}, {"median", json_value(c.median)}, {"lower95", json_value(c.lower95)},
+                      {"upper95", json_value(c.upper95)}, {"half_width95", json_value(c.half_width95)},
+                      {"lab_floor_half_width95", json_value(c.lab_floor_half_width95)}});
+  return {{"samples", json_value(p.samples)}, {"max_r_hat", json_value(p.max_r_hat)}, {"parameters", std::move(params)},
+          {"combinations", std::move(combos)}};
+}
+
+// The posterior's intervals and named products, for `library show`.
+std::string posterior_markdown(const MaterialPosterior& p) {
+  if (p.samples <= 0) return "";
+  std::string s = "\n## Posterior (" + std::to_string(p.samples) + " draws, largest R-hat " + format_significant(p.max_r_hat, 3) +
+                  ")\n\n| parameter | median | 2.5 % | 97.5 % | unit | identified |\n|---|---|---|---|---|---|\n";
+  for (const auto& q : p.parameters)
+    s += "| " + md(q.name) + " | " + format_significant(q.median, 4) + " | " + format_significant(q.lower95, 4) + " | " +
+         format_significant(q.upper95, 4) + " | " + md(q.unit) + " | " +
+         (q.identified ? "yes" : "no: the interval spans most of the range") + " |\n";
+  if (!p.combinations.empty()) {
+    s += "\n| group | best-known product | 95 % half-width (%) | the lab's floor (%) |\n|---|---|---|---|\n";
+    for (const auto& c : p.combinations)
+      s += "| " + md(c.label) + " | " + md(c.text) + " | " + format_fixed(100.0 * c.half_width95, 1) + " | " +
+           (std::isfinite(c.lab_floor_half_width95) ? format_fixed(100.0 * c.lab_floor_half_width95, 1) : std::string("-")) + " |\n";
+  }
+  return s;
+}
+
 ordered_json material_json(const CalibratedMaterial& m) {
   ordered_json j;
   j["format"] = "bpmcal calibrated material " + std::to_string(m.schema_version);
@@ -173,6 +205,7 @@ ordered_json material_json(const CalibratedMaterial& m) {
     targets.push_back({{"name", t.name}, {"unit", t.unit}, {"measured", json_value(t.measured)}, {"achieved", json_value(t.achieved)}});
   }
   j["targets"] = std::move(targets);
+  if (m.posterior.samples > 0) j["posterior"] = posterior_json(m.posterior);
   j["provenance"] = provenance_json(m.provenance);
   j["templates"] = templates_json(m);
   return j;
@@ -230,6 +263,7 @@ std::string export_markdown(const CalibratedMaterial& m) {
       s += "| " + md(t.name) + " | " + md(t.unit) + " | " + num(t.measured) + " | " + num(t.achieved) + " | " +
            (t.measured != 0.0 ? format_fixed(100.0 * (t.achieved - t.measured) / std::abs(t.measured), 2) : "-") + " |\n";
   }
+  s += posterior_markdown(m.posterior);
   const MaterialValidity& v = m.validity;
   s += "\n## Validity range\n\n";
   s += "- rock heights: " + (v.height_max_m > 0 ? num(1e3 * v.height_min_m) + " to " + num(1e3 * v.height_max_m) + " mm"
@@ -436,6 +470,23 @@ std::vector<RecordEntry> record_entries(const CalibratedMaterial& m) {
   for (const auto& t : m.targets) {
     number("target." + t.name + ".measured", t.measured, t.unit);
     number("target." + t.name + ".achieved", t.achieved, t.unit);
+  }
+  if (m.posterior.samples > 0) {
+    number("posterior.samples", m.posterior.samples, "-");
+    number("posterior.max_r_hat", m.posterior.max_r_hat, "-");
+  }
+  for (const auto& q : m.posterior.parameters) {
+    const std::string key = "posterior." + q.name;
+    number(key + ".median", q.median, q.unit);
+    number(key + ".lower95", q.lower95, q.unit);
+    number(key + ".upper95", q.upper95, q.unit);
+    text(key + ".identified", yes_no(q.identified));
+  }
+  for (const auto& c : m.posterior.combinations) {
+    const std::string key = "posterior.combination." + c.label;
+    text(key + ".product", c.text);
+    number(key + ".half_width95", c.half_width95, "-");
+    number(key + ".lab_floor_half_width95", c.lab_floor_half_width95, "-");
   }
   return v;
 }

@@ -163,12 +163,108 @@ void read_template_table(const In& in, const toml::table& t, const std::string& 
   if (out.spheres.name.empty()) in.fail(&t, where + "name", "missing (a template name is required)");
 }
 
+// The record's [posterior] (material_record.hpp, MaterialPosterior): one canonical text.
+std::string posterior_text(const MaterialPosterior& p) {
+  if (p.samples <= 0) return "";
+  const auto n = toml_number;
+  std::string s = "\n[posterior]  # the calibration's posterior (docs/calibration.md, \"Posterior\"): 95 % intervals, units as each says\n";
+  s += "samples = " + std::to_string(p.samples) + "\nmax_r_hat = " + n(p.max_r_hat) + "\n";
+  for (const auto& q : p.parameters)
+    s += "\n[[posterior.parameter]]\nname = " + toml_basic_string(q.name) + "\nunit = " + toml_basic_string(q.unit) +
+         "\nmedian = " + n(q.median) + "\nlower95 = " + n(q.lower95) + "\nupper95 = " + n(q.upper95) +
+         "\nidentified = " + (q.identified ? "true" : "false") + "\n";
+  for (const auto& c : p.combinations)
+    s += "\n[[posterior.combination]]  # the group's best-known product; half-widths relative (-)\nlabel = " +
+         toml_basic_string(c.label) + "\ntext = " + toml_basic_string(c.text) + "\nmedian = " + n(c.median) +
+         "\nlower95 = " + n(c.lower95) + "\nupper95 = " + n(c.upper95) + "\nhalf_width95 = " + n(c.half_width95) +
+         "\nlab_floor_half_width95 = " + n(c.lab_floor_half_width95) + "\n";
+  return s;
+}
+
+std::string validate_posterior(const MaterialPosterior& p) {
+  if (p.samples < 0) return "posterior.samples: must be >= 0";
+  if (p.samples == 0 && (!p.parameters.empty() || !p.combinations.empty())) return "posterior.samples: must be > 0 with intervals";
+  std::set<std::string> names;
+  for (const auto& q : p.parameters) {
+    if (q.name.empty()) return "posterior.parameter.name: empty";
+    if (!names.insert(q.name).second) return "posterior.parameter.name = '" + q.name + "': used twice";
+    if (!(std::isfinite(q.lower95) && std::isfinite(q.upper95) && q.lower95 <= q.median && q.median <= q.upper95))
+      return "posterior.parameter '" + q.name + "': expected finite lower95 <= median <= upper95";
+  }
+  for (const auto& c : p.combinations) {
+    if (c.label.empty()) return "posterior.combination.label: empty";
+    if (!(std::isfinite(c.lower95) && std::isfinite(c.upper95) && c.lower95 <= c.median && c.median <= c.upper95))
+      return "posterior.combination '" + c.label + "': expected finite lower95 <= median <= upper95";
+    if (!(c.half_width95 >= 0.0)) return "posterior.combination '" + c.label + "': half_width95 must be >= 0";
+  }
+  return "";
+}
+
+bool boolean_of(const In& in, const toml::table& t, const char* key, const std::string& where, bool fallback) {
+  const toml::node* n = t.get(key);
+  if (!n) return fallback;
+  if (!n->is_boolean()) in.fail(n, where + key, "expected true or false");
+  return n->value<bool>().value();
+}
+
+// A posterior median with its 95 % interval (the keys median, lower95, upper95), in order.
+void read_interval(const In& in, const toml::table& t, const std::string& where, double& median, double& lower, double& upper) {
+  in.number(t, "median", where, median, true);
+  in.number(t, "lower95", where, lower, true);
+  in.number(t, "upper95", where, upper, true);
+  if (!(lower <= median && median <= upper))
+    in.fail(&t, where + "median", "expected lower95 <= median <= upper95 (" + toml_number(lower) + ", " + toml_number(median) + ", " +
+                                      toml_number(upper) + ")");
+}
+
+// [posterior] with its [[posterior.parameter]] and [[posterior.combination]] tables.
+void read_posterior(const In& in, const toml::table& root, MaterialPosterior& out) {
+  const toml::table* p = in.table(root, "posterior", "");
+  if (!p) return;
+  const std::string w = "posterior.";
+  io::reject_unknown_keys(in.file, *p, w, {"samples", "max_r_hat", "parameter", "combination"});
+  long long samples = 0;
+  in.integer(*p, "samples", w, samples);
+  if (samples < 1 || samples > 2000000000LL) in.fail(p->get("samples") ? p->get("samples") : p, w + "samples", "expected a positive whole number of draws");
+  out.samples = static_cast<int>(samples);
+  in.number(*p, "max_r_hat", w, out.max_r_hat);
+  if (const toml::array* a = in.array(*p, "parameter", w)) {
+    for (const auto& e : *a) {
+      const std::string k = w + "parameter.";
+      const toml::table& t = in.table_of(e, w + "parameter");
+      io::reject_unknown_keys(in.file, t, k, {"name", "unit", "median", "lower95", "upper95", "identified"});
+      MaterialInterval q;
+      in.text(t, "name", k, q.name, true);
+      in.text(t, "unit", k, q.unit);
+      read_interval(in, t, k, q.median, q.lower95, q.upper95);
+      q.identified = boolean_of(in, t, "identified", k, true);
+      out.parameters.push_back(q);
+    }
+  }
+  if (const toml::array* a = in.array(*p, "combination", w)) {
+    for (const auto& e : *a) {
+      const std::string k = w + "combination.";
+      const toml::table& t = in.table_of(e, w + "combination");
+      io::reject_unknown_keys(in.file, t, k, {"label", "text", "median", "lower95", "upper95", "half_width95", "lab_floor_half_width95"});
+      MaterialCombination c;
+      in.text(t, "label", k, c.label, true);
+      in.text(t, "text", k, c.text);
+      read_interval(in, t, k, c.median, c.lower95, c.upper95);
+      in.number(t, "half_width95", k, c.half_width95, true);
+      in.number(t, "lab_floor_half_width95", k, c.lab_floor_half_width95);
+      if (!(c.half_width95 >= 0.0)) in.fail(t.get("half_width95"), k + "half_width95", "expected a half-width >= 0");
+      out.combinations.push_back(c);
+    }
+  }
+}
+
 // Schema 1.
 CalibratedMaterial parse_v1(const toml::table& root, const In& in, bool draft, const std::filesystem::path& base) {
   io::reject_unknown_keys(in.file, root, "",
                           {"checksum", "schema_version", "name", "status", "description", "rock_description", "bond",
                            "rock", "steel", "rock_rock", "rock_steel", "test", "batch", "validity", "packing",
-                           "provenance", "size_distribution", "parameter", "correlation", "target", "template"});
+                           "provenance", "size_distribution", "parameter", "correlation", "target", "posterior",
+                           "template"});
   CalibratedMaterial m;
   in.text(root, "name", "", m.name, true);
   in.text(root, "status", "", m.status);
@@ -297,6 +393,7 @@ CalibratedMaterial parse_v1(const toml::table& root, const In& in, bool draft, c
       m.targets.push_back(r);
     }
   }
+  read_posterior(in, root, m.posterior);
   if (const toml::array* a = in.array(root, "template", "")) {
     for (const auto& e : *a) {
       EmbeddedTemplate t;
@@ -549,6 +646,7 @@ std::string validate(const CalibratedMaterial& m) {
     return "validity: expected 0 <= plate_speed_min_m_s <= plate_speed_max_m_s (m/s)";
   for (const auto& r : m.provenance.objective_history)
     if (r.evaluation < 1) return "provenance.objective_history: evaluation numbers start at 1";
+  if (const std::string p = validate_posterior(m.posterior); !p.empty()) return p;
   return os.str();
 }
 
@@ -621,6 +719,7 @@ std::string material_record_text(const CalibratedMaterial& m) {
     s += "\n[[target]]\nname = " + toml_basic_string(t.name) + "\nunit = " + toml_basic_string(t.unit) +
          "\nmeasured = " + n(t.measured) + "\nachieved = " + n(t.achieved) + "\n";
   }
+  s += posterior_text(m.posterior);
   for (const auto& t : m.templates) {
     s += "\n[[template]]  # embedded cluster template: [x, y, z, r] (m) per sphere\n";
     s += "name = " + toml_basic_string(t.spheres.name) + "\nsource = " + toml_basic_string(t.source) +

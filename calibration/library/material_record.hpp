@@ -84,6 +84,30 @@ struct MaterialTarget {
   double achieved = 0.0;
 };
 
+// What the calibration's posterior says of the parameters (docs/calibration.md, "Posterior"),
+// carried by the record so that whoever runs the material sees how well each value is known and
+// which products of them the lab's data fix. Optional: a record without [posterior] has samples 0.
+struct MaterialInterval {
+  std::string name, unit;       // the calibration's parameter name and its unit (SI)
+  double median = 0.0, lower95 = 0.0, upper95 = 0.0;  // posterior median and 2.5 / 97.5 % quantiles (unit)
+  bool identified = true;       // false: the interval spans most of the calibration range
+};
+
+struct MaterialCombination {
+  std::string label;            // "strength", "stiffness", ...
+  std::string text;             // the product with its exponents, e.g. "sigma_c^1 x radius_multiplier^2 = ..."
+  double median = 0.0, lower95 = 0.0, upper95 = 0.0;  // of the product (the product of the units)
+  double half_width95 = 0.0;    // sqrt(upper95 / lower95) - 1 (-)
+  double lab_floor_half_width95 = std::numeric_limits<double>::quiet_NaN();  // the lab's errors alone (-); nan: not computed
+};
+
+struct MaterialPosterior {
+  int samples = 0;              // posterior draws behind it; 0: the record has no posterior
+  double max_r_hat = std::numeric_limits<double>::quiet_NaN();  // largest split R-hat (-)
+  std::vector<MaterialInterval> parameters;
+  std::vector<MaterialCombination> combinations;
+};
+
 struct MaterialValidity {
   double height_min_m = 0.0;    // smallest rock height (m) it was calibrated on
   double height_max_m = 0.0;    // largest (m)
@@ -107,6 +131,7 @@ struct CalibratedMaterial {
   std::vector<CalibratedParameter> parameters;
   std::vector<std::vector<double>> correlation;  // parameters.size() square, or empty
   std::vector<MaterialTarget> targets;
+  MaterialPosterior posterior;
   MaterialValidity validity;
 };
 

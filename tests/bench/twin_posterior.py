@@ -175,21 +175,26 @@ def main():
 def print_combinations(combos):
     if not combos:
         return
-    print("\n%-7s %-9s %-48s %11s %11s %7s %8s %s" % ("twin", "group", "product", "truth", "median", "error", "+-95%",
-                                                     "cover"))
+    print("\n%-7s %-27s %-48s %11s %11s %7s %8s %8s %s" % ("twin", "group", "product", "truth", "median", "error", "+-95%",
+                                                          "floor", "cover"))
     by = {}
     for seed, k, value in combos:
         err = k["median"] / value - 1.0
         inside = k["lower95"] <= value <= k["upper95"]
-        by.setdefault(k["label"], []).append((err, k["relative_half_width95"], inside))
+        # The lab's floor (posterior_stage.hpp): the half-width the lab's errors alone leave; NaN when not written.
+        floor = k.get("lab_floor_half_width95")
+        floor = float("nan") if floor is None else floor
+        by.setdefault(k["label"], []).append((err, k["relative_half_width95"], inside, floor))
         product = " x ".join(("exp(%.2f %s)" % (power, name)) if name in k.get("linear", []) else ("%s^%.2f" % (name, power))
                              for name, power in k["exponents"].items())
-        print("%-7d %-9s %-48s %11.4g %11.4g %+6.1f%% %7.1f%% %s" % (seed, k["label"], product, value, k["median"], 100 * err,
-              100 * k["relative_half_width95"], "yes" if inside else "NO"))
+        print("%-7d %-27s %-48s %11.4g %11.4g %+6.1f%% %7.1f%% %7.1f%% %s" % (seed, k["label"], product, value, k["median"],
+              100 * err, 100 * k["relative_half_width95"], 100 * floor, "yes" if inside else "NO"))
     for label, v in by.items():
-        print("%-9s combination: mean error %+.1f %%, mean |error| %.1f %%, mean 95 %% half-width %.1f %%, covered %d of %d"
-              % (label, 100 * sum(e for e, _, _ in v) / len(v), 100 * sum(abs(e) for e, _, _ in v) / len(v),
-                 100 * sum(w for _, w, _ in v) / len(v), sum(c for _, _, c in v), len(v)))
+        print("%-27s combination: mean error %+.1f %%, mean |error| %.1f %%, mean 95 %% half-width %.1f %% (the lab's floor"
+              " %.1f %%), covered %d of %d"
+              % (label, 100 * sum(e for e, _, _, _ in v) / len(v), 100 * sum(abs(e) for e, _, _, _ in v) / len(v),
+                 100 * sum(w for _, w, _, _ in v) / len(v), 100 * sum(f for _, _, _, f in v) / len(v),
+                 sum(c for _, _, c, _ in v), len(v)))
 
 
 if __name__ == "__main__":

@@ -149,7 +149,9 @@ fs::path posterior_campaign(const fs::path& dir) {
   p.acceptance_rate = 0.31;
   p.max_r_hat = 1.02;
   p.added_evaluations = 12;
-  p.emulators = {{"mean_strength", 40, 0.95}, {"median_compression", 40, 0.62}};
+  p.emulators = {{"mean_strength", 40, 0.95, 36, 0.96, 0.55}, {"median_compression", 40, 0.62}};
+  p.combinations = {{"strength", "sigma_c^1 x kn^0.4 = 1e8 (95 %: 9e7 .. 1.1e8), +-11 %", {{"sigma_c", 1.0}, {"kn", 0.4}}, {},
+                     1e8, 9e7, 1.1e8, 0.11, 0.083}};
   const double kn_lo = 2e12 * std::pow(10.0, 0.25), kn_hi = 2e12 * std::pow(10.0, 0.5);
   const double s_lo = 2e7 * std::pow(10.0, 0.6), s_hi = 2e7 * std::pow(10.0, 0.9);
   p.parameters = {{"kn", "N/m3", std::sqrt(kn_lo * kn_hi), kn_lo, kn_hi, 0.25, false},
@@ -211,4 +213,11 @@ TEST_CASE("rendered calibration report with a posterior and a prediction check: 
   CHECK(html.find(">fails<") != std::string::npos);
   // The emulator below 0.9 is flagged; the unidentified combination too.
   CHECK(html.find("sigma_c^1 x kn^0.4 to +-6 %") != std::string::npos);
+  // The fitted independent part of the noise, and the combination beside the lab's floor; a
+  // campaign without them (the second emulator) shows a dash.
+  CHECK(html.find(">55<") != std::string::npos);
+  CHECK(html.find("Lab&#39;s floor") != std::string::npos);
+  CHECK(html.find("<td class=\"num\">11</td><td class=\"num\">8.3</td>") != std::string::npos);
+  CHECK(html.find(">8.3<") != std::string::npos);
+  CHECK(html.find(">–<") != std::string::npos);
 }

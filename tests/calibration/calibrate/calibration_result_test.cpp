@@ -186,14 +186,14 @@ TEST_CASE("calibration result: the posterior's combinations, R-hat and ESS survi
   CalibrationResult r = sample_result();
   PosteriorSection& p = r.posterior;
   p.present = p.ran = true;
-  p.emulators = {{"mean_strength", 40, 0.95}};
+  p.emulators = {{"mean_strength", 40, 0.95, 32, 0.975, 0.25}};
   p.parameters = {{"kn", "N/m3", 1.5e13, 1e13, 2e13, 0.4, false}};
   p.correlation = {{1.0}};
   p.samples = 38400;
   p.acceptance_rate = 0.3;
   p.max_r_hat = 1.04;
   p.combinations = {{"strength", "sigma_c^1 x exp(-1.4 strength_cov) = 5e+07 (95 %: 4e+07 .. 6.25e+07), +-25 %",
-                     {{"sigma_c", 1.0}, {"strength_cov", -1.4}}, {"strength_cov"}, 5e7, 4e7, 6.25e7, 0.25}};
+                     {{"sigma_c", 1.0}, {"strength_cov", -1.4}}, {"strength_cov"}, 5e7, 4e7, 6.25e7, 0.25, 0.125}};
   p.r_hat = {{"kn", 1.04}};
   p.effective_sample_size = {{"kn", 2947.0}};
   p.min_effective_sample_size = 2947.0;
@@ -205,10 +205,23 @@ TEST_CASE("calibration result: the posterior's combinations, R-hat and ESS survi
   CHECK(back.posterior.combinations[0].exponents[1].value == -1.4);
   CHECK(back.posterior.min_effective_sample_size == 2947.0);
   CHECK(table(back).find("best-known strength combination: sigma_c^1 x exp(-1.4 strength_cov) = 5e+07") != std::string::npos);
+  REQUIRE(back.posterior.emulators.size() == 1);
+  CHECK(back.posterior.emulators[0].interior_points == 32);
+  CHECK(back.posterior.emulators[0].interior_predicted_r2 == 0.975);
+  CHECK(table(back).find("mean_strength 0.95 (40 points; 0.975 on the 32 not at a corner; 25 % of the noise independent)") !=
+        std::string::npos);
+  CHECK(back.posterior.combinations[0].lab_floor_half_width95 == 0.125);
+  CHECK(table(back).find("+-25 % (the lab's own errors alone: +-12.5 %; below that only more lab rocks help)") != std::string::npos);
   // A file from before the identification block reads back without it.
   nlohmann::json doc = nlohmann::json::parse(text);
   for (const char* k : {"combinations", "r_hat", "effective_sample_size", "min_effective_sample_size"}) doc["posterior"].erase(k);
+  doc["posterior"]["emulators"][0].erase("interior_points");
+  doc["posterior"]["emulators"][0].erase("interior_predicted_r2");
+  doc["posterior"]["emulators"][0].erase("independent_noise_fraction");
   const CalibrationResult old = parse_calibration_json(doc.dump(), "old.json");
   CHECK(old.posterior.combinations.empty());
+  CHECK(old.posterior.emulators[0].interior_points == 0);
+  CHECK(std::isnan(old.posterior.emulators[0].interior_predicted_r2));
+  CHECK(std::isnan(old.posterior.emulators[0].independent_noise_fraction));
   CHECK(std::isnan(old.posterior.min_effective_sample_size));
 }

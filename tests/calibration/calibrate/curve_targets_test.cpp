@@ -102,15 +102,17 @@ TEST_CASE("a curve target's achieved value on a virtual batch is the feature sta
                                                {TargetKind::specific_energy, 1.0},
                                                {TargetKind::curve_shape, 1.0}});
   REQUIRE(e.complete);
-  CHECK(e.rows[0].achieved == truth.secant_stiffness_Pa.median);
-  CHECK(e.rows[1].achieved == truth.tangent_stiffness_Pa.median);
+  // The stiffnesses by their means (calibration_targets.cpp, curve_mean: a decade's spread with
+  // few rocks near the middle), the energy by its median.
+  CHECK(e.rows[0].achieved == truth.secant_stiffness_Pa.mean);
+  CHECK(e.rows[1].achieved == truth.tangent_stiffness_Pa.mean);
   CHECK(e.rows[2].achieved == truth.specific_energy_J_per_kg.median);
   CHECK(e.rows[3].achieved == truth.shape[1].mean);
   // The residual is relative, its error the two batches' bootstrap errors combined.
-  CHECK(e.rows[0].residual == Approx((truth.secant_stiffness_Pa.median - measured.curve.secant_stiffness_Pa.median) /
-                                     measured.curve.secant_stiffness_Pa.median));
-  CHECK(e.rows[0].se == Approx(std::hypot(truth.secant_stiffness_Pa.median_se, measured.curve.secant_stiffness_Pa.median_se) /
-                               measured.curve.secant_stiffness_Pa.median));
+  CHECK(e.rows[0].residual == Approx((truth.secant_stiffness_Pa.mean - measured.curve.secant_stiffness_Pa.mean) /
+                                     measured.curve.secant_stiffness_Pa.mean));
+  CHECK(e.rows[0].se == Approx(std::hypot(truth.secant_stiffness_Pa.mean_se, measured.curve.secant_stiffness_Pa.mean_se) /
+                               measured.curve.secant_stiffness_Pa.mean));
   // Sanity of the values themselves: an apparent modulus of tens to thousands of MPa, energies
   // of a few J/kg, and a loading curve between Hertzian-with-seating and linear at mid-way.
   CHECK(truth.secant_stiffness_Pa.median > 1e7);

@@ -214,3 +214,93 @@ TEST_CASE("gp emulator: mismatched sizes and negative noise are refused by name"
   CHECK_FALSE(g.ok());
   CHECK_THAT(g.message(), Catch::Contains("mean coefficients"));
 }
+
+TEST_CASE("gp emulator: the predicted R^2 over a subset reads only its points; a corner that breaks the trend lowers only the whole's") {
+  // The smooth function plus a term that rises steeply only towards the corner (1, 1), as a
+  // target can at a screening corner: on 40 points inside [-0.9, 0.9]^2 and the four corners.
+  // Leaving the corner (1, 1) out asks for an extrapolation the others cannot make: its residual
+  // dominates the PRESS of all 44 points, while the R^2 of the 40 inside stays high.
+  GpData data;
+  const Eigen::MatrixXd inside = uniform_points(40, 2, 7) * 0.9;
+  data.u.resize(44, 2);
+  data.u.topRows(40) = inside;
+  data.u.bottomRows(4) << -1, -1, -1, 1, 1, -1, 1, 1;
+  data.y.resize(44);
+  for (int i = 0; i < 44; ++i)
+    data.y(i) = smooth(data.u.row(i).transpose()) + 3.0 * std::exp(8.0 * (data.u(i, 0) + data.u(i, 1) - 2.0));
+  data.noise_variance = Eigen::VectorXd::Constant(44, 1e-4);
+  const GpEmulator g = fit_gp_emulator(data, GpOptions{});
+  REQUIRE(g.ok());
+  const GpLeaveOneOut l = g.leave_one_out();
+  std::vector<bool> interior(44, true);
+  for (int i = 40; i < 44; ++i) interior[static_cast<std::size_t>(i)] = false;
+  const double r2_inside = predicted_r2_over(data.y, l, interior);
+  // By hand over the 40: 1 - sum e^2 / sum (y - mean)^2.
+  double mean = 0.0, ss = 0.0, press = 0.0;
+  for (int i = 0; i < 40; ++i) mean += data.y(i) / 40.0;
+  for (int i = 0; i < 40; ++i) {
+    ss += (data.y(i) - mean) * (data.y(i) - mean);
+    press += l.residual(i) * l.residual(i);
+  }
+  CHECK(r2_inside == Approx(1.0 - press / ss).epsilon(1e-12));
+  INFO("all " << l.predicted_r2 << ", inside " << r2_inside);
+  CHECK(r2_inside > 0.85);
+  CHECK(l.predicted_r2 < 0.5);
+  CHECK(predicted_r2_over(data.y, l, std::vector<bool>(44, true)) == Approx(l.predicted_r2).epsilon(1e-12));
+  std::vector<bool> two(44, false);
+  two[0] = two[1] = true;
+  CHECK(std::isnan(predicted_r2_over(data.y, l, two)));
+}
+
+TEST_CASE("gp emulator: the fitted noise scale finds the independent part of the given noise, as common random numbers leave it") {
+  // Each point is given the noise variance s^2 = 0.01 its "batch" shows, but three quarters of
+  // it is an offset shared by every point (the same rocks in every evaluation), which the
+  // constant of the mean takes up: only lambda = 0.25 of it is independent. With lambda fitted
+  // the emulator finds that part, its band still holds the (offset) function, and the band is
+  // narrower than with the whole s^2 taken as independent. Where all of it is independent,
+  // lambda comes back near 1.
+  const int n = 150;
+  const Eigen::MatrixXd u = uniform_points(n, 2, 81);
+  auto data_with = [&](double independent_sd, double shared, std::uint64_t seed) {
+    Rng rng(seed);
+    GpData d;
+    d.u = u;
+    d.y.resize(n);
+    d.noise_variance = Eigen::VectorXd::Constant(n, 0.01);
+    for (int i = 0; i < n; ++i) d.y(i) = quadratic(u.row(i).transpose()) + shared + independent_sd * rng.normal_box_muller();
+    return d;
+  };
+  GpOptions scaled;
+  scaled.fit_noise_scale = true;
+  const double shared = 0.087;  // sqrt(0.75) x 0.1
+  const GpData part = data_with(0.05, shared, 82);
+  const GpEmulator g = fit_gp_emulator(part, scaled), whole = fit_gp_emulator(part, GpOptions{});
+  REQUIRE(g.ok());
+  REQUIRE(whole.ok());
+  const double lambda = std::exp(g.hyperparameters().log_noise_scale);
+  INFO("lambda " << lambda << "; " << g.message());
+  CHECK(lambda > 0.12);
+  CHECK(lambda < 0.5);
+  CHECK(g.log_marginal_likelihood() > whole.log_marginal_likelihood());
+  const Eigen::MatrixXd t = uniform_points(400, 2, 83);
+  int inside = 0;
+  double band = 0.0, band_whole = 0.0;
+  for (int i = 0; i < 400; ++i) {
+    const Eigen::VectorXd v = t.row(i).transpose();
+    const GpPrediction p = g.predict(v);
+    if (std::abs(p.mean - quadratic(v) - shared) <= 1.96 * std::sqrt(p.latent_variance)) ++inside;
+    band += std::sqrt(p.latent_variance) / 400.0;
+    band_whole += std::sqrt(whole.predict(v).latent_variance) / 400.0;
+  }
+  INFO("inside " << inside << " of 400; mean band sd " << band << " against " << band_whole << " with lambda = 1");
+  CHECK(inside >= 360);
+  CHECK(band < 0.8 * band_whole);
+  // A new evaluation's own noise is scaled alike.
+  const GpPrediction p = g.predict(t.row(0).transpose(), 0.01);
+  CHECK(p.observation_variance == Approx(p.latent_variance + lambda * 0.01));
+  // All of the given noise independent: lambda near its upper bound of 1.
+  const GpEmulator all = fit_gp_emulator(data_with(0.1, 0.0, 84), scaled);
+  REQUIRE(all.ok());
+  INFO("lambda with all the noise independent " << std::exp(all.hyperparameters().log_noise_scale));
+  CHECK(std::exp(all.hyperparameters().log_noise_scale) > 0.6);
+}

@@ -136,6 +136,14 @@ TEST_CASE("posterior sampler: the calibration likelihood adds the measured, emul
   // A prior adds; two targets add.
   const LogDensity post = calibration_log_posterior({t, t}, [](const Eigen::VectorXd& x) { return -x(0); });
   CHECK(post(u) == Approx(2.0 * expected - 0.3).epsilon(1e-12));
+  // The lab's floor: the emulator taken as exact and no batch term leave the measured variance alone.
+  TargetModel exact = t;
+  exact.emulator_variance = false;
+  exact.batch_variance = {};
+  const double floor = -0.5 * (0.7 - p.mean) * (0.7 - p.mean) / 0.01 - 0.5 * std::log(2.0 * M_PI * 0.01);
+  CHECK(calibration_log_likelihood({exact}, u) == Approx(floor).epsilon(1e-12));
+  REQUIRE(p.latent_variance > 1e-4);  // so that the two differ by more than rounding
+  CHECK(calibration_log_likelihood({exact}, u) != Approx(expected).epsilon(1e-6));
 }
 
 TEST_CASE("posterior sampler: too few walkers for the dimension are refused by name") {

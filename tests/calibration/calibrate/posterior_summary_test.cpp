@@ -137,3 +137,37 @@ TEST_CASE("posterior summary: a group's best-known product comes back with the l
   CHECK(t.median == Approx(10.0).epsilon(0.003));
   CHECK_THAT(t.text, Catch::StartsWith("a^1 x exp(-4"));
 }
+
+TEST_CASE("posterior summary: a group's best-known product is the lead's regression on the others, 1 / P_00 its variance") {
+  // A Gaussian posterior of (ln a, ln b, ln c) with covariance S = L L' for a fixed L: the least
+  // variance of ln a + e_b ln b + e_c ln c is 1 / P_00 (P = S^-1) at e = P_0. / P_00. The
+  // least eigenvector of S scaled to a's exponent 1 is another such product: here, where b is
+  // known best and a has a small share in that direction, one far wider.
+  Eigen::Matrix3d L;
+  L << 0.5, 0.0, 0.0,
+       0.004, 0.01, 0.0,
+       0.3, 0.05, 0.2;
+  const Eigen::Matrix3d S = L * L.transpose();
+  const Eigen::Matrix3d P = S.inverse();
+  const std::vector<bpmcal::doe::Factor> f = {{"a", 1.0, std::exp(2.0), "Pa", bpmcal::doe::Scale::log, 2},
+                                              {"b", 1.0, std::exp(2.0), "", bpmcal::doe::Scale::log, 2},
+                                              {"c", 1.0, std::exp(2.0), "", bpmcal::doe::Scale::log, 2}};
+  Rng rng(11);
+  const int n = 200000;  // b's exponent then has a sampling error of about 0.02
+  Eigen::MatrixXd u(n, 3);  // coded: ln theta = 1 + u for these ranges
+  for (int i = 0; i < n; ++i) {
+    const Eigen::Vector3d z(rng.normal_box_muller(), rng.normal_box_muller(), rng.normal_box_muller());
+    u.row(i) = (L * z).transpose();
+  }
+  const ParameterCombination k = best_combination(u, f, {"strength", {"a", "b", "c"}});
+  REQUIRE(k.ok);
+  CHECK(k.exponents(0) == 1.0);
+  CHECK(k.exponents(1) == Approx(P(0, 1) / P(0, 0)).margin(0.06));
+  CHECK(k.exponents(2) == Approx(P(0, 2) / P(0, 0)).epsilon(0.02));
+  const double sd = std::sqrt(1.0 / P(0, 0));
+  CHECK(k.relative_half_width95 == Approx(std::expm1(1.96 * sd)).epsilon(0.03));
+  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es(S);
+  const Eigen::Vector3d e = es.eigenvectors().col(0) / es.eigenvectors()(0, 0);
+  const double sd_eigen = std::sqrt(e.dot(S * e));
+  CHECK(sd_eigen > 1.5 * sd);
+}

@@ -2,6 +2,7 @@
 // schema 0 migration, validation of what a record claims.
 #include <cmath>
 
+#include "calibration/library/material_export.hpp"
 #include "calibration/util/input_error.hpp"
 #include "calibration/util/sha256.hpp"
 #include "library_test_util.hpp"
@@ -281,4 +282,58 @@ TEST_CASE("material record: a record started from an SPB parameter file embeds i
   const std::string text = material_record_text(m);
   CHECK(text.find("clusters =") == std::string::npos);
   CHECK(parse(text, "x/from-config.toml").templates[0].spheres.size() == m.templates[0].spheres.size());
+}
+
+TEST_CASE("material record: the posterior's intervals and products survive the round trip, reach library show, and are checked") {
+  CalibratedMaterial m = make_material();
+  m.posterior.samples = 38400;
+  m.posterior.max_r_hat = 1.02;
+  m.posterior.parameters = {{"sigma_c", "Pa", 1.783e8, 8.8e7, 3.47e8, true}, {"kn", "N/m3", 3.9e13, 1.07e13, 2.53e14, false}};
+  m.posterior.combinations = {{"strength", "sigma_c^1 x radius_multiplier^2.02 = 7.7e7 (95 %: 6.27e7 .. 9.32e7), +-21.9 %", 7.7e7,
+                               6.27e7, 9.32e7, 0.219, 0.16},
+                              {"stiffness", "shear_modulus^1 x kn^0.17", 1e13, 3e12, 2.3e13, 1.77, std::nan("")}};
+  REQUIRE(validate(m).empty());
+  const std::string text = material_record_text(m);
+  CHECK(text.find("[[posterior.parameter]]") != std::string::npos);
+  const CalibratedMaterial r = parse(text);
+  CHECK(material_record_text(r) == text);
+  CHECK(r.posterior.samples == 38400);
+  REQUIRE(r.posterior.parameters.size() == 2);
+  CHECK(r.posterior.parameters[1].name == "kn");
+  CHECK(r.posterior.parameters[1].upper95 == 2.53e14);
+  CHECK_FALSE(r.posterior.parameters[1].identified);
+  REQUIRE(r.posterior.combinations.size() == 2);
+  CHECK(r.posterior.combinations[0].lab_floor_half_width95 == 0.16);
+  CHECK(std::isnan(r.posterior.combinations[1].lab_floor_half_width95));
+  // library show (the Markdown export) prints both tables; diff and CSV see the keys.
+  const std::string md = export_material(r, ExportFormat::markdown);
+  CHECK(md.find("## Posterior (38400 draws, largest R-hat 1.02)") != std::string::npos);
+  CHECK(md.find("| kn | 3.9e+13 | 1.07e+13 | 2.53e+14 | N/m3 | no: the interval spans most of the range |") != std::string::npos);
+  CHECK(md.find("| 21.9 | 16.0 |") != std::string::npos);
+  CHECK(export_material(r, ExportFormat::csv).find("posterior.combination.strength.half_width95,0.219,-") != std::string::npos);
+  // A record without [posterior] reads back without one, as before.
+  CHECK(parse(material_record_text(make_material())).posterior.samples == 0);
+  // An interval out of order is refused with the file, line and key; so is a bad flag.
+  std::string bad = text;
+  const std::string up = "upper95 = 2.53e+14";
+  REQUIRE(bad.find(up) != std::string::npos);
+  bad.replace(bad.find(up), up.size(), "upper95 = 1e13");
+  RecordReadOptions draft;
+  draft.allow_draft = true;
+  auto draft_error = [&](std::string t) {
+    t.erase(t.find("checksum = "), t.find('\n', t.find("checksum = ")) - t.find("checksum = ") + 1);
+    try {
+      parse_material_record(t, "d.toml", draft, nullptr);
+    } catch (const InputError& e) {
+      return std::string(e.what());
+    }
+    return std::string();
+  };
+  CHECK_THAT(draft_error(bad), Catch::Contains("posterior.parameter.median: expected lower95 <= median <= upper95"));
+  std::string flag = text;
+  flag.replace(flag.find("identified = false"), 18, "identified = 1");
+  CHECK_THAT(draft_error(flag), Catch::Contains("posterior.parameter.identified: expected true or false"));
+  CHECK(draft_error(text).empty());
+  m.posterior.combinations[0].half_width95 = -0.1;
+  CHECK_THAT(validate(m), Catch::Contains("posterior.combination 'strength': half_width95"));
 }
