@@ -96,7 +96,8 @@ void add_combinations(HtmlReport& r, const calib::PosteriorSection& p) {
   Table t;
   t.caption = "The best-known product of each named group of parameters (the lead's exponent 1) with its 95 % interval, "
               "and the half-width the lab's own errors alone would leave (the emulators exact, no batch offset): more "
-              "evaluations narrow a product towards that floor, only more lab rocks below it.";
+              "evaluations narrow a product towards that floor, only more lab rocks below it." +
+              (std::isfinite(p.floor_max_r_hat) ? " The floor's own sampler: largest R-hat " + fmt(p.floor_max_r_hat, 4) + "." : std::string());
   t.columns = {{"Group", "", false}, {"Product, median and 95 % interval", "", false}, {"95 % half-width", "%"},
                {"Lab's floor", "%"}};
   for (const auto& c : p.combinations) t.rows.push_back({c.label, c.text, pct(c.relative_half_width95), pct(c.lab_floor_half_width95)});

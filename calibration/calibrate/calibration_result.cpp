@@ -320,6 +320,7 @@ Json posterior_json(const PosteriorSection& p) {
               {"r_hat", named_values(p.r_hat)},
               {"effective_sample_size", named_values(p.effective_sample_size)},
               {"min_effective_sample_size", num(p.min_effective_sample_size)},
+              {"floor_max_r_hat", num(p.floor_max_r_hat)},
               {"parameters", params},
               {"correlation", matrix_json(p.correlation)},
               {"directions", dirs},
@@ -861,6 +862,7 @@ PosteriorSection read_posterior(const Reader& r, const Json& po) {
     p.r_hat = r.named_values(po, "r_hat", P);
     p.effective_sample_size = r.named_values(po, "effective_sample_size", P);
     p.min_effective_sample_size = r.number(po, "min_effective_sample_size", P);
+    p.floor_max_r_hat = r.number_or(po, "floor_max_r_hat", P, std::nan(""));
   }
   // Files written before the anchor have none.
   if (po.contains("anchor")) {

@@ -278,6 +278,7 @@ struct PosteriorSection {
   std::vector<PosteriorCombination> combinations;
   std::vector<NamedValue> r_hat, effective_sample_size;  // per parameter
   double min_effective_sample_size = std::nan("");
+  double floor_max_r_hat = std::nan("");   // the lab's floor's own sampler; NaN: not run
   int anchor_tests = 0;                    // 0: no anchor ran
   std::vector<AnchorOffsetEntry> anchor;
 };

@@ -513,6 +513,7 @@ PosteriorSection posterior_section(const CalibrationSpec& spec, const PosteriorS
     out.anchor.push_back({a.target, a.used, a.batch_ln, a.fresh_ln, a.fresh_se_ln, a.prior_se, a.offset, a.offset_se});
   out.acceptance_rate = p.acceptance_rate;
   out.max_r_hat = p.max_r_hat;
+  out.floor_max_r_hat = p.floor_max_r_hat;
   for (const auto& c : p.summary.combinations) {
     if (!c.ok) continue;
     PosteriorCombination x{c.label, c.text, {}, {}, c.median, c.lower95, c.upper95, c.relative_half_width95};

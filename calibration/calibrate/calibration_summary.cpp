@@ -261,6 +261,12 @@ void print_posterior(const CalibrationResult& r, std::ostream& out) {
     }
     out << "\n";
   }
+  if (std::isfinite(p.floor_max_r_hat)) {
+    char line[160];
+    std::snprintf(line, sizeof line, "  the lab's floors: a second sampler with the emulators exact and no batch term, R-hat %.3g%s\n",
+                  p.floor_max_r_hat, p.floor_max_r_hat > 1.1 ? " (> 1.1: read them with care)" : "");
+    out << line;
+  }
   print_anchor(p, out);
   bool any_unidentified = false;
   for (const auto& q : p.parameters) any_unidentified |= q.not_identified;

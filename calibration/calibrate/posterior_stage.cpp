@@ -204,9 +204,9 @@ SummaryOptions summary_options() {
 }
 
 // The lab's floor (posterior_stage.hpp): the named combinations over the posterior with the
-// emulators taken as exact and no batch term.
+// emulators taken as exact and no batch term; `max_r_hat` its sampler's largest R-hat.
 std::vector<ParameterCombination> lab_floor(std::vector<TargetModel> models, const std::vector<doe::Factor>& factors, int d,
-                                            std::uint64_t seed) {
+                                            std::uint64_t seed, double& max_r_hat) {
   for (auto& m : models) {
     m.emulator_variance = false;
     m.batch_variance = {};
@@ -214,6 +214,7 @@ std::vector<ParameterCombination> lab_floor(std::vector<TargetModel> models, con
   SamplerOptions so = sampler_options(d, seed, true);
   so.find_mode = false;
   const PosteriorSamples s = sample_posterior(calibration_log_posterior(models), d, so);
+  max_r_hat = s.r_hat.size() ? s.r_hat.maxCoeff() : kNaN;
   std::vector<ParameterCombination> out;
   if (!s.ok) return out;
   for (const auto& c : summary_options().combinations) out.push_back(best_combination(s.u, factors, c));
@@ -289,13 +290,15 @@ PosteriorStageResult run_posterior(Evaluator& ev, const CalibrationSpec& spec, c
   std::vector<doe::Factor> factors;
   for (const auto* p : free) factors.push_back(p->factor);
   r.summary = summarise_posterior(s.u, factors, summary_options());
-  r.floor = lab_floor(em.models, factors, d, o.seed + 2000);
+  r.floor = lab_floor(em.models, factors, d, o.seed + 2000, r.floor_max_r_hat);
   r.information = target_information(em.models, s.mode);
   for (std::size_t k = 0; k < targets.size(); ++k)
     if (em.fits[k].ok) r.targets.push_back(targets[k].name);
   r.ran = true;
   if (r.max_r_hat > 1.1)
     r.message = "R-hat " + std::to_string(r.max_r_hat) + " > 1.1: the chains disagree (a second mode?); read the intervals with care";
+  else if (r.floor_max_r_hat > 1.1)
+    r.message = "the lab's floor: its sampler's R-hat " + std::to_string(r.floor_max_r_hat) + " > 1.1; read the floors with care";
   return r;
 }
 

@@ -85,6 +85,7 @@ struct PosteriorStageResult {
   // The lab's floor (above): each of summary.combinations again over the floor's samples, same
   // order; empty when that sampler did not run.
   std::vector<ParameterCombination> floor;
+  double floor_max_r_hat = std::numeric_limits<double>::quiet_NaN();  // that sampler's largest split R-hat
   TargetInformation information;
   int samples = 0;
   double acceptance_rate = 0.0, max_r_hat = 0.0;

@@ -148,6 +148,7 @@ fs::path posterior_campaign(const fs::path& dir) {
   p.samples = 4000;
   p.acceptance_rate = 0.31;
   p.max_r_hat = 1.02;
+  p.floor_max_r_hat = 1.017;
   p.added_evaluations = 12;
   p.emulators = {{"mean_strength", 40, 0.95, 36, 0.96, 0.55}, {"median_compression", 40, 0.62}};
   p.combinations = {{"strength", "sigma_c^1 x kn^0.4 = 1e8 (95 %: 9e7 .. 1.1e8), +-11 %", {{"sigma_c", 1.0}, {"kn", 0.4}}, {},
@@ -219,5 +220,6 @@ TEST_CASE("rendered calibration report with a posterior and a prediction check: 
   CHECK(html.find("Lab&#39;s floor") != std::string::npos);
   CHECK(html.find("<td class=\"num\">11</td><td class=\"num\">8.3</td>") != std::string::npos);
   CHECK(html.find(">8.3<") != std::string::npos);
+  CHECK(html.find("The floor&#39;s own sampler: largest R-hat 1.017.") != std::string::npos);
   CHECK(html.find(">–<") != std::string::npos);
 }

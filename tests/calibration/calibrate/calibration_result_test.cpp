@@ -197,6 +197,7 @@ TEST_CASE("calibration result: the posterior's combinations, R-hat and ESS survi
   p.r_hat = {{"kn", 1.04}};
   p.effective_sample_size = {{"kn", 2947.0}};
   p.min_effective_sample_size = 2947.0;
+  p.floor_max_r_hat = 1.13;
   const std::string text = calibration_json_text(r);
   const CalibrationResult back = parse_calibration_json(text, "c.json");
   CHECK(calibration_json_text(back) == text);
@@ -212,9 +213,14 @@ TEST_CASE("calibration result: the posterior's combinations, R-hat and ESS survi
         std::string::npos);
   CHECK(back.posterior.combinations[0].lab_floor_half_width95 == 0.125);
   CHECK(table(back).find("+-25 % (the lab's own errors alone: +-12.5 %; below that only more lab rocks help)") != std::string::npos);
+  // The floor's own sampler: its R-hat survives, and above 1.1 the table says to read it with care.
+  CHECK(back.posterior.floor_max_r_hat == 1.13);
+  CHECK(table(back).find("the lab's floors: a second sampler with the emulators exact and no batch term, R-hat 1.13 (> 1.1: read them with care)") !=
+        std::string::npos);
   // A file from before the identification block reads back without it.
   nlohmann::json doc = nlohmann::json::parse(text);
-  for (const char* k : {"combinations", "r_hat", "effective_sample_size", "min_effective_sample_size"}) doc["posterior"].erase(k);
+  for (const char* k : {"combinations", "r_hat", "effective_sample_size", "min_effective_sample_size", "floor_max_r_hat"})
+    doc["posterior"].erase(k);
   doc["posterior"]["emulators"][0].erase("interior_points");
   doc["posterior"]["emulators"][0].erase("interior_predicted_r2");
   doc["posterior"]["emulators"][0].erase("independent_noise_fraction");
@@ -224,4 +230,6 @@ TEST_CASE("calibration result: the posterior's combinations, R-hat and ESS survi
   CHECK(std::isnan(old.posterior.emulators[0].interior_predicted_r2));
   CHECK(std::isnan(old.posterior.emulators[0].independent_noise_fraction));
   CHECK(std::isnan(old.posterior.min_effective_sample_size));
+  CHECK(std::isnan(old.posterior.floor_max_r_hat));
+  CHECK(table(old).find("the lab's floors") == std::string::npos);
 }
