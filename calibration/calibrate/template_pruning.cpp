@@ -28,6 +28,7 @@ ClusterTemplate prune_weakly_bonded(const ClusterTemplate& t, double contact_fac
   }
   ClusterTemplate out;
   out.name = t.name;
+  out.envelope_volume = t.envelope_volume;  // the rock is the same; only loose spheres go
   int count = 0;
   for (std::size_t a = 0; a < n; ++a) {
     if (gone[a]) {

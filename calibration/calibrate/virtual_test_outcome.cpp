@@ -13,7 +13,8 @@ const std::array<OutcomeField, TestOutcome::kFields> kOutcomeFields = {{
     {"valid", [](const TestOutcome& o) { return flag(o.valid); }, [](TestOutcome& o, double v) { o.valid = v != 0.0; }},
     {"broken", [](const TestOutcome& o) { return flag(o.broken); }, [](TestOutcome& o, double v) { o.broken = v != 0.0; }},
     {"height_m", [](const TestOutcome& o) { return o.height_m; }, [](TestOutcome& o, double v) { o.height_m = v; }},
-    {"mass_kg", [](const TestOutcome& o) { return o.mass_kg; }, [](TestOutcome& o, double v) { o.mass_kg = v; }},
+    // Named for the rock's (envelope) mass: a store of the spheres' mass is refused on --resume.
+    {"rock_mass_kg", [](const TestOutcome& o) { return o.mass_kg; }, [](TestOutcome& o, double v) { o.mass_kg = v; }},
     {"critical_force_N", [](const TestOutcome& o) { return o.critical_force_N; },
      [](TestOutcome& o, double v) { o.critical_force_N = v; }},
     {"strength_Pa", [](const TestOutcome& o) { return o.strength_Pa; }, [](TestOutcome& o, double v) { o.strength_Pa = v; }},

@@ -19,7 +19,7 @@ struct TestOutcome {
   bool valid = false;              // contact reached and the simulation stayed stable
   bool broken = false;             // detection found a main breakage
   double height_m = kNaN;          // plate gap at the contact threshold (m)
-  double mass_kg = kNaN;           // sphere mass at the unscaled density (kg)
+  double mass_kg = kNaN;           // rock mass at the unscaled density, of the envelope where known (kg, SpbResult)
   double critical_force_N = kNaN;  // broken: main breakage; unbroken: highest force (N)
   double strength_Pa = kNaN;       // thesis Eq. 19 (a lower bound when unbroken)
   double compression_at_break = kNaN;  // (-)

@@ -135,7 +135,7 @@ std::string record_label(const RecordReadOptions& opt, const std::string& file) 
 
 void read_template_table(const In& in, const toml::table& t, const std::string& where, bool draft,
                          const std::filesystem::path& base, EmbeddedTemplate& out) {
-  io::reject_unknown_keys(in.file, t, where, {"name", "source", "source_sha256", "spheres_m", "file"});
+  io::reject_unknown_keys(in.file, t, where, {"name", "source", "source_sha256", "spheres_m", "file", "envelope_volume_m3"});
   in.text(t, "name", where, out.spheres.name);
   in.text(t, "source", where, out.source);
   in.text(t, "source_sha256", where, out.source_sha256);
@@ -161,6 +161,16 @@ void read_template_table(const In& in, const toml::table& t, const std::string& 
     in.fail(&t, where + "spheres_m", "missing: the template's spheres ([x, y, z, r] in m)");
   }
   if (out.spheres.name.empty()) in.fail(&t, where + "name", "missing (a template name is required)");
+  // The rock's volume the spheres stand for (engine/geometry/cluster_template.hpp): the record's
+  // own value wins over a file's.
+  if (const toml::node* ev = t.get("envelope_volume_m3")) {
+    double v = 0.0;
+    in.number(t, "envelope_volume_m3", where, v);
+    if (!(v > 0.0) || !std::isfinite(v) || v < out.spheres.solid_volume())
+      in.fail(ev, where + "envelope_volume_m3", "expected a finite volume (m^3) at least the spheres' own (" +
+                                                     toml_number(out.spheres.solid_volume()) + ")");
+    out.spheres.envelope_volume = v;
+  }
 }
 
 // The record's [posterior] (material_record.hpp, MaterialPosterior): one canonical text.
@@ -723,7 +733,10 @@ std::string material_record_text(const CalibratedMaterial& m) {
   for (const auto& t : m.templates) {
     s += "\n[[template]]  # embedded cluster template: [x, y, z, r] (m) per sphere\n";
     s += "name = " + toml_basic_string(t.spheres.name) + "\nsource = " + toml_basic_string(t.source) +
-         "\nsource_sha256 = " + toml_basic_string(t.source_sha256) + "\nspheres_m = [";
+         "\nsource_sha256 = " + toml_basic_string(t.source_sha256) + "\n";
+    if (std::isfinite(t.spheres.envelope_volume))
+      s += "envelope_volume_m3 = " + n(t.spheres.envelope_volume) + "  # the rock the spheres stand for: its mass is density x this\n";
+    s += "spheres_m = [";
     for (std::size_t k = 0; k < t.spheres.size(); ++k)
       s += "\n  [" + n(t.spheres.positions[k].x()) + ", " + n(t.spheres.positions[k].y()) + ", " + n(t.spheres.positions[k].z()) + ", " +
            n(t.spheres.radii[k]) + "],";

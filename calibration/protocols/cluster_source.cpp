@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <numbers>
 
 #include <fstream>
 #include <limits>
@@ -110,6 +111,7 @@ ClusterTemplate generated_rock(const GeneratedRockParams& p) {
       t.radii.push_back(pack.radii[k]);
     }
   }
+  t.envelope_volume = 4.0 / 3.0 * std::numbers::pi * p.semi_axes.prod();  // the selection space
   return t;
 }
 

@@ -32,6 +32,7 @@ ClusterTemplate cylinder_bed(const CylinderSpec& s) {
   t.name = name.str();
   t.positions = pack.positions;
   t.radii = pack.radii;
+  t.envelope_volume = po.container.volume();  // the spheres fill the container
   return t;
 }
 

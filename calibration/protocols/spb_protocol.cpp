@@ -127,6 +127,9 @@ SpbResult run_spb_test(const ClusterTemplate& t, const SpbMaterial& m, const Spb
     w.spheres.add(x[k], r[k], rock.density, mat_rock, k);
     res.mass_kg += w.spheres.mass.back() / o.mass_scale;
   }
+  // The rock's mass is its envelope's where the template knows it (cluster_template.hpp): the
+  // lab weighs the whole rock, and the spheres hold only ~65 % of it.
+  if (std::isfinite(t.envelope_volume)) res.mass_kg = m.rock.density * t.envelope_volume * scale * scale * scale;
   w.params.gravity = o.gravity ? Vec3(0.0, 0.0, -9.81) : Vec3::Zero();
   w.params.dt = 0.0;
   w.params.dt_fraction = o.dt_fraction;

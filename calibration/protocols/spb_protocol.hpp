@@ -113,7 +113,7 @@ struct SpbResult {
   PressResult press;           // stop reason, peak, broken-bond timeline (record moved out)
   engine::FragmentAnalysis fragments;
   double scale = 1.0;          // template scale applied (-)
-  double mass_kg = 0.0;        // rock mass at the unscaled density (kg)
+  double mass_kg = 0.0;        // rock mass at the unscaled density: of the template's envelope, else of its spheres (kg)
   double envelope_height_m = 0.0;  // initial plate gap (m)
   std::size_t spheres = 0, bonds = 0, broken_bonds = 0;
   std::size_t broken_tension = 0, broken_shear = 0;

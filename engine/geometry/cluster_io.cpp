@@ -98,15 +98,34 @@ std::string xyzr_text(const ClusterTemplate& c) {
   return out;
 }
 
+namespace {
+
+// A stated envelope volume must be a volume that holds the spheres: finite, and at least their
+// own (a packing fraction of at most 1).
+void check_envelope(const ClusterTemplate& c, const std::string& file, long lineno) {
+  if (std::isnan(c.envelope_volume)) return;
+  if (!(c.envelope_volume > 0.0) || !std::isfinite(c.envelope_volume) || c.envelope_volume < c.solid_volume())
+    throw FormatError(file, lineno, "envelope volume " + fmt17(c.envelope_volume) + " m^3: expected a finite volume at least the spheres' own (" +
+                                        fmt17(c.solid_volume()) + " m^3)");
+}
+
+}  // namespace
+
 ClusterTemplate read_xyzr(const std::filesystem::path& path) {
   auto in = open_text(path);
   const std::string file = path.string();
   ClusterTemplate c;
   std::string line;
-  long lineno = 0;
+  long lineno = 0, envelope_line = 0;
   while (std::getline(in, line)) {
     ++lineno;
-    if (blank_or_comment(line)) continue;
+    if (blank_or_comment(line)) {
+      // `bpmcal cluster`'s result comment states the shape's volume (cluster_template.hpp).
+      if (const double v = envelope_volume_in(line); !std::isnan(v) && envelope_line == 0) c.envelope_volume = v, envelope_line = lineno;
+      else if (line.find("envelope volume ") != std::string::npos && envelope_line == 0)
+        throw FormatError(file, lineno, "envelope volume: expected a number of m^3 after it");
+      continue;
+    }
     double v[4];
     if (!parse_numbers(line, 4, v)) throw FormatError(file, lineno, "expected 4 numbers: x y z r (metres)");
     if (!(v[3] > 0.0)) throw FormatError(file, lineno, "radius r = " + fmt17(v[3]) + " m must be > 0");
@@ -114,6 +133,7 @@ ClusterTemplate read_xyzr(const std::filesystem::path& path) {
     c.radii.push_back(v[3]);
   }
   if (c.size() == 0) throw FormatError(file, 0, "no spheres in the file");
+  check_envelope(c, file, envelope_line);
   return c;
 }
 
@@ -299,7 +319,11 @@ ClusterTemplate read_cluster_h5(const std::filesystem::path& path) {
   const std::string bytes = run_isolated(
       file, "reading the cluster", [&] { return encode_cluster(read_cluster_here(path)); },
       hdf5_cpu_limit_s(ec ? 0 : bytes_on_disk));
-  return decode_cluster(bytes, file);
+  ClusterTemplate c = decode_cluster(bytes, file);
+  for (const auto& [k, v] : c.metadata)
+    if (k == "result") c.envelope_volume = envelope_volume_in(v);
+  check_envelope(c, file, 0);
+  return c;
 }
 
 }  // namespace bpmcal::engine

@@ -6,6 +6,7 @@
 #include <Eigen/Core>
 #include <array>
 #include <cstdint>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -30,10 +31,20 @@ struct ClusterTemplate {
   BondNetwork bonds;
   // Free-form provenance echoed into files (e.g. the command and options that made it).
   std::vector<std::pair<std::string, std::string>> metadata;
+  // Volume of the solid rock the spheres stand for (m^3, template frame): the shape they were
+  // carved from. The spheres fill only part of it (a packing fraction of ~0.65), so the rock's
+  // mass is density x this, not density x solid_volume() (thesis 8, future work 3: mass
+  // conservation). NaN where the source does not say; the spheres' own volume stands in then.
+  double envelope_volume = std::numeric_limits<double>::quiet_NaN();
 
   std::size_t size() const { return positions.size(); }
   double solid_volume() const;          // sum of sphere volumes (m^3)
   Eigen::Vector3d volume_centre() const;  // volume-weighted centre of the spheres (m)
 };
+
+// The envelope volume (m^3) stated in `bpmcal cluster`'s result line ("..., envelope volume
+// 1.41372e-05 m^3, ..."), which its xyzr files carry as a comment and its HDF5 files as the
+// metadata "result"; NaN when the text has none. Not checked here: see read_xyzr.
+double envelope_volume_in(const std::string& text);
 
 }  // namespace bpmcal::engine

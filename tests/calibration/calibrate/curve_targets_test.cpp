@@ -147,8 +147,12 @@ TEST_CASE("the campaign store refuses to resume a store whose outcome fields are
   set_schema("DELETE FROM meta WHERE key = 'outcome_schema'");
   CHECK(refusal().find("records no names for its test outcomes") != std::string::npos);
   // A store whose fields differ from the first differing one on.
-  set_schema("INSERT INTO meta(key, value) VALUES('outcome_schema', 'valid,broken,height_m,mass_kg,force_N')");
+  set_schema("INSERT INTO meta(key, value) VALUES('outcome_schema', 'valid,broken,height_m,rock_mass_kg,force_N')");
   CHECK(refusal().find("first difference at 'critical_force_N'") != std::string::npos);
+  // A store from before the rock's mass was its envelope's (the spheres' mass, ~65 % of it).
+  set_schema("DELETE FROM meta WHERE key = 'outcome_schema'");
+  set_schema("INSERT INTO meta(key, value) VALUES('outcome_schema', 'valid,broken,height_m,mass_kg,critical_force_N')");
+  CHECK(refusal().find("first difference at 'rock_mass_kg'") != std::string::npos);
   clean();
 }
 

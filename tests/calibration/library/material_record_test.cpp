@@ -337,3 +337,35 @@ TEST_CASE("material record: the posterior's intervals and products survive the r
   m.posterior.combinations[0].half_width95 = -0.1;
   CHECK_THAT(validate(m), Catch::Contains("posterior.combination 'strength': half_width95"));
 }
+
+TEST_CASE("material record: a template's envelope volume (the rock's mass) survives the round trip and is checked") {
+  CalibratedMaterial m = make_material();
+  const double solid = m.templates[0].spheres.solid_volume();
+  // Without one the record has no such key, as before.
+  CHECK(material_record_text(m).find("envelope_volume_m3") == std::string::npos);
+  CHECK(std::isnan(parse(material_record_text(m)).templates[0].spheres.envelope_volume));
+  m.templates[0].spheres.envelope_volume = 1.5 * solid;
+  const std::string text = material_record_text(m);
+  const CalibratedMaterial r = parse(text);
+  CHECK(r.templates[0].spheres.envelope_volume == 1.5 * solid);
+  CHECK(material_record_text(r) == text);
+  // It reaches the SPB inputs, whose rock mass it sets (spb_protocol.cpp).
+  CHECK(spb_config_of(r).plan.templates[0].envelope_volume == 1.5 * solid);
+  // Smaller than the spheres: a packing fraction above 1. Refused with file, line and key.
+  RecordReadOptions draft;
+  draft.allow_draft = true;
+  std::string bad = text;
+  const std::string key = "envelope_volume_m3 = ";
+  const std::size_t at = bad.find(key);
+  bad.replace(at + key.size(), bad.find(' ', at + key.size()) - at - key.size(), "1e-30");
+  const std::size_t sum = bad.find("\nchecksum = ");
+  REQUIRE(sum != std::string::npos);
+  bad.erase(sum + 1, bad.find('\n', sum + 1) - sum);  // a draft: no checksum to break
+  try {
+    parse_material_record(bad, "d.toml", draft, nullptr);
+    FAIL("accepted an envelope smaller than its spheres");
+  } catch (const InputError& e) {
+    CHECK_THAT(std::string(e.what()), Catch::Contains("d.toml:") && Catch::Contains("template.envelope_volume_m3") &&
+                                          Catch::Contains("at least the spheres' own"));
+  }
+}

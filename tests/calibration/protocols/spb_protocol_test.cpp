@@ -224,3 +224,23 @@ TEST_CASE("spb: input validation names the problem") {
   o.blowup_speed = 1000.0;
   CHECK(validate(o).empty());
 }
+
+TEST_CASE("spb: the rock's mass is its envelope's where the template states one, at the placed size") {
+  // The lab weighs the whole rock; the spheres fill only part of its envelope (thesis 8, future
+  // work 3). Independent truths: density x sphere volumes, and density x envelope x scale^3.
+  ClusterTemplate t = small_ball();
+  SpbMaterial m = weak_bonds();
+  SpbOptions o = fast_options();
+  o.mass_scale = 10.0;  // the reported mass is the unscaled rock's
+  o.press.compression_limit = 0.002;
+  const double rho = m.rock.density;
+  const SpbResult spheres = run_spb_test(t, m, o, {});
+  CHECK(spheres.mass_kg == Approx(rho * t.solid_volume()).epsilon(1e-12));
+  t.envelope_volume = 1.5 * t.solid_volume();
+  SpbPlacement p;
+  p.height_m = 12e-3;  // the ball is under 11 mm high: scaled up
+  const SpbResult envelope = run_spb_test(t, m, o, p);
+  const double s = envelope.scale;
+  CHECK(s > 1.0);
+  CHECK(envelope.mass_kg == Approx(rho * 1.5 * t.solid_volume() * s * s * s).epsilon(1e-12));
+}

@@ -3,6 +3,7 @@
 #include <unistd.h>
 
 #include <catch2/catch.hpp>
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 
@@ -129,4 +130,37 @@ TEST_CASE("a cluster as bytes (out of the reading child): exact both ways, cut b
   for (const std::size_t keep : {std::size_t{0}, std::size_t{5}, bytes.size() / 2, bytes.size() - 1})
     CHECK_THROWS_WITH(bpmcal::engine::decode_cluster(bytes.substr(0, keep), "c.h5"),
                       "c.h5: the cluster reader's answer is cut short");
+}
+
+TEST_CASE("the envelope volume `bpmcal cluster` states is read from xyzr and HDF5 files, and checked",
+          "[geometry][cluster]") {
+  CHECK(envelope_volume_in("spheres 196, envelope volume 1.41372e-05 m^3, packing fraction 0.662091") == 1.41372e-05);
+  CHECK(std::isnan(envelope_volume_in("spheres 196, packing fraction 0.66")));
+  CHECK(std::isnan(envelope_volume_in("envelope volume 2 mm^3")));
+  // Two spheres of 1 mm in a stated 1e-8 m^3 envelope: packing fraction 2 x 4.19e-9 / 1e-8 = 0.84.
+  const fs::path p = temp_file("env.xyzr");
+  const std::string head = "# bpmcal cluster --shape box\n# spheres 2, envelope volume 1e-08 m^3, packing fraction 0.84\n";
+  write(p, head + "0 0 0 0.001\n0 0 0.002 0.001\n");
+  const ClusterTemplate c = read_xyzr(p);
+  CHECK(c.envelope_volume == 1e-8);
+  CHECK(c.solid_volume() / c.envelope_volume == Approx(2.0 * 4.0 / 3.0 * 3.14159265358979 * 1e-9 / 1e-8));
+  // A plain file states none.
+  write(p, "0 0 0 0.001\n");
+  CHECK(std::isnan(read_xyzr(p).envelope_volume));
+  // An envelope smaller than the spheres (a packing fraction above 1) or not a number is refused
+  // with the file and the comment's line.
+  write(p, "# x\n# spheres 2, envelope volume 1e-09 m^3\n0 0 0 0.001\n0 0 0.002 0.001\n");
+  CHECK_THROWS_WITH(read_xyzr(p), Catch::Contains(p.string() + ":2") && Catch::Contains("at least the spheres' own"));
+  write(p, "# spheres 2, envelope volume nan m^3\n0 0 0 0.001\n");
+  CHECK_THROWS_WITH(read_xyzr(p), Catch::Contains(p.string() + ":1") && Catch::Contains("envelope volume"));
+  write(p, "# spheres 2, envelope volume lots\n0 0 0 0.001\n");
+  CHECK_THROWS_WITH(read_xyzr(p), Catch::Contains(p.string() + ":1") && Catch::Contains("expected a number of m^3"));
+  fs::remove(p);
+  // HDF5: the metadata "result" carries it.
+  ClusterTemplate h = sample_cluster(3);
+  h.metadata = {{"result", "spheres 3, envelope volume 0.001 m^3, packing fraction 0.1"}};
+  const fs::path q = temp_file("env.h5");
+  write_cluster_h5(q, h);
+  CHECK(read_cluster_h5(q).envelope_volume == 0.001);
+  fs::remove(q);
 }
