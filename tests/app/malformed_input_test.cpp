@@ -258,10 +258,12 @@ TEST_CASE("malformed STL, clusters and scenes: refused before a run, naming file
            "/tests/fuzz/regressions/cluster_h5/h5aopen_format_heap_overflow.h5 --tests 1 --out $T/out",
        {"h5aopen_format_heap_overflow.h5: "}},
       // Found by fuzz_cluster_h5: H5Fopen asks for 8 GB on this damaged superblock (in libhdf5,
-      // before any check of bpmcal's); glibc maps it lazily and the open fails.
+      // before any check of bpmcal's); glibc maps it lazily and the open fails. Under
+      // AddressSanitizer the reading child reached its 5 s CPU limit instead (measured in CI's
+      // sanitizer pass): either way a refusal naming the file.
       {"cluster HDF5 whose superblock asks for 8 GB (fuzz regression)", {}, "spb --cluster " + std::string(BPMCAL_SOURCE_DIR) +
            "/tests/fuzz/regressions/cluster_h5/superblock_8_gb_metadata_allocation.h5 --tests 1 --out $T/out",
-       {"superblock_8_gb_metadata_allocation.h5: cannot open the HDF5 file"}},
+       {"superblock_8_gb_metadata_allocation.h5: "}},
       // Found by fuzz_hdf5_bundle: libhdf5 loops forever (flat memory) reading a variable-length
       // string through this bundle's damaged global heap. The bundle is read in a child with a
       // CPU-time limit (engine/geometry/hdf5_isolated_call.hpp): the loop becomes a refusal.
