@@ -184,7 +184,9 @@ SamplerOptions sampler_options(int d, std::uint64_t seed, bool final_run) {
 // The products the data fix, named for the user: the bond strength with the bond's size,
 // shear-to-tensile ratio and spread (the critical bond force, Potyondy & Cundall 2004, eq. 7;
 // the spread lowers a rock's strength, its weakest bonds breaking first) and the contact
-// modulus with the bond stiffness (a rock's stiffness under the platens). The strength also
+// modulus with the bond stiffness (a rock's stiffness under the platens: both scale the force
+// at a given compression, so their product with exponents summing to 1 is a stiffness, the
+// level the curves see; G x kn^e would be G's width at a fixed kn). The strength also
 // over every free parameter: how well it is known once the others are set (its conditional
 // width), since a rock's strength also moves with the stiffnesses that carry the load to its
 // bonds, which these targets leave open. (The stiffness over every parameter is not given: on
@@ -197,9 +199,9 @@ SummaryOptions summary_options() {
     a.insert(a.end(), b.begin(), b.end());
     return a;
   };
-  o.combinations = {{"strength", strength},
-                    {"stiffness", {"shear_modulus", "kn"}},
-                    {"strength (every parameter)", join(strength, stiffness)}};
+  o.combinations = {{"strength", strength, {}},
+                    {"stiffness", {"shear_modulus", "kn"}, {"shear_modulus", "kn"}},
+                    {"strength (every parameter)", join(strength, stiffness), {}}};
   return o;
 }
 

@@ -107,15 +107,29 @@ ParameterCombination best_combination(const Eigen::MatrixXd& coded, const std::v
     }
   const Eigen::MatrixXd centred = x.rowwise() - x.colwise().mean();
   const Eigen::MatrixXd C = centred.transpose() * centred / static_cast<double>(x.rows() - 1);
-  // The least variance of ln(lead) + sum_j e_j x_j over the others' exponents is the lead's
-  // conditional variance, 1 / P_00 (P = C^-1), at e = P_0. / P_00: the regression of the lead on
-  // the others (Anderson 2003, sec. 2.5). The group's least eigenvector scaled to the lead's 1
-  // is another such product, no narrower, and much wider where the lead has a small share in it.
+  // The least variance of e' x under w' e = 1 is 1 / (w' C^-1 w) at e = C^-1 w / (w' C^-1 w)
+  // (Lagrange). With w the lead alone it is the lead's conditional variance, 1 / P_00, at
+  // e = P_0. / P_00: the regression of the lead on the others (Anderson 2003, sec. 2.5). The
+  // group's least eigenvector scaled to w' e = 1 is another such product, no narrower, and much
+  // wider where the unit members have a small share in it.
+  Eigen::VectorXd w = Eigen::VectorXd::Zero(x.cols());
+  w(0) = 1.0;
+  if (!request.unit_members.empty()) {
+    w.setZero();
+    for (std::size_t a = 0; a < c.names.size(); ++a)
+      if (!c.linear[a] && std::find(request.unit_members.begin(), request.unit_members.end(), c.names[a]) !=
+                              request.unit_members.end())
+        w(static_cast<Eigen::Index>(a)) = 1.0;
+    if (w(0) == 0.0) return c;  // the lead must carry the unit
+  }
   c.exponents = Eigen::VectorXd::Ones(x.cols());
-  if (x.cols() > 1) {
+  if (w.sum() == 1.0 && x.cols() > 1) {  // the lead alone: its regression on the others
     const Eigen::Index r = x.cols() - 1;
     const Eigen::MatrixXd Crr = C.bottomRightCorner(r, r);
     c.exponents.tail(r) = -Crr.completeOrthogonalDecomposition().solve(C.col(0).tail(r));
+  } else if (x.cols() > 1) {
+    const Eigen::VectorXd y = C.completeOrthogonalDecomposition().solve(w);
+    c.exponents = y / w.dot(y);
   }
   const Eigen::VectorXd z = x * c.exponents;  // ln of the product at each sample
   const std::vector<double> v(z.data(), z.data() + z.size());

@@ -33,9 +33,14 @@ namespace bpmcal::calib {
 // the radius multiplier and the shear-to-tensile ratio: Potyondy & Cundall 2004, eq. 7, puts the
 // critical bond force at sigma_c (rm R)^2): of all exponent vectors e over the group's
 // coordinates x_j (ln theta_j where the range is positive, theta_j itself where it starts at 0,
-// as the strength spread does), the one with the lead's (the group's first, a positive one) exponent 1
-// whose sum e' x has the least posterior variance: the regression of the lead's ln on the
-// others', e = P_0. / P_00 with P the inverse of the group's covariance block. Its value
+// as the strength spread does) whose product has the group's unit, the one whose sum e' x has the
+// least posterior variance. "Has the group's unit": the exponents of the members that carry it
+// (`unit_members`; the lead alone by default) sum to 1, w' e = 1, so the product scales as they
+// do: sigma_c^1 x rm^2.6 is a stress (rm, tau_ratio are ratios), G^0.3 x kn^0.7 a stiffness
+// (both scale the force at a given compression; a product G x kn^e with e != 0 is not one, and
+// its width is G's at a fixed kn). The least variance e' C e under w' e = 1 is at
+// e = C^-1 w / (w' C^-1 w), variance 1 / (w' C^-1 w) (Lagrange); with the lead alone that is the
+// regression of the lead's ln on the others', e = P_0. / P_00 with P = C^-1. Its value
 // prod theta_j^e_j x exp(sum e_j theta_j) (the second product over the linear ones: a spread of
 // bond strengths lowers a rock's strength as exp(-b cov), the weakest bonds breaking first) is
 // summarised by the quantiles of the samples' values, so the other parameters' uncertainty is
@@ -43,6 +48,7 @@ namespace bpmcal::calib {
 struct CombinationRequest {
   std::string label;                // "strength", "stiffness"
   std::vector<std::string> names;   // factor names, the lead first; names not among the factors are left out
+  std::vector<std::string> unit_members;  // of names, those whose exponents sum to 1 (empty: the lead alone)
 };
 
 struct SummaryOptions {
@@ -73,7 +79,7 @@ struct PrincipalDirection {
 struct ParameterCombination {
   std::string label;
   std::vector<std::string> names;   // the parameters used, the lead first
-  Eigen::VectorXd exponents;        // of each, the lead's 1
+  Eigen::VectorXd exponents;        // of each; the unit members' sum to 1
   std::vector<bool> linear;         // of each: enters as exp(e theta) (its range starts at 0) instead of theta^e
   double median = 0.0, lower95 = 0.0, upper95 = 0.0;  // of prod theta_j^e_j (natural units' product)
   double relative_half_width95 = 0.0;  // sqrt(upper95 / lower95) - 1: "known to +-x"

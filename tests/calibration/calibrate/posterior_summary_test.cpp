@@ -103,7 +103,7 @@ TEST_CASE("posterior summary: a group's best-known product comes back with the l
     u(i, 2) = rng.uniform(-1.0, 1.0);
     u(i, 3) = rng.uniform(-1.0, 1.0);
   }
-  const ParameterCombination k = best_combination(u, f, {"strength", {"a", "b", "c", "spread"}});
+  const ParameterCombination k = best_combination(u, f, {"strength", {"a", "b", "c", "spread"}, {}});
   REQUIRE(k.ok);
   REQUIRE(k.names == std::vector<std::string>{"a", "b", "c", "spread"});
   CHECK(k.linear == std::vector<bool>{false, false, false, true});  // spread's range starts at 0: exp(e spread)
@@ -118,7 +118,7 @@ TEST_CASE("posterior summary: a group's best-known product comes back with the l
   CHECK_THAT(k.text, Catch::StartsWith("a^1 x b^2"));
   // Through summarise_posterior, and a group whose lead is not a parameter here.
   SummaryOptions o;
-  o.combinations = {{"strength", {"a", "b"}}, {"stiffness", {"kn", "a"}}};
+  o.combinations = {{"strength", {"a", "b"}, {}}, {"stiffness", {"kn", "a"}, {}}};
   const PosteriorSummary s = summarise_posterior(u, f, o);
   REQUIRE(s.combinations.size() == 2);
   CHECK(s.combinations[0].ok);
@@ -131,7 +131,7 @@ TEST_CASE("posterior summary: a group's best-known product comes back with the l
     const double ln_a = std::log(10.0) + 4.0 * 0.25 * (1.0 + w(i, 1)) + 0.01 * rng.normal_box_muller();
     w(i, 0) = ln_a / std::log(10.0) - 1.0;
   }
-  const ParameterCombination t = best_combination(w, {f[0], f[3]}, {"strength", {"a", "spread"}});
+  const ParameterCombination t = best_combination(w, {f[0], f[3]}, {"strength", {"a", "spread"}, {}});
   REQUIRE(t.ok);
   CHECK(t.exponents(1) == Approx(-4.0).epsilon(0.01));
   CHECK(t.median == Approx(10.0).epsilon(0.003));
@@ -159,7 +159,7 @@ TEST_CASE("posterior summary: a group's best-known product is the lead's regress
     const Eigen::Vector3d z(rng.normal_box_muller(), rng.normal_box_muller(), rng.normal_box_muller());
     u.row(i) = (L * z).transpose();
   }
-  const ParameterCombination k = best_combination(u, f, {"strength", {"a", "b", "c"}});
+  const ParameterCombination k = best_combination(u, f, {"strength", {"a", "b", "c"}, {}});
   REQUIRE(k.ok);
   CHECK(k.exponents(0) == 1.0);
   CHECK(k.exponents(1) == Approx(P(0, 1) / P(0, 0)).margin(0.06));
@@ -170,4 +170,34 @@ TEST_CASE("posterior summary: a group's best-known product is the lead's regress
   const Eigen::Vector3d e = es.eigenvectors().col(0) / es.eigenvectors()(0, 0);
   const double sd_eigen = std::sqrt(e.dot(S * e));
   CHECK(sd_eigen > 1.5 * sd);
+}
+
+TEST_CASE("posterior summary: a group whose members all carry its unit gets the product with exponents summing to 1") {
+  // Two stiffnesses whose level 0.25 ln a + 0.75 ln b is fixed to sd 0.01 (as a rock's curve
+  // fixes its stiffness level), the other direction open: with both as unit members the best
+  // product is a^0.25 x b^0.75 (exponents summing to 1: it scales as a stiffness), known to
+  // +-1.96 %; with the lead alone it is a^1 x b^3, the same ridge four times as wide in ln.
+  const std::vector<bpmcal::doe::Factor> f = {{"a", 1.0, std::exp(2.0), "Pa", bpmcal::doe::Scale::log, 2},
+                                              {"b", 1.0, std::exp(2.0), "N/m3", bpmcal::doe::Scale::log, 2}};
+  Rng rng(21);
+  const int n = 40000;
+  Eigen::MatrixXd u(n, 2);  // ln theta = 1 + u
+  for (int i = 0; i < n; ++i) {
+    u(i, 1) = rng.uniform(-0.3, 0.3);
+    u(i, 0) = 4.0 * 0.01 * rng.normal_box_muller() - 3.0 * u(i, 1);
+  }
+  const ParameterCombination k = best_combination(u, f, {"stiffness", {"a", "b"}, {"a", "b"}});
+  REQUIRE(k.ok);
+  CHECK(k.exponents(0) == Approx(0.25).margin(0.003));
+  CHECK(k.exponents(1) == Approx(0.75).margin(0.003));
+  CHECK(k.exponents.sum() == Approx(1.0));
+  CHECK(k.median == Approx(std::exp(1.0)).epsilon(0.002));
+  CHECK(k.relative_half_width95 == Approx(std::expm1(1.96 * 0.01)).epsilon(0.05));
+  CHECK_THAT(k.text, Catch::StartsWith("a^0.2") && Catch::Contains(" x b^0.7"));
+  const ParameterCombination lead = best_combination(u, f, {"stiffness", {"a", "b"}, {}});
+  CHECK(lead.exponents(0) == 1.0);
+  CHECK(lead.exponents(1) == Approx(3.0).margin(0.01));
+  CHECK(lead.relative_half_width95 == Approx(std::expm1(4.0 * 1.96 * 0.01)).epsilon(0.05));
+  // A unit member that is not the lead alone is refused (the lead must carry the group's unit).
+  CHECK_FALSE(best_combination(u, f, {"stiffness", {"a", "b"}, {"b"}}).ok);
 }
