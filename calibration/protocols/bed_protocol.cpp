@@ -245,7 +245,7 @@ struct FeedBodies {
 FeedBodies shape_feed(const std::vector<ClusterTemplate>& templates, const std::vector<double>& sizes,
                       Rng& rng_rot) {
   std::vector<std::vector<Vec3>> centred(templates.size());
-  std::vector<double> tdiam(templates.size());
+  std::vector<double> tdiam(templates.size()), factor(templates.size(), 1.0);
   for (std::size_t t = 0; t < templates.size(); ++t) {
     Vec3 c = Vec3::Zero();
     double wsum = 0.0;
@@ -257,6 +257,7 @@ FeedBodies shape_feed(const std::vector<ClusterTemplate>& templates, const std::
     c /= wsum;
     for (const Vec3& x : templates[t].positions) centred[t].push_back(x - c);
     tdiam[t] = equivalent_diameter(templates[t].radii);
+    factor[t] = std::isfinite(templates[t].envelope_volume) ? templates[t].envelope_volume / templates[t].solid_volume() : 1.0;
   }
   FeedBodies fb;
   fb.bodies.resize(sizes.size());
@@ -276,6 +277,7 @@ FeedBodies shape_feed(const std::vector<ClusterTemplate>& templates, const std::
     bp.template_index = t;
     bp.size_m = equivalent_diameter(body.r);
     bp.spheres = body.r.size();
+    bp.mass_factor = factor[t];
     fb.particles.push_back(bp);
   }
   return fb;
@@ -348,7 +350,8 @@ std::vector<std::uint32_t> rock_contiguous_order(const std::vector<DepositBody>&
 }
 
 // Adds the spheres in `order` and returns the particle of each world sphere; each sphere's
-// unscaled mass goes to its particle and to the bed.
+// unscaled mass times its particle's mass_factor (its share of the rock's) goes to its particle
+// and to the bed.
 std::vector<std::uint32_t> add_spheres(engine::World& w, const PlacedSpheres& ps, const std::vector<std::uint32_t>& order,
                                        const BedMaterials& bm, double mass_scale,
                                        std::vector<BedParticle>& particles, double& bed_mass_kg) {
@@ -357,7 +360,7 @@ std::vector<std::uint32_t> add_spheres(engine::World& w, const PlacedSpheres& ps
   for (std::uint32_t k : order) {
     w.spheres.add(ps.x[k], ps.r[k], bm.rock_density, bm.rock, k);
     inst.push_back(ps.particle[k]);
-    const double mk = w.spheres.mass.back() / mass_scale;
+    const double mk = w.spheres.mass.back() / mass_scale * particles[ps.particle[k]].mass_factor;
     particles[ps.particle[k]].mass_kg += mk;
     bed_mass_kg += mk;
   }
@@ -450,28 +453,45 @@ double end_settle(engine::World& w, double piston_damping) {
   return top;
 }
 
+// What the t10 analysis and the product measure against.
+struct ProductMeasure {
+  double ref = 0.0;             // t10 reference size (m)
+  std::vector<double> sieves;   // product sieves (m)
+  double bed_mass = 0.0;        // unscaled rock mass (kg)
+  std::vector<double> to_rock;  // per world sphere: its particle's mass_factor / mass_scale (-)
+};
+
+// The fragments with their masses as the lab would weigh them: unscaled, and of the rock their
+// spheres stand for (BedParticle::mass_factor). Bonds join spheres of one particle only, so a
+// fragment's first sphere names its particle.
+engine::FragmentAnalysis rock_fragments(const engine::World& w, const engine::Bonds& bonds, const ProductMeasure& pm) {
+  engine::FragmentAnalysis fa = engine::analyse_fragments(w.spheres, bonds);
+  fa.total_mass = 0.0;
+  double largest = 0.0;
+  for (engine::Fragment& f : fa.fragments) {
+    f.mass *= pm.to_rock[f.first_sphere];
+    fa.total_mass += f.mass;
+    largest = std::max(largest, f.mass);
+  }
+  fa.largest_mass_fraction = fa.total_mass > 0.0 ? largest / fa.total_mass : 0.0;
+  return fa;
+}
+
 // One point of the t10 curve: the fragments now, against the specific energy so far.
-BedEnergyPoint energy_point(const engine::World& w, const engine::Bonds& bonds, const BedSample& s, double bed_mass,
-                            double ref, const std::vector<double>& sieves) {
-  const engine::FragmentAnalysis fa = engine::analyse_fragments(w.spheres, bonds);
+BedEnergyPoint energy_point(const engine::World& w, const engine::Bonds& bonds, const BedSample& s,
+                            const ProductMeasure& pm) {
+  const engine::FragmentAnalysis fa = rock_fragments(w, bonds, pm);
   BedEnergyPoint p;
   p.strain = s.strain;
   p.force_N = s.force_N;
-  p.specific_energy_J_kg = s.work_J / bed_mass;
-  p.t10_percent = fa.t10(ref);
-  p.t10_sieved_percent = sieve_fragments(fa, sieves).passing_at(ref / 10.0);
+  p.specific_energy_J_kg = s.work_J / pm.bed_mass;
+  p.t10_percent = fa.t10(pm.ref);
+  p.t10_sieved_percent = sieve_fragments(fa, pm.sieves).passing_at(pm.ref / 10.0);
   p.largest_mass_fraction = fa.largest_mass_fraction;
   p.fragments = fa.fragments.size();
   p.broken_bonds = s.broken_bonds;
   return p;
 }
-
-// What the t10 analysis and the product measure against.
-struct ProductMeasure {
-  double ref = 0.0;             // t10 reference size (m)
-  std::vector<double> sieves;   // product sieves (m)
-  double bed_mass = 0.0;        // unscaled (kg)
-};
 
 // 4. Compress: the piston is put just above the highest sphere (wall 1 over floor wall 0).
 CompressionResult compress(engine::World& w, const engine::Bonds& bonds, const PistonOptions& p, double die_area_m2,
@@ -483,7 +503,7 @@ CompressionResult compress(engine::World& w, const engine::Bonds& bonds, const P
   const std::size_t between = snapshots > 2 ? snapshots - 2 : 0;
   return compress_bed(
       w, 1, 0, die_area_m2, p, top, [&bonds]() { return static_cast<std::uint32_t>(bonds.broken_count()); },
-      [&](const BedSample& s) { t10_curve.push_back(energy_point(w, bonds, s, pm.bed_mass, pm.ref, pm.sieves)); },
+      [&](const BedSample& s) { t10_curve.push_back(energy_point(w, bonds, s, pm)); },
       between, [&](std::size_t k) { kept.push_back(snapshot_of(w, bonds, "step-" + std::to_string(k + 1))); },
       [&progress](double f) {
         if (progress) progress("compress", 0.5 + 0.5 * f);
@@ -497,12 +517,10 @@ struct BedProduct {
   SieveAnalysis product, feed;
 };
 
-BedProduct measure_product(const engine::World& w, const engine::Bonds& bonds, double mass_scale,
-                           const ProductMeasure& pm, const std::vector<BedParticle>& particles) {
+BedProduct measure_product(const engine::World& w, const engine::Bonds& bonds, const ProductMeasure& pm,
+                           const std::vector<BedParticle>& particles) {
   BedProduct out;
-  out.fragments = engine::analyse_fragments(w.spheres, bonds);
-  for (auto& fr : out.fragments.fragments) fr.mass /= mass_scale;
-  out.fragments.total_mass /= mass_scale;
+  out.fragments = rock_fragments(w, bonds, pm);
   out.t10_percent = out.fragments.t10(pm.ref);
   out.product = sieve_fragments(out.fragments, pm.sieves);
   std::vector<double> fd, fm;
@@ -578,6 +596,8 @@ BedResult run_bed_test(const std::vector<ClusterTemplate>& templates, const SpbM
   pm.ref = o.t10_reference_m > 0.0 ? o.t10_reference_m : feed_reference_size(feed.sieves);
   res.t10_reference_m = pm.ref;
   pm.bed_mass = res.bed_mass_kg;
+  pm.to_rock.resize(inst.size());
+  for (std::size_t k = 0; k < inst.size(); ++k) pm.to_rock[k] = res.particles[inst[k]].mass_factor / o.mass_scale;
   pm.sieves = o.product_sieves_m.empty() ? default_product_sieves(feed.sieves, 2.0 * rmin) : o.product_sieves_m;
   const CompressionResult cr =
       compress(w, bonds, o.piston, res.die_area_m2, top, rmin, o.snapshots, pm, res.t10_curve, res.snapshots, o.progress);
@@ -587,7 +607,7 @@ BedResult run_bed_test(const std::vector<ClusterTemplate>& templates, const SpbM
   res.compress_steps = cr.steps;
   if (!res.samples.empty()) res.specific_energy_J_kg = res.samples.back().work_J / pm.bed_mass;
 
-  BedProduct bp = measure_product(w, bonds, o.mass_scale, pm, res.particles);
+  BedProduct bp = measure_product(w, bonds, pm, res.particles);
   res.fragments = std::move(bp.fragments);
   res.t10_percent = bp.t10_percent;
   res.product = std::move(bp.product);

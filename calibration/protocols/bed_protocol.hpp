@@ -33,6 +33,10 @@
 // and is then pressed between the floor and the piston.
 //
 // Specific energy = piston work / bed mass (J/kg), with the unscaled mass under mass scaling.
+// The bed's mass is its rocks' as a lab weighs them: each particle's spheres times its
+// template's envelope volume over their own (BedParticle::mass_factor; the SPB test's rule,
+// spb_protocol.cpp), and every fragment's mass carries its particle's factor, so feed, product
+// and bed agree. Sizes stay the spheres' equivalent diameters, feed and product alike.
 // t10 = percent of the bed mass in fragments finer than reference / 10, reference = the feed's
 // mass-weighted mean of its classes' geometric mean sizes unless given (t10_reference_m).
 // Time step: dt_fraction x min(Rayleigh, bond step), as the SPB test.
@@ -131,9 +135,14 @@ struct BedEnergyPoint {
 
 struct BedParticle {
   std::size_t template_index = 0;
-  double size_m = 0.0;    // equivalent diameter (m)
-  double mass_kg = 0.0;   // unscaled (kg)
+  double size_m = 0.0;    // equivalent diameter of its spheres (m)
+  double mass_kg = 0.0;   // unscaled (kg): density x its envelope's volume, as the lab weighs a rock
   std::size_t spheres = 0;
+  // Envelope volume / its spheres' volume (>= 1; 1 when the template states no envelope,
+  // cluster_template.hpp): the rock the spheres stand for weighs this much more than they do.
+  // Its fragments' masses carry the same factor, so the bed's mass, the feed's and the
+  // product's agree and the specific energy is work per rock mass (the SPB test's rule).
+  double mass_factor = 1.0;
 };
 
 struct BedSnapshot {
@@ -153,11 +162,11 @@ struct BedResult {
   std::vector<BedEnergyPoint> t10_curve;
   SieveAnalysis feed;                    // the poured particles, sieved like the product (kg)
   SieveAnalysis product;                 // the final fragments (kg)
-  engine::FragmentAnalysis fragments;    // final, unscaled masses
+  engine::FragmentAnalysis fragments;    // final, unscaled rock masses (BedParticle::mass_factor)
   double t10_reference_m = 0.0;
   double t10_percent = 0.0;              // final
   double specific_energy_J_kg = 0.0;     // final
-  double bed_mass_kg = 0.0;              // unscaled
+  double bed_mass_kg = 0.0;              // unscaled, the particles' rock masses
   double bed_height_m = 0.0;             // piston-floor gap at the contact threshold
   double solid_volume_m3 = 0.0;          // of all spheres
   double bed_solid_fraction = 0.0;       // solid volume / (die area x bed height) (-), the

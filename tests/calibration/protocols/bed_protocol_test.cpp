@@ -211,6 +211,43 @@ TEST_CASE("bed test: a small bonded bed balances mass and sieves", "[bed][protoc
   CHECK(calib::bed_result_hash(t.run) == calib::bed_result_hash(r));
 }
 
+TEST_CASE("bed test: a template with an envelope weighs its rock, not its spheres, and the dynamics are the same", "[bed][protocol]") {
+  // The same bed twice, the second time with the template stating an envelope 1.5 times its
+  // spheres' volume (the rock they were carved from, cluster_template.hpp). The DEM is the same
+  // (sphere masses in the world unchanged), so the piston's work and the t10 are; every mass
+  // is 1.5 times the spheres' (a particle of equivalent diameter s: density x pi/6 s^3 x 1.5),
+  // and the specific energy is the work over that mass, 1 / 1.5 of the spheres' figure.
+  auto templates = small_templates();
+  calib::BedGeometry g;
+  g.die_diameter = 30e-3;
+  const calib::BedResult plain = calib::run_bed_test(templates, weak_material(), g, small_feed(), small_options());
+  templates[0].envelope_volume = 1.5 * templates[0].solid_volume();
+  const calib::BedResult rock = calib::run_bed_test(templates, weak_material(), g, small_feed(), small_options());
+  REQUIRE(plain.ok);
+  REQUIRE(rock.ok);
+  REQUIRE(rock.samples.size() == plain.samples.size());
+  CHECK(rock.samples.back().work_J == plain.samples.back().work_J);
+  CHECK(rock.t10_percent == Approx(plain.t10_percent).epsilon(1e-12));
+  const double density = weak_material().rock.density;
+  double sum = 0.0;
+  for (std::size_t k = 0; k < rock.particles.size(); ++k) {
+    const double s = rock.particles[k].size_m;
+    CHECK(rock.particles[k].mass_factor == Approx(1.5));
+    CHECK(rock.particles[k].mass_kg == Approx(density * std::numbers::pi / 6.0 * s * s * s * 1.5).epsilon(1e-9));
+    CHECK(rock.particles[k].mass_kg == Approx(1.5 * plain.particles[k].mass_kg).epsilon(1e-12));
+    sum += rock.particles[k].mass_kg;
+  }
+  CHECK(rock.bed_mass_kg == Approx(sum).epsilon(1e-12));
+  CHECK(rock.fragments.total_mass == Approx(rock.bed_mass_kg).epsilon(1e-12));
+  CHECK(rock.product.total_kg() == Approx(rock.bed_mass_kg).epsilon(1e-12));
+  CHECK(rock.feed.total_kg() == Approx(rock.bed_mass_kg).epsilon(1e-12));
+  CHECK(rock.fragments.largest_mass_fraction == Approx(plain.fragments.largest_mass_fraction).epsilon(1e-12));
+  CHECK(rock.specific_energy_J_kg == Approx(plain.specific_energy_J_kg / 1.5).epsilon(1e-12));
+  REQUIRE(rock.t10_curve.size() == plain.t10_curve.size());
+  CHECK(rock.t10_curve.back().specific_energy_J_kg == Approx(plain.t10_curve.back().specific_energy_J_kg / 1.5).epsilon(1e-12));
+  CHECK(rock.t10_curve.back().t10_sieved_percent == Approx(plain.t10_curve.back().t10_sieved_percent).epsilon(1e-12));
+}
+
 TEST_CASE("bed test: same seed is bit-identical and 1 and 2 threads agree", "[bed][determinism]") {
   const auto templates = small_templates();
   calib::BedGeometry g;
